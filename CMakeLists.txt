@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.18)
+project(gaitid VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(GAITID_BUILD_TESTS "Build the test suite" ON)
+option(GAITID_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(GAITID_WITH_SIMBODY "Build the Simbody cross-checks (tests and benchmark only)" ON)
+option(GAITID_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+
+find_package(Eigen3 3.3 REQUIRED CONFIG)
+find_package(NLopt REQUIRED CONFIG)
+find_package(SUNDIALS REQUIRED CONFIG)
+find_package(yaml-cpp REQUIRED CONFIG)
+find_package(Threads REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+add_subdirectory(core)
+add_subdirectory(identify)
+add_subdirectory(tools)
+
+if(GAITID_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED CONFIG)
+  if(GAITID_WITH_SIMBODY)
+    find_package(Simbody CONFIG)
+    if(NOT Simbody_FOUND)
+      message(WARNING "Simbody not found: the Simbody cross-check tests are not built")
+    endif()
+  endif()
+  add_subdirectory(tests)
+endif()

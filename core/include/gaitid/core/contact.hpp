@@ -1,0 +1,42 @@
+#pragma once
+/// \file contact.hpp
+/// Sphere-plane foot contact: Hunt-Crossley type normal force with the impact velocity captured at
+/// onset, and friction that sticks (an elastic tangential deflection z) inside the friction cone and
+/// slides with Coulomb's law outside it. The floor may move along x (treadmill belt).
+#include "gaitid/core/model.hpp"
+#include "gaitid/core/workspace.hpp"
+
+namespace gaitid::core {
+
+/// Discrete state of one contact, changed only at integrator events.
+struct ContactState {
+  bool active = false;       ///< in contact since an onset event (impact velocity captured)
+  bool sliding = false;      ///< outside the friction cone
+  double slide_sign = 1.0;   ///< direction of slip while sliding (+1: sphere moves +x relative to belt)
+  double v_impact = 0.0;     ///< |penetration rate| at onset (m/s)
+  double vT_ref = 0.0;       ///< tangential reference velocity for the damping term (m/s)
+};
+
+/// Kinematics and forces of one contact at the current state.
+struct ContactEval {
+  Vec2 point = Vec2::Zero();  ///< contact point on the floor, world (m)
+  double depth = 0.0;         ///< penetration delta (m), > 0 in contact
+  double depth_rate = 0.0;    ///< d delta / dt (m/s), > 0 while compressing
+  double v_slip = 0.0;        ///< tangential velocity of the sphere's material point relative to the belt (m/s)
+  double FN = 0.0;            ///< normal force on the sphere (N), >= 0
+  double FT = 0.0;            ///< tangential force on the sphere (N), along +x
+  double FT_stick = 0.0;      ///< the sticking force that the deflection would give (N)
+  double zdot = 0.0;          ///< rate of the tangential deflection state (m/s)
+};
+
+/// Damping factor D of the normal law: F_N = c delta^n (1 + D delta_dot / v_impact).
+double contact_damping_factor(ContactLaw law, double e, double n);
+
+/// Evaluate one sphere. `ws` must hold forward_kinematics(q, qd). `z` is its tangential deflection.
+void evaluate_contact(const ContactSphere& sphere, const Workspace& ws, double floor_height, double belt_speed,
+                      const ContactState& state, double z, ContactEval& out);
+
+/// Elastic energy stored in the sphere (normal + tangential), J.
+double contact_elastic_energy(const ContactSphere& sphere, double depth, double z, const ContactState& state);
+
+}  // namespace gaitid::core

@@ -1,0 +1,108 @@
+#pragma once
+/// \file simulate.hpp
+/// Forward simulation with SUNDIALS CVODES (BDF, dense direct linear solver, root finding for
+/// contact onset, release and stick/slip changes). A failure is a status, never an exception.
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gaitid/core/contact.hpp"
+#include "gaitid/core/model.hpp"
+#include "gaitid/core/time_function.hpp"
+
+namespace gaitid::core {
+
+/// A joint moment from a time series, scaled (tau_j += scale * f(t)).
+struct AppliedMoment {
+  int coordinate = -1;
+  std::shared_ptr<const TimeFunction> f;
+  double scale = 1.0;
+};
+
+/// Time-dependent inputs of one simulation.
+struct SimulationInputs {
+  /// One entry per coordinate: a function drives it (q, qd, qdd prescribed) or nullptr = free.
+  std::vector<std::shared_ptr<const TimeFunction>> driven;
+  std::vector<AppliedMoment> moments;
+  /// Treadmill belt velocity along x (m/s); nullptr = static floor.
+  std::shared_ptr<const TimeFunction> belt_speed;
+  /// Initial state (nq each). Entries of driven coordinates are ignored.
+  Eigen::VectorXd q0, qd0;
+};
+
+struct IntegratorOptions {
+  double rtol = 1e-5;             ///< relative tolerance (source: 1e-5)
+  double atol = 1e-4;             ///< absolute tolerance of q and qd (source: 1e-4)
+  double atol_tangential = 1e-8;  ///< absolute tolerance of the tangential deflections (m)
+  long max_steps = 50000;         ///< total step budget over the whole simulation
+  double max_step = 0.0;          ///< largest step (s); 0 = no limit
+  int max_events = 5000;          ///< contact events before declaring chattering
+  bool analytic_structure_jacobian = true;  ///< own Jacobian: exact kinematic block, FD dynamics block
+};
+
+enum class SimStatus { Success, StepFailure, NonFinite, SingularMassMatrix, TooManySteps, TooManyEvents, BadInput };
+const char* to_string(SimStatus s);
+
+enum class ContactEventKind { Onset, Release, StickToSlide, SlideToStick };
+struct ContactEvent {
+  double t;
+  int contact;
+  ContactEventKind kind;
+};
+
+struct SimulationStats {
+  long steps = 0, rhs_evals = 0, jac_evals = 0, root_evals = 0, lin_setups = 0, err_test_fails = 0,
+       nonlin_conv_fails = 0, reinits = 0;
+};
+
+/// Outputs at the requested times (rows) up to the point of failure.
+struct SimulationResult {
+  SimStatus status = SimStatus::BadInput;
+  double t_stop = 0.0;      ///< time reached
+  std::string message;      ///< reason when status != Success
+  std::vector<double> t;    ///< output times reached
+  Eigen::MatrixXd q, qd, qdd;            ///< (nt x nq)
+  Eigen::MatrixXd contact_fn, contact_ft, contact_depth, contact_slip;  ///< (nt x nc)
+  Eigen::VectorXd energy;   ///< kinetic + gravity + springs + contact elastic (J), (nt)
+  std::vector<ContactEvent> events;
+  SimulationStats stats;
+  bool ok() const { return status == SimStatus::Success; }
+};
+
+/// Simulate from t_out.front() to t_out.back(), output at every t_out (strictly increasing, >= 2).
+/// Throws std::invalid_argument only for inputs of the wrong size; numerical trouble is a status.
+SimulationResult simulate(const Model& model, const SimulationInputs& inputs, const std::vector<double>& t_out,
+                          const IntegratorOptions& options = {});
+
+/// Right-hand side of the ODE as the integrator sees it, for benchmarks and tests: state layout
+/// y = [q_free, qd_free, z (one per contact)]. Build once, evaluate many times without allocation.
+class OdeSystem {
+ public:
+  OdeSystem(const Model& model, const SimulationInputs& inputs);
+  ~OdeSystem();
+  OdeSystem(const OdeSystem&) = delete;
+  OdeSystem& operator=(const OdeSystem&) = delete;
+  int size() const;
+  int n_free() const;
+  const std::vector<int>& free_coordinates() const;
+  /// Initial state vector from the inputs' q0, qd0 (z = 0).
+  Eigen::VectorXd initial_state() const;
+  /// Set contact discrete states from the geometry at (t, y): active where penetrating.
+  void init_contacts(double t, const Eigen::Ref<const Eigen::VectorXd>& y);
+  /// ydot = f(t, y). Returns 0, or 1 on a non-finite or singular evaluation.
+  int rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& y, Eigen::Ref<Eigen::VectorXd> ydot);
+  std::vector<ContactState>& contact_states();
+  /// Full-length q, qd, qdd of the last rhs call and its contact evaluations.
+  const Eigen::VectorXd& q() const;
+  const Eigen::VectorXd& qd() const;
+  const Eigen::VectorXd& qdd() const;
+  const std::vector<ContactEval>& contacts() const;
+  struct Impl;
+ private:
+  std::unique_ptr<Impl> impl_;
+  friend SimulationResult simulate(const Model&, const SimulationInputs&, const std::vector<double>&,
+                                   const IntegratorOptions&);
+};
+
+}  // namespace gaitid::core

@@ -1,0 +1,412 @@
+#include "gaitid/core/simulate.hpp"
+
+#include <cvodes/cvodes.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "gaitid/core/dynamics.hpp"
+#include "gaitid/core/kinematics.hpp"
+
+namespace gaitid::core {
+
+const char* to_string(SimStatus s) {
+  switch (s) {
+    case SimStatus::Success: return "success";
+    case SimStatus::StepFailure: return "step failure";
+    case SimStatus::NonFinite: return "non-finite state";
+    case SimStatus::SingularMassMatrix: return "singular mass matrix";
+    case SimStatus::TooManySteps: return "too many steps";
+    case SimStatus::TooManyEvents: return "too many contact events";
+    case SimStatus::BadInput: return "bad input";
+  }
+  return "?";
+}
+
+struct OdeSystem::Impl {
+  const Model& model;
+  SimulationInputs inputs;
+  Workspace ws;
+  int nq, nf, nc, n;
+  std::vector<bool> driven;
+  std::vector<int> free_idx;
+  Eigen::VectorXd q, qd, qdd_drv, tau;
+  std::vector<ContactState> cstate;
+  std::vector<ContactEval> ceval;
+  bool singular = false;
+  long nrhs = 0;
+
+  Impl(const Model& m, const SimulationInputs& in)
+      : model(m), inputs(in), ws(m), nq(m.nq()), nc(static_cast<int>(m.contacts.size())) {
+    if (static_cast<int>(inputs.driven.size()) != nq)
+      throw std::invalid_argument("SimulationInputs.driven: expected " + std::to_string(nq) + " entries, got " +
+                                  std::to_string(inputs.driven.size()));
+    if (inputs.q0.size() != nq || inputs.qd0.size() != nq)
+      throw std::invalid_argument("SimulationInputs.q0/qd0: expected " + std::to_string(nq) + " entries, got " +
+                                  std::to_string(inputs.q0.size()) + "/" + std::to_string(inputs.qd0.size()));
+    for (const auto& mo : inputs.moments)
+      if (mo.coordinate < 0 || mo.coordinate >= nq || !mo.f)
+        throw std::invalid_argument("SimulationInputs.moments: coordinate out of range or no function");
+    driven.resize(static_cast<std::size_t>(nq));
+    for (int i = 0; i < nq; ++i) {
+      driven[static_cast<std::size_t>(i)] = static_cast<bool>(inputs.driven[static_cast<std::size_t>(i)]);
+      if (!driven[static_cast<std::size_t>(i)]) free_idx.push_back(i);
+    }
+    nf = static_cast<int>(free_idx.size());
+    n = 2 * nf + nc;
+    q = inputs.q0;
+    qd = inputs.qd0;
+    qdd_drv = Eigen::VectorXd::Zero(nq);
+    tau = Eigen::VectorXd::Zero(nq);
+    cstate.assign(static_cast<std::size_t>(nc), ContactState{});
+    ceval.assign(static_cast<std::size_t>(nc), ContactEval{});
+  }
+
+  // Fill q, qd from the state and the driven functions; kinematics; contact forces. No dynamics.
+  bool kinematics_and_contacts(double t, const double* y) {
+    for (int a = 0; a < nf; ++a) {
+      q(free_idx[static_cast<std::size_t>(a)]) = y[a];
+      qd(free_idx[static_cast<std::size_t>(a)]) = y[nf + a];
+    }
+    for (int i = 0; i < nq; ++i) {
+      if (!driven[static_cast<std::size_t>(i)]) continue;
+      const TimeSample s = inputs.driven[static_cast<std::size_t>(i)]->eval(t);
+      q(i) = s.x;
+      qd(i) = s.xd;
+      qdd_drv(i) = s.xdd;
+    }
+    for (int a = 0; a < 2 * nf; ++a)
+      if (!std::isfinite(y[a])) return false;
+    forward_kinematics(model, ws, q, qd);
+    clear_external_forces(ws);
+    const double vb = inputs.belt_speed ? inputs.belt_speed->value(t) : 0.0;
+    for (int c = 0; c < nc; ++c) {
+      const auto sc = static_cast<std::size_t>(c);
+      const ContactSphere& sp = model.contacts[sc];
+      evaluate_contact(sp, ws, model.floor_height, vb, cstate[sc], y[2 * nf + c], ceval[sc]);
+      if (ceval[sc].FN != 0.0 || ceval[sc].FT != 0.0)
+        add_point_force(ws, sp.body, ceval[sc].point, Vec2(ceval[sc].FT, ceval[sc].FN));
+    }
+    return true;
+  }
+
+  int rhs(double t, const double* y, double* ydot) {
+    ++nrhs;
+    if (!kinematics_and_contacts(t, y)) return 1;
+    tau.setZero();
+    add_spring_forces(model, q, qd, tau);
+    for (const auto& mo : inputs.moments) tau(mo.coordinate) += mo.scale * mo.f->value(t);
+    if (!forward_dynamics(model, ws, tau, driven, qdd_drv)) {
+      singular = true;
+      return 1;
+    }
+    for (int a = 0; a < nf; ++a) {
+      ydot[a] = y[nf + a];
+      const double acc = ws.qdd(free_idx[static_cast<std::size_t>(a)]);
+      if (!std::isfinite(acc)) return 1;
+      ydot[nf + a] = acc;
+    }
+    for (int c = 0; c < nc; ++c) ydot[2 * nf + c] = ceval[static_cast<std::size_t>(c)].zdot;
+    return 0;
+  }
+
+  void init_contacts(double t, const double* y) {
+    for (auto& s : cstate) s = ContactState{};
+    kinematics_and_contacts(t, y);
+    for (int c = 0; c < nc; ++c) {
+      const auto sc = static_cast<std::size_t>(c);
+      if (ceval[sc].depth > 0.0) {
+        const auto& p = model.contacts[sc].params;
+        cstate[sc].active = true;
+        cstate[sc].v_impact = std::max(std::abs(ceval[sc].depth_rate), p.v_impact_min);
+        cstate[sc].vT_ref = std::max(std::abs(ceval[sc].v_slip), p.vT_ref_min);
+      }
+    }
+  }
+
+  void roots(double t, const double* y, double* g) {
+    if (!kinematics_and_contacts(t, y)) {
+      for (int i = 0; i < 2 * nc; ++i) g[i] = 1.0;
+      return;
+    }
+    for (int c = 0; c < nc; ++c) {
+      const auto sc = static_cast<std::size_t>(c);
+      const ContactEval& e = ceval[sc];
+      const ContactState& s = cstate[sc];
+      g[2 * c] = -e.depth;
+      if (!s.active) g[2 * c + 1] = 1.0;
+      else if (!s.sliding) g[2 * c + 1] = model.contacts[sc].params.mu_st * e.FN - std::abs(e.FT_stick);
+      else g[2 * c + 1] = s.slide_sign * e.v_slip;
+    }
+  }
+};
+
+OdeSystem::OdeSystem(const Model& model, const SimulationInputs& inputs)
+    : impl_(std::make_unique<Impl>(model, inputs)) {}
+OdeSystem::~OdeSystem() = default;
+int OdeSystem::size() const { return impl_->n; }
+int OdeSystem::n_free() const { return impl_->nf; }
+const std::vector<int>& OdeSystem::free_coordinates() const { return impl_->free_idx; }
+Eigen::VectorXd OdeSystem::initial_state() const {
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(impl_->n);
+  for (int a = 0; a < impl_->nf; ++a) {
+    y(a) = impl_->inputs.q0(impl_->free_idx[static_cast<std::size_t>(a)]);
+    y(impl_->nf + a) = impl_->inputs.qd0(impl_->free_idx[static_cast<std::size_t>(a)]);
+  }
+  return y;
+}
+void OdeSystem::init_contacts(double t, const Eigen::Ref<const Eigen::VectorXd>& y) {
+  Eigen::VectorXd yy = y;
+  impl_->init_contacts(t, yy.data());
+}
+int OdeSystem::rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& y, Eigen::Ref<Eigen::VectorXd> ydot) {
+  return impl_->rhs(t, y.data(), ydot.data());
+}
+std::vector<ContactState>& OdeSystem::contact_states() { return impl_->cstate; }
+const Eigen::VectorXd& OdeSystem::q() const { return impl_->q; }
+const Eigen::VectorXd& OdeSystem::qd() const { return impl_->qd; }
+const Eigen::VectorXd& OdeSystem::qdd() const { return impl_->ws.qdd; }
+const std::vector<ContactEval>& OdeSystem::contacts() const { return impl_->ceval; }
+
+namespace {
+
+struct CvodeCallbacks {
+  static int rhs(realtype t, N_Vector y, N_Vector ydot, void* ud) {
+    auto* s = static_cast<OdeSystem::Impl*>(ud);
+    return s->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  }
+  static int roots(realtype t, N_Vector y, realtype* g, void* ud) {
+    static_cast<OdeSystem::Impl*>(ud)->roots(t, N_VGetArrayPointer(y), g);
+    return 0;
+  }
+  // Exact kinematic rows (d q/dt = qd); forward differences for the dynamics and deflection rows.
+  static int jac(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* ud, N_Vector tmp1, N_Vector tmp2,
+                 N_Vector) {
+    auto* s = static_cast<OdeSystem::Impl*>(ud);
+    const int n = s->n, nf = s->nf;
+    double* yv = N_VGetArrayPointer(y);
+    const double* f0 = N_VGetArrayPointer(fy);
+    double* f1 = N_VGetArrayPointer(tmp1);
+    (void)tmp2;
+    SUNMatZero(J);
+    for (int a = 0; a < nf; ++a) SM_ELEMENT_D(J, a, nf + a) = 1.0;
+    for (int j = 0; j < n; ++j) {
+      const double yj = yv[j];
+      const double h = j < 2 * nf ? 1e-7 * std::max(std::abs(yj), 1e-1) : std::max(1e-7 * std::abs(yj), 1e-11);
+      yv[j] = yj + h;
+      const int r = s->rhs(t, yv, f1);
+      yv[j] = yj;
+      if (r != 0) return 1;
+      for (int i = nf; i < n; ++i) SM_ELEMENT_D(J, i, j) = (f1[i] - f0[i]) / h;
+    }
+    return 0;
+  }
+  static void silent(int, const char*, const char*, char* msg, void* ud) {
+    *static_cast<std::string*>(ud) = msg;
+  }
+};
+
+struct CvodeHandles {
+  SUNContext ctx = nullptr;
+  N_Vector y = nullptr, atol = nullptr;
+  SUNMatrix A = nullptr;
+  SUNLinearSolver LS = nullptr;
+  void* mem = nullptr;
+  ~CvodeHandles() {
+    if (mem) CVodeFree(&mem);
+    if (LS) SUNLinSolFree(LS);
+    if (A) SUNMatDestroy(A);
+    if (atol) N_VDestroy(atol);
+    if (y) N_VDestroy(y);
+    if (ctx) SUNContext_Free(&ctx);
+  }
+};
+
+}  // namespace
+
+SimulationResult simulate(const Model& model, const SimulationInputs& inputs, const std::vector<double>& t_out,
+                          const IntegratorOptions& opt) {
+  SimulationResult res;
+  if (t_out.size() < 2) throw std::invalid_argument("simulate: need at least 2 output times");
+  for (std::size_t i = 1; i < t_out.size(); ++i)
+    if (!(t_out[i] > t_out[i - 1]))
+      throw std::invalid_argument("simulate: output times must increase strictly (index " + std::to_string(i) + ")");
+  OdeSystem sys(model, inputs);
+  OdeSystem::Impl& s = *sys.impl_;
+  const int n = s.n, nq = s.nq, nc = s.nc;
+  const std::size_t nt = t_out.size();
+  res.q.setZero(static_cast<Eigen::Index>(nt), nq);
+  res.qd = res.q;
+  res.qdd = res.q;
+  res.contact_fn.setZero(static_cast<Eigen::Index>(nt), nc);
+  res.contact_ft = res.contact_fn;
+  res.contact_depth = res.contact_fn;
+  res.contact_slip = res.contact_fn;
+  res.energy.setZero(static_cast<Eigen::Index>(nt));
+  res.t.reserve(nt);
+
+  CvodeHandles h;
+  std::string cv_msg;
+  auto fail = [&](SimStatus st, double t, const std::string& why) {
+    res.status = st;
+    res.t_stop = t;
+    res.message = why;
+    res.q.conservativeResize(static_cast<Eigen::Index>(res.t.size()), nq);
+    res.qd.conservativeResize(static_cast<Eigen::Index>(res.t.size()), nq);
+    res.qdd.conservativeResize(static_cast<Eigen::Index>(res.t.size()), nq);
+    res.contact_fn.conservativeResize(static_cast<Eigen::Index>(res.t.size()), nc);
+    res.contact_ft.conservativeResize(static_cast<Eigen::Index>(res.t.size()), nc);
+    res.contact_depth.conservativeResize(static_cast<Eigen::Index>(res.t.size()), nc);
+    res.contact_slip.conservativeResize(static_cast<Eigen::Index>(res.t.size()), nc);
+    res.energy.conservativeResize(static_cast<Eigen::Index>(res.t.size()));
+    return res;
+  };
+  if (SUNContext_Create(nullptr, &h.ctx) != 0) return fail(SimStatus::StepFailure, t_out[0], "SUNContext_Create failed");
+  h.y = N_VNew_Serial(n, h.ctx);
+  h.atol = N_VNew_Serial(n, h.ctx);
+  double* y = N_VGetArrayPointer(h.y);
+  double* at = N_VGetArrayPointer(h.atol);
+  {
+    Eigen::VectorXd y0 = sys.initial_state();
+    for (int i = 0; i < n; ++i) {
+      y[i] = y0(i);
+      at[i] = i < 2 * s.nf ? opt.atol : opt.atol_tangential;
+    }
+  }
+  s.init_contacts(t_out[0], y);
+
+  auto record = [&](double t) {
+    std::vector<double> ydot(static_cast<std::size_t>(n));
+    const int r = s.rhs(t, y, ydot.data());
+    const auto row = static_cast<Eigen::Index>(res.t.size());
+    res.t.push_back(t);
+    res.q.row(row) = s.q.transpose();
+    res.qd.row(row) = s.qd.transpose();
+    res.qdd.row(row) = s.ws.qdd.transpose();
+    double E = kinetic_energy(model, s.ws) + potential_energy(model, s.ws) + spring_energy(model, s.q);
+    for (int c = 0; c < nc; ++c) {
+      const auto sc = static_cast<std::size_t>(c);
+      res.contact_fn(row, c) = s.ceval[sc].FN;
+      res.contact_ft(row, c) = s.ceval[sc].FT;
+      res.contact_depth(row, c) = s.ceval[sc].depth;
+      res.contact_slip(row, c) = s.ceval[sc].v_slip;
+      E += contact_elastic_energy(model.contacts[sc], s.ceval[sc].depth, y[2 * s.nf + c], s.cstate[sc]);
+    }
+    res.energy(row) = E;
+    return r;
+  };
+  if (record(t_out[0]) != 0) return fail(s.singular ? SimStatus::SingularMassMatrix : SimStatus::NonFinite, t_out[0],
+                                         "initial state gives a non-finite or singular right-hand side");
+  if (n == 0) {  // everything driven: nothing to integrate
+    for (std::size_t k = 1; k < nt; ++k) record(t_out[k]);
+    res.status = SimStatus::Success;
+    res.t_stop = t_out.back();
+    return res;
+  }
+
+  h.mem = CVodeCreate(CV_BDF, h.ctx);
+  if (!h.mem) return fail(SimStatus::StepFailure, t_out[0], "CVodeCreate failed");
+  CVodeSetErrHandlerFn(h.mem, &CvodeCallbacks::silent, &cv_msg);
+  CVodeInit(h.mem, &CvodeCallbacks::rhs, t_out[0], h.y);
+  CVodeSVtolerances(h.mem, opt.rtol, h.atol);
+  CVodeSetUserData(h.mem, &s);
+  h.A = SUNDenseMatrix(n, n, h.ctx);
+  h.LS = SUNLinSol_Dense(h.y, h.A, h.ctx);
+  CVodeSetLinearSolver(h.mem, h.LS, h.A);
+  if (opt.analytic_structure_jacobian) CVodeSetJacFn(h.mem, &CvodeCallbacks::jac);
+  if (nc > 0) CVodeRootInit(h.mem, 2 * nc, &CvodeCallbacks::roots);
+  if (opt.max_step > 0.0) CVodeSetMaxStep(h.mem, opt.max_step);
+  CVodeSetMaxNumSteps(h.mem, opt.max_steps);
+
+  // CVodeReInit resets CVODES' counters: accumulate them before each re-initialisation.
+  auto add_stats = [&]() {
+    long v = 0;
+    CVodeGetNumSteps(h.mem, &v); res.stats.steps += v;
+    CVodeGetNumRhsEvals(h.mem, &v); res.stats.rhs_evals += v;
+    CVodeGetNumJacEvals(h.mem, &v); res.stats.jac_evals += v;
+    CVodeGetNumLinSolvSetups(h.mem, &v); res.stats.lin_setups += v;
+    CVodeGetNumErrTestFails(h.mem, &v); res.stats.err_test_fails += v;
+    CVodeGetNumNonlinSolvConvFails(h.mem, &v); res.stats.nonlin_conv_fails += v;
+    CVodeGetNumGEvals(h.mem, &v); res.stats.root_evals += v;
+  };
+  std::vector<int> rootsfound(static_cast<std::size_t>(2 * nc), 0);
+  int n_events = 0;
+  double t = t_out[0];
+  for (std::size_t k = 1; k < nt; ++k) {
+    const double tout = t_out[k];
+    while (true) {
+      const int flag = CVode(h.mem, tout, h.y, &t, CV_NORMAL);
+      if (flag == CV_ROOT_RETURN) {
+        CVodeGetRootInfo(h.mem, rootsfound.data());
+        // Re-evaluate the contacts exactly at the root with the old discrete state.
+        s.kinematics_and_contacts(t, y);
+        for (int c = 0; c < nc; ++c) {
+          const auto sc = static_cast<std::size_t>(c);
+          ContactState& cs = s.cstate[sc];
+          const ContactEval& e = s.ceval[sc];
+          const ContactParams& p = model.contacts[sc].params;
+          if (rootsfound[static_cast<std::size_t>(2 * c)] < 0 && !cs.active) {  // gap decreasing: onset
+            cs = ContactState{};
+            cs.active = true;
+            cs.v_impact = std::max(std::abs(e.depth_rate), p.v_impact_min);
+            cs.vT_ref = std::max(std::abs(e.v_slip), p.vT_ref_min);
+            y[2 * s.nf + c] = 0.0;
+            res.events.push_back({t, c, ContactEventKind::Onset});
+          } else if (rootsfound[static_cast<std::size_t>(2 * c)] > 0 && cs.active) {  // release
+            cs = ContactState{};
+            y[2 * s.nf + c] = 0.0;
+            res.events.push_back({t, c, ContactEventKind::Release});
+          } else if (rootsfound[static_cast<std::size_t>(2 * c + 1)] != 0 && cs.active) {
+            if (!cs.sliding) {
+              cs.sliding = true;
+              const double z = y[2 * s.nf + c];
+              cs.slide_sign = z != 0.0 ? (z > 0.0 ? 1.0 : -1.0) : (e.v_slip >= 0.0 ? 1.0 : -1.0);
+              res.events.push_back({t, c, ContactEventKind::StickToSlide});
+            } else {
+              cs.sliding = false;
+              // Keep the friction force continuous: the deflection that gives mu_sl F_N.
+              y[2 * s.nf + c] = cs.slide_sign * std::pow(p.mu_sl * e.FN / p.cT, 1.0 / p.nT);
+              cs.vT_ref = p.vT_ref_min;
+              res.events.push_back({t, c, ContactEventKind::SlideToStick});
+            }
+          }
+        }
+        if (++n_events > opt.max_events) {
+          add_stats();
+          return fail(SimStatus::TooManyEvents, t, "more than " + std::to_string(opt.max_events) + " contact events");
+        }
+        add_stats();
+        CVodeReInit(h.mem, t, h.y);
+        ++res.stats.reinits;
+        if (res.stats.steps >= opt.max_steps)
+          return fail(SimStatus::TooManySteps, t, "step budget of " + std::to_string(opt.max_steps) + " exhausted");
+        CVodeSetMaxNumSteps(h.mem, opt.max_steps - res.stats.steps);
+        continue;
+      }
+      if (flag < 0) {
+        add_stats();
+        SimStatus st = SimStatus::StepFailure;
+        if (flag == CV_TOO_MUCH_WORK) st = SimStatus::TooManySteps;
+        else if (s.singular) st = SimStatus::SingularMassMatrix;
+        else if (flag == CV_RHSFUNC_FAIL || flag == CV_REPTD_RHSFUNC_ERR || flag == CV_UNREC_RHSFUNC_ERR)
+          st = SimStatus::NonFinite;
+        return fail(st, t, std::string(CVodeGetReturnFlagName(flag)) + (cv_msg.empty() ? "" : ": " + cv_msg));
+      }
+      break;
+    }
+    if (record(tout) != 0) {
+      add_stats();
+      return fail(SimStatus::NonFinite, tout, "non-finite state at an output time");
+    }
+  }
+  add_stats();
+  res.status = SimStatus::Success;
+  res.t_stop = t_out.back();
+  return res;
+}
+
+}  // namespace gaitid::core

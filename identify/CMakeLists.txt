@@ -1,0 +1,1 @@
+# identify library (filled below)

@@ -1,0 +1,4 @@
+add_executable(test_core
+  test_pendulum.cpp)
+target_link_libraries(test_core PRIVATE gaitid_core GTest::gtest_main)
+gtest_discover_tests(test_core DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,3 @@
+#include <gtest/gtest.h>
+#include "gaitid/core/simulate.hpp"
+TEST(Smoke, Builds) { SUCCEED(); }
