@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <mutex>
+#include <utility>
 
 #include "gaitid/core/kinematics.hpp"
 
@@ -13,12 +16,58 @@ double contact_damping_factor(ContactLaw law, double e, double n) {
     case ContactLaw::HuntCrossley: return 1.5 * (1.0 - e);
     case ContactLaw::LankaraniNikravesh: return 0.75 * (1.0 - e * e);
     case ContactLaw::Flores: return 8.0 * (1.0 - e) / (5.0 * e);
+    case ContactLaw::Restitution: {
+      static std::mutex mutex;
+      static std::map<std::pair<double, double>, double> cache;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        auto it = cache.find({e, n});
+        if (it != cache.end()) return it->second;
+      }
+      double D = 0.0;
+      if (e < 1.0) {
+        double lo = 0.0, hi = 1.0;
+        while (nondimensional_restitution(hi, n) > e && hi < 1e6) hi *= 2.0;
+        for (int it = 0; it < 50; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          (nondimensional_restitution(mid, n) > e ? lo : hi) = mid;
+        }
+        D = 0.5 * (lo + hi);
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      cache[{e, n}] = D;
+      return D;
+    }
   }
   return 0.0;
 }
 
-void evaluate_contact(const ContactSphere& sphere, const Workspace& ws, double floor_height, double belt_speed,
-                      const ContactState& state, double z, ContactEval& out) {
+double nondimensional_restitution(double D, double n) {
+  // State (X, V); force f = max(0, X^n (1 + D V)). Ends when X < 0 or the force vanishes while
+  // receding (after that no force acts and V stays constant until separation).
+  auto acc = [&](double X, double V) { return X > 0.0 ? -std::max(0.0, std::pow(X, n) * (1.0 + D * V)) : 0.0; };
+  double X = 0.0, V = 1.0;
+  const double dt = 2e-3;
+  for (int k = 0; k < 200000; ++k) {
+    const double k1x = V, k1v = acc(X, V);
+    const double k2x = V + 0.5 * dt * k1v, k2v = acc(X + 0.5 * dt * k1x, V + 0.5 * dt * k1v);
+    const double k3x = V + 0.5 * dt * k2v, k3v = acc(X + 0.5 * dt * k2x, V + 0.5 * dt * k2v);
+    const double k4x = V + dt * k3v, k4v = acc(X + dt * k3x, V + dt * k3v);
+    const double Xn = X + dt / 6.0 * (k1x + 2 * k2x + 2 * k3x + k4x);
+    const double Vn = V + dt / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v);
+    if (Xn <= 0.0 && k > 0) {  // interpolate the crossing
+      const double s = X / (X - Xn);
+      return -(V + s * (Vn - V));
+    }
+    X = Xn;
+    V = Vn;
+    if (V < 0.0 && 1.0 + D * V <= 0.0) return -V;
+  }
+  return -V;
+}
+
+void evaluate_contact(const ContactSphere& sphere, double D, const Workspace& ws, double floor_height,
+                      double belt_speed, const ContactState& state, double z, ContactEval& out) {
   const ContactParams& p = sphere.params;
   const Vec2 c = point_position(ws, sphere.body, sphere.center);
   out.point = Vec2(c.x(), floor_height);
@@ -32,7 +81,6 @@ void evaluate_contact(const ContactSphere& sphere, const Workspace& ws, double f
   // Before the onset event is processed (the step that crosses the surface), use the current
   // penetration rate as the impact velocity: the force is continuous through delta = 0 either way.
   const double v_imp = state.active ? state.v_impact : std::max(std::abs(out.depth_rate), p.v_impact_min);
-  const double D = contact_damping_factor(p.law, p.e, p.n);
   const double elastic = p.cN * std::pow(out.depth, p.n);
   out.FN = std::max(0.0, elastic * (1.0 + D * out.depth_rate / v_imp));
   if (!state.active) return;

@@ -37,6 +37,7 @@ struct OdeSystem::Impl {
   Eigen::VectorXd q, qd, qdd_drv, tau;
   std::vector<ContactState> cstate;
   std::vector<ContactEval> ceval;
+  std::vector<double> damping;  ///< D of each contact's normal law
   bool singular = false;
   long nrhs = 0;
 
@@ -64,6 +65,7 @@ struct OdeSystem::Impl {
     tau = Eigen::VectorXd::Zero(nq);
     cstate.assign(static_cast<std::size_t>(nc), ContactState{});
     ceval.assign(static_cast<std::size_t>(nc), ContactEval{});
+    for (const auto& c : m.contacts) damping.push_back(contact_damping_factor(c.params.law, c.params.e, c.params.n));
   }
 
   // Fill q, qd from the state and the driven functions; kinematics; contact forces. No dynamics.
@@ -87,7 +89,7 @@ struct OdeSystem::Impl {
     for (int c = 0; c < nc; ++c) {
       const auto sc = static_cast<std::size_t>(c);
       const ContactSphere& sp = model.contacts[sc];
-      evaluate_contact(sp, ws, model.floor_height, vb, cstate[sc], y[2 * nf + c], ceval[sc]);
+      evaluate_contact(sp, damping[sc], ws, model.floor_height, vb, cstate[sc], y[2 * nf + c], ceval[sc]);
       if (ceval[sc].FN != 0.0 || ceval[sc].FT != 0.0)
         add_point_force(ws, sp.body, ceval[sc].point, Vec2(ceval[sc].FT, ceval[sc].FN));
     }

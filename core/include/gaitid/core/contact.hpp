@@ -30,11 +30,18 @@ struct ContactEval {
 };
 
 /// Damping factor D of the normal law: F_N = c delta^n (1 + D delta_dot / v_impact).
+/// For ContactLaw::Restitution it is found by bisection on the nondimensional impact
+/// X'' = -X^n (1 + D X'), X(0) = 0, X'(0) = 1 (whose rebound speed depends on D and n only),
+/// memoised per (e, n); the closed forms of the other laws are only approximately e.
 double contact_damping_factor(ContactLaw law, double e, double n);
 
-/// Evaluate one sphere. `ws` must hold forward_kinematics(q, qd). `z` is its tangential deflection.
-void evaluate_contact(const ContactSphere& sphere, const Workspace& ws, double floor_height, double belt_speed,
-                      const ContactState& state, double z, ContactEval& out);
+/// Rebound speed ratio of the nondimensional impact above for a given D (RK4, force clamped >= 0).
+double nondimensional_restitution(double D, double n);
+
+/// Evaluate one sphere with damping factor D. `ws` must hold forward_kinematics(q, qd).
+/// `z` is its tangential deflection.
+void evaluate_contact(const ContactSphere& sphere, double D, const Workspace& ws, double floor_height,
+                      double belt_speed, const ContactState& state, double z, ContactEval& out);
 
 /// Elastic energy stored in the sphere (normal + tangential), J.
 double contact_elastic_energy(const ContactSphere& sphere, double depth, double z, const ContactState& state);

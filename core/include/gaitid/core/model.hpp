@@ -32,7 +32,8 @@ enum class ContactLaw {
   Source,              ///< D = n (1/e - 1) (the source study's Eq. 3.2 as printed)
   HuntCrossley,        ///< D = 1.5 (1 - e)
   LankaraniNikravesh,  ///< D = 0.75 (1 - e^2)
-  Flores,              ///< D = 8 (1 - e) / (5 e) (Flores et al. 2011, valid for any e)
+  Flores,              ///< D = 8 (1 - e) / (5 e) (Flores et al. 2011)
+  Restitution,         ///< D solved numerically so that a free impact rebounds with exactly e
 };
 
 /// Material parameters of a contact sphere against the floor.

@@ -1,0 +1,163 @@
+// Mass matrix, inverse dynamics and Jacobians of the 12-coordinate gait model checked against
+// kinetic energy from body velocities, the forward dynamics' own inputs, and finite differences.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "gaitid/core/dynamics.hpp"
+#include "gaitid/core/gait_model.hpp"
+#include "gaitid/core/kinematics.hpp"
+
+using namespace gaitid::core;
+
+namespace {
+struct RandomState {
+  Eigen::VectorXd q, qd;
+};
+RandomState random_state(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  RandomState s{Eigen::VectorXd(12), Eigen::VectorXd(12)};
+  for (int i = 0; i < 12; ++i) {
+    s.q(i) = (i < 2 ? 0.5 : 0.8) * u(rng);
+    s.qd(i) = 2.0 * u(rng);
+  }
+  return s;
+}
+Model gait_model() { return build_gait_model(Anthropometry{}, ContactParams{}, ContactParams{}); }
+}  // namespace
+
+TEST(GaitModel, HasNineMassiveBodiesAndTwelveCoordinates) {
+  Model m = gait_model();
+  EXPECT_EQ(m.nq(), 12);
+  int massive = 0;
+  for (const auto& b : m.bodies) massive += b.mass > 0.0;
+  EXPECT_EQ(massive, 9);
+  // Winter fractions: 0.678 + 2 (0.100 + 0.0465 + 0.0130 + 0.0015) = 1.0
+  EXPECT_NEAR(m.total_mass(), 72.6, 1e-9);
+  EXPECT_EQ(m.contacts.size(), 6u);
+}
+
+TEST(MassMatrix, QuadraticFormIsKineticEnergy) {
+  Model m = gait_model();
+  Workspace ws(m);
+  std::mt19937 rng(3);
+  for (int k = 0; k < 100; ++k) {
+    RandomState s = random_state(rng);
+    forward_kinematics(m, ws, s.q, s.qd);
+    const Eigen::MatrixXd& M = mass_matrix(m, ws);
+    const double T = kinetic_energy(m, ws);
+    EXPECT_NEAR(0.5 * s.qd.dot(M * s.qd), T, 1e-10 * T);
+    EXPECT_LT((M - M.transpose()).norm(), 1e-12);
+  }
+}
+
+TEST(MassMatrix, EqualsSumOfJacobianProducts) {
+  Model m = gait_model();
+  Workspace ws(m);
+  std::mt19937 rng(4);
+  RandomState s = random_state(rng);
+  forward_kinematics(m, ws, s.q);
+  Eigen::MatrixXd ref = Eigen::MatrixXd::Zero(12, 12);
+  Eigen::MatrixXd J(2, 12);
+  Eigen::RowVectorXd Jw(12);
+  for (int b = 0; b < m.nq(); ++b) {
+    const Body& body = m.bodies[static_cast<std::size_t>(b)];
+    point_jacobian(m, ws, b, body.com, J);
+    angle_jacobian(m, b, Jw);
+    ref += body.mass * J.transpose() * J + body.inertia * Jw.transpose() * Jw;
+  }
+  EXPECT_LT((mass_matrix(m, ws) - ref).norm(), 1e-10 * ref.norm());
+}
+
+TEST(PointJacobian, MatchesCentralFiniteDifferences) {
+  Model m = gait_model();
+  Workspace ws(m), wsp(m), wsm(m);
+  std::mt19937 rng(5);
+  RandomState s = random_state(rng);
+  const Vec2 p_B(0.05, -0.03);
+  const int body = m.body("toes_r");
+  forward_kinematics(m, ws, s.q);
+  Eigen::MatrixXd J(2, 12), Jfd(2, 12);
+  point_jacobian(m, ws, body, p_B, J);
+  const double h = 1e-6;
+  for (int j = 0; j < 12; ++j) {
+    Eigen::VectorXd qp = s.q, qm = s.q;
+    qp(j) += h;
+    qm(j) -= h;
+    forward_kinematics(m, wsp, qp);
+    forward_kinematics(m, wsm, qm);
+    Jfd.col(j) = (point_position(wsp, body, p_B) - point_position(wsm, body, p_B)) / (2 * h);
+  }
+  EXPECT_LT((J - Jfd).norm(), 1e-8);
+  EXPECT_GT((J - Jfd).norm(), 0.0) << "analytic and numeric Jacobians should differ by rounding";
+  // The velocity of the point is J qd.
+  forward_kinematics(m, ws, s.q, s.qd);
+  EXPECT_LT((point_velocity(ws, body, p_B) - J * s.qd).norm(), 1e-12);
+}
+
+TEST(InverseDynamics, UndoesForwardDynamicsWithExternalForces) {
+  Model m = gait_model();
+  Workspace ws(m);
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<bool> all_free(12, false);
+  for (int k = 0; k < 100; ++k) {
+    RandomState s = random_state(rng);
+    Eigen::VectorXd tau(12);
+    for (int i = 0; i < 12; ++i) tau(i) = 50.0 * u(rng);
+    forward_kinematics(m, ws, s.q, s.qd);
+    clear_external_forces(ws);
+    const Vec2 p = point_position(ws, m.body("foot_r"), Vec2(0.1, -0.05));
+    add_point_force(ws, m.body("foot_r"), p, Vec2(100.0 * u(rng), 700.0));
+    ASSERT_TRUE(forward_dynamics(m, ws, tau, all_free, Eigen::VectorXd::Zero(12)));
+    const Eigen::VectorXd qdd = ws.qdd;
+    const Eigen::VectorXd& back = inverse_dynamics(m, ws, qdd);
+    EXPECT_LT((back - tau).norm(), 1e-8 * (1.0 + tau.norm()));
+  }
+}
+
+TEST(InverseDynamics, ExternalForceEntersAsJacobianTranspose) {
+  Model m = gait_model();
+  Workspace ws(m);
+  std::mt19937 rng(7);
+  RandomState s = random_state(rng);
+  const int foot = m.body("foot_l");
+  const Vec2 p_B(0.12, -0.04), F(30.0, 650.0);
+  forward_kinematics(m, ws, s.q, s.qd);
+  clear_external_forces(ws);
+  const Eigen::VectorXd qdd = Eigen::VectorXd::Random(12);
+  const Eigen::VectorXd tau0 = inverse_dynamics(m, ws, qdd);
+  add_point_force(ws, foot, point_position(ws, foot, p_B), F);
+  const Eigen::VectorXd tau1 = inverse_dynamics(m, ws, qdd);
+  Eigen::MatrixXd J(2, 12);
+  point_jacobian(m, ws, foot, p_B, J);
+  EXPECT_LT((tau0 - tau1 - J.transpose() * F).norm(), 1e-9 * F.norm());
+}
+
+TEST(DrivenSplit, FreeAccelerationsSatisfyTheFullEquations) {
+  // With some coordinates driven, (qdd_free, qdd_driven) must satisfy the free rows of
+  // M qdd + h = tau, and the driven rows give the actuation needed to follow the drive.
+  Model m = gait_model();
+  Workspace ws(m);
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<bool> driven(12, false);
+  for (int i : {3, 4, 5, 8, 9, 10}) driven[static_cast<std::size_t>(i)] = true;
+  for (int k = 0; k < 50; ++k) {
+    RandomState s = random_state(rng);
+    Eigen::VectorXd tau(12), qdd_d(12);
+    for (int i = 0; i < 12; ++i) { tau(i) = 20.0 * u(rng); qdd_d(i) = 5.0 * u(rng); }
+    forward_kinematics(m, ws, s.q, s.qd);
+    clear_external_forces(ws);
+    ASSERT_TRUE(forward_dynamics(m, ws, tau, driven, qdd_d));
+    const Eigen::VectorXd qdd = ws.qdd;
+    for (int i = 0; i < 12; ++i)
+      if (driven[static_cast<std::size_t>(i)]) EXPECT_EQ(qdd(i), qdd_d(i));
+    // Independent check: full M and bias h from the mass matrix and a zero-acceleration RNEA.
+    const Eigen::MatrixXd M = mass_matrix(m, ws);
+    const Eigen::VectorXd h = inverse_dynamics(m, ws, Eigen::VectorXd::Zero(12));
+    const Eigen::VectorXd residual = M * qdd + h - tau;
+    for (int i = 0; i < 12; ++i)
+      if (!driven[static_cast<std::size_t>(i)]) EXPECT_NEAR(residual(i), 0.0, 1e-8);
+  }
+}
