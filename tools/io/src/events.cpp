@@ -16,6 +16,7 @@ std::vector<StanceWindow> detect_stance(const std::vector<double>& t, const std:
   const std::size_t n = t.size();
   auto val = [&](std::size_t i) { return std::isnan(f[i]) ? -INFINITY : f[i]; };
   auto cross = [&](std::size_t i, std::size_t j, double thr) {  // between samples i and j
+    if (!o.interpolate) return t[j];
     double a = val(i), b = val(j);
     if (!std::isfinite(a) || !std::isfinite(b) || a == b) return t[j];
     double w = (thr - a) / (b - a);

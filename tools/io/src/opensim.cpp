@@ -76,7 +76,7 @@ TrcData parse_trc_lines(const std::vector<std::string>& lines, const std::string
                       std::to_string(f.size()));
     double fr = number_or_throw(f[0], src, li + 1, "Frame#");
     double t = number_or_throw(f[1], src, li + 1, "Time");
-    d.frames.push_back(std::isfinite(fr) ? static_cast<int>(fr) : -1);
+    d.frames.push_back(std::isfinite(fr) && std::fabs(fr) < 2e9 ? static_cast<int>(fr) : -1);
     d.table.time.push_back(t);
     line_of_row.push_back(li + 1);
     for (std::size_t c = 0; c < 3 * nm; ++c) {

@@ -117,10 +117,12 @@ Table resample_uniform(const Table& in, double rate_hz, double t0, double t_end)
 }
 
 std::vector<Gap> fill_gaps(Table& t, double max_gap_s) {
+  // First find and validate every gap, then fill: on a throw the table is unchanged.
   std::vector<Gap> gaps;
+  std::vector<std::size_t> gap_col;
   const std::size_t n = t.time.size();
   for (std::size_t c = 0; c < t.columns.size(); ++c) {
-    auto& v = t.columns[c];
+    const auto& v = t.columns[c];
     std::size_t r = 0;
     while (r < n) {
       if (!std::isnan(v[r])) {
@@ -150,11 +152,16 @@ std::vector<Gap> fill_gaps(Table& t, double max_gap_s) {
                         "a gap of " + std::to_string(g.count) + " missing samples at " + range +
                             " (bridging " + fmt(g.span) + " s)");
       }
-      const double t0 = t.time[r - 1], t1 = t.time[e], v0 = v[r - 1], v1 = v[e];
-      for (std::size_t k = r; k < e; ++k) v[k] = v0 + (v1 - v0) * (t.time[k] - t0) / (t1 - t0);
       gaps.push_back(g);
+      gap_col.push_back(c);
       r = e;
     }
+  }
+  for (std::size_t k = 0; k < gaps.size(); ++k) {
+    auto& v = t.columns[gap_col[k]];
+    const std::size_t r = gaps[k].first, e = r + gaps[k].count;
+    const double t0 = t.time[r - 1], t1 = t.time[e], v0 = v[r - 1], v1 = v[e];
+    for (std::size_t i = r; i < e; ++i) v[i] = v0 + (v1 - v0) * (t.time[i] - t0) / (t1 - t0);
   }
   return gaps;
 }

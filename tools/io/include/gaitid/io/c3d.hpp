@@ -58,6 +58,8 @@ struct C3DForcePlate {
   Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  ///< plate x,y,z axes (columns) in the lab
   double moment_scale = 1e-3;  ///< moment channel unit to N·m
   bool supported = false;      ///< false for types other than 2 and 4 (no series then)
+  int up_axis = 2;             ///< lab axis along the plate normal (taken as pointing up)
+  double sign = 1.0;           ///< -1 when the channels carried the action (force on the plate)
   /// Per analog sample, in the lab frame: ground reaction force acting on the subject (N),
   /// free moment about the centre of pressure (N·m, along the plate normal) and the centre of
   /// pressure on the plate surface (m; NaN while the plate carries less than cop_threshold).
@@ -105,8 +107,15 @@ struct C3DFile {
   /// Index of a point label (throws ReadError listing the labels).
   int point_index(const std::string& label) const;
   Eigen::Vector3d point(std::size_t frame, std::size_t index) const;
-  double frame_time(std::size_t frame) const { return static_cast<double>(frame) / point_rate; }
-  /// Markers as "<label>.x/.y/.z" in metres (time from 0 at the first frame).
+  /// Time of frame k of this file: (first_frame - 1 + k) / point_rate, the clock EVENT:TIMES use.
+  double frame_time(std::size_t frame) const {
+    return (static_cast<double>(first_frame > 0 ? first_frame - 1 : 0) + static_cast<double>(frame)) / point_rate;
+  }
+  /// Time of analog sample k (same clock as frame_time).
+  double analog_time(std::size_t k) const {
+    return frame_time(0) + static_cast<double>(k) / analog_rate;
+  }
+  /// Markers as "<label>.x/.y/.z" in metres (time as frame_time).
   Table marker_table() const;
   /// Analog channels (labels, units) at analog_rate.
   Table analog_table() const;

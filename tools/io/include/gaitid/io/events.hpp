@@ -10,6 +10,9 @@ struct StanceOptions {
   double off_threshold = 10.0;  ///< N: contact ends when the force falls through this
   double min_duration = 0.1;    ///< s: shorter contacts are dropped (noise)
   double min_gap = 0.05;        ///< s: contacts separated by a shorter dip are merged
+  /// false: start = time of the first sample at/above on_threshold, end = time of the first
+  /// sample below off_threshold. true: linearly interpolated threshold crossing times.
+  bool interpolate = false;
 };
 
 struct StanceWindow {

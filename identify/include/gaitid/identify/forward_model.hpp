@@ -1,0 +1,82 @@
+#pragma once
+/// \file forward_model.hpp
+/// The stance simulation of a trial as a function of named parameters: the source's split by
+/// default (pelvis, stance ankle and both metatarsal joints free; the rest driven by the measured
+/// angles; measured ankle moment x alpha plus the AFO spring on the stance ankle).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gaitid/core/simulate.hpp"
+#include "gaitid/identify/trial.hpp"
+
+namespace gaitid::identify {
+
+/// Everything that defines the model of one fit besides the trial. Parameter names map onto fields.
+struct ModelOptions {
+  /// Free coordinates; the side letter of stance-leg names may be written as "*" (e.g. "ankle_*").
+  std::vector<std::string> free_coordinates{"pelvis_tx", "pelvis_ty", "pelvis_rot", "ankle_*", "mtp_r", "mtp_l"};
+  core::ContactParams heel, forefoot;   ///< forefoot = metatarsal and toe-tip spheres (shared, as in the source)
+  double metatarsal_k = 22.5;           ///< N m/rad
+  double metatarsal_c = 0.0;            ///< N m s/rad (extension metatarsal_damping)
+  bool afo = false;                     ///< AFO spring on the stance ankle
+  double afo_k = 0.0;                   ///< N m/rad (dorsiflexion side when bilinear)
+  double afo_k_pf = -1.0;               ///< N m/rad in plantarflexion; < 0 = same as afo_k (extension afo_bilinear)
+  double afo_c = 0.0;                   ///< N m s/rad (extension afo_damping)
+  double afo_theta0 = 0.0;              ///< rad (extension afo_neutral_angle)
+  double alpha = 1.0;                   ///< scale of the measured ankle moment
+  double moment_delay = 0.0;            ///< s: the moment applied at t is the measured one at t - delay
+  double ground_offset = 0.0;           ///< m: floor height relative to the assumed one
+  bool midfoot = false;                 ///< a fourth sphere under the midfoot (extension midfoot_contact)
+  double midfoot_cN = 1e6;              ///< N/m^n
+  double midfoot_radius = 0.015;        ///< m
+  double output_dt = 0.01;              ///< s between compared samples (the source: 0.01)
+  core::IntegratorOptions integrator;
+  double smoothing_deg = 0.0;           ///< RMS of the smoothing spline fitted to measured angles (deg); 0 = interpolate
+};
+
+/// Set a named parameter in the options. Throws std::invalid_argument for an unknown name.
+void apply_parameter(ModelOptions& options, const std::string& name, double value);
+/// Read a named parameter from the options (for reports: the value a fixed parameter has).
+double get_parameter(const ModelOptions& options, const std::string& name);
+
+struct StanceSimulation {
+  core::SimStatus status = core::SimStatus::BadInput;
+  std::string message;
+  std::vector<double> t;           ///< output times reached
+  std::vector<double> ankle;       ///< simulated stance ankle angle (rad)
+  std::vector<double> mtp;         ///< simulated stance metatarsal angle (rad)
+  std::vector<double> grf_y;       ///< vertical contact force on the stance foot (N)
+  std::vector<double> applied_moment;  ///< alpha * measured moment at the stance ankle (N m)
+  std::vector<double> afo_moment;  ///< AFO spring-damper moment (N m)
+  std::vector<double> ankle_velocity;  ///< rad/s
+  double toe_off = -1.0;           ///< s: when the stance foot's force last fell below 20 N; -1 if never
+  core::SimulationStats stats;
+  bool ok() const { return status == core::SimStatus::Success; }
+};
+
+/// Builds the driven time functions once; `simulate` is const and safe to call from many threads.
+class StanceModel {
+ public:
+  StanceModel(const Trial& trial, ModelOptions base);
+  /// Simulate with the named parameters set on a copy of the base options.
+  StanceSimulation simulate(const std::vector<std::string>& names, const std::vector<double>& values) const;
+  StanceSimulation simulate(const ModelOptions& options) const;
+  const std::vector<double>& output_times() const { return t_out_; }
+  /// Measured stance ankle angle at the output times (rad).
+  const std::vector<double>& measured_ankle() const { return measured_ankle_; }
+  const std::vector<double>& measured_moment() const { return measured_moment_; }
+  const ModelOptions& base() const { return base_; }
+  const Trial& trial() const { return trial_; }
+  /// Build the core model for a set of options (public for replay and diagnosis).
+  core::Model build_model(const ModelOptions& options) const;
+ private:
+  Trial trial_;
+  ModelOptions base_;
+  std::vector<double> t_out_, measured_ankle_, measured_moment_;
+  std::vector<std::shared_ptr<const core::TimeFunction>> coordinate_fn_;  // per model coordinate (may be null)
+  std::shared_ptr<const core::TimeFunction> moment_fn_, belt_fn_;
+  int ankle_index_ = -1, mtp_index_ = -1;
+};
+
+}  // namespace gaitid::identify

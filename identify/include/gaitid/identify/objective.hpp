@@ -1,0 +1,45 @@
+#pragma once
+/// \file objective.hpp
+/// Error measures over one or more trials: RMSE of the stance ankle angle (deg), with a finite
+/// penalty for simulations that fail (a rejected point, never a crash).
+#include <atomic>
+#include <memory>
+#include <vector>
+
+#include "gaitid/identify/forward_model.hpp"
+#include "gaitid/identify/parameters.hpp"
+
+namespace gaitid::identify {
+
+struct ObjectiveOptions {
+  double failure_penalty_deg = 45.0;  ///< residual of every sample a failed simulation did not reach
+  double grf_weight = 0.0;            ///< weight of vertical GRF residuals (deg per N) where measured
+};
+
+struct Evaluation {
+  double cost = 0.0;              ///< RMSE in degrees over all trials' samples (with penalties)
+  bool failed = false;            ///< at least one simulation failed
+  std::vector<double> residuals;  ///< deg, all trials concatenated
+};
+
+class Objective {
+ public:
+  Objective(std::vector<std::shared_ptr<const StanceModel>> models, ParameterTransform transform,
+            ObjectiveOptions options = {});
+  /// Evaluate at unit coordinates (free parameters). Thread-safe.
+  Evaluation evaluate_unit(const std::vector<double>& u) const;
+  /// Evaluate at full parameter values (all specs).
+  Evaluation evaluate_values(const std::vector<double>& values) const;
+  const ParameterTransform& transform() const { return transform_; }
+  const std::vector<std::shared_ptr<const StanceModel>>& models() const { return models_; }
+  std::vector<std::string> names() const;
+  long evaluations() const { return evals_.load(); }
+  long failures() const { return failures_.load(); }
+ private:
+  std::vector<std::shared_ptr<const StanceModel>> models_;
+  ParameterTransform transform_;
+  ObjectiveOptions options_;
+  mutable std::atomic<long> evals_{0}, failures_{0};
+};
+
+}  // namespace gaitid::identify

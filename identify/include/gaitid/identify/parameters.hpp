@@ -1,0 +1,43 @@
+#pragma once
+/// \file parameters.hpp
+/// Declared parameters and the transformation to the optimizer's space (log for stiffnesses).
+#include <string>
+#include <vector>
+
+namespace gaitid::identify {
+
+struct ParameterSpec {
+  std::string name;     ///< e.g. contact.heel.cN, afo.k, alpha
+  double initial = 0.0;
+  double lower = 0.0, upper = 0.0;
+  bool fixed = false;
+  bool log_scale = false;
+};
+
+/// The known parameter names, for validation and "did you mean" suggestions.
+const std::vector<std::string>& known_parameter_names();
+/// Closest known name by edit distance.
+std::string closest_name(const std::string& name, const std::vector<std::string>& candidates);
+/// Throws std::invalid_argument naming the parameter and the problem (bounds, initial, log <= 0, unknown name).
+void validate(const std::vector<ParameterSpec>& specs);
+
+/// Maps the free parameters to and from the unit box the optimizer searches: u in [0,1] per
+/// free parameter, linear or logarithmic between the bounds.
+class ParameterTransform {
+ public:
+  explicit ParameterTransform(std::vector<ParameterSpec> specs);
+  int n_free() const { return static_cast<int>(free_.size()); }
+  const std::vector<ParameterSpec>& specs() const { return specs_; }
+  const std::vector<int>& free_indices() const { return free_; }
+  /// Full parameter vector (all specs, fixed at their initial value) from unit coordinates.
+  std::vector<double> to_values(const std::vector<double>& u) const;
+  std::vector<double> to_unit(const std::vector<double>& values) const;
+  std::vector<double> initial_unit() const;
+  /// d value / d u of free parameter k at u_k (for the delta method).
+  double dvalue_du(int k, double u) const;
+ private:
+  std::vector<ParameterSpec> specs_;
+  std::vector<int> free_;
+};
+
+}  // namespace gaitid::identify

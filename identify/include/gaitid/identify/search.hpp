@@ -1,0 +1,60 @@
+#pragma once
+/// \file search.hpp
+/// Global search (seeded Latin-hypercube multi-start, or NLopt's CRS2 / MLSL / ISRES) followed by a
+/// local polish (BOBYQA or SBPLX), starts in parallel threads; same options and seed, same result.
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "gaitid/identify/objective.hpp"
+
+namespace gaitid::identify {
+
+struct SearchOptions {
+  std::string global = "lhs";     ///< lhs | crs2 | mlsl | isres | none
+  std::string local = "bobyqa";   ///< bobyqa | sbplx | neldermead
+  int starts = 8;                 ///< multi-start points (lhs), including the initial point
+  int max_evals = 2000;           ///< total evaluation budget
+  int local_max_evals = 200;      ///< per local polish
+  double max_time_s = 0.0;        ///< wall-time budget; 0 = none (a binding time budget breaks reproducibility)
+  double xtol_rel = 1e-4;         ///< on the unit-box coordinates
+  double ftol_abs = 1e-6;         ///< deg
+  unsigned seed = 1;
+  int threads = 0;                ///< 0 = hardware concurrency
+};
+
+struct StartResult {
+  std::vector<double> u_start, u_best;
+  double cost_start = 0.0, cost_best = 0.0;
+  int evaluations = 0;
+  std::string termination;
+};
+
+struct SearchResult {
+  std::vector<double> u_best;      ///< unit coordinates of the best point
+  std::vector<double> values_best; ///< all parameter values at the best point
+  double cost_initial = 0.0, cost_final = 0.0;
+  long evaluations = 0, failures = 0;
+  double wall_s = 0.0;
+  std::string termination;         ///< e.g. "CONVERGENCE (xtol_rel reached in the best start)"
+  bool interrupted = false;
+  std::vector<StartResult> starts;
+  SearchOptions options_used;
+};
+
+struct Progress {
+  long evaluations;
+  double best_cost;
+  double rate;      ///< evaluations per second
+  double elapsed_s;
+  double budget_left_s;  ///< < 0 when no time budget
+};
+
+/// Run the search. `cancel` (may be null) stops it early, keeping the best point found.
+/// `progress` (may be empty) is called from worker threads at most a few times a second.
+SearchResult run_search(const Objective& objective, const SearchOptions& options,
+                        const std::atomic<bool>* cancel = nullptr,
+                        const std::function<void(const Progress&)>& progress = {});
+
+}  // namespace gaitid::identify

@@ -1,0 +1,35 @@
+#pragma once
+/// \file synthetic.hpp
+/// gaitid's own gait pattern and synthetic trials with a known truth. The pattern is a
+/// least-squares fit of four Fourier harmonics per joint to normative sagittal knot values
+/// (gait phase 0 = right heel strike); the pelvis path keeps the right foot's lowest sphere on the
+/// belt; the ankle moment is a normative plantarflexor profile. None of it comes from measured files.
+#include <random>
+
+#include "gaitid/identify/forward_model.hpp"
+#include "gaitid/identify/trial.hpp"
+
+namespace gaitid::identify {
+
+struct GaitPatternSpec {
+  double period = 1.1;            ///< stride time (s)
+  double stance_fraction = 0.62;  ///< right toe off in the stride
+  double belt_speed = -1.1;       ///< m/s (treadmill belt runs backwards)
+  double mass = 72.6, height = 1.80;
+  double rate = 100.0;            ///< samples per second
+  double peak_moment_per_kg = 1.5;  ///< peak plantarflexor moment (N m/kg)
+  double load_fraction = 1.0;     ///< peak vertical load on the stance foot / body weight used to place the pelvis
+  core::ContactParams heel, forefoot;  ///< contact stiffnesses used to place the pelvis (penetration for the load)
+};
+
+/// Kinematics, moment and belt of one stride, right stance window [0, stance_fraction * period].
+/// The stance ankle holds the pattern's angle (to be replaced by a simulation's).
+Trial make_gait_pattern(const GaitPatternSpec& spec);
+
+/// Simulate `pattern` with `truth` and replace the stance ankle angle (and metatarsal angle) inside
+/// the window by the simulated one plus Gaussian noise (deg, seeded). Throws std::runtime_error
+/// when the truth simulation fails. The result is labelled synthetic with its provenance.
+Trial synthesize_trial(const Trial& pattern, const ModelOptions& truth, double noise_deg, unsigned seed,
+                       const std::string& provenance);
+
+}  // namespace gaitid::identify

@@ -1,0 +1,35 @@
+#pragma once
+/// \file trial.hpp
+/// A gait trial in memory: what the kernel is driven with and compared against. SI units and the
+/// model's sign conventions (see core/gait_model.hpp) throughout; readers convert at the boundary.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "gaitid/core/gait_model.hpp"
+
+namespace gaitid::identify {
+
+struct Trial {
+  std::string name;
+  bool synthetic = false;
+  std::string provenance;                 ///< how it was made or where it came from
+  core::Anthropometry subject;
+  std::vector<double> time;               ///< s, strictly increasing
+  /// Measured coordinates by model coordinate name (rad or m), each time.size() long.
+  std::map<std::string, std::vector<double>> coordinates;
+  /// Measured net ankle moments acting on the foot (N m, + dorsiflexing), by side "r"/"l".
+  std::map<std::string, std::vector<double>> ankle_moment;
+  /// Measured vertical ground reaction force by side (N), optional.
+  std::map<std::string, std::vector<double>> grf_y;
+  std::vector<double> belt_speed;         ///< m/s along x (negative: belt runs backwards), optional
+  std::string stance_side = "r";
+  double stance_start = 0.0, stance_end = 0.0;  ///< stance window: heel strike to toe off (s)
+  bool orthosis = false;                  ///< walked with the AFO on the stance ankle
+
+  /// Throws std::invalid_argument naming the field when sizes, times or the window are wrong.
+  void validate() const;
+  const std::vector<double>& coordinate(const std::string& name) const;
+};
+
+}  // namespace gaitid::identify

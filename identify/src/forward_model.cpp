@@ -1,0 +1,191 @@
+#include "gaitid/identify/forward_model.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace gaitid::identify {
+
+using core::gait::kNumCoords;
+
+namespace {
+double* field(ModelOptions& o, const std::string& name) {
+  auto contact = [&](core::ContactParams& p, const std::string& f) -> double* {
+    if (f == "cN") return &p.cN;
+    if (f == "n") return &p.n;
+    if (f == "e") return &p.e;
+    if (f == "cT") return &p.cT;
+    if (f == "nT") return &p.nT;
+    if (f == "eT") return &p.eT;
+    if (f == "mu_st") return &p.mu_st;
+    if (f == "mu_sl") return &p.mu_sl;
+    return nullptr;
+  };
+  if (name.rfind("contact.heel.", 0) == 0) return contact(o.heel, name.substr(13));
+  if (name.rfind("contact.forefoot.", 0) == 0) return contact(o.forefoot, name.substr(17));
+  if (name == "metatarsal.k") return &o.metatarsal_k;
+  if (name == "metatarsal.c") return &o.metatarsal_c;
+  if (name == "afo.k") return &o.afo_k;
+  if (name == "afo.k_pf") return &o.afo_k_pf;
+  if (name == "afo.c") return &o.afo_c;
+  if (name == "afo.theta0") return &o.afo_theta0;
+  if (name == "alpha") return &o.alpha;
+  if (name == "moment_delay") return &o.moment_delay;
+  if (name == "ground_offset") return &o.ground_offset;
+  if (name == "midfoot.cN") return &o.midfoot_cN;
+  if (name == "midfoot.radius") return &o.midfoot_radius;
+  return nullptr;
+}
+}  // namespace
+
+void apply_parameter(ModelOptions& o, const std::string& name, double value) {
+  double* f = field(o, name);
+  if (!f) throw std::invalid_argument("unknown parameter '" + name + "'");
+  *f = value;
+  if (name.rfind("afo.", 0) == 0) o.afo = true;
+  if (name.rfind("midfoot.", 0) == 0) o.midfoot = true;
+}
+
+double get_parameter(const ModelOptions& o, const std::string& name) {
+  double* f = field(const_cast<ModelOptions&>(o), name);
+  if (!f) throw std::invalid_argument("unknown parameter '" + name + "'");
+  return *f;
+}
+
+StanceModel::StanceModel(const Trial& trial, ModelOptions base) : trial_(trial), base_(std::move(base)) {
+  trial_.validate();
+  const std::string side = trial_.stance_side;
+  ankle_index_ = side == "r" ? core::gait::kAnkleR : core::gait::kAnkleL;
+  mtp_index_ = side == "r" ? core::gait::kMtpR : core::gait::kMtpL;
+  coordinate_fn_.assign(kNumCoords, nullptr);
+  for (int i = 0; i < kNumCoords; ++i) {
+    auto it = trial_.coordinates.find(core::gait::kCoordinateNames[static_cast<std::size_t>(i)]);
+    if (it == trial_.coordinates.end()) continue;
+    const bool angle = i >= core::gait::kPelvisRot;
+    if (base_.smoothing_deg > 0.0 && angle)
+      coordinate_fn_[static_cast<std::size_t>(i)] =
+          core::make_smoothing_spline(trial_.time, it->second, base_.smoothing_deg * M_PI / 180.0);
+    else
+      coordinate_fn_[static_cast<std::size_t>(i)] = std::make_shared<core::CubicSpline>(trial_.time, it->second);
+  }
+  moment_fn_ = std::make_shared<core::CubicSpline>(trial_.time, trial_.ankle_moment.at(side));
+  if (!trial_.belt_speed.empty()) belt_fn_ = std::make_shared<core::CubicSpline>(trial_.time, trial_.belt_speed);
+  const int n = static_cast<int>(std::floor((trial_.stance_end - trial_.stance_start) / base_.output_dt + 1e-9));
+  for (int k = 0; k <= n; ++k) t_out_.push_back(trial_.stance_start + k * base_.output_dt);
+  if (t_out_.size() < 2) throw std::invalid_argument("stance window shorter than two output samples");
+  const auto& meas = trial_.coordinate(core::gait::kCoordinateNames[static_cast<std::size_t>(ankle_index_)]);
+  core::CubicSpline ankle_spline(trial_.time, meas);
+  for (double t : t_out_) {
+    measured_ankle_.push_back(ankle_spline.value(t));
+    measured_moment_.push_back(moment_fn_->value(t));
+  }
+}
+
+core::Model StanceModel::build_model(const ModelOptions& o) const {
+  core::Model m = core::build_gait_model(trial_.subject, o.heel, o.forefoot, o.metatarsal_k);
+  for (auto& s : m.springs) s.c = o.metatarsal_c;
+  m.floor_height = o.ground_offset;
+  const int foot = m.body(std::string("foot_") + trial_.stance_side);
+  if (o.midfoot) {
+    const core::FootGeometry& g = trial_.stance_side == "r" ? trial_.subject.foot_r : trial_.subject.foot_l;
+    core::ContactSphere s;
+    s.name = "midfoot_" + trial_.stance_side;
+    s.body = foot;
+    s.radius = o.midfoot_radius;
+    s.center = core::Vec2(0.5 * (g.heel.x() + g.metatarsal.x()), g.heel.y() + o.midfoot_radius);
+    s.params = o.forefoot;
+    s.params.cN = o.midfoot_cN;
+    m.contacts.push_back(s);
+  }
+  if (o.afo) {
+    core::JointSpring afo;
+    afo.name = "afo";
+    afo.coordinate = ankle_index_;
+    afo.k = o.afo_k;
+    afo.k_neg = o.afo_k_pf;
+    afo.c = o.afo_c;
+    afo.theta0 = o.afo_theta0;
+    m.springs.push_back(afo);
+  }
+  m.validate();
+  return m;
+}
+
+StanceSimulation StanceModel::simulate(const std::vector<std::string>& names, const std::vector<double>& values) const {
+  ModelOptions o = base_;
+  for (std::size_t i = 0; i < names.size(); ++i) apply_parameter(o, names[i], values[i]);
+  return simulate(o);
+}
+
+StanceSimulation StanceModel::simulate(const ModelOptions& o) const {
+  StanceSimulation out;
+  core::Model model;
+  try {
+    model = build_model(o);
+  } catch (const std::invalid_argument& e) {
+    out.status = core::SimStatus::BadInput;
+    out.message = e.what();
+    return out;
+  }
+  core::SimulationInputs in;
+  in.driven.assign(kNumCoords, nullptr);
+  std::vector<bool> is_free(kNumCoords, false);
+  for (std::string name : o.free_coordinates) {
+    const auto star = name.find('*');
+    if (star != std::string::npos) name.replace(star, 1, trial_.stance_side);
+    is_free[static_cast<std::size_t>(model.coordinate(name))] = true;
+  }
+  in.q0 = Eigen::VectorXd::Zero(kNumCoords);
+  in.qd0 = Eigen::VectorXd::Zero(kNumCoords);
+  const double t0 = t_out_.front();
+  for (int i = 0; i < kNumCoords; ++i) {
+    const auto& f = coordinate_fn_[static_cast<std::size_t>(i)];
+    if (!is_free[static_cast<std::size_t>(i)]) {
+      if (!f) {
+        out.status = core::SimStatus::BadInput;
+        out.message = std::string("coordinate '") + core::gait::kCoordinateNames[static_cast<std::size_t>(i)] +
+                      "' is driven but the trial does not measure it";
+        return out;
+      }
+      in.driven[static_cast<std::size_t>(i)] = f;
+    } else if (f) {
+      const core::TimeSample s = f->eval(t0);
+      in.q0(i) = s.x;
+      in.qd0(i) = s.xd;
+    }
+  }
+  std::shared_ptr<const core::TimeFunction> moment = moment_fn_;
+  if (o.moment_delay != 0.0) moment = std::make_shared<core::ShiftedFunction>(moment_fn_, o.moment_delay);
+  in.moments.push_back({ankle_index_, moment, o.alpha});
+  in.belt_speed = belt_fn_;
+  core::SimulationResult r = core::simulate(model, in, t_out_, o.integrator);
+  out.status = r.status;
+  out.message = r.message;
+  out.t = r.t;
+  out.stats = r.stats;
+  const int first_sphere = trial_.stance_side == "r" ? core::gait::kHeelR : core::gait::kHeelL;
+  const double half = 0.5 * (t_out_.front() + t_out_.back());
+  double last_loaded = -1.0;
+  for (std::size_t k = 0; k < r.t.size(); ++k) {
+    const auto row = static_cast<Eigen::Index>(k);
+    out.ankle.push_back(r.q(row, ankle_index_));
+    out.ankle_velocity.push_back(r.qd(row, ankle_index_));
+    out.mtp.push_back(r.q(row, mtp_index_));
+    double fy = 0.0;
+    for (int c = first_sphere; c < first_sphere + 3; ++c) fy += r.contact_fn(row, c);
+    if (o.midfoot) fy += r.contact_fn(row, r.contact_fn.cols() - 1);
+    out.grf_y.push_back(fy);
+    out.applied_moment.push_back(o.alpha * moment->value(r.t[k]));
+    double afo = 0.0;
+    if (o.afo) {
+      const double dq = r.q(row, ankle_index_) - o.afo_theta0;
+      const double k_use = (dq < 0.0 && o.afo_k_pf >= 0.0) ? o.afo_k_pf : o.afo_k;
+      afo = -k_use * dq - o.afo_c * r.qd(row, ankle_index_);
+    }
+    out.afo_moment.push_back(afo);
+    if (fy >= 20.0) last_loaded = r.t[k];
+    if (out.toe_off < 0.0 && r.t[k] > half && last_loaded > 0.0 && fy < 20.0) out.toe_off = r.t[k];
+  }
+  return out;
+}
+
+}  // namespace gaitid::identify

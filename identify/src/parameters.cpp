@@ -1,0 +1,111 @@
+#include "gaitid/identify/parameters.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace gaitid::identify {
+
+const std::vector<std::string>& known_parameter_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const char* s : {"heel", "forefoot"})
+      for (const char* f : {"cN", "n", "e", "cT", "nT", "eT", "mu_st", "mu_sl"})
+        v.push_back(std::string("contact.") + s + "." + f);
+    for (const char* s : {"metatarsal.k", "metatarsal.c", "afo.k", "afo.k_pf", "afo.c", "afo.theta0", "alpha",
+                          "moment_delay", "ground_offset", "midfoot.cN", "midfoot.radius"})
+      v.emplace_back(s);
+    return v;
+  }();
+  return names;
+}
+
+std::string closest_name(const std::string& name, const std::vector<std::string>& candidates) {
+  auto dist = [](const std::string& a, const std::string& b) {
+    std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+      cur[0] = i;
+      for (std::size_t j = 1; j <= b.size(); ++j)
+        cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      std::swap(prev, cur);
+    }
+    return prev[b.size()];
+  };
+  std::string best;
+  std::size_t bd = static_cast<std::size_t>(-1);
+  for (const auto& c : candidates) {
+    const std::size_t d = dist(name, c);
+    if (d < bd) { bd = d; best = c; }
+  }
+  return best;
+}
+
+void validate(const std::vector<ParameterSpec>& specs) {
+  const auto& known = known_parameter_names();
+  for (const auto& s : specs) {
+    const std::string who = "parameters." + s.name;
+    if (std::find(known.begin(), known.end(), s.name) == known.end())
+      throw std::invalid_argument(who + ": unknown parameter (did you mean '" + closest_name(s.name, known) + "'?)");
+    if (!std::isfinite(s.lower) || !std::isfinite(s.upper) || !std::isfinite(s.initial))
+      throw std::invalid_argument(who + ": bounds and initial value must be finite numbers");
+    if (s.lower > s.upper)
+      throw std::invalid_argument(who + ": lower bound " + std::to_string(s.lower) + " is above the upper bound " +
+                                  std::to_string(s.upper));
+    if (s.initial < s.lower || s.initial > s.upper)
+      throw std::invalid_argument(who + ": initial value " + std::to_string(s.initial) + " lies outside its bounds [" +
+                                  std::to_string(s.lower) + ", " + std::to_string(s.upper) + "]");
+    if (s.log_scale && !(s.lower > 0.0))
+      throw std::invalid_argument(who + ": log scale needs a lower bound > 0, found " + std::to_string(s.lower));
+    if (!s.fixed && !(s.upper > s.lower))
+      throw std::invalid_argument(who + ": a free parameter needs lower < upper, found both " + std::to_string(s.lower));
+  }
+  for (std::size_t i = 0; i < specs.size(); ++i)
+    for (std::size_t j = i + 1; j < specs.size(); ++j)
+      if (specs[i].name == specs[j].name) throw std::invalid_argument("parameters." + specs[i].name + ": declared twice");
+}
+
+ParameterTransform::ParameterTransform(std::vector<ParameterSpec> specs) : specs_(std::move(specs)) {
+  validate(specs_);
+  for (std::size_t i = 0; i < specs_.size(); ++i)
+    if (!specs_[i].fixed) free_.push_back(static_cast<int>(i));
+}
+
+std::vector<double> ParameterTransform::to_values(const std::vector<double>& u) const {
+  std::vector<double> v(specs_.size());
+  for (std::size_t i = 0; i < specs_.size(); ++i) v[i] = specs_[i].initial;
+  for (std::size_t k = 0; k < free_.size(); ++k) {
+    const ParameterSpec& s = specs_[static_cast<std::size_t>(free_[k])];
+    const double uk = std::clamp(u[k], 0.0, 1.0);
+    v[static_cast<std::size_t>(free_[k])] =
+        s.log_scale ? std::exp(std::log(s.lower) + uk * (std::log(s.upper) - std::log(s.lower)))
+                    : s.lower + uk * (s.upper - s.lower);
+  }
+  return v;
+}
+
+std::vector<double> ParameterTransform::to_unit(const std::vector<double>& values) const {
+  std::vector<double> u(free_.size());
+  for (std::size_t k = 0; k < free_.size(); ++k) {
+    const ParameterSpec& s = specs_[static_cast<std::size_t>(free_[k])];
+    const double x = values[static_cast<std::size_t>(free_[k])];
+    u[k] = s.log_scale ? (std::log(x) - std::log(s.lower)) / (std::log(s.upper) - std::log(s.lower))
+                       : (x - s.lower) / (s.upper - s.lower);
+  }
+  return u;
+}
+
+std::vector<double> ParameterTransform::initial_unit() const {
+  std::vector<double> v(specs_.size());
+  for (std::size_t i = 0; i < specs_.size(); ++i) v[i] = specs_[i].initial;
+  return to_unit(v);
+}
+
+double ParameterTransform::dvalue_du(int k, double u) const {
+  const ParameterSpec& s = specs_[static_cast<std::size_t>(free_[static_cast<std::size_t>(k)])];
+  if (!s.log_scale) return s.upper - s.lower;
+  const double L = std::log(s.upper) - std::log(s.lower);
+  return std::exp(std::log(s.lower) + u * L) * L;
+}
+
+}  // namespace gaitid::identify

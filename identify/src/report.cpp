@@ -1,0 +1,297 @@
+#include "gaitid/identify/report.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+namespace gaitid::identify {
+
+double source_hand_tuned(const std::string& n) {
+  if (n == "contact.heel.cN" || n == "contact.heel.cT") return 6.5e5;
+  if (n == "contact.forefoot.cN" || n == "contact.forefoot.cT") return 1.0e9;
+  if (n == "contact.heel.e") return 0.4;
+  if (n == "contact.forefoot.e") return 0.2;
+  if (n == "contact.heel.eT") return 0.01;
+  if (n == "contact.forefoot.eT") return 0.1;
+  if (n == "contact.heel.n" || n == "contact.forefoot.n") return 1.5;
+  if (n == "contact.heel.mu_st") return 0.5;
+  if (n == "contact.forefoot.mu_st") return 0.9;
+  if (n == "metatarsal.k") return 22.5;
+  if (n == "afo.k") return 50.0;
+  if (n == "afo.c") return 0.0;
+  if (n == "alpha") return 0.85;
+  return -1.0;
+}
+
+namespace {
+std::string fmt(double v) {
+  char b[64];
+  if (!std::isfinite(v)) return v > 0 ? "inf" : (v < 0 ? "-inf" : "nan");
+  if (v != 0.0 && (std::abs(v) >= 1e5 || std::abs(v) < 1e-3)) std::snprintf(b, sizeof b, "%.4g", v);
+  else std::snprintf(b, sizeof b, "%.4f", v);
+  return b;
+}
+
+void trapezoid_work(const std::vector<double>& t, const std::vector<double>& moment, const std::vector<double>& w,
+                    double& pos, double& neg) {
+  pos = neg = 0.0;
+  for (std::size_t k = 1; k < t.size() && k < w.size(); ++k) {
+    const double p0 = moment[k - 1] * w[k - 1], p1 = moment[k] * w[k];
+    const double e = 0.5 * (p0 + p1) * (t[k] - t[k - 1]);
+    (e > 0 ? pos : neg) += e;
+  }
+}
+}  // namespace
+
+FitReport make_report(const Objective& objective, const SearchResult& s) {
+  FitReport r;
+  const ParameterTransform& tf = objective.transform();
+  const auto& specs = tf.specs();
+  r.cost_initial = s.cost_initial;
+  r.cost_final = s.cost_final;
+  r.evaluations = s.evaluations;
+  r.failures = s.failures;
+  r.wall_s = s.wall_s;
+  r.termination = s.termination;
+  r.interrupted = s.interrupted;
+  r.seed = s.options_used.seed;
+  const SearchOptions& o = s.options_used;
+  r.settings = {{"global search", o.global}, {"local search", o.local},
+                {"starts", std::to_string(o.starts)}, {"evaluation budget", std::to_string(o.max_evals)},
+                {"local budget", std::to_string(o.local_max_evals)},
+                {"time budget (s)", o.max_time_s > 0 ? fmt(o.max_time_s) : "none"},
+                {"xtol_rel", fmt(o.xtol_rel)}, {"seed", std::to_string(o.seed)},
+                {"threads", o.threads > 0 ? std::to_string(o.threads) : "all cores"}};
+
+  // Residual Jacobian in the unit box (central differences, one-sided at a bound).
+  const int p = tf.n_free();
+  const Evaluation best = objective.evaluate_unit(s.u_best);
+  const int n = static_cast<int>(best.residuals.size());
+  r.n_residuals = n;
+  r.n_free = p;
+  Eigen::MatrixXd J(n, p);
+  for (int k = 0; k < p; ++k) {
+    const double h = 2e-3;
+    std::vector<double> up = s.u_best, um = s.u_best;
+    double hp = h, hm = h;
+    if (up[static_cast<std::size_t>(k)] + h > 1.0) hp = 0.0;
+    if (um[static_cast<std::size_t>(k)] - h < 0.0) hm = 0.0;
+    up[static_cast<std::size_t>(k)] += hp;
+    um[static_cast<std::size_t>(k)] -= hm;
+    const Evaluation ep = hp > 0 ? objective.evaluate_unit(up) : best;
+    const Evaluation em = hm > 0 ? objective.evaluate_unit(um) : best;
+    for (int i = 0; i < n; ++i)
+      J(i, k) = (ep.residuals[static_cast<std::size_t>(i)] - em.residuals[static_cast<std::size_t>(i)]) / (hp + hm);
+  }
+  double rr = 0.0;
+  for (double v : best.residuals) rr += v * v;
+  r.s2 = n > p ? rr / (n - p) : std::numeric_limits<double>::infinity();
+  Eigen::MatrixXd cov_u = Eigen::MatrixXd::Constant(p, p, std::numeric_limits<double>::infinity());
+  std::vector<bool> ident(static_cast<std::size_t>(p), true);
+  if (p > 0) {
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    const Eigen::VectorXd sv = svd.singularValues();
+    for (int i = 0; i < sv.size(); ++i) r.singular_values.push_back(sv(i));
+    const double smax = sv.size() ? sv(0) : 0.0;
+    Eigen::MatrixXd inv = Eigen::MatrixXd::Zero(p, p);
+    for (int i = 0; i < sv.size(); ++i) {
+      if (sv(i) > 1e-3 * smax && sv(i) > 1e-9) {
+        inv += svd.matrixV().col(i) * svd.matrixV().col(i).transpose() / (sv(i) * sv(i));
+      } else {
+        // Parameters that dominate a null direction cannot be identified from these data.
+        for (int k = 0; k < p; ++k)
+          if (std::abs(svd.matrixV()(k, i)) > 0.3) ident[static_cast<std::size_t>(k)] = false;
+      }
+    }
+    cov_u = r.s2 * inv;
+  }
+  int k = 0;
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const ParameterSpec& sp = specs[i];
+    ParameterReport pr;
+    pr.name = sp.name;
+    pr.value = s.values_best[i];
+    pr.initial = sp.initial;
+    pr.lower = sp.lower;
+    pr.upper = sp.upper;
+    pr.fixed = sp.fixed;
+    pr.log_scale = sp.log_scale;
+    pr.source_value = source_hand_tuned(sp.name);
+    if (!sp.fixed) {
+      const double u = s.u_best[static_cast<std::size_t>(k)];
+      const double span = std::abs(sp.upper - sp.lower);
+      if (std::abs(pr.value - sp.lower) <= 1e-3 * span) pr.at_bound = "lower";
+      if (std::abs(pr.value - sp.upper) <= 1e-3 * span) pr.at_bound = "upper";
+      const double var = cov_u(k, k);
+      pr.identifiable = ident[static_cast<std::size_t>(k)] && std::isfinite(var) && var > 0.0;
+      if (pr.identifiable) {
+        const double se_u = std::sqrt(var);
+        pr.stderr_ = std::abs(tf.dvalue_du(k, u)) * se_u;
+        auto val = [&](double uu) {
+          return sp.log_scale ? std::exp(std::log(sp.lower) + uu * (std::log(sp.upper) - std::log(sp.lower)))
+                              : sp.lower + uu * (sp.upper - sp.lower);
+        };
+        pr.ci_lo = val(u - 1.96 * se_u);
+        pr.ci_hi = val(u + 1.96 * se_u);
+      } else {
+        pr.ci_lo = -std::numeric_limits<double>::infinity();
+        pr.ci_hi = std::numeric_limits<double>::infinity();
+        r.unidentifiable.push_back(sp.name);
+      }
+      ++k;
+    } else {
+      pr.stderr_ = 0.0;
+      pr.ci_lo = pr.ci_hi = pr.value;
+    }
+    r.parameters.push_back(pr);
+  }
+  for (int a = 0; a < p; ++a)
+    for (int b = a + 1; b < p; ++b) {
+      const double d = std::sqrt(cov_u(a, a) * cov_u(b, b));
+      if (!(d > 0.0) || !std::isfinite(d)) continue;
+      const double c = cov_u(a, b) / d;
+      if (std::abs(c) > 0.9) {
+        const std::string na = specs[static_cast<std::size_t>(tf.free_indices()[static_cast<std::size_t>(a)])].name;
+        const std::string nb = specs[static_cast<std::size_t>(tf.free_indices()[static_cast<std::size_t>(b)])].name;
+        r.correlated_pairs.push_back(na + " ~ " + nb + ": r = " + fmt(c));
+      }
+    }
+
+  // Per-trial curves, sub-phases, toe off and energies at the best point.
+  std::vector<std::string> names;
+  for (const auto& sp : specs) names.push_back(sp.name);
+  for (const auto& model : objective.models()) {
+    const Trial& trial = model->trial();
+    TrialFit tfit;
+    tfit.name = trial.name;
+    tfit.provenance = trial.provenance;
+    tfit.synthetic = trial.synthetic;
+    tfit.orthosis = trial.orthosis;
+    tfit.stance_start = trial.stance_start;
+    tfit.stance_end = trial.stance_end;
+    const StanceSimulation sim = model->simulate(names, s.values_best);
+    tfit.simulation_ok = sim.ok();
+    tfit.simulation_message = sim.message;
+    const auto& meas = model->measured_ankle();
+    double ss = 0;
+    for (std::size_t i = 0; i < sim.t.size(); ++i) {
+      tfit.t.push_back(sim.t[i]);
+      tfit.measured_deg.push_back(meas[i] * 180.0 / M_PI);
+      tfit.simulated_deg.push_back(sim.ankle[i] * 180.0 / M_PI);
+      tfit.moment.push_back(sim.applied_moment[i]);
+      tfit.afo_moment.push_back(sim.afo_moment[i]);
+      tfit.ankle_rad.push_back(sim.ankle[i]);
+      tfit.ankle_velocity.push_back(sim.ankle_velocity[i]);
+      const double d = tfit.simulated_deg.back() - tfit.measured_deg.back();
+      ss += d * d;
+    }
+    tfit.rmse_deg = sim.t.empty() ? 0.0 : std::sqrt(ss / static_cast<double>(sim.t.size()));
+    const double T = trial.stance_end - trial.stance_start;
+    const std::vector<std::tuple<std::string, double, double>> phases = {
+        {"loading response", 0.0, 0.16}, {"mid-stance", 0.16, 0.48}, {"terminal stance", 0.48, 0.81}, {"pre-swing", 0.81, 1.0001}};
+    for (const auto& [pname, a, b] : phases) {
+      PhaseReport ph{pname, a, std::min(b, 1.0), 0, 0, 0};
+      double s2 = 0, s1 = 0;
+      for (std::size_t i = 0; i < tfit.t.size(); ++i) {
+        const double f = (tfit.t[i] - trial.stance_start) / T;
+        if (f < a || f >= b) continue;
+        const double d = tfit.simulated_deg[i] - tfit.measured_deg[i];
+        s2 += d * d;
+        s1 += d;
+        ++ph.samples;
+      }
+      if (ph.samples) {
+        ph.rmse_deg = std::sqrt(s2 / ph.samples);
+        ph.bias_deg = s1 / ph.samples;
+      }
+      tfit.phases.push_back(ph);
+    }
+    tfit.toe_off_measured = trial.stance_end;
+    tfit.toe_off_simulated = sim.toe_off;
+    trapezoid_work(tfit.t, tfit.moment, tfit.ankle_velocity, tfit.muscle_work_pos, tfit.muscle_work_neg);
+    std::vector<double> unscaled;
+    const double alpha = get_parameter([&] { ModelOptions mo = model->base(); for (std::size_t i = 0; i < names.size(); ++i) apply_parameter(mo, names[i], s.values_best[i]); return mo; }(), "alpha");
+    for (double m : tfit.moment) unscaled.push_back(alpha != 0.0 ? m / alpha : 0.0);
+    trapezoid_work(tfit.t, unscaled, tfit.ankle_velocity, tfit.muscle_work_unscaled_pos, tfit.muscle_work_unscaled_neg);
+    double ret = 0, sto = 0;
+    trapezoid_work(tfit.t, tfit.afo_moment, tfit.ankle_velocity, ret, sto);
+    tfit.afo_returned = ret;
+    tfit.afo_stored = -sto;
+    r.trials.push_back(tfit);
+  }
+  return r;
+}
+
+std::string brief_report(const FitReport& r) {
+  std::ostringstream o;
+  o << "gaitid fit: RMSE " << fmt(r.cost_initial) << " -> " << fmt(r.cost_final) << " deg, " << r.evaluations
+    << " evaluations (" << r.failures << " failed), " << fmt(r.wall_s) << " s, " << r.termination;
+  return o.str();
+}
+
+std::string full_report(const FitReport& r) {
+  std::ostringstream o;
+  char b[512];
+  o << "\ngaitid fitted-parameter report\n\n";
+  for (const auto& t : r.trials) {
+    o << "Trial " << t.name << (t.synthetic ? "  [SYNTHETIC]" : "") << (t.orthosis ? "  [orthosis]" : "  [barefoot]")
+      << "\n  stance window " << fmt(t.stance_start) << " - " << fmt(t.stance_end) << " s\n";
+    if (!t.provenance.empty()) o << "  provenance: " << t.provenance << "\n";
+  }
+  o << "\n                                     Given | Used\n";
+  for (const auto& [k, v] : r.settings) {
+    std::snprintf(b, sizeof b, "%-28s %18s | %s\n", k.c_str(), v.c_str(), v.c_str());
+    o << b;
+  }
+  o << "\nCost (RMSE of the stance ankle angle, deg):\n";
+  std::snprintf(b, sizeof b, "  Initial %12s\n  Final   %12s\n  Change  %12s\n", fmt(r.cost_initial).c_str(),
+                fmt(r.cost_final).c_str(), fmt(r.cost_final - r.cost_initial).c_str());
+  o << b;
+  o << "\nParameters (residuals n = " << r.n_residuals << ", free p = " << r.n_free << ", s^2 = " << fmt(r.s2)
+    << " deg^2):\n";
+  std::snprintf(b, sizeof b, "  %-24s %11s %11s %11s %11s %11s %23s %6s %11s\n", "name", "initial", "fit", "lower", "upper",
+                "std.err", "95% interval", "bound", "source");
+  o << b;
+  for (const auto& p : r.parameters) {
+    const std::string ci = p.fixed ? "(fixed)" : "[" + fmt(p.ci_lo) + ", " + fmt(p.ci_hi) + "]";
+    const std::string se = p.fixed ? "-" : (p.identifiable ? fmt(p.stderr_) : "inf");
+    std::snprintf(b, sizeof b, "  %-24s %11s %11s %11s %11s %11s %23s %6s %11s\n", p.name.c_str(), fmt(p.initial).c_str(),
+                  fmt(p.value).c_str(), fmt(p.lower).c_str(), fmt(p.upper).c_str(), se.c_str(), ci.c_str(),
+                  p.at_bound.c_str(), p.source_value >= 0 ? fmt(p.source_value).c_str() : "-");
+    o << b;
+  }
+  o << "\nStrongly correlated pairs (|r| > 0.9): " << (r.correlated_pairs.empty() ? "none" : "") << "\n";
+  for (const auto& c : r.correlated_pairs) o << "  " << c << "\n";
+  o << "Not identifiable from these data (tiny singular values of the scaled Jacobian): "
+    << (r.unidentifiable.empty() ? "none" : "") << "\n";
+  for (const auto& u : r.unidentifiable) o << "  " << u << "\n";
+  o << "Singular values:";
+  for (double s : r.singular_values) o << " " << fmt(s);
+  o << "\n";
+  for (const auto& t : r.trials) {
+    o << "\nFit quality, " << t.name << ": RMSE " << fmt(t.rmse_deg) << " deg"
+      << (t.simulation_ok ? "" : "  (simulation failed: " + t.simulation_message + ")") << "\n";
+    for (const auto& ph : t.phases) {
+      std::snprintf(b, sizeof b, "  %-18s %4.0f-%3.0f %%  RMSE %8s deg  bias %8s deg  (%d samples)\n", ph.name.c_str(),
+                    100 * ph.from, 100 * ph.to, fmt(ph.rmse_deg).c_str(), fmt(ph.bias_deg).c_str(), ph.samples);
+      o << b;
+    }
+    if (t.toe_off_simulated >= 0)
+      o << "  toe off: measured " << fmt(t.toe_off_measured) << " s, simulated " << fmt(t.toe_off_simulated)
+        << " s, error " << fmt(t.toe_off_simulated - t.toe_off_measured) << " s\n";
+    else
+      o << "  toe off: measured " << fmt(t.toe_off_measured) << " s, simulated foot still loaded at the window's end\n";
+    o << "  ankle work of the muscles (alpha*M): +" << fmt(t.muscle_work_pos) << " J / " << fmt(t.muscle_work_neg)
+      << " J;  with alpha = 1 (no orthosis relief): +" << fmt(t.muscle_work_unscaled_pos) << " J / "
+      << fmt(t.muscle_work_unscaled_neg) << " J\n";
+    o << "  AFO spring: stored " << fmt(t.afo_stored) << " J, returned " << fmt(t.afo_returned) << " J\n";
+  }
+  o << "\nEvaluations " << r.evaluations << " (failed simulations " << r.failures << "), wall time " << fmt(r.wall_s)
+    << " s\n";
+  o << "Termination: " << r.termination << "\n";
+  return o.str();
+}
+
+}  // namespace gaitid::identify

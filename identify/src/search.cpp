@@ -1,0 +1,243 @@
+#include "gaitid/identify/search.hpp"
+
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+namespace gaitid::identify {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+
+nlopt::algorithm local_algorithm(const std::string& name) {
+  if (name == "bobyqa") return nlopt::LN_BOBYQA;
+  if (name == "sbplx") return nlopt::LN_SBPLX;
+  if (name == "neldermead") return nlopt::LN_NELDERMEAD;
+  throw std::invalid_argument("search.local: expected bobyqa, sbplx or neldermead, found '" + name + "'");
+}
+
+std::string result_name(nlopt::result r) {
+  switch (r) {
+    case nlopt::SUCCESS: return "CONVERGENCE (success)";
+    case nlopt::STOPVAL_REACHED: return "CONVERGENCE (stopval reached)";
+    case nlopt::FTOL_REACHED: return "CONVERGENCE (ftol reached)";
+    case nlopt::XTOL_REACHED: return "CONVERGENCE (xtol_rel reached)";
+    case nlopt::MAXEVAL_REACHED: return "NO_CONVERGENCE (evaluation budget reached)";
+    case nlopt::MAXTIME_REACHED: return "NO_CONVERGENCE (time budget reached)";
+    case nlopt::FORCED_STOP: return "USER_STOP (interrupted or time budget)";
+    case nlopt::ROUNDOFF_LIMITED: return "CONVERGENCE (roundoff limited)";
+    default: return "FAILURE (nlopt code " + std::to_string(static_cast<int>(r)) + ")";
+  }
+}
+
+struct Shared {
+  const Objective& objective;
+  const SearchOptions& opt;
+  const std::atomic<bool>* cancel;
+  const std::function<void(const Progress&)>& progress;
+  Clock::time_point start;
+  std::atomic<long> evals{0};
+  std::mutex mutex;
+  double best = std::numeric_limits<double>::infinity();
+  Clock::time_point last_report;
+  bool time_up() const {
+    return opt.max_time_s > 0.0 &&
+           std::chrono::duration<double>(Clock::now() - start).count() > opt.max_time_s;
+  }
+  bool stop() const { return (cancel && cancel->load()) || time_up() || evals.load() >= opt.max_evals; }
+  void note(double cost) {
+    const long e = ++evals;
+    std::lock_guard<std::mutex> lock(mutex);
+    best = std::min(best, cost);
+    const auto now = Clock::now();
+    if (progress && std::chrono::duration<double>(now - last_report).count() > 0.5) {
+      last_report = now;
+      const double el = std::chrono::duration<double>(now - start).count();
+      progress({e, best, el > 0 ? e / el : 0.0, el, opt.max_time_s > 0 ? opt.max_time_s - el : -1.0});
+    }
+  }
+};
+
+struct LocalContext {
+  Shared* shared;
+  int evals = 0;
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<double> best_u;
+  nlopt::opt* opt = nullptr;
+};
+
+double local_objective(const std::vector<double>& u, std::vector<double>&, void* data) {
+  auto* c = static_cast<LocalContext*>(data);
+  if (c->shared->stop()) c->opt->force_stop();
+  const double cost = c->shared->objective.evaluate_unit(u).cost;
+  ++c->evals;
+  c->shared->note(cost);
+  if (cost < c->best) {
+    c->best = cost;
+    c->best_u = u;
+  }
+  return cost;
+}
+
+StartResult polish(Shared& sh, const std::vector<double>& u0, int budget) {
+  const int d = static_cast<int>(u0.size());
+  StartResult r;
+  r.u_start = u0;
+  LocalContext ctx;
+  ctx.shared = &sh;
+  nlopt::opt o(local_algorithm(sh.opt.local), static_cast<unsigned>(d));
+  ctx.opt = &o;
+  o.set_lower_bounds(std::vector<double>(static_cast<std::size_t>(d), 0.0));
+  o.set_upper_bounds(std::vector<double>(static_cast<std::size_t>(d), 1.0));
+  o.set_min_objective(local_objective, &ctx);
+  o.set_maxeval(std::max(budget, 2 * d + 2));
+  o.set_xtol_rel(sh.opt.xtol_rel);
+  o.set_ftol_abs(sh.opt.ftol_abs);
+  o.set_initial_step(std::vector<double>(static_cast<std::size_t>(d), 0.1));
+  std::vector<double> u = u0;
+  double f = 0.0;
+  nlopt::result res;
+  try {
+    res = o.optimize(u, f);
+  } catch (const nlopt::forced_stop&) {
+    res = nlopt::FORCED_STOP;
+  } catch (const std::exception& e) {
+    res = nlopt::FAILURE;
+  }
+  r.evaluations = ctx.evals;
+  r.u_best = ctx.best_u.empty() ? u0 : ctx.best_u;
+  r.cost_best = ctx.best;
+  r.termination = result_name(res);
+  return r;
+}
+}  // namespace
+
+SearchResult run_search(const Objective& objective, const SearchOptions& opt, const std::atomic<bool>* cancel,
+                        const std::function<void(const Progress&)>& progress) {
+  SearchResult out;
+  out.options_used = opt;
+  const int d = objective.transform().n_free();
+  const long evals0 = objective.evaluations(), fails0 = objective.failures();
+  Shared sh{objective, opt, cancel, progress, Clock::now()};
+  sh.last_report = sh.start;
+  const std::vector<double> u_init = objective.transform().initial_unit();
+  out.cost_initial = objective.evaluate_unit(u_init).cost;
+  sh.note(out.cost_initial);
+  if (d == 0) {
+    out.u_best = u_init;
+    out.cost_final = out.cost_initial;
+    out.termination = "CONVERGENCE (no free parameters)";
+  } else if (opt.global == "lhs" || opt.global == "none") {
+    const int n_starts = opt.global == "none" ? 1 : std::max(1, opt.starts);
+    std::vector<std::vector<double>> starts{u_init};
+    std::mt19937 rng(opt.seed);
+    std::uniform_real_distribution<double> unif(0.0, 1.0);
+    const int m = n_starts - 1;
+    std::vector<std::vector<int>> perms(static_cast<std::size_t>(d));
+    for (auto& p : perms) {
+      p.resize(static_cast<std::size_t>(m));
+      for (int i = 0; i < m; ++i) p[static_cast<std::size_t>(i)] = i;
+      std::shuffle(p.begin(), p.end(), rng);
+    }
+    for (int i = 0; i < m; ++i) {
+      std::vector<double> u(static_cast<std::size_t>(d));
+      for (int k = 0; k < d; ++k) u[static_cast<std::size_t>(k)] = (perms[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)] + unif(rng)) / m;
+      starts.push_back(u);
+    }
+    // Screen the starts, then polish the best ones: each start's budget is fixed in advance, so
+    // the result does not depend on thread timing.
+    std::vector<double> start_cost(starts.size(), 0.0);
+    start_cost[0] = out.cost_initial;
+    const int threads = opt.threads > 0 ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
+    auto parallel = [&](std::size_t count, const std::function<void(std::size_t)>& work) {
+      std::atomic<std::size_t> next{0};
+      std::vector<std::thread> pool;
+      for (int t = 0; t < std::min<int>(threads, static_cast<int>(count)); ++t)
+        pool.emplace_back([&] {
+          for (std::size_t i = next++; i < count; i = next++) work(i);
+        });
+      for (auto& th : pool) th.join();
+    };
+    parallel(starts.size() - 1, [&](std::size_t i) {
+      if (sh.stop()) { start_cost[i + 1] = std::numeric_limits<double>::infinity(); return; }
+      start_cost[i + 1] = objective.evaluate_unit(starts[i + 1]).cost;
+      sh.note(start_cost[i + 1]);
+    });
+    std::vector<std::size_t> order(starts.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return start_cost[a] < start_cost[b]; });
+    const long remaining = std::max<long>(0, opt.max_evals - static_cast<long>(starts.size()));
+    const int n_polish = static_cast<int>(std::clamp<long>(remaining / std::max(1, opt.local_max_evals), 1,
+                                                           static_cast<long>(starts.size())));
+    const int budget = static_cast<int>(std::min<long>(opt.local_max_evals, remaining / n_polish));
+    std::vector<StartResult> results(static_cast<std::size_t>(n_polish));
+    parallel(static_cast<std::size_t>(n_polish), [&](std::size_t i) {
+      results[i] = polish(sh, starts[order[i]], budget);
+      results[i].cost_start = start_cost[order[i]];
+    });
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < results.size(); ++i)
+      if (results[i].cost_best < results[best].cost_best) best = i;
+    out.starts = results;
+    out.u_best = results[best].u_best;
+    out.cost_final = results[best].cost_best;
+    out.termination = results[best].termination;
+    if (out.cost_final > out.cost_initial) {  // never report a point worse than the start
+      out.u_best = u_init;
+      out.cost_final = out.cost_initial;
+    }
+  } else {
+    nlopt::algorithm g;
+    if (opt.global == "crs2") g = nlopt::GN_CRS2_LM;
+    else if (opt.global == "mlsl") g = nlopt::G_MLSL_LDS;
+    else if (opt.global == "isres") g = nlopt::GN_ISRES;
+    else throw std::invalid_argument("search.global: expected lhs, crs2, mlsl, isres or none, found '" + opt.global + "'");
+    LocalContext ctx;
+    ctx.shared = &sh;
+    nlopt::opt o(g, static_cast<unsigned>(d));
+    ctx.opt = &o;
+    o.set_lower_bounds(std::vector<double>(static_cast<std::size_t>(d), 0.0));
+    o.set_upper_bounds(std::vector<double>(static_cast<std::size_t>(d), 1.0));
+    o.set_min_objective(local_objective, &ctx);
+    o.set_maxeval(std::max(10, opt.max_evals / 2));
+    o.set_population(0);
+    if (g == nlopt::G_MLSL_LDS) {
+      nlopt::opt lo(local_algorithm(opt.local), static_cast<unsigned>(d));
+      lo.set_xtol_rel(opt.xtol_rel);
+      lo.set_maxeval(opt.local_max_evals);
+      o.set_local_optimizer(lo);
+    }
+    nlopt::srand(opt.seed);
+    std::vector<double> u = u_init;
+    double f = 0.0;
+    nlopt::result res;
+    try { res = o.optimize(u, f); } catch (const nlopt::forced_stop&) { res = nlopt::FORCED_STOP; } catch (...) { res = nlopt::FAILURE; }
+    StartResult gr;
+    gr.u_start = u_init;
+    gr.u_best = ctx.best_u.empty() ? u_init : ctx.best_u;
+    gr.cost_best = ctx.best;
+    gr.evaluations = ctx.evals;
+    gr.termination = result_name(res);
+    StartResult pr = polish(sh, gr.u_best, opt.local_max_evals);
+    out.starts = {gr, pr};
+    const StartResult& b = pr.cost_best <= gr.cost_best ? pr : gr;
+    out.u_best = b.u_best;
+    out.cost_final = b.cost_best;
+    out.termination = pr.termination;
+  }
+  out.interrupted = cancel && cancel->load();
+  if (out.interrupted) out.termination = "USER_STOP (interrupted; best point so far kept)";
+  out.values_best = objective.transform().to_values(out.u_best);
+  out.evaluations = objective.evaluations() - evals0;
+  out.failures = objective.failures() - fails0;
+  out.wall_s = std::chrono::duration<double>(Clock::now() - sh.start).count();
+  return out;
+}
+
+}  // namespace gaitid::identify

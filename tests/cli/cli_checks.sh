@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# End-to-end checks of the gaitid command line: bad input gives a named error and a non-zero exit
+# with no output left behind; simulate -> fit -> report recovers the truth of a synthetic trial.
+set -u
+G="$1"; SRC="$2"; W=$(mktemp -d); trap 'rm -rf "$W"' EXIT
+fail=0; pass=0
+expect_error() {  # name, pattern, command...
+  local name="$1" pat="$2"; shift 2
+  local out; out=$("$@" 2>&1); local rc=$?
+  if [ $rc -ne 0 ] && grep -q -- "$pat" <<<"$out"; then pass=$((pass+1)); else echo "FAIL $name (rc=$rc): $out"; fail=$((fail+1)); fi
+}
+cp "$SRC/configs/orthosis.yaml" "$W/o.yaml"
+sed -i "s#../datasets/synthetic_orthosis.csv#$W/trial.csv#" "$W/o.yaml"
+expect_error unknown_key "did you mean 'search.starts'" "$G" fit "$W/o.yaml" --set search.startz=3 --out "$W/x"
+expect_error lower_above_upper "above the upper bound" "$G" fit "$W/o.yaml" --set parameters.afo.k.lower=500 --out "$W/x"
+expect_error initial_outside "outside its bounds" "$G" fit "$W/o.yaml" --set parameters.alpha.initial=3 --out "$W/x"
+expect_error log_nonpositive "log scale needs a lower bound > 0" "$G" fit "$W/o.yaml" --set parameters.afo.k.lower=0 --out "$W/x"
+expect_error missing_trial "does not exist" "$G" fit "$W/o.yaml" --out "$W/x"
+expect_error missing_config "config file does not exist" "$G" fit "$W/nope.yaml"
+expect_error unknown_param "did you mean 'afo.k'" "$G" fit "$W/o.yaml" --set parameters.afo.kk.initial=3
+[ ! -e "$W/x/fit.yaml" ] && pass=$((pass+1)) || { echo "FAIL: a failed run left fit.yaml"; fail=$((fail+1)); }
+# simulate, then fit the trial it wrote; the fit must come back near the truth (k 50, alpha 0.85).
+"$G" simulate "$W/o.yaml" --out "$W/trial.csv" --seed 3 >/dev/null 2>&1 || { echo "FAIL simulate"; fail=$((fail+1)); }
+mkdir -p "$W/ro" && chmod 500 "$W/ro"
+if [ "$(id -u)" != 0 ]; then expect_error unwritable "not writable" "$G" fit "$W/o.yaml" --out "$W/ro/sub"; fi
+expect_error unwritable_file "cannot be created" "$G" fit "$W/o.yaml" --out "$W/trial.csv/sub"
+"$G" fit "$W/o.yaml" --out "$W/fit" --quiet >/dev/null 2>&1 || { echo "FAIL fit"; fail=$((fail+1)); }
+k=$(awk '/^  afo.k:/{f=1} f&&/value:/{print $2; exit}' "$W/fit/fit.yaml")
+a=$(awk '/^  alpha:/{f=1} f&&/value:/{print $2; exit}' "$W/fit/fit.yaml")
+if awk -v k="$k" -v a="$a" 'BEGIN{exit !(k>45 && k<55 && a>0.82 && a<0.88)}'; then pass=$((pass+1)); else echo "FAIL recovery k=$k alpha=$a"; fail=$((fail+1)); fi
+for f in fit.yaml report.txt ankle_angle.svg residual.svg moment_angle.svg; do [ -s "$W/fit/$f" ] && pass=$((pass+1)) || { echo "FAIL missing $f"; fail=$((fail+1)); }; done
+"$G" report "$W/fit/fit.yaml" | grep -q "Termination:" && pass=$((pass+1)) || { echo "FAIL report"; fail=$((fail+1)); }
+# Same config and seed: the same numbers.
+"$G" fit "$W/o.yaml" --out "$W/fit2" --quiet --threads 1 >/dev/null 2>&1
+grep -A1 "^  afo.k:" "$W/fit/fit.yaml" > "$W/a1"; grep -A1 "^  afo.k:" "$W/fit2/fit.yaml" > "$W/a2"
+cmp -s "$W/a1" "$W/a2" && pass=$((pass+1)) || { echo "FAIL reproducibility"; fail=$((fail+1)); }
+"$G" --version | grep -q "gaitid " && pass=$((pass+1)) || { echo "FAIL --version"; fail=$((fail+1)); }
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]

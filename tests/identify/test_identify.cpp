@@ -1,0 +1,148 @@
+// Identification against hidden truth: synthetic trials made with known parameters and 0.3 deg
+// noise must give those parameters back, with 95 % intervals that cover them.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gaitid/identify/report.hpp"
+#include "gaitid/identify/search.hpp"
+#include "gaitid/identify/synthetic.hpp"
+
+using namespace gaitid;
+using namespace gaitid::identify;
+
+namespace {
+ModelOptions base_options() {
+  ModelOptions o;
+  o.free_coordinates = {"ankle_*", "mtp_r"};
+  o.heel.cN = 1e6;
+  o.heel.cT = 1e6;
+  o.heel.e = 0.4;
+  o.forefoot.cN = 2e6;
+  o.forefoot.cT = 2e6;
+  o.forefoot.e = 0.2;
+  o.forefoot.mu_st = 0.9;
+  o.forefoot.mu_sl = 0.8;
+  o.metatarsal_k = 300;
+  return o;
+}
+Trial pattern_for(const ModelOptions& truth) {
+  GaitPatternSpec sp;
+  sp.load_fraction = 0.6;
+  sp.heel = truth.heel;
+  sp.forefoot = truth.forefoot;
+  return make_gait_pattern(sp);
+}
+struct OrthosisFit {
+  double k, alpha, k_lo, k_hi, a_lo, a_hi, rmse;
+};
+OrthosisFit fit_orthosis(double k_true, double alpha_true, unsigned seed) {
+  ModelOptions truth = base_options();
+  truth.afo = true;
+  truth.afo_k = k_true;
+  truth.alpha = alpha_true;
+  Trial trial = synthesize_trial(pattern_for(truth), truth, 0.3, seed, "test");
+  ModelOptions start = base_options();
+  start.afo = true;
+  auto model = std::make_shared<StanceModel>(trial, start);
+  Objective obj({model}, ParameterTransform({{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}}));
+  SearchOptions so;
+  so.starts = 4;
+  so.max_evals = 120;
+  so.local_max_evals = 60;
+  so.seed = seed;
+  so.threads = 2;
+  SearchResult sr = run_search(obj, so);
+  FitReport rep = make_report(obj, sr);
+  return {rep.parameters[0].value, rep.parameters[1].value, rep.parameters[0].ci_lo, rep.parameters[0].ci_hi,
+          rep.parameters[1].ci_lo, rep.parameters[1].ci_hi, rep.cost_final};
+}
+}  // namespace
+
+TEST(OrthosisFit, RecoversStiffnessAndMomentScale) {
+  // Several known (k, alpha); k within 10 %, alpha within 0.03, and intervals covering the truth
+  // in most repeats.
+  struct Case { double k, alpha; unsigned seed; };
+  int covered = 0, n = 0;
+  for (const Case& c : {Case{50, 0.85, 1}, Case{120, 0.7, 2}, Case{25, 0.95, 3}}) {
+    OrthosisFit f = fit_orthosis(c.k, c.alpha, c.seed);
+    EXPECT_NEAR(f.k / c.k, 1.0, 0.10) << "k truth " << c.k;
+    EXPECT_NEAR(f.alpha, c.alpha, 0.03) << "alpha truth " << c.alpha;
+    EXPECT_LT(f.rmse, 0.45) << "a fit at the truth explains the data down to the 0.3 deg noise";
+    covered += (f.k_lo <= c.k && c.k <= f.k_hi) + (f.a_lo <= c.alpha && c.alpha <= f.a_hi);
+    n += 2;
+  }
+  EXPECT_GE(covered, n - 2) << covered << " of " << n << " intervals cover the truth";
+}
+
+TEST(Search, SameSeedSameResultDifferentThreads) {
+  ModelOptions truth = base_options();
+  truth.afo = true;
+  truth.afo_k = 60;
+  truth.alpha = 0.8;
+  Trial trial = synthesize_trial(pattern_for(truth), truth, 0.3, 5, "test");
+  ModelOptions start = base_options();
+  start.afo = true;
+  auto model = std::make_shared<StanceModel>(trial, start);
+  auto run = [&](int threads) {
+    Objective obj({model}, ParameterTransform({{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}}));
+    SearchOptions so;
+    so.starts = 4;
+    so.max_evals = 80;
+    so.local_max_evals = 30;
+    so.seed = 9;
+    so.threads = threads;
+    return run_search(obj, so);
+  };
+  const SearchResult a = run(1), b = run(2);
+  EXPECT_EQ(a.values_best, b.values_best);
+  EXPECT_EQ(a.cost_final, b.cost_final);
+}
+
+TEST(Objective, FailedSimulationIsARejectedPointNotACrash) {
+  ModelOptions truth = base_options();
+  Trial trial = synthesize_trial(pattern_for(truth), truth, 0.3, 7, "test");
+  ModelOptions o = base_options();
+  o.integrator.max_steps = 20;  // cannot finish: every evaluation fails
+  auto model = std::make_shared<StanceModel>(trial, o);
+  Objective obj({model}, ParameterTransform({{"contact.heel.cN", 1e6, 1e5, 1e7, false, true}}));
+  const Evaluation ev = obj.evaluate_values({1e6});
+  EXPECT_TRUE(ev.failed);
+  EXPECT_TRUE(std::isfinite(ev.cost));
+  EXPECT_GT(ev.cost, 10.0);
+  EXPECT_EQ(obj.failures(), 1);
+}
+
+TEST(Parameters, BadDeclarationsAreRejectedWithTheName) {
+  auto msg = [](std::vector<ParameterSpec> s) {
+    try {
+      validate(s);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(msg({{"afo.k", 5, 10, 1, false, false}}).find("above the upper"), std::string::npos);
+  EXPECT_NE(msg({{"afo.k", 500, 1, 100, false, false}}).find("outside its bounds"), std::string::npos);
+  EXPECT_NE(msg({{"afo.k", 5, 0, 100, false, true}}).find("log scale"), std::string::npos);
+  EXPECT_NE(msg({{"afo.kk", 5, 1, 100, false, false}}).find("did you mean 'afo.k'"), std::string::npos);
+  EXPECT_EQ(msg({{"afo.k", 5, 1, 100, false, true}}), "");
+}
+
+TEST(Report, IntervalFromJacobianMatchesRepeatSpread) {
+  // The delta-method standard error of alpha should be of the order of the spread of alpha over
+  // noise repeats (an independent estimate of the same quantity): within a factor of 3.
+  std::vector<double> alphas;
+  double se_mean = 0.0;
+  for (unsigned seed : {21u, 22u, 23u, 24u, 25u}) {
+    OrthosisFit f = fit_orthosis(50, 0.85, seed);
+    alphas.push_back(f.alpha);
+    se_mean += (f.a_hi - f.a_lo) / (2 * 1.96) / 5.0;
+  }
+  double mean = 0, var = 0;
+  for (double a : alphas) mean += a / alphas.size();
+  for (double a : alphas) var += (a - mean) * (a - mean) / (alphas.size() - 1);
+  const double sd = std::sqrt(var);
+  EXPECT_GT(se_mean, sd / 3.0);
+  EXPECT_LT(se_mean, sd * 3.0);
+}

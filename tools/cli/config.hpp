@@ -1,0 +1,42 @@
+#pragma once
+// Reading gaitid's YAML configs (trial, model, parameters, search, synthetic) into identify/'s
+// structures. Every error names the file and the key, what was expected and what was found.
+#include <yaml-cpp/yaml.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "gaitid/identify/forward_model.hpp"
+#include "gaitid/identify/objective.hpp"
+#include "gaitid/identify/parameters.hpp"
+#include "gaitid/identify/search.hpp"
+#include "gaitid/identify/synthetic.hpp"
+
+namespace gaitid::cli {
+
+struct ConfigError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Config {
+  std::string path, dir;                  ///< the file and its folder (relative paths resolve from there)
+  YAML::Node root;
+  std::vector<std::string> trial_files;   ///< resolved paths
+  std::string stance_side = "r";
+  identify::ModelOptions model;
+  std::vector<identify::ParameterSpec> parameters;
+  identify::SearchOptions search;
+  identify::ObjectiveOptions objective;
+  // synthetic trial generation (gaitid simulate)
+  identify::GaitPatternSpec pattern;
+  std::vector<std::pair<std::string, double>> truth;
+  double noise_deg = 0.3;
+  unsigned synthetic_seed = 1;
+  std::string trial_name = "trial";
+};
+
+/// Load a config, apply `--set key=value` overrides (dotted keys), validate everything.
+Config load_config(const std::string& path, const std::vector<std::string>& overrides);
+
+}  // namespace gaitid::cli

@@ -1,0 +1,12 @@
+#pragma once
+// fit.yaml: the fitted-parameter report as YAML, written atomically, and read back by `gaitid report`.
+#include <string>
+
+#include "gaitid/identify/report.hpp"
+
+namespace gaitid::cli {
+std::string fit_to_yaml(const identify::FitReport& r, const std::string& config_path);
+identify::FitReport fit_from_yaml(const std::string& path);
+/// Write text to path atomically (temporary file in the same folder, then rename).
+void write_atomic(const std::string& path, const std::string& text);
+}  // namespace gaitid::cli

@@ -1,0 +1,182 @@
+// gaitid: the command line. Wires tools/io (files) and identify/ (fits) together.
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "config.hpp"
+#include "fit_yaml.hpp"
+#include "gaitid/identify/report.hpp"
+#include "gaitid/identify/search.hpp"
+#include "gaitid/identify/synthetic.hpp"
+#include "svg.hpp"
+#include "trial_io.hpp"
+
+#ifndef GAITID_VERSION
+#define GAITID_VERSION "0.0.0"
+#endif
+
+namespace fs = std::filesystem;
+using namespace gaitid;
+
+namespace {
+std::atomic<bool> g_cancel{false};
+extern "C" void on_sigint(int) { g_cancel.store(true); }
+
+std::string command_line(int argc, char** argv) {
+  std::string s;
+  for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
+  return s;
+}
+
+void ensure_writable_dir(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw std::runtime_error(dir + ": output folder cannot be created (" + ec.message() + ")");
+  const std::string probe = (fs::path(dir) / ".gaitid_write_test").string();
+  std::FILE* f = std::fopen(probe.c_str(), "w");
+  if (!f) throw std::runtime_error(dir + ": output folder is not writable");
+  std::fclose(f);
+  std::remove(probe.c_str());
+}
+
+identify::ModelOptions truth_options(const cli::Config& c) {
+  identify::ModelOptions o = c.model;
+  for (const auto& [k, v] : c.truth) identify::apply_parameter(o, k, v);
+  return o;
+}
+
+int cmd_simulate(const cli::Config& c, const std::string& out, double noise, bool noise_set, unsigned seed,
+                 bool seed_set, const std::string& cmdline) {
+  identify::GaitPatternSpec sp = c.pattern;
+  const identify::ModelOptions truth = truth_options(c);
+  sp.heel = truth.heel;
+  sp.forefoot = truth.forefoot;
+  identify::Trial pattern = identify::make_gait_pattern(sp);
+  pattern.name = c.trial_name;
+  std::ostringstream prov;
+  prov << "SYNTHETIC (gaitid simulate; gait pattern of gaitid, not measured). truth:";
+  for (const auto& [k, v] : c.truth) prov << " " << k << "=" << v;
+  const double nd = noise_set ? noise : c.noise_deg;
+  const unsigned sd = seed_set ? seed : c.synthetic_seed;
+  prov << "; noise " << nd << " deg; seed " << sd;
+  identify::Trial trial = identify::synthesize_trial(pattern, truth, nd, sd, prov.str());
+  trial.name = c.trial_name;
+  cli::write_trial_csv(out, trial, cmdline);
+  std::cerr << "wrote " << out << " (" << trial.time.size() << " samples, stance " << trial.stance_start << "-"
+            << trial.stance_end << " s)\n";
+  return 0;
+}
+
+void write_plots(const identify::FitReport& r, const std::string& dir) {
+  for (std::size_t i = 0; i < r.trials.size(); ++i) {
+    const auto& t = r.trials[i];
+    const std::string suffix = r.trials.size() > 1 ? "_" + std::to_string(i) : "";
+    std::vector<double> res;
+    for (std::size_t k = 0; k < t.t.size(); ++k) res.push_back(t.simulated_deg[k] - t.measured_deg[k]);
+    cli::write_atomic((fs::path(dir) / ("ankle_angle" + suffix + ".svg")).string(),
+                      cli::svg_plot("Stance ankle angle: " + t.name, "time (s)", "ankle angle (deg, dorsiflexion +)",
+                                    {{"measured", "black", t.t, t.measured_deg}, {"simulated", "#d62728", t.t, t.simulated_deg}}));
+    cli::write_atomic((fs::path(dir) / ("residual" + suffix + ".svg")).string(),
+                      cli::svg_plot("Residual over stance: " + t.name, "time (s)", "simulated - measured (deg)",
+                                    {{"residual", "#1f77b4", t.t, res}}));
+    cli::write_atomic((fs::path(dir) / ("moment_angle" + suffix + ".svg")).string(),
+                      cli::svg_plot("Ankle moment-angle loop: " + t.name, "ankle angle (deg)", "applied moment alpha*M (N m)",
+                                    {{"simulated angle", "#2ca02c", t.simulated_deg, t.moment},
+                                     {"measured angle", "black", t.measured_deg, t.moment}}));
+  }
+}
+
+int cmd_fit(const cli::Config& c, const std::string& out_dir, unsigned seed, bool seed_set, int threads, bool quiet,
+            const std::string& config_path) {
+  if (c.trial_files.empty()) throw std::runtime_error(c.path + ": trial.file: no trial file given");
+  if (c.parameters.empty()) throw std::runtime_error(c.path + ": parameters: nothing to fit");
+  for (const auto& f : c.trial_files)
+    if (!fs::exists(f)) throw std::runtime_error(c.path + ": trial.file: '" + f + "' does not exist");
+  ensure_writable_dir(out_dir);
+  std::vector<std::shared_ptr<const identify::StanceModel>> models;
+  for (const auto& f : c.trial_files) {
+    identify::Trial t = cli::read_trial_csv(f);
+    models.push_back(std::make_shared<identify::StanceModel>(t, c.model));
+  }
+  identify::Objective obj(models, identify::ParameterTransform(c.parameters), c.objective);
+  identify::SearchOptions so = c.search;
+  if (seed_set) so.seed = seed;
+  if (threads > 0) so.threads = threads;
+  std::signal(SIGINT, on_sigint);
+  auto progress = [&](const identify::Progress& p) {
+    if (quiet) return;
+    std::fprintf(stderr, "\r  evaluations %6ld  best RMSE %8.4f deg  %6.1f eval/s  %6.1f s%s   ", p.evaluations, p.best_cost,
+                 p.rate, p.elapsed_s, p.budget_left_s >= 0 ? (" (" + std::to_string(static_cast<int>(p.budget_left_s)) + " s left)").c_str() : "");
+  };
+  identify::SearchResult sr = identify::run_search(obj, so, &g_cancel, progress);
+  if (!quiet) std::fprintf(stderr, "\n");
+  identify::FitReport rep = identify::make_report(obj, sr);
+  cli::write_atomic((fs::path(out_dir) / "fit.yaml").string(), cli::fit_to_yaml(rep, config_path));
+  const std::string text = identify::full_report(rep);
+  cli::write_atomic((fs::path(out_dir) / "report.txt").string(), text);
+  write_plots(rep, out_dir);
+  std::cout << text;
+  return sr.interrupted ? 130 : 0;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"gaitid: parameter identification for planar gait models with an ankle-foot orthosis"};
+  app.set_version_flag("--version", std::string("gaitid ") + GAITID_VERSION);
+  app.require_subcommand(1);
+  std::vector<std::string> overrides;
+  app.add_option("--set", overrides, "override a config value: dotted.key=value (repeatable)");
+
+  std::string cfg, out, fit_file, out_dir = "fit";
+  double noise = 0.0;
+  unsigned seed = 1;
+  int threads = 0;
+  bool quiet = false;
+  auto* sim = app.add_subcommand("simulate", "simulate a config's synthetic trial and write it in gaitid's CSV layout");
+  sim->add_option("CONFIG", cfg, "config file")->required();
+  sim->add_option("--out", out, "trial CSV to write")->required();
+  auto* noise_opt = sim->add_option("--noise-deg", noise, "Gaussian noise on the stance ankle angle (deg)");
+  auto* sim_seed = sim->add_option("--seed", seed, "noise seed");
+  sim->add_option("--set", overrides, "override a config value: dotted.key=value");
+
+  auto* fit = app.add_subcommand("fit", "fit the config's free parameters to its trial(s)");
+  fit->add_option("CONFIG", cfg, "config file")->required();
+  fit->add_option("--out", out_dir, "output folder (fit.yaml, report.txt, SVG plots)");
+  auto* fit_seed = fit->add_option("--seed", seed, "search seed");
+  fit->add_option("--threads", threads, "worker threads (default: all cores)");
+  fit->add_flag("--quiet", quiet, "no progress line on stderr");
+  fit->add_option("--set", overrides, "override a config value: dotted.key=value");
+
+  auto* rep = app.add_subcommand("report", "print the fitted-parameter report of a fit.yaml");
+  rep->add_option("FIT", fit_file, "fit.yaml written by gaitid fit")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (*sim) {
+      cli::Config c = cli::load_config(cfg, overrides);
+      return cmd_simulate(c, out, noise, noise_opt->count() > 0, seed, sim_seed->count() > 0, command_line(argc, argv));
+    }
+    if (*fit) {
+      cli::Config c = cli::load_config(cfg, overrides);
+      return cmd_fit(c, out_dir, seed, fit_seed->count() > 0, threads, quiet, cfg);
+    }
+    if (*rep) {
+      std::cout << identify::full_report(cli::fit_from_yaml(fit_file));
+      return 0;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "gaitid: error: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}
