@@ -40,6 +40,7 @@ struct OdeSystem::Impl {
   std::vector<double> damping;  ///< D of each contact's normal law
   bool singular = false;
   long nrhs = 0;
+  long njac_rhs = 0;  ///< right-hand sides spent on finite-difference Jacobians
 
   Impl(const Model& m, const SimulationInputs& in)
       : model(m), inputs(in), ws(m), nq(m.nq()), nc(static_cast<int>(m.contacts.size())) {
@@ -200,6 +201,7 @@ struct CvodeCallbacks {
       const double yj = yv[j];
       const double h = j < 2 * nf ? 1e-7 * std::max(std::abs(yj), 1e-1) : std::max(1e-7 * std::abs(yj), 1e-11);
       yv[j] = yj + h;
+      ++s->njac_rhs;
       const int r = s->rhs(t, yv, f1);
       yv[j] = yj;
       if (r != 0) return 1;
@@ -326,6 +328,7 @@ SimulationResult simulate(const Model& model, const SimulationInputs& inputs, co
 
   // CVodeReInit resets CVODES' counters: accumulate them before each re-initialisation.
   auto add_stats = [&]() {
+    res.stats.rhs_evals_jacobian = s.njac_rhs;
     long v = 0;
     CVodeGetNumSteps(h.mem, &v); res.stats.steps += v;
     CVodeGetNumRhsEvals(h.mem, &v); res.stats.rhs_evals += v;

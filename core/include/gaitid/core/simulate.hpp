@@ -52,6 +52,9 @@ struct ContactEvent {
 };
 
 struct SimulationStats {
+  /// rhs_evals counts CVODES' own calls; rhs_evals_jacobian the extra calls of gaitid's
+  /// finite-difference Jacobian (one per state component per Jacobian).
+  long rhs_evals_jacobian = 0;
   long steps = 0, rhs_evals = 0, jac_evals = 0, root_evals = 0, lin_setups = 0, err_test_fails = 0,
        nonlin_conv_fails = 0, reinits = 0;
 };
