@@ -125,7 +125,9 @@ FitReport make_report(const Objective& objective, const SearchResult& s) {
       if (std::abs(pr.value - sp.lower) <= 1e-3 * span) pr.at_bound = "lower";
       if (std::abs(pr.value - sp.upper) <= 1e-3 * span) pr.at_bound = "upper";
       const double var = cov_u(k, k);
-      pr.identifiable = ident[static_cast<std::size_t>(k)] && std::isfinite(var) && var > 0.0;
+      // Also not identifiable in practice: a 95 % interval wider than the whole search box.
+      pr.identifiable = ident[static_cast<std::size_t>(k)] && std::isfinite(var) && var > 0.0 &&
+                        1.96 * std::sqrt(var) < 0.5;
       if (pr.identifiable) {
         const double se_u = std::sqrt(var);
         pr.stderr_ = std::abs(tf.dvalue_du(k, u)) * se_u;
@@ -264,7 +266,7 @@ std::string full_report(const FitReport& r) {
   }
   o << "\nStrongly correlated pairs (|r| > 0.9): " << (r.correlated_pairs.empty() ? "none" : "") << "\n";
   for (const auto& c : r.correlated_pairs) o << "  " << c << "\n";
-  o << "Not identifiable from these data (tiny singular values of the scaled Jacobian): "
+  o << "Not identifiable from these data (null direction of the scaled Jacobian, or a 95 % interval wider than the bounds): "
     << (r.unidentifiable.empty() ? "none" : "") << "\n";
   for (const auto& u : r.unidentifiable) o << "  " << u << "\n";
   o << "Singular values:";

@@ -51,7 +51,7 @@ struct FitReport {
   std::vector<std::pair<std::string, std::string>> settings;  ///< "name", "given | used"
   std::vector<std::pair<std::string, double>> strong_correlations_values;
   std::vector<std::string> correlated_pairs;    ///< "a ~ b: r = 0.97"
-  std::vector<std::string> unidentifiable;
+  std::vector<std::string> unidentifiable;  ///< null directions of the Jacobian, or 95 % interval wider than the box
   std::vector<double> singular_values;          ///< of the scaled (unit-box) Jacobian
   int n_residuals = 0, n_free = 0;
   double s2 = 0;                                ///< residual variance (deg^2)
