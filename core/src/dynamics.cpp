@@ -130,11 +130,7 @@ bool forward_dynamics(const Model& model, Workspace& ws, const Eigen::Ref<const 
 
 void add_spring_forces(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
                        const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> tau) {
-  for (const auto& s : model.springs) {
-    const double dq = q(s.coordinate) - s.theta0;
-    const double k = (dq < 0.0 && s.k_neg >= 0.0) ? s.k_neg : s.k;
-    tau(s.coordinate) += -k * dq - s.c * qd(s.coordinate);
-  }
+  for (const auto& s : model.springs) tau(s.coordinate) += spring_torque(s, q(s.coordinate), qd(s.coordinate));
 }
 
 double spring_energy(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q) {

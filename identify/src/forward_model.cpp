@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "gaitid/core/dynamics.hpp"
+
 namespace gaitid::identify {
 
 using core::gait::kNumCoords;
@@ -78,6 +80,11 @@ StanceModel::StanceModel(const Trial& trial, ModelOptions base) : trial_(trial),
     measured_ankle_.push_back(ankle_spline.value(t));
     measured_moment_.push_back(moment_fn_->value(t));
   }
+  auto grf = trial_.grf_y.find(side);
+  if (grf != trial_.grf_y.end()) {
+    core::CubicSpline grf_spline(trial_.time, grf->second);
+    for (double t : t_out_) measured_grf_.push_back(grf_spline.value(t));
+  }
 }
 
 core::Model StanceModel::build_model(const ModelOptions& o) const {
@@ -110,10 +117,14 @@ core::Model StanceModel::build_model(const ModelOptions& o) const {
   return m;
 }
 
-StanceSimulation StanceModel::simulate(const std::vector<std::string>& names, const std::vector<double>& values) const {
+ModelOptions StanceModel::options_with(const std::vector<std::string>& names, const std::vector<double>& values) const {
   ModelOptions o = base_;
   for (std::size_t i = 0; i < names.size(); ++i) apply_parameter(o, names[i], values[i]);
-  return simulate(o);
+  return o;
+}
+
+StanceSimulation StanceModel::simulate(const std::vector<std::string>& names, const std::vector<double>& values) const {
+  return simulate(options_with(names, values));
 }
 
 StanceSimulation StanceModel::simulate(const ModelOptions& o) const {
@@ -175,13 +186,10 @@ StanceSimulation StanceModel::simulate(const ModelOptions& o) const {
     if (o.midfoot) fy += r.contact_fn(row, r.contact_fn.cols() - 1);
     out.grf_y.push_back(fy);
     out.applied_moment.push_back(o.alpha * moment->value(r.t[k]));
-    double afo = 0.0;
-    if (o.afo) {
-      const double dq = r.q(row, ankle_index_) - o.afo_theta0;
-      const double k_use = (dq < 0.0 && o.afo_k_pf >= 0.0) ? o.afo_k_pf : o.afo_k;
-      afo = -k_use * dq - o.afo_c * r.qd(row, ankle_index_);
-    }
-    out.afo_moment.push_back(afo);
+    // build_model appends the AFO spring last.
+    out.afo_moment.push_back(o.afo ? core::spring_torque(model.springs.back(), r.q(row, ankle_index_),
+                                                         r.qd(row, ankle_index_))
+                                   : 0.0);
     if (fy >= 20.0) last_loaded = r.t[k];
     if (out.toe_off < 0.0 && r.t[k] > half && last_loaded > 0.0 && fy < 20.0) out.toe_off = r.t[k];
   }

@@ -6,12 +6,8 @@ namespace gaitid::identify {
 
 Objective::Objective(std::vector<std::shared_ptr<const StanceModel>> models, ParameterTransform transform,
                      ObjectiveOptions options)
-    : models_(std::move(models)), transform_(std::move(transform)), options_(options) {}
-
-std::vector<std::string> Objective::names() const {
-  std::vector<std::string> n;
-  for (const auto& s : transform_.specs()) n.push_back(s.name);
-  return n;
+    : models_(std::move(models)), transform_(std::move(transform)), options_(options) {
+  for (const auto& s : transform_.specs()) names_.push_back(s.name);
 }
 
 Evaluation Objective::evaluate_unit(const std::vector<double>& u) const { return evaluate_values(transform_.to_values(u)); }
@@ -19,7 +15,7 @@ Evaluation Objective::evaluate_unit(const std::vector<double>& u) const { return
 Evaluation Objective::evaluate_values(const std::vector<double>& values) const {
   ++evals_;
   Evaluation ev;
-  const std::vector<std::string> nm = names();
+  const std::vector<std::string>& nm = names_;
   for (const auto& model : models_) {
     StanceSimulation sim = model->simulate(nm, values);
     const auto& meas = model->measured_ankle();
@@ -34,15 +30,10 @@ Evaluation Objective::evaluate_values(const std::vector<double>& values) const {
       }
       ev.residuals.push_back(r);
     }
-    if (options_.grf_weight > 0.0) {
-      auto it = model->trial().grf_y.find(model->trial().stance_side);
-      if (it != model->trial().grf_y.end()) {
-        core::CubicSpline grf(model->trial().time, it->second);
-        for (std::size_t k = 0; k < n; ++k) {
-          const double m = grf.value(model->output_times()[k]);
-          const double s = k < sim.grf_y.size() ? sim.grf_y[k] : 0.0;
-          ev.residuals.push_back(options_.grf_weight * (s - m));
-        }
+    if (options_.grf_weight > 0.0 && !model->measured_grf().empty()) {
+      for (std::size_t k = 0; k < n; ++k) {
+        const double s = k < sim.grf_y.size() ? sim.grf_y[k] : 0.0;
+        ev.residuals.push_back(options_.grf_weight * (s - model->measured_grf()[k]));
       }
     }
   }

@@ -74,14 +74,15 @@ ParameterTransform::ParameterTransform(std::vector<ParameterSpec> specs) : specs
 std::vector<double> ParameterTransform::to_values(const std::vector<double>& u) const {
   std::vector<double> v(specs_.size());
   for (std::size_t i = 0; i < specs_.size(); ++i) v[i] = specs_[i].initial;
-  for (std::size_t k = 0; k < free_.size(); ++k) {
-    const ParameterSpec& s = specs_[static_cast<std::size_t>(free_[k])];
-    const double uk = std::clamp(u[k], 0.0, 1.0);
-    v[static_cast<std::size_t>(free_[k])] =
-        s.log_scale ? std::exp(std::log(s.lower) + uk * (std::log(s.upper) - std::log(s.lower)))
-                    : s.lower + uk * (s.upper - s.lower);
-  }
+  for (std::size_t k = 0; k < free_.size(); ++k)
+    v[static_cast<std::size_t>(free_[k])] = value_at(static_cast<int>(k), std::clamp(u[k], 0.0, 1.0));
   return v;
+}
+
+double ParameterTransform::value_at(int k, double u) const {
+  const ParameterSpec& s = specs_[static_cast<std::size_t>(free_[static_cast<std::size_t>(k)])];
+  return s.log_scale ? std::exp(std::log(s.lower) + u * (std::log(s.upper) - std::log(s.lower)))
+                     : s.lower + u * (s.upper - s.lower);
 }
 
 std::vector<double> ParameterTransform::to_unit(const std::vector<double>& values) const {

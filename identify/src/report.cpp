@@ -131,12 +131,8 @@ FitReport make_report(const Objective& objective, const SearchResult& s) {
       if (pr.identifiable) {
         const double se_u = std::sqrt(var);
         pr.stderr_ = std::abs(tf.dvalue_du(k, u)) * se_u;
-        auto val = [&](double uu) {
-          return sp.log_scale ? std::exp(std::log(sp.lower) + uu * (std::log(sp.upper) - std::log(sp.lower)))
-                              : sp.lower + uu * (sp.upper - sp.lower);
-        };
-        pr.ci_lo = val(u - 1.96 * se_u);
-        pr.ci_hi = val(u + 1.96 * se_u);
+        pr.ci_lo = tf.value_at(k, u - 1.96 * se_u);
+        pr.ci_hi = tf.value_at(k, u + 1.96 * se_u);
       } else {
         pr.ci_lo = -std::numeric_limits<double>::infinity();
         pr.ci_hi = std::numeric_limits<double>::infinity();
@@ -162,8 +158,7 @@ FitReport make_report(const Objective& objective, const SearchResult& s) {
     }
 
   // Per-trial curves, sub-phases, toe off and energies at the best point.
-  std::vector<std::string> names;
-  for (const auto& sp : specs) names.push_back(sp.name);
+  const std::vector<std::string>& names = objective.names();
   for (const auto& model : objective.models()) {
     const Trial& trial = model->trial();
     TrialFit tfit;
@@ -214,7 +209,7 @@ FitReport make_report(const Objective& objective, const SearchResult& s) {
     tfit.toe_off_simulated = sim.toe_off;
     trapezoid_work(tfit.t, tfit.moment, tfit.ankle_velocity, tfit.muscle_work_pos, tfit.muscle_work_neg);
     std::vector<double> unscaled;
-    const double alpha = get_parameter([&] { ModelOptions mo = model->base(); for (std::size_t i = 0; i < names.size(); ++i) apply_parameter(mo, names[i], s.values_best[i]); return mo; }(), "alpha");
+    const double alpha = model->options_with(names, s.values_best).alpha;
     for (double m : tfit.moment) unscaled.push_back(alpha != 0.0 ? m / alpha : 0.0);
     trapezoid_work(tfit.t, unscaled, tfit.ankle_velocity, tfit.muscle_work_unscaled_pos, tfit.muscle_work_unscaled_neg);
     double ret = 0, sto = 0;

@@ -42,6 +42,9 @@ struct Shared {
   const std::atomic<bool>* cancel;
   const std::function<void(const Progress&)>& progress;
   Clock::time_point start;
+  Shared(const Objective& o, const SearchOptions& so, const std::atomic<bool>* c,
+         const std::function<void(const Progress&)>& p)
+      : objective(o), opt(so), cancel(c), progress(p), start(Clock::now()), last_report(start) {}
   std::atomic<long> evals{0};
   std::mutex mutex;
   double best = std::numeric_limits<double>::infinity();
@@ -124,8 +127,7 @@ SearchResult run_search(const Objective& objective, const SearchOptions& opt, co
   out.options_used = opt;
   const int d = objective.transform().n_free();
   const long evals0 = objective.evaluations(), fails0 = objective.failures();
-  Shared sh{objective, opt, cancel, progress, Clock::now()};
-  sh.last_report = sh.start;
+  Shared sh(objective, opt, cancel, progress);
   const std::vector<double> u_init = objective.transform().initial_unit();
   out.cost_initial = objective.evaluate_unit(u_init).cost;
   sh.note(out.cost_initial);

@@ -152,12 +152,12 @@ TEST(DrivenSplit, FreeAccelerationsSatisfyTheFullEquations) {
     ASSERT_TRUE(forward_dynamics(m, ws, tau, driven, qdd_d));
     const Eigen::VectorXd qdd = ws.qdd;
     for (int i = 0; i < 12; ++i)
-      if (driven[static_cast<std::size_t>(i)]) EXPECT_EQ(qdd(i), qdd_d(i));
+      if (driven[static_cast<std::size_t>(i)]) { EXPECT_EQ(qdd(i), qdd_d(i)); }
     // Independent check: full M and bias h from the mass matrix and a zero-acceleration RNEA.
     const Eigen::MatrixXd M = mass_matrix(m, ws);
     const Eigen::VectorXd h = inverse_dynamics(m, ws, Eigen::VectorXd::Zero(12));
     const Eigen::VectorXd residual = M * qdd + h - tau;
     for (int i = 0; i < 12; ++i)
-      if (!driven[static_cast<std::size_t>(i)]) EXPECT_NEAR(residual(i), 0.0, 1e-8);
+      if (!driven[static_cast<std::size_t>(i)]) { EXPECT_NEAR(residual(i), 0.0, 1e-8); }
   }
 }

@@ -32,6 +32,13 @@ void clear_external_forces(Workspace& ws);
 bool forward_dynamics(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& tau,
                       const std::vector<bool>& driven, const Eigen::Ref<const Eigen::VectorXd>& qdd_driven);
 
+/// Torque of one joint spring-damper at coordinate value q and rate qd (bilinear when k_neg >= 0).
+inline double spring_torque(const JointSpring& s, double q, double qd) {
+  const double dq = q - s.theta0;
+  const double k = (dq < 0.0 && s.k_neg >= 0.0) ? s.k_neg : s.k;
+  return -k * dq - s.c * qd;
+}
+
 /// Generalized forces of the model's joint springs at (q, qd), added into tau.
 void add_spring_forces(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
                        const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> tau);

@@ -62,10 +62,14 @@ class StanceModel {
   /// Simulate with the named parameters set on a copy of the base options.
   StanceSimulation simulate(const std::vector<std::string>& names, const std::vector<double>& values) const;
   StanceSimulation simulate(const ModelOptions& options) const;
+  /// The base options with the named parameters set.
+  ModelOptions options_with(const std::vector<std::string>& names, const std::vector<double>& values) const;
   const std::vector<double>& output_times() const { return t_out_; }
   /// Measured stance ankle angle at the output times (rad).
   const std::vector<double>& measured_ankle() const { return measured_ankle_; }
   const std::vector<double>& measured_moment() const { return measured_moment_; }
+  /// Measured vertical force on the stance foot at the output times (N); empty when not measured.
+  const std::vector<double>& measured_grf() const { return measured_grf_; }
   const ModelOptions& base() const { return base_; }
   const Trial& trial() const { return trial_; }
   /// Build the core model for a set of options (public for replay and diagnosis).
@@ -73,7 +77,7 @@ class StanceModel {
  private:
   Trial trial_;
   ModelOptions base_;
-  std::vector<double> t_out_, measured_ankle_, measured_moment_;
+  std::vector<double> t_out_, measured_ankle_, measured_moment_, measured_grf_;
   std::vector<std::shared_ptr<const core::TimeFunction>> coordinate_fn_;  // per model coordinate (may be null)
   std::shared_ptr<const core::TimeFunction> moment_fn_, belt_fn_;
   int ankle_index_ = -1, mtp_index_ = -1;

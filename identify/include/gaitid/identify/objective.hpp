@@ -32,13 +32,14 @@ class Objective {
   Evaluation evaluate_values(const std::vector<double>& values) const;
   const ParameterTransform& transform() const { return transform_; }
   const std::vector<std::shared_ptr<const StanceModel>>& models() const { return models_; }
-  std::vector<std::string> names() const;
+  const std::vector<std::string>& names() const { return names_; }
   long evaluations() const { return evals_.load(); }
   long failures() const { return failures_.load(); }
  private:
   std::vector<std::shared_ptr<const StanceModel>> models_;
   ParameterTransform transform_;
   ObjectiveOptions options_;
+  std::vector<std::string> names_;  ///< all parameter names, in spec order
   mutable std::atomic<long> evals_{0}, failures_{0};
 };
 

@@ -33,6 +33,8 @@ class ParameterTransform {
   std::vector<double> to_values(const std::vector<double>& u) const;
   std::vector<double> to_unit(const std::vector<double>& values) const;
   std::vector<double> initial_unit() const;
+  /// Value of free parameter k at unit coordinate u (not clamped: intervals may reach past a bound).
+  double value_at(int k, double u) const;
   /// d value / d u of free parameter k at u_k (for the delta method).
   double dvalue_du(int k, double u) const;
  private:
