@@ -1,4 +1,4 @@
-// libFuzzer target: feeds arbitrary bytes to the C3D reader and the text readers. Any exception
+// libFuzzer target: feeds arbitrary bytes to the C3D and MAT5 readers and the text readers. Any exception
 // other than gaitid::io::ReadError, any crash, leak or sanitizer report is a bug.
 // Build: cmake -DGAITID_BUILD_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++ (gaitid_io should be built with
 // -fsanitize=fuzzer-no-link,address,undefined for coverage feedback inside the library).
@@ -8,6 +8,7 @@
 
 #include "gaitid/io/c3d.hpp"
 #include "gaitid/io/gaitid_csv.hpp"
+#include "gaitid/io/mat5.hpp"
 #include "gaitid/io/moore2015.hpp"
 #include "gaitid/io/opensim.hpp"
 #include "gaitid/io/table.hpp"
@@ -21,7 +22,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::size_t n = size - 1;
   const std::string text(reinterpret_cast<const char*>(body), n);
   try {
-    switch (selector % 6) {
+    switch (selector % 7) {
       case 0:
       case 1: {
         C3DFile f = parse_c3d(body, n, "fuzz.c3d");
@@ -52,6 +53,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         Trial tr = parse_gaitid_csv(text, "fuzz_trial.csv");
         Trial back = parse_gaitid_csv(format_gaitid_csv(tr), "roundtrip.csv");
         if (back.table.cols() != tr.table.cols() || back.table.rows() != tr.table.rows()) __builtin_trap();
+        break;
+      }
+      case 6: {
+        Mat5Options opt;
+        opt.max_inflated_bytes = std::size_t(1) << 24;  // keep zlib bombs within the fuzzer's memory
+        Mat5File f = parse_mat5(body, n, "fuzz.mat", opt);
+        for (const auto& a : f.arrays)
+          if (a.real.size() != (a.dims.empty() ? 0 : a.rows() * a.cols())) __builtin_trap();
         break;
       }
     }
