@@ -96,17 +96,17 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
   }
   const YAML::Node& R = c.root;
   check_keys(c, R, "", {"trial", "model", "parameters", "search", "objective", "synthetic"});
-  auto resolve = [&](const std::string& f) { return fs::path(f).is_absolute() ? f : (fs::path(c.dir) / f).lexically_normal().string(); };
+  c.trial_spec.config_path = c.path;
+  c.trial_spec.config_dir = c.dir;
   if (R["trial"]) {
-    const YAML::Node& T = R["trial"];
-    check_keys(c, T, "trial", {"file", "files", "stance_side", "name"});
-    if (T["file"]) c.trial_files.push_back(resolve(str(c, T["file"], "trial.file")));
-    if (T["files"])
-      for (std::size_t i = 0; i < T["files"].size(); ++i) c.trial_files.push_back(resolve(str(c, T["files"][i], "trial.files")));
-    if (T["stance_side"]) c.stance_side = str(c, T["stance_side"], "trial.stance_side");
-    if (T["name"]) c.trial_name = str(c, T["name"], "trial.name");
-    if (c.stance_side != "r" && c.stance_side != "l")
-      throw ConfigError(where(c, "trial.stance_side") + ": expected r or l, found '" + c.stance_side + "'");
+    try {
+      c.trial_spec = parse_trial_spec(R["trial"], c.path, c.dir);
+    } catch (const std::runtime_error& e) {
+      throw ConfigError(e.what());
+    }
+    c.trial_files = c.trial_spec.csv_files;
+    c.stance_side = c.trial_spec.stance_side;
+    c.trial_name = c.trial_spec.name;
   }
   identify::ModelOptions& m = c.model;
   if (R["model"]) {

@@ -12,6 +12,7 @@
 #include "gaitid/identify/parameters.hpp"
 #include "gaitid/identify/search.hpp"
 #include "gaitid/identify/synthetic.hpp"
+#include "lab_trial.hpp"
 
 namespace gaitid::cli {
 
@@ -22,7 +23,8 @@ struct ConfigError : std::runtime_error {
 struct Config {
   std::string path, dir;                  ///< the file and its folder (relative paths resolve from there)
   YAML::Node root;
-  std::vector<std::string> trial_files;   ///< resolved paths
+  std::vector<std::string> trial_files;   ///< resolved paths (gaitid_csv trials)
+  TrialSpec trial_spec;                   ///< the trial section, parsed (any format); load_trials(trial_spec) reads it
   std::string stance_side = "r";
   identify::ModelOptions model;
   std::vector<identify::ParameterSpec> parameters;

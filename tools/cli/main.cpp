@@ -8,6 +8,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "cmd_inspect.hpp"
 #include "config.hpp"
 #include "fit_yaml.hpp"
 #include "gaitid/identify/report.hpp"
@@ -94,16 +95,11 @@ void write_plots(const identify::FitReport& r, const std::string& dir) {
 
 int cmd_fit(const cli::Config& c, const std::string& out_dir, unsigned seed, bool seed_set, int threads, bool quiet,
             const std::string& config_path) {
-  if (c.trial_files.empty()) throw std::runtime_error(c.path + ": trial.file: no trial file given");
   if (c.parameters.empty()) throw std::runtime_error(c.path + ": parameters: nothing to fit");
-  for (const auto& f : c.trial_files)
-    if (!fs::exists(f)) throw std::runtime_error(c.path + ": trial.file: '" + f + "' does not exist");
+  const std::vector<identify::Trial> trials = cli::load_trials(c.trial_spec);  // any trial format (lab_trial.hpp)
   ensure_writable_dir(out_dir);
   std::vector<std::shared_ptr<const identify::StanceModel>> models;
-  for (const auto& f : c.trial_files) {
-    identify::Trial t = cli::read_trial_csv(f);
-    models.push_back(std::make_shared<identify::StanceModel>(t, c.model));
-  }
+  for (const auto& t : trials) models.push_back(std::make_shared<identify::StanceModel>(t, c.model));
   identify::Objective obj(models, identify::ParameterTransform(c.parameters), c.objective);
   identify::SearchOptions so = c.search;
   if (seed_set) so.seed = seed;
@@ -156,6 +152,12 @@ int main(int argc, char** argv) {
   auto* rep = app.add_subcommand("report", "print the fitted-parameter report of a fit.yaml");
   rep->add_option("FIT", fit_file, "fit.yaml written by gaitid fit")->required();
 
+  std::string inspect_target, inspect_out;
+  auto* insp = app.add_subcommand("inspect", "summarise a trial config or a lab file (stance windows, geometry, replay)");
+  insp->add_option("CONFIG|FILE", inspect_target, "config (.yaml) or lab file (.c3d, .trc, .mot, .sto, Moore .csv)")->required();
+  insp->add_option("--out", inspect_out, "also write the summary as YAML");
+  insp->add_option("--set", overrides, "override a config value: dotted.key=value");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -170,6 +172,7 @@ int main(int argc, char** argv) {
       cli::Config c = cli::load_config(cfg, overrides);
       return cmd_fit(c, out_dir, seed, fit_seed->count() > 0, threads, quiet, cfg);
     }
+    if (*insp) return cli::cmd_inspect(inspect_target, inspect_out, overrides);
     if (*rep) {
       std::cout << identify::full_report(cli::fit_from_yaml(fit_file));
       return 0;

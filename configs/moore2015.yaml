@@ -1,0 +1,59 @@
+# Barefoot fit to REAL data: right stances of Moore, Hnat & van den Bogert (2015), subject 15,
+# unperturbed treadmill walking (~0.8 m/s), read in place from $GAITID_DATA_DIR. Fit on strides
+# 2-4; validate on others with --set trial.strides=[5,6,7].
+#   gaitid inspect configs/moore2015.yaml
+#   gaitid fit configs/moore2015.yaml --out fit_moore
+trial:
+  format: moore2015
+  name: moore2015_s15
+  files:
+    data: ${data}/moore2015_s15/UnpertPre_data.csv
+    events: ${data}/moore2015_s15/UnpertPre_event.csv
+  subject: {mass: 79.4, height: 1.832}     # SubjectInfo.csv; no markers: lengths from the height
+  stance_side: r
+  strides: [2, 3, 4]     # indices of the complete right stance windows of the event file (0 = first)
+  pad_s: 0.3
+  belt_speed: {column: RightBeltSpeed, sign: -1}   # the file's speed is positive; the model's belt runs along -x
+  pelvis_reference: com  # no pelvis data: the hip follows the measured whole-body centre of mass
+  columns:
+    pelvis_tx:  {column: COM_x, unit: m}
+    pelvis_ty:  {column: COM_y, unit: m}
+    pelvis_rot: {constant: 0}
+    lumbar:     {constant: 0}
+    hip_r:      {column: RightHipFlexionAngle, sign: 1, offset_deg: 0, unit: rad}
+    knee_r:     {column: RightKneeFlexionAngle, sign: -1, offset_deg: 0, unit: rad}      # Moore: flexion +
+    ankle_r:    {column: RightAnklePlantarFlexionAngle, sign: -1, offset_deg: -90, unit: rad}  # plantarflexion +, foot at -90 deg
+    mtp_r:      {constant: 0}
+    hip_l:      {column: LeftHipFlexionAngle, sign: 1, offset_deg: 0, unit: rad}
+    knee_l:     {column: LeftKneeFlexionAngle, sign: -1, offset_deg: 0, unit: rad}
+    ankle_l:    {column: LeftAnklePlantarFlexionAngle, sign: -1, offset_deg: -90, unit: rad}
+    mtp_l:      {constant: 0}
+  # Moore's moments are + plantarflexing; the trial's ankle moment is + dorsiflexing.
+  moments: {r: {column: RightAnklePlantarFlexionMoment, sign: -1}, l: {column: LeftAnklePlantarFlexionMoment, sign: -1}}
+  grf: {r: {column: RightGRF_y}, l: {column: LeftGRF_y}}
+  foot: {from: anthropometric}
+model:
+  free: [ankle_*, mtp_r, mtp_l]
+  law: source
+  contact:
+    heel:     {cN: 6.5e5, e: 0.4, cT: 1.0e6, eT: 0.01, mu_st: 0.5, mu_sl: 0.4}
+    forefoot: {cN: 1.0e7, e: 0.2, cT: 2.0e6, eT: 0.1, mu_st: 0.9, mu_sl: 0.8}
+  metatarsal: {k: 300}
+  alpha: 1.0
+  output_dt: 0.01
+  integrator: {rtol: 1.0e-5, atol: 1.0e-4}
+parameters:
+  contact.heel.cN:     {initial: 1.0e6, lower: 1.0e5, upper: 1.0e8, log: true}
+  contact.forefoot.cN: {initial: 1.0e7, lower: 3.0e5, upper: 1.0e9, log: true}
+  contact.heel.e:      {initial: 0.4, lower: 0.1, upper: 0.9}
+  contact.forefoot.e:  {initial: 0.3, lower: 0.1, upper: 0.9}
+  metatarsal.k:        {initial: 300, lower: 10, upper: 3000, log: true}
+  ground_offset:       {initial: 0.0, lower: -0.03, upper: 0.03}
+search:
+  global: lhs
+  local: bobyqa
+  starts: 8
+  max_evals: 600
+  local_max_evals: 120
+  seed: 1
+  threads: 0

@@ -1,0 +1,11 @@
+#pragma once
+// `gaitid inspect CONFIG|FILE [--out FILE.yaml]`: what a trial holds and whether its kinematics
+// are consistent (replay), or what a bare lab file holds.
+#include <string>
+#include <vector>
+
+namespace gaitid::cli {
+/// Prints the summary on stdout; writes YAML atomically when out is not empty. Returns the exit code;
+/// throws std::runtime_error naming the file on bad input.
+int cmd_inspect(const std::string& target, const std::string& out, const std::vector<std::string>& overrides);
+}  // namespace gaitid::cli

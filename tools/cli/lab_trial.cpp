@@ -1,0 +1,785 @@
+#include "lab_trial.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "gaitid/core/kinematics.hpp"
+#include "gaitid/core/workspace.hpp"
+#include "gaitid/identify/parameters.hpp"
+#include "gaitid/io/data_dir.hpp"
+#include "gaitid/io/moore2015.hpp"
+#include "gaitid/io/opensim.hpp"
+#include "gaitid/io/table.hpp"
+#include "osim_geometry.hpp"
+#include "trial_io.hpp"
+
+namespace gaitid::cli {
+
+namespace fs = std::filesystem;
+using core::gait::kCoordinateNames;
+
+namespace {
+constexpr double kDeg = M_PI / 180.0;
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string fmt(double v, int prec = 4) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*g", prec, v);
+  return b;
+}
+std::string fixed3(double v) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.3f", v);
+  return b;
+}
+
+// ---- YAML helpers: every message names the config file and the dotted key --------------------
+struct Ctx {
+  std::string path;
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw std::runtime_error(path + ": " + key + ": " + what);
+  }
+  void keys(const YAML::Node& n, const std::string& key, const std::vector<std::string>& allowed) const {
+    if (!n.IsMap()) fail(key, "expected a mapping");
+    for (const auto& kv : n) {
+      const std::string k = kv.first.as<std::string>();
+      if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
+        throw std::runtime_error(path + ": " + key + "." + k + ": unknown key (did you mean '" + key + "." +
+                                 identify::closest_name(k, allowed) + "'?)");
+    }
+  }
+  double num(const YAML::Node& n, const std::string& key) const {
+    try {
+      return n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(key, "expected a number, found '" + (n.IsScalar() ? n.Scalar() : std::string("a structure")) + "'");
+    }
+  }
+  std::string str(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) fail(key, "expected a string");
+    return n.Scalar();
+  }
+  std::array<double, 2> pair(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsSequence() || n.size() != 2) fail(key, "expected [a, b]");
+    return {num(n[0], key + "[0]"), num(n[1], key + "[1]")};
+  }
+};
+
+enum class Kind { Angle, Length, Force, Moment, Speed };
+
+Kind coordinate_kind(const std::string& c) { return c == "pelvis_tx" || c == "pelvis_ty" ? Kind::Length : Kind::Angle; }
+
+ColumnMap parse_column(const Ctx& cx, const YAML::Node& n, const std::string& key, Kind kind) {
+  ColumnMap m;
+  if (n.IsScalar()) {
+    m.column = n.Scalar();
+    return m;
+  }
+  cx.keys(n, key, {"column", "sign", "offset_deg", "offset", "unit", "constant"});
+  if (n["column"]) m.column = cx.str(n["column"], key + ".column");
+  if (n["sign"]) m.sign = cx.num(n["sign"], key + ".sign");
+  if (m.sign != 1.0 && m.sign != -1.0) cx.fail(key + ".sign", "expected 1 or -1, found " + fmt(m.sign));
+  if (n["unit"]) m.unit = cx.str(n["unit"], key + ".unit");
+  const std::set<std::string> units = kind == Kind::Angle ? std::set<std::string>{"deg", "rad"}
+                                      : kind == Kind::Length ? std::set<std::string>{"m", "mm"}
+                                      : kind == Kind::Force  ? std::set<std::string>{"N"}
+                                      : kind == Kind::Moment ? std::set<std::string>{"N.m", "N*m", "Nm"}
+                                                             : std::set<std::string>{"m/s"};
+  if (!m.unit.empty() && !units.count(m.unit)) {
+    std::string all;
+    for (const auto& u : units) all += (all.empty() ? "" : ", ") + u;
+    cx.fail(key + ".unit", "expected " + all + ", found '" + m.unit + "'");
+  }
+  if (n["offset_deg"]) {
+    if (kind != Kind::Angle) cx.fail(key + ".offset_deg", "only angles take offset_deg; use offset (SI)");
+    m.offset = cx.num(n["offset_deg"], key + ".offset_deg") * kDeg;
+  }
+  if (n["offset"]) m.offset = cx.num(n["offset"], key + ".offset");
+  if (n["constant"]) {
+    m.constant = true;
+    m.value = cx.num(n["constant"], key + ".constant") * (kind == Kind::Angle && m.unit != "rad" ? kDeg : 1.0);
+    if (n["column"]) cx.fail(key, "give either column or constant, not both");
+  } else if (m.column.empty()) {
+    cx.fail(key, "expected column: NAME or constant: VALUE");
+  }
+  return m;
+}
+
+ColumnMap col(const std::string& c, double sign = 1.0, double offset = 0.0) {
+  ColumnMap m;
+  m.column = c;
+  m.sign = sign;
+  m.offset = offset;
+  return m;
+}
+ColumnMap constant(double v) {
+  ColumnMap m;
+  m.constant = true;
+  m.value = v;
+  return m;
+}
+
+void defaults_for(TrialSpec& s) {
+  auto& C = s.columns;
+  if (s.format == "opensim") {
+    // OpenSim gait10dof18musc: every coordinate is a rotation about +z or a translation of the
+    // pelvis origin; ankle + = dorsiflexion, knee - = flexion, as the model's.
+    C = {{"pelvis_tx", col("pelvis_tx")},  {"pelvis_ty", col("pelvis_ty")},      {"pelvis_rot", col("pelvis_tilt")},
+         {"lumbar", col("lumbar_extension")}, {"hip_r", col("hip_flexion_r")},  {"knee_r", col("knee_angle_r")},
+         {"ankle_r", col("ankle_angle_r")}, {"mtp_r", constant(0)},              {"hip_l", col("hip_flexion_l")},
+         {"knee_l", col("knee_angle_l")},  {"ankle_l", col("ankle_angle_l")},    {"mtp_l", constant(0)}};
+    s.moments = {{"r", col("ankle_angle_r_moment")}, {"l", col("ankle_angle_l_moment")}};
+    s.grf = {{"r", col("ground_force_vy")}, {"l", col("1_ground_force_vy")}};
+    s.markers = {{"heel_r", "R.Heel"}, {"toe_r", "R.Toe.Tip"}, {"heel_l", "L.Heel"}, {"toe_l", "L.Toe.Tip"}};
+    s.pelvis_reference = "origin";
+  } else if (s.format == "moore2015") {
+    // Moore et al. 2015: hip and knee flexion +, ankle plantarflexion + with the foot segment's
+    // -90 deg offset: model ankle = -(value) - 90 deg. No pelvis, trunk or toe angles: held at 0.
+    // The pelvis follows the measured whole-body centre of mass.
+    C = {{"pelvis_tx", col("COM_x")}, {"pelvis_ty", col("COM_y")}, {"pelvis_rot", constant(0)}, {"lumbar", constant(0)},
+         {"hip_r", col("RightHipFlexionAngle")}, {"knee_r", col("RightKneeFlexionAngle", -1)},
+         {"ankle_r", col("RightAnklePlantarFlexionAngle", -1, -90 * kDeg)}, {"mtp_r", constant(0)},
+         {"hip_l", col("LeftHipFlexionAngle")}, {"knee_l", col("LeftKneeFlexionAngle", -1)},
+         {"ankle_l", col("LeftAnklePlantarFlexionAngle", -1, -90 * kDeg)}, {"mtp_l", constant(0)}};
+    // + = plantarflexing moment on the foot in the file; the trial's convention is + dorsiflexing.
+    s.moments = {{"r", col("RightAnklePlantarFlexionMoment", -1)}, {"l", col("LeftAnklePlantarFlexionMoment", -1)}};
+    s.grf = {{"r", col("RightGRF_y")}, {"l", col("LeftGRF_y")}};
+    s.pelvis_reference = "com";
+    s.belt_mode = "column";
+  }
+}
+
+// ---- reading series ------------------------------------------------------------------------
+struct Source {
+  const io::Table* table = nullptr;
+  bool angles_in_degrees = false;   // OpenSim's inDegrees
+  bool unit_known = false;          // the file declares units per column
+};
+
+double median(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return kNaN;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+/// The mapped series in SI on the table's own time base, short NaN gaps filled (listed in gaps).
+std::vector<double> read_series(const Ctx& cx, const Source& src, const ColumnMap& m, const std::string& key, Kind kind,
+                                double max_gap_s, std::vector<std::string>* gaps) {
+  const io::Table& t = *src.table;
+  if (m.constant) return std::vector<double>(t.rows(), m.value);
+  int ci = t.find(m.column);
+  if (ci < 0) {
+    std::string have;
+    for (const auto& n : t.names) have += (have.empty() ? "" : ", ") + n;
+    throw std::runtime_error(cx.path + ": " + key + ": column '" + m.column + "' is not in " + t.source +
+                             " (the file has: " + have + ")");
+  }
+  const auto c = static_cast<std::size_t>(ci);
+  io::Table one;
+  one.source = t.source;
+  one.time = t.time;
+  one.names = {m.column};
+  one.units = {t.units[c]};
+  one.columns = {t.columns[c]};
+  try {
+    for (const auto& g : io::fill_gaps(one, max_gap_s))
+      if (gaps)
+        gaps->push_back(t.source + ": " + m.column + ": " + std::to_string(g.count) + " samples " + fixed3(g.t_start) +
+                        "-" + fixed3(g.t_end) + " s filled linearly");
+  } catch (const io::ReadError& e) {
+    throw std::runtime_error(cx.path + ": " + key + ": " + e.what());
+  }
+  std::vector<double> v = one.columns[0];
+  double scale = 1.0;
+  const std::string file_unit = t.units[c];
+  std::string unit = m.unit;
+  if (kind == Kind::Angle) {
+    std::string declared = src.unit_known ? file_unit : (src.angles_in_degrees ? "deg" : "rad");
+    if (unit.empty()) unit = declared;
+    if (!declared.empty() && unit != declared)
+      cx.fail(key + ".unit", "says " + unit + " but " + t.source + " stores " + m.column + " in " + declared +
+                                 (src.unit_known ? "" : (src.angles_in_degrees ? " (inDegrees=yes)" : " (inDegrees=no)")));
+    double big = 0;
+    for (double x : v) if (std::isfinite(x)) big = std::max(big, std::abs(x));
+    if (unit == "rad" && big > 2 * M_PI + 0.5)
+      cx.fail(key, "column " + m.column + " of " + t.source + " reaches " + fmt(big) + ": that looks like degrees, not radians");
+    scale = unit == "deg" ? kDeg : 1.0;
+  } else if (kind == Kind::Length) {
+    if (unit.empty()) unit = file_unit.empty() ? "m" : file_unit;
+    const double med = std::abs(median(v));
+    if (unit == "m" && med > 30)
+      cx.fail(key, "column " + m.column + " of " + t.source + " has a median of " + fmt(med) + ": that looks like millimetres, not metres");
+    if (unit == "mm" && med < 3 && med > 0)
+      cx.fail(key, "column " + m.column + " of " + t.source + " has a median of " + fmt(med) + ": that looks like metres, not millimetres");
+    scale = unit == "mm" ? 1e-3 : 1.0;
+  }
+  for (double& x : v) x = m.sign * (x * scale) + m.offset;
+  return v;
+}
+
+std::vector<double> on_time(const std::vector<double>& from_t, const std::vector<double>& v, const std::vector<double>& to_t) {
+  std::vector<double> out;
+  out.reserve(to_t.size());
+  for (double t : to_t) out.push_back(io::interpolate(from_t, v, t));
+  return out;
+}
+
+std::string windows_text(const std::vector<std::array<double, 2>>& w) {
+  if (w.empty()) return "none";
+  std::string s;
+  for (const auto& x : w) s += (s.empty() ? "" : ", ") + ("[" + fixed3(x[0]) + ", " + fixed3(x[1]) + "]");
+  return s;
+}
+
+core::Model kinematic_model(const core::Anthropometry& a) { return core::build_gait_model(a, {}, {}, 22.5); }
+
+Eigen::VectorXd q_at(const std::map<std::string, std::vector<double>>& C, std::size_t i) {
+  Eigen::VectorXd q(core::gait::kNumCoords);
+  for (int j = 0; j < core::gait::kNumCoords; ++j) q(j) = C.at(kCoordinateNames[static_cast<std::size_t>(j)])[i];
+  return q;
+}
+
+/// Heel and toe-tip markers expressed in the foot frame of the model driven by the coordinates:
+/// the mean over all samples (the foot is rigid), radius = the lowest height the marker reaches
+/// (the source's rule). The metatarsal joint comes from the model file.
+core::FootGeometry foot_from_markers(const Ctx& cx, const core::Anthropometry& a, const std::string& side,
+                                     const std::map<std::string, std::vector<double>>& C, const std::vector<double>& time,
+                                     const io::TrcData& trc, const std::string& heel_label, const std::string& toe_label,
+                                     double floor_y, const OsimLeg* leg, TrialSummary* sum) {
+  auto marker = [&](const std::string& label, const std::string& key) {
+    if (std::find(trc.markers.begin(), trc.markers.end(), label) == trc.markers.end()) {
+      std::string have;
+      for (const auto& n : trc.markers) have += (have.empty() ? "" : ", ") + n;
+      cx.fail(key, "marker '" + label + "' is not in " + trc.table.source + " (the file has: " + have + ")");
+    }
+    std::array<std::vector<double>, 2> xy;
+    xy[0] = on_time(trc.table.time, trc.table[label + ".x"], time);
+    xy[1] = on_time(trc.table.time, trc.table[label + ".y"], time);
+    return xy;
+  };
+  const auto heel = marker(heel_label, "trial.markers.heel_" + side);
+  const auto toe = marker(toe_label, "trial.markers.toe_" + side);
+  const core::Model model = kinematic_model(a);
+  core::Workspace ws(model);
+  const int foot = model.body("foot_" + side);
+  core::Vec2 h_sum = core::Vec2::Zero(), t_sum = core::Vec2::Zero();
+  double h_min = 1e9, t_min = 1e9;
+  int n = 0;
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    const core::Vec2 hw(heel[0][i], heel[1][i] - floor_y), tw(toe[0][i], toe[1][i] - floor_y);
+    if (!hw.allFinite() || !tw.allFinite()) continue;
+    core::forward_kinematics(model, ws, q_at(C, i));
+    const core::Vec2 p = core::point_position(ws, foot, core::Vec2::Zero());
+    const core::Vec2 ex = core::point_position(ws, foot, core::Vec2(1, 0)) - p;
+    const core::Vec2 ey(-ex.y(), ex.x());
+    auto in_foot = [&](const core::Vec2& w) { return core::Vec2((w - p).dot(ex), (w - p).dot(ey)); };
+    h_sum += in_foot(hw);
+    t_sum += in_foot(tw);
+    h_min = std::min(h_min, hw.y());
+    t_min = std::min(t_min, tw.y());
+    ++n;
+  }
+  if (n == 0) cx.fail("trial.markers", "markers " + heel_label + " / " + toe_label + " have no valid sample in " + trc.table.source);
+  const core::Vec2 hF = h_sum / n, tF = t_sum / n;
+  core::FootGeometry g;
+  g.heel_radius = std::max(h_min, 0.005);
+  g.toe_radius = std::max(t_min, 0.005);
+  g.heel = hF - core::Vec2(0, g.heel_radius);
+  const double sole_toe = tF.y() - g.toe_radius;
+  double mtp_x = leg ? leg->mtp_x : 0.7 * tF.x(), mtp_y = leg ? leg->mtp_y : sole_toe + 0.015;
+  g.metatarsal = core::Vec2(mtp_x, sole_toe);
+  g.metatarsal_radius = mtp_y - sole_toe;
+  if (g.metatarsal_radius < 0.005) g.metatarsal_radius = 0.005;
+  g.toe_length = tF.x() - mtp_x;
+  if (sum) {
+    sum->facts.push_back({"foot_" + side,
+                          "heel " + heel_label + " at (" + fixed3(hF.x()) + ", " + fixed3(hF.y()) + ") m in the foot frame, lowest " +
+                              fixed3(h_min) + " m; toe " + toe_label + " at (" + fixed3(tF.x()) + ", " + fixed3(tF.y()) +
+                              "), lowest " + fixed3(t_min) + " m; metatarsal joint " +
+                              (leg ? "(" + fixed3(mtp_x) + ", " + fixed3(mtp_y) + ") from the model file" : std::string("guessed at 0.7 of the toe marker"))});
+    if (g.toe_length <= 0.0) sum->notes.push_back("foot_" + side + ": the toe marker lies behind the metatarsal joint; toe length clamped to 0.01 m");
+  }
+  if (g.toe_length <= 0.0) g.toe_length = 0.01;
+  return g;
+}
+
+double belt_from_heel(const io::TrcData& trc, const std::string& label, const std::vector<std::array<double, 2>>& windows) {
+  const auto& t = trc.table.time;
+  const auto& x = trc.table[label + ".x"];
+  std::vector<double> v;
+  for (const auto& w : windows) {
+    const double a = w[0] + 0.25 * (w[1] - w[0]), b = w[1] - 0.25 * (w[1] - w[0]);
+    for (std::size_t i = 1; i + 1 < t.size(); ++i)
+      if (t[i] >= a && t[i] <= b) v.push_back((x[i + 1] - x[i - 1]) / (t[i + 1] - t[i - 1]));
+  }
+  return median(v);
+}
+
+std::vector<std::array<double, 2>> complete(const std::vector<io::StanceWindow>& w) {
+  std::vector<std::array<double, 2>> out;
+  for (const auto& s : w)
+    if (s.complete()) out.push_back({s.start, s.end});
+  return out;
+}
+
+std::string side_name(const std::string& s) { return s == "r" ? "right" : "left"; }
+
+/// The stance windows the spec selects among the stance side's complete windows.
+std::vector<std::array<double, 2>> select(const Ctx& cx, const TrialSpec& s, const std::vector<std::array<double, 2>>& all,
+                                          const std::string& source) {
+  std::vector<std::array<double, 2>> out;
+  if (s.has_window) {
+    for (const auto& w : all)
+      if (w[0] >= s.window[0] && w[0] <= s.window[1]) { out.push_back(w); break; }
+    if (out.empty())
+      cx.fail("trial.window", "no heel strike of the " + side_name(s.stance_side) + " foot in [" + fixed3(s.window[0]) + ", " +
+                                  fixed3(s.window[1]) + "] s (" + source + " has complete stance windows " + windows_text(all) + ")");
+    return out;
+  }
+  for (int k : s.strides) {
+    if (k < 0 || k >= static_cast<int>(all.size()))
+      cx.fail("trial.strides", "stride " + std::to_string(k) + " does not exist: " + source + " has " +
+                                   std::to_string(all.size()) + " complete " + side_name(s.stance_side) +
+                                   " stance windows (0.." + std::to_string(static_cast<int>(all.size()) - 1) + "): " + windows_text(all));
+    out.push_back(all[static_cast<std::size_t>(k)]);
+  }
+  return out;
+}
+
+identify::Trial crop(const identify::Trial& full, double a, double b) {
+  identify::Trial t = full;
+  std::vector<std::size_t> keep;
+  for (std::size_t i = 0; i < full.time.size(); ++i)
+    if (full.time[i] >= a - 1e-9 && full.time[i] <= b + 1e-9) keep.push_back(i);
+  auto pick = [&](const std::vector<double>& v) {
+    std::vector<double> o;
+    o.reserve(keep.size());
+    for (std::size_t i : keep) o.push_back(v[i]);
+    return o;
+  };
+  t.time = pick(full.time);
+  for (auto& [k, v] : t.coordinates) v = pick(full.coordinates.at(k));
+  for (auto& [k, v] : t.ankle_moment) v = pick(full.ankle_moment.at(k));
+  for (auto& [k, v] : t.grf_y) v = pick(full.grf_y.at(k));
+  if (!full.belt_speed.empty()) t.belt_speed = pick(full.belt_speed);
+  return t;
+}
+
+/// Trials for the selected windows: the stance window snapped to the trial's samples inside it.
+std::vector<identify::Trial> cut(const Ctx& cx, const TrialSpec& s, const identify::Trial& full,
+                                 const std::vector<std::array<double, 2>>& windows) {
+  std::vector<identify::Trial> out;
+  for (std::size_t k = 0; k < windows.size(); ++k) {
+    const auto& w = windows[k];
+    const double a = s.pad_s < 0 ? full.time.front() : std::max(full.time.front(), w[0] - s.pad_s);
+    const double b = s.pad_s < 0 ? full.time.back() : std::min(full.time.back(), w[1] + s.pad_s);
+    identify::Trial t = crop(full, a, b);
+    t.stance_side = s.stance_side;
+    t.stance_start = std::max(w[0], t.time.front());
+    t.stance_end = std::min(w[1], t.time.back());
+    if (windows.size() > 1 || s.strides.size() > 1) t.name = full.name + "_stride" + std::to_string(s.has_window ? 0 : s.strides[k]);
+    try {
+      t.validate();
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(cx.path + ": trial: " + e.what());
+    }
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+std::string must_file(const Ctx& cx, const TrialSpec& s, const std::string& role) {
+  auto it = s.files.find(role);
+  if (it == s.files.end()) cx.fail("trial.files." + role, "required for format " + s.format);
+  if (!fs::exists(it->second)) cx.fail("trial.files." + role, "'" + it->second + "' does not exist");
+  return it->second;
+}
+
+void apply_subject(const TrialSpec& s, core::Anthropometry& a) {
+  a.mass = s.mass;
+  a.height = s.height;
+  if (s.thigh_length > 0) a.thigh_length = s.thigh_length;
+  if (s.shank_length > 0) a.shank_length = s.shank_length;
+  if (s.hat_length > 0) a.hat_length = s.hat_length;
+}
+
+void describe_subject(const core::Anthropometry& a, TrialSummary* sum) {
+  if (!sum) return;
+  const double H = a.height;
+  sum->facts.push_back({"subject", "mass " + fmt(a.mass) + " kg, height " + fmt(H) + " m"});
+  sum->facts.push_back({"segments", "thigh " + fixed3(a.thigh_length > 0 ? a.thigh_length : 0.245 * H) + " m, shank " +
+                                        fixed3(a.shank_length > 0 ? a.shank_length : 0.246 * H) + " m, HAT " +
+                                        fixed3(a.hat_length > 0 ? a.hat_length : 0.288 * H) + " m"});
+  for (const auto& [side, f] : {std::pair<std::string, const core::FootGeometry*>{"r", &a.foot_r}, {"l", &a.foot_l}})
+    sum->facts.push_back({"spheres_" + side, "heel (" + fixed3(f->heel.x()) + ", " + fixed3(f->heel.y()) + ") r " +
+                                                 fixed3(f->heel_radius) + "; metatarsal (" + fixed3(f->metatarsal.x()) + ", " +
+                                                 fixed3(f->metatarsal.y()) + ") r " + fixed3(f->metatarsal_radius) +
+                                                 "; toe length " + fixed3(f->toe_length) + " r " + fixed3(f->toe_radius) + " m"});
+}
+
+/// pelvis_tx/ty measured at the OpenSim pelvis origin or the whole-body COM -> the hip joint centre.
+void pelvis_to_hip(const TrialSpec& s, const core::Anthropometry& a, std::map<std::string, std::vector<double>>& C) {
+  auto& X = C["pelvis_tx"];
+  auto& Y = C["pelvis_ty"];
+  const auto& rot = C["pelvis_rot"];
+  if (s.pelvis_reference == "origin") {
+    for (std::size_t i = 0; i < X.size(); ++i) {
+      const double c = std::cos(rot[i]), sn = std::sin(rot[i]);
+      const auto& o = s.pelvis_origin_to_hip;
+      X[i] += c * o[0] - sn * o[1];
+      Y[i] += sn * o[0] + c * o[1];
+    }
+  } else if (s.pelvis_reference == "com") {
+    const core::Model model = kinematic_model(a);
+    core::Workspace ws(model);
+    for (std::size_t i = 0; i < X.size(); ++i) {
+      Eigen::VectorXd q = q_at(C, i);
+      q(0) = q(1) = 0.0;
+      core::forward_kinematics(model, ws, q);
+      const core::Vec2 com = core::center_of_mass(model, ws);
+      X[i] -= com.x();
+      Y[i] -= com.y();
+    }
+  }
+}
+
+// ---- formats -------------------------------------------------------------------------------
+std::vector<identify::Trial> load_opensim(const Ctx& cx, TrialSpec s, TrialSummary* sum) {
+  const std::string ik_path = must_file(cx, s, "coordinates"), id_path = must_file(cx, s, "moments"),
+                    grf_path = must_file(cx, s, "grf");
+  io::StorageData ik, id, grf;
+  try {
+    ik = io::read_storage(ik_path);
+    id = io::read_storage(id_path);
+    grf = io::read_storage(grf_path);
+  } catch (const io::ReadError& e) {
+    throw std::runtime_error(e.what());
+  }
+  std::vector<std::string> gaps;
+  std::vector<std::string>* G = sum ? &sum->gaps : &gaps;
+  identify::Trial full;
+  full.name = s.name;
+  full.provenance = "measured: " + ik_path + ", " + id_path + ", " + grf_path;
+  full.time = ik.table.time;
+  Source ik_src{&ik.table, ik.in_degrees, false};
+  for (const auto& [c, m] : s.columns)
+    full.coordinates[c] = read_series(cx, ik_src, m, "trial.columns." + c, coordinate_kind(c), s.max_gap_s, G);
+  Source id_src{&id.table, id.in_degrees, false};
+  for (const auto& [side, m] : s.moments)
+    full.ankle_moment[side] = on_time(id.table.time, read_series(cx, id_src, m, "trial.moments." + side, Kind::Moment, s.max_gap_s, G), full.time);
+  Source grf_src{&grf.table, false, false};
+  std::map<std::string, std::vector<std::array<double, 2>>> stance;
+  for (const auto& [side, m] : s.grf) {
+    const auto fy = read_series(cx, grf_src, m, "trial.grf." + side, Kind::Force, s.max_gap_s, G);
+    stance[side] = complete(io::detect_stance(grf.table.time, fy, s.events));
+    full.grf_y[side] = on_time(grf.table.time, fy, full.time);
+  }
+  // Subject and segments.
+  core::Anthropometry& a = full.subject;
+  apply_subject(s, a);
+  std::unique_ptr<OsimGeometry> osim;
+  if (s.files.count("model")) {
+    osim = std::make_unique<OsimGeometry>(read_osim_geometry(must_file(cx, s, "model")));
+    if (!s.has_pelvis_offset) s.pelvis_origin_to_hip = {osim->r.hip_x, osim->r.hip_y};
+    const double knee_r = median(full.coordinates["knee_r"]), knee_l = median(full.coordinates["knee_l"]);
+    if (s.thigh_length <= 0) a.thigh_length = 0.5 * (osim->r.thigh_length(knee_r) + osim->l.thigh_length(knee_l));
+    if (s.shank_length <= 0) a.shank_length = -0.5 * (osim->r.ankle_y + osim->l.ankle_y);
+    if (sum)
+      sum->facts.push_back({"model file", "hip joint at (" + fixed3(osim->r.hip_x) + ", " + fixed3(osim->r.hip_y) +
+                                              ") m in the pelvis frame; femur at the median knee angle " +
+                                              fixed3(osim->r.thigh_length(knee_r)) + " / " + fixed3(osim->l.thigh_length(knee_l)) +
+                                              " m (r/l); tibia " + fixed3(-osim->r.ankle_y) + " m; body masses " +
+                                              fmt(osim->total_mass) + " kg"});
+  } else if (s.pelvis_reference == "origin" && !s.has_pelvis_offset) {
+    cx.fail("trial.pelvis_origin_to_hip", "the pelvis columns give the OpenSim pelvis origin: give files.model or pelvis_origin_to_hip: [x, y]");
+  }
+  pelvis_to_hip(s, a, full.coordinates);
+  for (double& y : full.coordinates["pelvis_ty"]) y -= s.floor_y;
+  // Markers: foot geometry, belt speed.
+  std::unique_ptr<io::TrcData> trc;
+  if (s.files.count("markers")) {
+    try {
+      trc = std::make_unique<io::TrcData>(io::read_trc(must_file(cx, s, "markers")));
+      for (const auto& g : io::fill_gaps(trc->table, s.max_gap_s))
+        G->push_back(trc->table.source + ": " + g.column + ": " + std::to_string(g.count) + " samples " + fixed3(g.t_start) +
+                     "-" + fixed3(g.t_end) + " s filled linearly");
+    } catch (const io::ReadError& e) {
+      throw std::runtime_error(cx.path + ": trial.files.markers: " + e.what());
+    }
+  }
+  const std::string foot_from = !s.foot_from.empty() ? s.foot_from : (trc ? "markers" : "anthropometric");
+  if (foot_from == "markers") {
+    if (!trc) cx.fail("trial.foot", "from: markers needs files.markers");
+    for (const std::string side : {"r", "l"})
+      (side == "r" ? a.foot_r : a.foot_l) =
+          foot_from_markers(cx, a, side, full.coordinates, full.time, *trc, s.markers.at("heel_" + side),
+                            s.markers.at("toe_" + side), s.floor_y, osim ? (side == "r" ? &osim->r : &osim->l) : nullptr, sum);
+  } else if (foot_from == "anthropometric") {
+    a.foot_r = a.foot_l = anthropometric_foot(a.height);
+  }
+  if (s.belt_mode == "auto" || (s.belt_mode == "none" && trc)) {
+    if (!trc) cx.fail("trial.belt_speed", "auto needs files.markers (the stance heel marker's velocity); or give a number in m/s");
+    const double v = belt_from_heel(*trc, s.markers.at("heel_" + s.stance_side), stance[s.stance_side]);
+    if (!std::isfinite(v)) cx.fail("trial.belt_speed", "auto: no heel-marker samples inside a complete stance window");
+    full.belt_speed.assign(full.time.size(), v);
+    if (sum) sum->facts.push_back({"belt speed", fixed3(v) + " m/s (median heel-marker velocity over the middle half of the " +
+                                                     side_name(s.stance_side) + " stance windows)"});
+  } else if (s.belt_mode == "value") {
+    full.belt_speed.assign(full.time.size(), s.belt_value);
+    if (sum) sum->facts.push_back({"belt speed", fixed3(s.belt_value) + " m/s (config)"});
+  }
+  if (sum) {
+    sum->files = {{"coordinates", ik_path}, {"moments", id_path}, {"grf", grf_path}};
+    if (trc) sum->files.push_back({"markers", trc->table.source});
+    if (osim) sum->files.push_back({"model", osim->source});
+    sum->facts.push_back({"sampling", "coordinates " + fmt(1.0 / ik.table.mean_dt()) + " Hz (" + std::to_string(ik.table.rows()) +
+                                          " rows, " + fixed3(ik.table.time.front()) + "-" + fixed3(ik.table.time.back()) +
+                                          " s), moments " + fmt(1.0 / id.table.mean_dt()) + " Hz, GRF " +
+                                          fmt(1.0 / grf.table.mean_dt()) + " Hz" +
+                                          (trc ? ", markers " + fmt(trc->data_rate) + " Hz (" + std::to_string(trc->markers.size()) + ")" : std::string())});
+    sum->stance = stance;
+    sum->stance_source = "vertical GRF of " + grf_path + " (on " + fmt(s.events.on_threshold) + " N, off " +
+                         fmt(s.events.off_threshold) + " N)";
+    describe_subject(a, sum);
+  }
+  return cut(cx, s, full, select(cx, s, stance[s.stance_side], grf_path));
+}
+
+std::vector<identify::Trial> load_moore(const Ctx& cx, TrialSpec s, TrialSummary* sum) {
+  const std::string data_path = must_file(cx, s, "data"), ev_path = must_file(cx, s, "events");
+  io::Table tab;
+  io::Moore2015Events ev;
+  try {
+    tab = io::read_moore2015(data_path, 100.0);
+    ev = io::read_moore2015_events(ev_path);
+  } catch (const io::ReadError& e) {
+    throw std::runtime_error(e.what());
+  }
+  std::vector<std::string> gaps;
+  std::vector<std::string>* G = sum ? &sum->gaps : &gaps;
+  identify::Trial full;
+  full.name = s.name;
+  full.provenance = "measured: " + data_path + ", " + ev_path;
+  full.time = tab.time;
+  Source src{&tab, false, true};
+  for (const auto& [c, m] : s.columns)
+    full.coordinates[c] = read_series(cx, src, m, "trial.columns." + c, coordinate_kind(c), s.max_gap_s, G);
+  for (const auto& [side, m] : s.moments)
+    full.ankle_moment[side] = read_series(cx, src, m, "trial.moments." + side, Kind::Moment, s.max_gap_s, G);
+  std::map<std::string, std::vector<std::array<double, 2>>> from_force;
+  for (const auto& [side, m] : s.grf) {
+    full.grf_y[side] = read_series(cx, src, m, "trial.grf." + side, Kind::Force, s.max_gap_s, G);
+    from_force[side] = complete(io::detect_stance(full.time, full.grf_y[side], s.events));
+  }
+  core::Anthropometry& a = full.subject;
+  apply_subject(s, a);
+  a.foot_r = a.foot_l = anthropometric_foot(a.height);
+  if (s.foot_from == "markers") cx.fail("trial.foot", "moore2015 has no foot markers: use anthropometric or explicit values");
+  pelvis_to_hip(s, a, full.coordinates);
+  for (double& y : full.coordinates["pelvis_ty"]) y -= s.floor_y;
+  if (s.belt_mode == "column" || s.belt_mode == "none") {
+    ColumnMap m = s.belt_mode == "column" && !s.belt_column.column.empty()
+                      ? s.belt_column
+                      : col(s.stance_side == "r" ? "RightBeltSpeed" : "LeftBeltSpeed", -1);
+    full.belt_speed = read_series(cx, src, m, "trial.belt_speed", Kind::Speed, s.max_gap_s, G);
+  } else if (s.belt_mode == "value") {
+    full.belt_speed.assign(full.time.size(), s.belt_value);
+  } else {
+    cx.fail("trial.belt_speed", "auto needs heel markers, which moore2015 lacks; give {column: RightBeltSpeed, sign: -1} or a number");
+  }
+  // Stance windows from the event file: heel strike to the next toe off of the same foot.
+  std::map<std::string, std::vector<std::array<double, 2>>> stance;
+  for (const std::string side : {"r", "l"}) {
+    const auto& hs = side == "r" ? ev.rhs : ev.lhs;
+    const auto& to = side == "r" ? ev.rto : ev.lto;
+    for (std::size_t k = 0; k < hs.size(); ++k) {
+      auto it = std::upper_bound(to.begin(), to.end(), hs[k]);
+      if (it == to.end()) continue;
+      if (k + 1 < hs.size() && *it > hs[k + 1]) continue;  // a toe off is missing for this stride
+      if (hs[k] < full.time.front() || *it > full.time.back()) continue;
+      stance[side].push_back({hs[k], *it});
+    }
+  }
+  if (sum) {
+    sum->files = {{"data", data_path}, {"events", ev_path}};
+    sum->facts.push_back({"sampling", "resampled to 100 Hz (" + std::to_string(tab.rows()) + " rows, " + fixed3(tab.time.front()) +
+                                          "-" + fixed3(tab.time.back()) + " s)"});
+    double vmean = 0;
+    for (double v : full.belt_speed) vmean += v;
+    sum->facts.push_back({"belt speed", fixed3(vmean / static_cast<double>(full.belt_speed.size())) + " m/s mean (" +
+                                            side_name(s.stance_side) + " belt column)"});
+    sum->stance = stance;
+    sum->stance_source = "event file " + ev_path;
+    for (const std::string side : {"r", "l"})
+      sum->facts.push_back({"force windows " + side, std::to_string(from_force[side].size()) +
+                                                         " complete stance windows from the vertical GRF (" +
+                                                         fmt(s.events.on_threshold) + " N)"});
+    sum->notes.push_back("no markers: segment lengths and foot geometry from anthropometric ratios of the height");
+    sum->notes.push_back("pelvis position from the measured whole-body centre of mass minus the model's own offset");
+    describe_subject(a, sum);
+  }
+  return cut(cx, s, full, select(cx, s, stance[s.stance_side], ev_path));
+}
+}  // namespace
+
+std::string expand_path(const std::string& p, const std::string& dir) {
+  std::string out = p;
+  const std::string tok = "${data}";
+  for (std::size_t k; (k = out.find(tok)) != std::string::npos;) out.replace(k, tok.size(), io::data_dir());
+  if (fs::path(out).is_absolute()) return out;
+  return (fs::path(dir) / out).lexically_normal().string();
+}
+
+core::FootGeometry anthropometric_foot(double H) {
+  core::FootGeometry g;
+  const double L = 0.152 * H, sole = -0.039 * H;
+  g.heel = core::Vec2(-0.19 * L, sole);
+  g.metatarsal = core::Vec2(0.54 * L, sole);
+  g.toe_length = 0.27 * L;
+  return g;  // radii: the defaults (heel 0.02, metatarsal 0.015, toe 0.01 m)
+}
+
+TrialSpec parse_trial_spec(const YAML::Node& T, const std::string& config_path, const std::string& config_dir) {
+  Ctx cx{config_path};
+  TrialSpec s;
+  s.config_path = config_path;
+  s.config_dir = config_dir;
+  const std::vector<std::string> top{"format", "name", "file", "files", "subject", "stance_side", "stance", "strides",
+                                     "window", "pad_s", "belt_speed", "floor_y", "pelvis_reference", "pelvis_origin_to_hip",
+                                     "columns", "moments", "grf", "markers", "foot", "events", "max_gap_s"};
+  cx.keys(T, "trial", top);
+  if (T["format"]) s.format = cx.str(T["format"], "trial.format");
+  const std::vector<std::string> formats{"gaitid_csv", "opensim", "moore2015"};
+  if (std::find(formats.begin(), formats.end(), s.format) == formats.end())
+    cx.fail("trial.format", "expected gaitid_csv, opensim or moore2015, found '" + s.format + "' (did you mean '" +
+                                identify::closest_name(s.format, formats) + "'?)");
+  s.name = T["name"] ? cx.str(T["name"], "trial.name") : (s.format == "gaitid_csv" ? "trial" : s.format);
+  if (T["stance_side"]) s.stance_side = cx.str(T["stance_side"], "trial.stance_side");
+  if (s.stance_side != "r" && s.stance_side != "l") cx.fail("trial.stance_side", "expected r or l, found '" + s.stance_side + "'");
+  if (s.format == "gaitid_csv") {
+    for (const char* k : {"subject", "stance", "strides", "window", "pad_s", "belt_speed", "floor_y", "pelvis_reference",
+                          "pelvis_origin_to_hip", "columns", "moments", "grf", "markers", "foot", "events", "max_gap_s"})
+      if (T[k]) cx.fail(std::string("trial.") + k, "only for lab formats (opensim, moore2015); a gaitid CSV trial carries its own");
+    if (T["file"]) s.csv_files.push_back(expand_path(cx.str(T["file"], "trial.file"), config_dir));
+    if (T["files"]) {
+      if (!T["files"].IsSequence()) cx.fail("trial.files", "expected a list of gaitid CSV files");
+      for (std::size_t i = 0; i < T["files"].size(); ++i)
+        s.csv_files.push_back(expand_path(cx.str(T["files"][i], "trial.files"), config_dir));
+    }
+    return s;
+  }
+  if (T["file"]) cx.fail("trial.file", "format " + s.format + " names its files under trial.files: {role: path}");
+  defaults_for(s);
+  if (!T["files"] || !T["files"].IsMap()) cx.fail("trial.files", "expected a mapping of roles to paths for format " + s.format);
+  const std::vector<std::string> roles = s.format == "opensim" ? std::vector<std::string>{"coordinates", "moments", "grf", "markers", "model"}
+                                                              : std::vector<std::string>{"data", "events"};
+  cx.keys(T["files"], "trial.files", roles);
+  for (const auto& kv : T["files"])
+    s.files[kv.first.as<std::string>()] = expand_path(cx.str(kv.second, "trial.files." + kv.first.as<std::string>()), config_dir);
+  if (!T["subject"]) cx.fail("trial.subject", "expected {mass: kg, height: m}");
+  cx.keys(T["subject"], "trial.subject", {"mass", "height", "thigh_length", "shank_length", "hat_length"});
+  for (auto [k, v] : {std::pair<const char*, double*>{"mass", &s.mass}, {"height", &s.height}, {"thigh_length", &s.thigh_length},
+                      {"shank_length", &s.shank_length}, {"hat_length", &s.hat_length}})
+    if (T["subject"][k]) *v = cx.num(T["subject"][k], std::string("trial.subject.") + k);
+  if (!(s.mass > 0)) cx.fail("trial.subject.mass", "expected a mass > 0 kg");
+  if (!(s.height > 0.5 && s.height < 2.6)) cx.fail("trial.subject.height", "expected a height in metres (0.5-2.6), found " + fmt(s.height));
+  if (T["stance"] && T["strides"]) cx.fail("trial.stance", "give stance: N or strides: [...], not both");
+  if (T["stance"]) s.strides = {static_cast<int>(cx.num(T["stance"], "trial.stance"))};
+  if (T["strides"]) {
+    if (!T["strides"].IsSequence() || T["strides"].size() == 0) cx.fail("trial.strides", "expected a non-empty list of stride indices");
+    s.strides.clear();
+    for (std::size_t i = 0; i < T["strides"].size(); ++i) s.strides.push_back(static_cast<int>(cx.num(T["strides"][i], "trial.strides")));
+  }
+  if (T["window"]) {
+    s.has_window = true;
+    s.window = cx.pair(T["window"], "trial.window");
+    if (!(s.window[1] > s.window[0])) cx.fail("trial.window", "expected [t0, t1] with t1 > t0");
+    if (T["stance"] || T["strides"]) cx.fail("trial.window", "give window or stance/strides, not both");
+  }
+  if (T["pad_s"]) s.pad_s = T["pad_s"].IsScalar() && T["pad_s"].Scalar() == "all" ? -1.0 : cx.num(T["pad_s"], "trial.pad_s");
+  if (T["belt_speed"]) {
+    const YAML::Node& B = T["belt_speed"];
+    if (B.IsScalar() && B.Scalar() == "auto") s.belt_mode = "auto";
+    else if (B.IsScalar()) { s.belt_mode = "value"; s.belt_value = cx.num(B, "trial.belt_speed"); }
+    else { s.belt_mode = "column"; s.belt_column = parse_column(cx, B, "trial.belt_speed", Kind::Speed); }
+    if (s.belt_mode == "column" && s.format != "moore2015") cx.fail("trial.belt_speed", "a belt-speed column exists only in moore2015 data");
+  }
+  if (T["floor_y"]) s.floor_y = cx.num(T["floor_y"], "trial.floor_y");
+  if (T["pelvis_reference"]) {
+    s.pelvis_reference = cx.str(T["pelvis_reference"], "trial.pelvis_reference");
+    if (s.pelvis_reference != "origin" && s.pelvis_reference != "hip" && s.pelvis_reference != "com")
+      cx.fail("trial.pelvis_reference", "expected origin, hip or com, found '" + s.pelvis_reference + "'");
+  }
+  if (T["pelvis_origin_to_hip"]) {
+    s.has_pelvis_offset = true;
+    s.pelvis_origin_to_hip = cx.pair(T["pelvis_origin_to_hip"], "trial.pelvis_origin_to_hip");
+  }
+  if (T["columns"]) {
+    std::vector<std::string> names(kCoordinateNames.begin(), kCoordinateNames.end());
+    cx.keys(T["columns"], "trial.columns", names);
+    for (const auto& kv : T["columns"]) {
+      const std::string c = kv.first.as<std::string>();
+      s.columns[c] = parse_column(cx, kv.second, "trial.columns." + c, coordinate_kind(c));
+    }
+  }
+  for (const auto& [key, target, kind] : {std::tuple<const char*, std::map<std::string, ColumnMap>*, Kind>{"moments", &s.moments, Kind::Moment},
+                                          {"grf", &s.grf, Kind::Force}}) {
+    if (!T[key]) continue;
+    cx.keys(T[key], std::string("trial.") + key, {"r", "l"});
+    for (const auto& kv : T[key]) {
+      const std::string side = kv.first.as<std::string>();
+      (*target)[side] = parse_column(cx, kv.second, std::string("trial.") + key + "." + side, kind);
+    }
+  }
+  if (T["markers"]) {
+    if (s.format != "opensim") cx.fail("trial.markers", "format " + s.format + " has no marker file");
+    cx.keys(T["markers"], "trial.markers", {"heel_r", "toe_r", "heel_l", "toe_l"});
+    for (const auto& kv : T["markers"]) s.markers[kv.first.as<std::string>()] = cx.str(kv.second, "trial.markers." + kv.first.as<std::string>());
+  }
+  if (T["foot"]) {
+    cx.keys(T["foot"], "trial.foot", {"from"});
+    s.foot_from = cx.str(T["foot"]["from"], "trial.foot.from");
+    if (s.foot_from != "markers" && s.foot_from != "anthropometric")
+      cx.fail("trial.foot.from", "expected markers or anthropometric, found '" + s.foot_from + "'");
+  }
+  if (T["events"]) {
+    cx.keys(T["events"], "trial.events", {"on_threshold", "off_threshold", "min_duration", "min_gap"});
+    const YAML::Node& E = T["events"];
+    if (E["on_threshold"]) s.events.on_threshold = cx.num(E["on_threshold"], "trial.events.on_threshold");
+    if (E["off_threshold"]) s.events.off_threshold = cx.num(E["off_threshold"], "trial.events.off_threshold");
+    if (E["min_duration"]) s.events.min_duration = cx.num(E["min_duration"], "trial.events.min_duration");
+    if (E["min_gap"]) s.events.min_gap = cx.num(E["min_gap"], "trial.events.min_gap");
+  }
+  if (T["max_gap_s"]) s.max_gap_s = cx.num(T["max_gap_s"], "trial.max_gap_s");
+  for (const char* c : kCoordinateNames)
+    if (!s.columns.count(c)) cx.fail(std::string("trial.columns.") + c, "no source for this model coordinate (give column: or constant:)");
+  if (!s.moments.count(s.stance_side)) cx.fail("trial.moments." + s.stance_side, "the stance leg's ankle moment has no source");
+  return s;
+}
+
+std::vector<identify::Trial> load_trials(const TrialSpec& s, TrialSummary* sum) {
+  Ctx cx{s.config_path};
+  if (sum) sum->format = s.format;
+  if (s.format == "opensim") return load_opensim(cx, s, sum);
+  if (s.format == "moore2015") return load_moore(cx, s, sum);
+  std::vector<identify::Trial> out;
+  if (s.csv_files.empty()) cx.fail("trial.file", "no trial file given");
+  for (const auto& f : s.csv_files) {
+    if (!fs::exists(f)) cx.fail("trial.file", "'" + f + "' does not exist");
+    out.push_back(read_trial_csv(f));
+    if (sum) sum->files.push_back({"trial", f});
+  }
+  return out;
+}
+
+std::vector<identify::Trial> load_trials(const YAML::Node& T, const std::string& dir, const std::string& path, TrialSummary* sum) {
+  return load_trials(parse_trial_spec(T, path, dir), sum);
+}
+
+}  // namespace gaitid::cli

@@ -1,0 +1,109 @@
+#pragma once
+// Real lab files -> identify::Trial, driven by the `trial:` section of a config.
+//
+//   trial:
+//     format: opensim | moore2015 | gaitid_csv
+//     name: subject01
+//     files: {coordinates: ${data}/opensim_subject01/subject01_walk_IK.mot, moments: ..., grf: ...,
+//             markers: ..., model: ...}          # gaitid_csv: file: X or files: [X, Y]
+//     subject: {mass: 72.6, height: 1.803, thigh_length: ..., shank_length: ..., hat_length: ...}
+//     stance_side: r
+//     stance: 0 | strides: [2, 3, 4] | window: [t0, t1]
+//     pad_s: 0.3                                  # kept around each stance window; "all" keeps everything
+//     belt_speed: auto | -1.13 | {column: RightBeltSpeed, sign: -1}
+//     floor_y: -0.0075                            # floor height in the files' frame (m)
+//     pelvis_reference: origin | hip | com        # what the pelvis_tx/ty columns measure
+//     pelvis_origin_to_hip: [x, y]                # m, pelvis frame (default: from files.model)
+//     columns: {hip_r: {column: hip_flexion_r, sign: 1, offset_deg: 0, unit: deg}, mtp_r: {constant: 0}, ...}
+//     moments: {r: {column: ankle_angle_r_moment, sign: 1}, l: ...}
+//     grf:     {r: {column: ground_force_vy}, l: {column: 1_ground_force_vy}}
+//     markers: {heel_r: R.Heel, toe_r: R.Toe.Tip, heel_l: L.Heel, toe_l: L.Toe.Tip}
+//     foot:    {from: markers | anthropometric} or explicit {heel: [x, y], metatarsal: [x, y], toe_length, *_radius}
+//     events:  {on_threshold: 20, off_threshold: 10}
+//     max_gap_s: 0.1
+//
+// `${data}` expands to gaitid::io::data_dir(); relative paths resolve from the config's folder.
+// Every column, sign and offset is explicit (each format has documented defaults); a wrong or missing
+// column is an error naming it and listing what the file has.
+#include <yaml-cpp/yaml.h>
+
+#include <array>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "gaitid/identify/trial.hpp"
+#include "gaitid/io/events.hpp"
+
+namespace gaitid::cli {
+
+/// One measured series mapped onto a model quantity: model = sign * (value in SI) + offset.
+struct ColumnMap {
+  std::string column;          ///< column in the source file ("" with constant)
+  double sign = 1.0;
+  double offset = 0.0;         ///< SI (rad or m), added after the sign
+  std::string unit;            ///< deg, rad, m, mm, N, N.m, m/s; "" = the file's own
+  bool constant = false;
+  double value = 0.0;          ///< SI, with constant
+};
+
+struct TrialSpec {
+  std::string config_path, config_dir;
+  std::string format = "gaitid_csv";
+  std::string name;
+  std::vector<std::string> csv_files;        ///< gaitid_csv: resolved paths
+  std::map<std::string, std::string> files;  ///< lab formats: role -> resolved path
+  double mass = -1, height = -1, thigh_length = -1, shank_length = -1, hat_length = -1;
+  std::string stance_side = "r";
+  std::vector<int> strides{0};                ///< indices of the stance side's complete stance windows
+  bool has_window = false;
+  std::array<double, 2> window{0, 0};         ///< search range for a heel strike (s)
+  double pad_s = 0.3;                         ///< < 0: keep the whole recording
+  std::string belt_mode = "none";             ///< none, auto, value, column
+  double belt_value = 0.0;
+  ColumnMap belt_column;
+  double floor_y = 0.0;
+  std::string pelvis_reference = "hip";       ///< origin, hip, com
+  bool has_pelvis_offset = false;
+  std::array<double, 2> pelvis_origin_to_hip{0, 0};
+  std::map<std::string, ColumnMap> columns;   ///< model coordinate -> source
+  std::map<std::string, ColumnMap> moments;   ///< side -> source
+  std::map<std::string, ColumnMap> grf;       ///< side -> vertical force source
+  std::map<std::string, std::string> markers; ///< heel_r, toe_r, heel_l, toe_l -> label
+  std::string foot_from = "";                 ///< markers, anthropometric, explicit ("" = by format)
+  std::map<std::string, double> foot_values;  ///< explicit foot geometry keys
+  io::StanceOptions events;
+  double max_gap_s = 0.1;
+};
+
+/// What was read and derived, for `gaitid inspect`.
+struct TrialSummary {
+  std::string format;
+  std::vector<std::pair<std::string, std::string>> files;  ///< role, path
+  std::vector<std::pair<std::string, std::string>> facts;  ///< sampling, subject, ... (label, text)
+  /// Complete stance windows found per side over the whole recording (s).
+  std::map<std::string, std::vector<std::array<double, 2>>> stance;
+  std::string stance_source;                  ///< "vertical force > 20 N", "event file", ...
+  std::vector<std::string> gaps;              ///< filled gaps, one line each
+  std::vector<std::string> notes;
+};
+
+/// Reads and checks the trial section (keys, formats, paths); does not read data files.
+/// Throws std::runtime_error naming the config file and the key.
+TrialSpec parse_trial_spec(const YAML::Node& trial, const std::string& config_path, const std::string& config_dir);
+
+/// One Trial per selected stride, validated. Throws std::runtime_error naming the file and what is wrong.
+std::vector<identify::Trial> load_trials(const TrialSpec& spec, TrialSummary* summary = nullptr);
+std::vector<identify::Trial> load_trials(const YAML::Node& trial_section, const std::string& config_dir,
+                                         const std::string& config_path, TrialSummary* summary = nullptr);
+
+/// `${data}` -> gaitid::io::data_dir(); a relative path resolves from `dir`.
+std::string expand_path(const std::string& path, const std::string& dir);
+
+/// Foot geometry from published ratios of body height (no foot markers): foot length 0.152 H,
+/// ankle height 0.039 H (Winter 2009, Fig. 4.1), heel 0.19 and metatarsal heads 0.54 foot lengths
+/// behind/ahead of the ankle, toes 0.27 foot lengths.
+core::FootGeometry anthropometric_foot(double height);
+
+}  // namespace gaitid::cli
