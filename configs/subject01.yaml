@@ -10,7 +10,7 @@ trial:
     moments: ${data}/opensim_subject01/subject01_walk_ID.sto
     grf: ${data}/opensim_subject01/subject01_walk_grf.mot
     markers: ${data}/opensim_subject01/subject01_walk.trc
-    model: ${data}/opensim_subject01/subject01.osim   # hip offset in the pelvis, femur/tibia lengths, metatarsal joint
+    model: ${data}/opensim_subject01/subject01.osim   # hip joint in the pelvis frame, femur and tibia lengths
   subject: {mass: 72.6, height: 1.803}
   stance_side: r
   stance: 0              # the first complete right stance found from the vertical force (about 0.618-1.410 s)
@@ -36,7 +36,8 @@ trial:
   # ID generalized force of the ankle coordinate: the net moment on the foot, + dorsiflexing.
   moments: {r: {column: ankle_angle_r_moment, sign: 1}, l: {column: ankle_angle_l_moment, sign: 1}}
   grf: {r: {column: ground_force_vy}, l: {column: 1_ground_force_vy}}
-  markers: {heel_r: R.Heel, toe_r: R.Toe.Tip, heel_l: L.Heel, toe_l: L.Toe.Tip}
+  # metatarsal heads: the mean of the lateral and medial toe markers (a label may join markers with +)
+  markers: {heel_r: R.Heel, met_r: R.Toe.Lat+R.Toe.Med, toe_r: R.Toe.Tip, heel_l: L.Heel, met_l: L.Toe.Lat+L.Toe.Med, toe_l: L.Toe.Tip}
   foot: {from: markers}
   events: {on_threshold: 20, off_threshold: 20}   # the dataset README's rule: loaded while > 20 N
 model:

@@ -19,6 +19,9 @@ void Trial::validate() const {
   for (const auto& [k, v] : coordinates) check("coordinates." + k, v);
   for (const auto& [k, v] : ankle_moment) check("ankle_moment." + k, v);
   for (const auto& [k, v] : grf_y) check("grf_y." + k, v);
+  for (const auto& [k, v] : grf_x) check("grf_x." + k, v);
+  for (const auto& [k, v] : cop_x) check("cop_x." + k, v);
+  for (const auto& [k, v] : cop_y) check("cop_y." + k, v);
   if (!belt_speed.empty()) check("belt_speed", belt_speed);
   if (stance_side != "r" && stance_side != "l")
     throw std::invalid_argument(who + ": stance_side: expected r or l, found '" + stance_side + "'");

@@ -135,7 +135,8 @@ void defaults_for(TrialSpec& s) {
          {"knee_l", col("knee_angle_l")},  {"ankle_l", col("ankle_angle_l")},    {"mtp_l", constant(0)}};
     s.moments = {{"r", col("ankle_angle_r_moment")}, {"l", col("ankle_angle_l_moment")}};
     s.grf = {{"r", col("ground_force_vy")}, {"l", col("1_ground_force_vy")}};
-    s.markers = {{"heel_r", "R.Heel"}, {"toe_r", "R.Toe.Tip"}, {"heel_l", "L.Heel"}, {"toe_l", "L.Toe.Tip"}};
+    s.markers = {{"heel_r", "R.Heel"}, {"met_r", "R.Toe.Lat+R.Toe.Med"}, {"toe_r", "R.Toe.Tip"},
+                 {"heel_l", "L.Heel"}, {"met_l", "L.Toe.Lat+L.Toe.Med"}, {"toe_l", "L.Toe.Tip"}};
     s.pelvis_reference = "origin";
   } else if (s.format == "moore2015") {
     // Moore et al. 2015: hip and knee flexion +, ankle plantarflexion + with the foot segment's
@@ -237,6 +238,8 @@ std::string windows_text(const std::vector<std::array<double, 2>>& w) {
   return s;
 }
 
+std::string side_name(const std::string& s) { return s == "r" ? "right" : "left"; }
+
 core::Model kinematic_model(const core::Anthropometry& a) { return core::build_gait_model(a, {}, {}, 22.5); }
 
 Eigen::VectorXd q_at(const std::map<std::string, std::vector<double>>& C, std::size_t i) {
@@ -245,35 +248,57 @@ Eigen::VectorXd q_at(const std::map<std::string, std::vector<double>>& C, std::s
   return q;
 }
 
-/// Heel and toe-tip markers expressed in the foot frame of the model driven by the coordinates:
-/// the mean over all samples (the foot is rigid), radius = the lowest height the marker reaches
-/// (the source's rule). The metatarsal joint comes from the model file.
+/// Heel, metatarsal-head and toe-tip markers expressed in the foot frame of the model driven by the
+/// coordinates, averaged over the samples in which that foot stands (the foot is rigid; skin and IK
+/// errors matter most where it touches the floor); each radius is the lowest height the marker
+/// reaches (the source's rule). Without a metatarsal marker the metatarsal joint comes from the
+/// model file. A label may join markers with '+' (their mean).
 core::FootGeometry foot_from_markers(const Ctx& cx, const core::Anthropometry& a, const std::string& side,
                                      const std::map<std::string, std::vector<double>>& C, const std::vector<double>& time,
-                                     const io::TrcData& trc, const std::string& heel_label, const std::string& toe_label,
-                                     double floor_y, const OsimLeg* leg, TrialSummary* sum) {
-  auto marker = [&](const std::string& label, const std::string& key) {
-    if (std::find(trc.markers.begin(), trc.markers.end(), label) == trc.markers.end()) {
-      std::string have;
-      for (const auto& n : trc.markers) have += (have.empty() ? "" : ", ") + n;
-      cx.fail(key, "marker '" + label + "' is not in " + trc.table.source + " (the file has: " + have + ")");
+                                     const io::TrcData& trc, const std::map<std::string, std::string>& labels,
+                                     const std::vector<std::array<double, 2>>& stance, double floor_y, const OsimLeg* leg,
+                                     TrialSummary* sum) {
+  auto marker = [&](const std::string& role) {
+    std::array<std::vector<double>, 2> xy{std::vector<double>(time.size(), 0.0), std::vector<double>(time.size(), 0.0)};
+    const std::string key = "trial.markers." + role + "_" + side;
+    const std::string label = labels.at(role + "_" + side);
+    std::stringstream ss(label);
+    std::string one;
+    int n = 0;
+    while (std::getline(ss, one, '+')) {
+      if (std::find(trc.markers.begin(), trc.markers.end(), one) == trc.markers.end()) {
+        std::string have;
+        for (const auto& m : trc.markers) have += (have.empty() ? "" : ", ") + m;
+        cx.fail(key, "marker '" + one + "' is not in " + trc.table.source + " (the file has: " + have + ")");
+      }
+      const auto x = on_time(trc.table.time, trc.table[one + ".x"], time), y = on_time(trc.table.time, trc.table[one + ".y"], time);
+      for (std::size_t i = 0; i < time.size(); ++i) { xy[0][i] += x[i]; xy[1][i] += y[i]; }
+      ++n;
     }
-    std::array<std::vector<double>, 2> xy;
-    xy[0] = on_time(trc.table.time, trc.table[label + ".x"], time);
-    xy[1] = on_time(trc.table.time, trc.table[label + ".y"], time);
+    for (auto& v : xy) for (double& x : v) x /= n;
     return xy;
   };
-  const auto heel = marker(heel_label, "trial.markers.heel_" + side);
-  const auto toe = marker(toe_label, "trial.markers.toe_" + side);
+  const bool has_met = labels.count("met_" + side) > 0;
+  const auto heel = marker("heel"), toe = marker("toe");
+  const auto met = has_met ? marker("met") : toe;
   const core::Model model = kinematic_model(a);
   core::Workspace ws(model);
   const int foot = model.body("foot_" + side);
-  core::Vec2 h_sum = core::Vec2::Zero(), t_sum = core::Vec2::Zero();
-  double h_min = 1e9, t_min = 1e9;
+  auto standing = [&](double t) {
+    if (stance.empty()) return true;
+    for (const auto& w : stance) if (t >= w[0] && t <= w[1]) return true;
+    return false;
+  };
+  core::Vec2 h_sum = core::Vec2::Zero(), t_sum = core::Vec2::Zero(), m_sum = core::Vec2::Zero();
+  double h_min = 1e9, t_min = 1e9, m_min = 1e9;
   int n = 0;
   for (std::size_t i = 0; i < time.size(); ++i) {
-    const core::Vec2 hw(heel[0][i], heel[1][i] - floor_y), tw(toe[0][i], toe[1][i] - floor_y);
-    if (!hw.allFinite() || !tw.allFinite()) continue;
+    const core::Vec2 hw(heel[0][i], heel[1][i] - floor_y), tw(toe[0][i], toe[1][i] - floor_y), mw(met[0][i], met[1][i] - floor_y);
+    if (!hw.allFinite() || !tw.allFinite() || !mw.allFinite()) continue;
+    h_min = std::min(h_min, hw.y());
+    t_min = std::min(t_min, tw.y());
+    m_min = std::min(m_min, mw.y());
+    if (!standing(time[i])) continue;
     core::forward_kinematics(model, ws, q_at(C, i));
     const core::Vec2 p = core::point_position(ws, foot, core::Vec2::Zero());
     const core::Vec2 ex = core::point_position(ws, foot, core::Vec2(1, 0)) - p;
@@ -281,28 +306,37 @@ core::FootGeometry foot_from_markers(const Ctx& cx, const core::Anthropometry& a
     auto in_foot = [&](const core::Vec2& w) { return core::Vec2((w - p).dot(ex), (w - p).dot(ey)); };
     h_sum += in_foot(hw);
     t_sum += in_foot(tw);
-    h_min = std::min(h_min, hw.y());
-    t_min = std::min(t_min, tw.y());
+    m_sum += in_foot(mw);
     ++n;
   }
-  if (n == 0) cx.fail("trial.markers", "markers " + heel_label + " / " + toe_label + " have no valid sample in " + trc.table.source);
-  const core::Vec2 hF = h_sum / n, tF = t_sum / n;
+  if (n == 0) cx.fail("trial.markers", "the " + side_name(side) + " foot markers have no valid sample in " + trc.table.source);
+  const core::Vec2 hF = h_sum / n, tF = t_sum / n, mF = m_sum / n;
   core::FootGeometry g;
   g.heel_radius = std::max(h_min, 0.005);
   g.toe_radius = std::max(t_min, 0.005);
   g.heel = hF - core::Vec2(0, g.heel_radius);
-  const double sole_toe = tF.y() - g.toe_radius;
-  double mtp_x = leg ? leg->mtp_x : 0.7 * tF.x(), mtp_y = leg ? leg->mtp_y : sole_toe + 0.015;
-  g.metatarsal = core::Vec2(mtp_x, sole_toe);
-  g.metatarsal_radius = mtp_y - sole_toe;
-  if (g.metatarsal_radius < 0.005) g.metatarsal_radius = 0.005;
-  g.toe_length = tF.x() - mtp_x;
+  core::Vec2 mtp_joint;  // the metatarsal sphere's centre and the toes' pivot
+  if (has_met) {
+    g.metatarsal_radius = std::max(m_min, 0.005);
+    mtp_joint = mF;
+  } else {
+    if (!leg) cx.fail("trial.markers.met_" + side, "no metatarsal marker and no files.model to place the metatarsal joint");
+    mtp_joint = core::Vec2(leg->mtp_x, leg->mtp_y);
+    g.metatarsal_radius = std::max(mtp_joint.y() - (tF.y() - g.toe_radius), 0.005);
+  }
+  g.metatarsal = mtp_joint - core::Vec2(0, g.metatarsal_radius);
+  g.toe_length = tF.x() - mtp_joint.x();
   if (sum) {
     sum->facts.push_back({"foot_" + side,
-                          "heel " + heel_label + " at (" + fixed3(hF.x()) + ", " + fixed3(hF.y()) + ") m in the foot frame, lowest " +
-                              fixed3(h_min) + " m; toe " + toe_label + " at (" + fixed3(tF.x()) + ", " + fixed3(tF.y()) +
-                              "), lowest " + fixed3(t_min) + " m; metatarsal joint " +
-                              (leg ? "(" + fixed3(mtp_x) + ", " + fixed3(mtp_y) + ") from the model file" : std::string("guessed at 0.7 of the toe marker"))});
+                          "markers in the foot frame (mean over " + std::to_string(n) + " stance samples) and lowest heights: heel " +
+                              labels.at("heel_" + side) + " (" + fixed3(hF.x()) + ", " + fixed3(hF.y()) + ") " + fixed3(h_min) +
+                              " m; metatarsal " + (has_met ? labels.at("met_" + side) : std::string("joint of the model file")) + " (" +
+                              fixed3(mtp_joint.x()) + ", " + fixed3(mtp_joint.y()) + ")" + (has_met ? " " + fixed3(m_min) + " m" : std::string()) +
+                              "; toe tip " + labels.at("toe_" + side) + " (" + fixed3(tF.x()) + ", " + fixed3(tF.y()) + ") " + fixed3(t_min) + " m"});
+    const double toe_y_model = mtp_joint.y() + g.toe_radius - g.metatarsal_radius;
+    if (std::abs(toe_y_model - tF.y()) > 0.005)
+      sum->notes.push_back("foot_" + side + ": the model puts the toe sphere's centre " + fixed3(toe_y_model - tF.y()) +
+                           " m above the toe-tip marker (its toe sphere rests on the metatarsal sphere's sole line)");
     if (g.toe_length <= 0.0) sum->notes.push_back("foot_" + side + ": the toe marker lies behind the metatarsal joint; toe length clamped to 0.01 m");
   }
   if (g.toe_length <= 0.0) g.toe_length = 0.01;
@@ -328,7 +362,6 @@ std::vector<std::array<double, 2>> complete(const std::vector<io::StanceWindow>&
   return out;
 }
 
-std::string side_name(const std::string& s) { return s == "r" ? "right" : "left"; }
 
 /// The stance windows the spec selects among the stance side's complete windows.
 std::vector<std::array<double, 2>> select(const Ctx& cx, const TrialSpec& s, const std::vector<std::array<double, 2>>& all,
@@ -518,8 +551,8 @@ std::vector<identify::Trial> load_opensim(const Ctx& cx, TrialSpec s, TrialSumma
     if (!trc) cx.fail("trial.foot", "from: markers needs files.markers");
     for (const std::string side : {"r", "l"})
       (side == "r" ? a.foot_r : a.foot_l) =
-          foot_from_markers(cx, a, side, full.coordinates, full.time, *trc, s.markers.at("heel_" + side),
-                            s.markers.at("toe_" + side), s.floor_y, osim ? (side == "r" ? &osim->r : &osim->l) : nullptr, sum);
+          foot_from_markers(cx, a, side, full.coordinates, full.time, *trc, s.markers, stance[side], s.floor_y,
+                            osim ? (side == "r" ? &osim->r : &osim->l) : nullptr, sum);
   } else if (foot_from == "anthropometric") {
     a.foot_r = a.foot_l = anthropometric_foot(a.height);
   }
@@ -739,8 +772,11 @@ TrialSpec parse_trial_spec(const YAML::Node& T, const std::string& config_path, 
   }
   if (T["markers"]) {
     if (s.format != "opensim") cx.fail("trial.markers", "format " + s.format + " has no marker file");
-    cx.keys(T["markers"], "trial.markers", {"heel_r", "toe_r", "heel_l", "toe_l"});
+    cx.keys(T["markers"], "trial.markers", {"heel_r", "met_r", "toe_r", "heel_l", "met_l", "toe_l"});
+    s.markers.clear();
     for (const auto& kv : T["markers"]) s.markers[kv.first.as<std::string>()] = cx.str(kv.second, "trial.markers." + kv.first.as<std::string>());
+    for (const char* k : {"heel_r", "toe_r", "heel_l", "toe_l"})
+      if (!s.markers.count(k)) cx.fail(std::string("trial.markers.") + k, "missing (heel and toe-tip markers of both feet are needed; met_* is optional)");
   }
   if (T["foot"]) {
     cx.keys(T["foot"], "trial.foot", {"from"});

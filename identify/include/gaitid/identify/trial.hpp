@@ -22,6 +22,13 @@ struct Trial {
   std::map<std::string, std::vector<double>> ankle_moment;
   /// Measured vertical ground reaction force by side (N), optional.
   std::map<std::string, std::vector<double>> grf_y;
+  /// Measured horizontal (forward, +x) ground reaction force on the foot by side (N), optional;
+  /// inverse dynamics (identify/inverse_dynamics.hpp) needs it with grf_y and cop_x.
+  std::map<std::string, std::vector<double>> grf_x;
+  /// Centre of pressure by side, in the model's world frame (m), optional. cop_x may be NaN while the
+  /// foot is unloaded. cop_y absent: the COP lies on the floor (core::Model::floor_height).
+  /// A lab that gives the plate moment about its origin instead gives cop_x = M_z / F_y on the floor.
+  std::map<std::string, std::vector<double>> cop_x, cop_y;
   std::vector<double> belt_speed;         ///< m/s along x (negative: belt runs backwards), optional
   std::string stance_side = "r";
   double stance_start = 0.0, stance_end = 0.0;  ///< stance window: heel strike to toe off (s)
