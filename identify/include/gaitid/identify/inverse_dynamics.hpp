@@ -32,7 +32,8 @@ struct InverseDynamicsResult {
   /// Generalized force of each coordinate (N m for revolute, N for the pelvis translations): the net
   /// moment that the parent applies to the child across the joint, counter-clockwise + (so the ankle
   /// is + dorsiflexing, the knee + extending, the hip + flexing; the model's sign conventions).
-  /// NaN where a coordinate or a loaded foot's COP is NaN.
+  /// NaN where a coordinate is NaN after smoothing (outside its first..last finite sample), or, without
+  /// GRF smoothing, where a loaded foot's COP is NaN (the smoothing spline bridges such samples).
   std::map<std::string, std::vector<double>> tau;
   /// GRF applied per side ("r", "l"): world force (N) and its moment about the world origin (N m),
   /// after thresholding and smoothing.
