@@ -8,3 +8,7 @@ gtest_discover_tests(test_replay DISCOVERY_TIMEOUT 60)
 add_executable(test_lab test_markers.cpp test_inverse_dynamics.cpp)
 target_link_libraries(test_lab PRIVATE gaitid_identify gaitid_io gaitid_lab GTest::gtest_main)
 gtest_discover_tests(test_lab DISCOVERY_TIMEOUT 60)
+# The source's split (free pelvis) on the dynamically consistent synthetic pattern.
+add_executable(test_free_pelvis test_free_pelvis.cpp)
+target_link_libraries(test_free_pelvis PRIVATE gaitid_identify GTest::gtest_main)
+gtest_discover_tests(test_free_pelvis DISCOVERY_TIMEOUT 60)

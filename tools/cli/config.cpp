@@ -207,12 +207,21 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     check_keys(c, Y, "synthetic", {"pattern", "truth", "noise_deg", "seed"});
     if (Y["pattern"]) {
       const YAML::Node& P = Y["pattern"];
-      check_keys(c, P, "synthetic.pattern", {"period", "stance_fraction", "belt_speed", "mass", "height", "rate", "peak_moment_per_kg", "load_fraction"});
+      check_keys(c, P, "synthetic.pattern", {"period", "stance_fraction", "belt_speed", "mass", "height", "rate", "peak_moment_per_kg", "load_fraction", "consistent", "swing_clearance"});
       auto& p = c.pattern;
       auto get = [&](const char* f, double& v) { if (P[f]) v = num(c, P[f], std::string("synthetic.pattern.") + f); };
       get("period", p.period); get("stance_fraction", p.stance_fraction); get("belt_speed", p.belt_speed);
       get("mass", p.mass); get("height", p.height); get("rate", p.rate); get("peak_moment_per_kg", p.peak_moment_per_kg);
       get("load_fraction", p.load_fraction);
+      get("swing_clearance", p.swing_clearance);
+      if (P["consistent"]) {
+        try {
+          p.consistent = P["consistent"].as<bool>();
+        } catch (const YAML::Exception&) {
+          throw ConfigError(where(c, "synthetic.pattern.consistent") + ": expected true or false, found '" +
+                            (P["consistent"].IsScalar() ? P["consistent"].Scalar() : std::string("a structure")) + "'");
+        }
+      }
     }
     if (Y["truth"]) {
       for (const auto& kv : Y["truth"]) {

@@ -20,6 +20,16 @@ struct GaitPatternSpec {
   double peak_moment_per_kg = 1.5;  ///< peak plantarflexor moment (N m/kg)
   double load_fraction = 1.0;     ///< peak vertical load on the stance foot / body weight used to place the pelvis
   core::ContactParams heel, forefoot;  ///< contact stiffnesses used to place the pelvis (penetration for the load)
+  /// Dynamically consistent pattern for the source's split (pelvis free). false: the pattern above
+  /// (driven-pelvis use). true: the stance foot rolls heel -> flat -> metatarsal head on the belt;
+  /// the hip follows a linear inverted pendulum whose centre of pressure is corrected by inverse
+  /// dynamics until the floor wrench that the pelvis rows need has its centre of pressure on the
+  /// designed heel-to-toe path; the stance leg by inverse kinematics (knee from the normative
+  /// leg length), the swing knee flexed further where its foot would come closer to the floor than
+  /// `swing_clearance`; the stance ankle moment is the inverse-dynamics moment of that motion with
+  /// that floor wrench, and the foot sits as deep as its spheres need to carry the vertical force.
+  bool consistent = false;
+  double swing_clearance = 0.015;  ///< m, consistent pattern only
 };
 
 /// Kinematics, moment and belt of one stride, right stance window [0, stance_fraction * period].
