@@ -1,0 +1,149 @@
+// Google Benchmark of whole fits (not part of ctest): the orthosis (k, alpha) fit and barefoot fits
+// with 8 free parameters, each with 1 and 2 search threads. Trials are synthesized in-process with
+// the recipes of configs/orthosis.yaml, configs/barefoot.yaml and configs/barefoot_free_pelvis.yaml.
+//   build/tests/bench/bench_fit --benchmark_repetitions=3
+// Reported time is wall time per fit (UseRealTime); counters: evaluations per fit, evaluations per
+// second of wall time (measured around run_search), final RMSE and the fitted values of interest.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <memory>
+
+#include "gaitid/identify/search.hpp"
+#include "gaitid/identify/synthetic.hpp"
+
+namespace {
+
+using namespace gaitid;
+using namespace gaitid::identify;
+
+ModelOptions contact_truth(std::vector<std::string> free) {
+  ModelOptions o;
+  o.free_coordinates = std::move(free);
+  o.heel.cN = 1e6;
+  o.heel.cT = 1e6;
+  o.heel.e = 0.4;
+  o.heel.mu_st = 0.5;
+  o.heel.mu_sl = 0.4;
+  o.forefoot.cN = 2e6;
+  o.forefoot.cT = 2e6;
+  o.forefoot.e = 0.2;
+  o.forefoot.mu_st = 0.9;
+  o.forefoot.mu_sl = 0.8;
+  o.metatarsal_k = 300;
+  return o;
+}
+
+struct Problem {
+  std::shared_ptr<const StanceModel> model;
+  std::vector<ParameterSpec> specs;
+  SearchOptions search;
+};
+
+Trial make_trial(const ModelOptions& truth, bool consistent, double load_fraction, unsigned seed) {
+  GaitPatternSpec sp;
+  sp.consistent = consistent;
+  sp.load_fraction = load_fraction;
+  sp.heel = truth.heel;
+  sp.forefoot = truth.forefoot;
+  return synthesize_trial(make_gait_pattern(sp), truth, 0.3, seed, "bench_fit");
+}
+
+// configs/orthosis.yaml: driven pelvis, AFO k 50, alpha 0.85; fit afo.k and alpha.
+const Problem& orthosis() {
+  static const Problem p = [] {
+    ModelOptions truth = contact_truth({"ankle_*", "mtp_r"});
+    truth.afo = true;
+    truth.afo_k = 50;
+    truth.alpha = 0.85;
+    ModelOptions start = truth;
+    start.afo_k = 20;
+    start.alpha = 1.0;
+    Problem q{std::make_shared<StanceModel>(make_trial(truth, false, 0.6, 12), start),
+              {{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}},
+              {}};
+    q.search.starts = 4;
+    q.search.max_evals = 120;
+    q.search.local_max_evals = 60;
+    return q;
+  }();
+  return p;
+}
+
+// configs/barefoot.yaml plus heel and forefoot mu_st and alpha: 8 free parameters, driven pelvis.
+const Problem& barefoot8() {
+  static const Problem p = [] {
+    const ModelOptions truth = contact_truth({"ankle_*", "mtp_r"});
+    Problem q{std::make_shared<StanceModel>(make_trial(truth, false, 0.6, 11), truth),
+              {{"contact.heel.cN", 3e5, 1e5, 1e8, false, true},
+               {"contact.forefoot.cN", 1e7, 3e5, 1e9, false, true},
+               {"contact.heel.e", 0.4, 0.1, 0.9, false, false},
+               {"contact.forefoot.e", 0.4, 0.1, 0.9, false, false},
+               {"metatarsal.k", 50, 10, 2000, false, true},
+               {"contact.heel.mu_st", 0.6, 0.2, 1.2, false, false},
+               {"contact.forefoot.mu_st", 0.6, 0.2, 1.2, false, false},
+               {"alpha", 1.1, 0.7, 1.3, false, false}},
+              {}};
+    q.search.starts = 8;
+    q.search.max_evals = 500;
+    q.search.local_max_evals = 120;
+    return q;
+  }();
+  return p;
+}
+
+// configs/barefoot_free_pelvis.yaml (the source's split on the consistent pattern) plus heel and
+// forefoot mu_st: 8 free parameters.
+const Problem& barefoot8_free_pelvis() {
+  static const Problem p = [] {
+    ModelOptions truth = contact_truth({"pelvis_tx", "pelvis_ty", "pelvis_rot", "ankle_*", "mtp_r"});
+    Problem q{std::make_shared<StanceModel>(make_trial(truth, true, 1.0, 13), truth),
+              {{"contact.heel.cN", 4e5, 1e5, 1e8, false, true},
+               {"contact.forefoot.cN", 1e7, 3e5, 1e9, false, true},
+               {"contact.heel.e", 0.6, 0.1, 0.9, false, false},
+               {"contact.forefoot.e", 0.5, 0.1, 0.9, false, false},
+               {"metatarsal.k", 100, 20, 2000, false, true},
+               {"alpha", 1.1, 0.7, 1.3, false, false},
+               {"contact.heel.mu_st", 0.6, 0.2, 1.2, false, false},
+               {"contact.forefoot.mu_st", 0.6, 0.2, 1.2, false, false}},
+              {}};
+    q.search.starts = 8;
+    q.search.max_evals = 600;
+    q.search.local_max_evals = 150;
+    return q;
+  }();
+  return p;
+}
+
+void run_fit(benchmark::State& state, const Problem& p) {
+  SearchOptions so = p.search;
+  so.seed = 1;
+  so.threads = static_cast<int>(state.range(0));
+  long evals = 0;
+  double wall = 0.0;
+  SearchResult r;
+  for (auto _ : state) {
+    Objective obj({p.model}, ParameterTransform(p.specs));  // fresh evaluation counters per fit
+    const auto t0 = std::chrono::steady_clock::now();
+    r = run_search(obj, so);
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    evals += r.evaluations;
+  }
+  const double fits = static_cast<double>(state.iterations());
+  state.counters["evals_per_fit"] = static_cast<double>(evals) / fits;
+  state.counters["evals_per_s"] = static_cast<double>(evals) / wall;
+  state.counters["free_params"] = static_cast<double>(p.specs.size());
+  state.counters["rmse_deg"] = r.cost_final;
+  state.counters["failures"] = static_cast<double>(r.failures);
+}
+
+void BM_FitOrthosis(benchmark::State& state) { run_fit(state, orthosis()); }
+BENCHMARK(BM_FitOrthosis)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+void BM_FitBarefoot8(benchmark::State& state) { run_fit(state, barefoot8()); }
+BENCHMARK(BM_FitBarefoot8)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+void BM_FitBarefoot8FreePelvis(benchmark::State& state) { run_fit(state, barefoot8_free_pelvis()); }
+BENCHMARK(BM_FitBarefoot8FreePelvis)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();
