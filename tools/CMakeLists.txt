@@ -1,3 +1,4 @@
 add_subdirectory(io)
 add_subdirectory(cli)
 add_subdirectory(lab)
+add_subdirectory(study)

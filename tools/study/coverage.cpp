@@ -1,0 +1,243 @@
+// gaitid_coverage: how often does an orthosis fit of (AFO k, alpha) recover the truth, and how often
+// do its reported 95 % intervals cover it? For several known (k, alpha) and N noise seeds it builds
+// synthetic orthosis trials with the source's recipe (barefoot driven kinematics and ankle moment,
+// moment x alpha plus an AFO spring k on the stance ankle, Gaussian angle noise), fits (k, alpha)
+// and counts. Not a ctest test (a study: minutes).
+//
+//   gaitid_coverage [--config configs/orthosis.yaml] [--seeds 20] [--noise-deg 0.3]
+//                   [--cases 50:0.85,120:0.7,25:0.95,80:0.8] [--threads 2] [--set key=value ...]
+//   gaitid_coverage --config configs/subject01.yaml --real-trial ...
+//
+// Default: the barefoot trial is gaitid's synthetic gait pattern (the config's synthetic.pattern,
+// contact values from its model and synthetic.truth). --real-trial: the barefoot trial is the config's
+// own trial (any format the trial loader reads, e.g. OpenSim subject01): its driven kinematics and
+// measured ankle moment; the model (split, contact and metatarsal values) is the config's.
+// The fit always frees afo.k (1..300, log, initial 20) and alpha (0.4..1.2, initial 1.0); the search
+// defaults to that of configs/orthosis.yaml (LHS 4 starts, 120 evaluations, BOBYQA 60; --starts,
+// --max-evals, --local-max-evals change it), seeded per repeat.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "config.hpp"
+#include "lab_trial.hpp"
+#include "gaitid/identify/report.hpp"
+#include "gaitid/identify/search.hpp"
+#include "gaitid/identify/synthetic.hpp"
+
+using namespace gaitid;
+
+namespace {
+
+struct Case {
+  double k, alpha;
+};
+
+std::vector<Case> parse_cases(const std::string& s) {
+  std::vector<Case> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const auto colon = item.find(':');
+    try {
+      if (colon == std::string::npos) throw std::invalid_argument("no ':'");
+      std::size_t used = 0;
+      const double k = std::stod(item.substr(0, colon), &used);
+      const double a = std::stod(item.substr(colon + 1));
+      if (!(k > 0.0) || !(a > 0.0)) throw std::invalid_argument("not positive");
+      out.push_back({k, a});
+    } catch (const std::exception&) {
+      throw CLI::ValidationError("--cases", "expected K:ALPHA pairs separated by commas (e.g. 50:0.85,120:0.7), found '" + item + "'");
+    }
+  }
+  if (out.empty()) throw CLI::ValidationError("--cases", "no case given");
+  return out;
+}
+
+// The orthosis trial's noise-free base for one truth. For gaitid's pattern: the pattern itself
+// (synthesize_trial replaces the stance ankle and toes by the truth simulation). For a measured
+// trial the fit's initial state would not be the truth's: the window starts between samples, and
+// the spline's slope at the start mixes measured samples before it with simulated ones after it.
+// So the window start moves to the next sample and the truth simulation is repeated from its own
+// output until it reproduces itself (measured in subject01: 0.07, 0.03, 0.015, 0.007 deg after 1-4
+// passes); `self_rmse_deg` is what is left (the fit's floor besides noise). The fit then compares at
+// the trial's own samples (output_dt = sample interval): at 0.01 s between 60 Hz samples the spline
+// of the simulated angle alone leaves 0.24 deg.
+identify::Trial noise_free_base(const identify::Trial& barefoot, const identify::ModelOptions& truth, bool real,
+                                double& self_rmse_deg) {
+  self_rmse_deg = 0.0;
+  if (!real) return barefoot;
+  identify::Trial t = barefoot;
+  for (double x : t.time)
+    if (x >= t.stance_start - 1e-9) {
+      t.stance_start = x;
+      break;
+    }
+  for (int pass = 0; pass < 6; ++pass) t = identify::synthesize_trial(t, truth, 0.0, 0, barefoot.provenance);
+  const identify::StanceModel m(t, truth);
+  const identify::StanceSimulation sim = m.simulate(truth);
+  if (!sim.ok()) throw std::runtime_error("truth simulation on its own output failed: " + sim.message);
+  double ss = 0.0;
+  for (std::size_t k = 0; k < sim.ankle.size(); ++k) ss += std::pow((sim.ankle[k] - m.measured_ankle()[k]) * 180.0 / M_PI, 2);
+  self_rmse_deg = std::sqrt(ss / static_cast<double>(sim.ankle.size()));
+  return t;
+}
+
+struct Tally {
+  int n = 0, failed = 0, k_ok = 0, a_ok = 0, k_cov = 0, a_cov = 0, both_cov = 0;
+  double sk = 0, skk = 0, sa = 0, saa = 0, srmse = 0, wall = 0;
+  long evals = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"gaitid_coverage: recovery and interval coverage of orthosis (k, alpha) fits over seeded repeats"};
+  std::string config = "configs/orthosis.yaml", cases_s = "50:0.85,120:0.7,25:0.95,80:0.8";
+  int seeds = 20, threads = 2, starts = 4, max_evals = 120, local_max_evals = 60;
+  bool verbose = false;
+  double noise = 0.3;
+  bool real = false;
+  std::vector<std::string> overrides;
+  app.add_option("--config", config, "config: the model, and the barefoot trial (synthetic pattern or, with --real-trial, its trial section)");
+  app.add_option("--seeds", seeds, "noise seeds per case")->check(CLI::PositiveNumber);
+  app.add_option("--noise-deg", noise, "Gaussian noise on the ankle angle (deg)")->check(CLI::NonNegativeNumber);
+  app.add_option("--cases", cases_s, "known (k N m/rad, alpha) pairs: K:A,K:A,...");
+  app.add_option("--threads", threads, "search threads per fit")->check(CLI::PositiveNumber);
+  app.add_option("--starts", starts, "search: LHS starts (configs/orthosis.yaml: 4)")->check(CLI::PositiveNumber);
+  app.add_option("--max-evals", max_evals, "search: evaluation budget per fit (configs/orthosis.yaml: 120)")->check(CLI::PositiveNumber);
+  app.add_option("--local-max-evals", local_max_evals, "search: budget per local polish (configs/orthosis.yaml: 60)")->check(CLI::PositiveNumber);
+  app.add_flag("--verbose", verbose, "one line per fit on stderr");
+  app.add_flag("--real-trial", real, "start from the config's own (measured barefoot) trial instead of the synthetic pattern");
+  app.add_option("--set", overrides, "override a config value (dotted.key=value)");
+  std::vector<Case> cases;
+  try {
+    app.parse(argc, argv);
+    cases = parse_cases(cases_s);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    const cli::Config c = cli::load_config(config, overrides);
+    identify::ModelOptions base = c.model;
+    for (const auto& [name, value] : c.truth)
+      if (name.rfind("afo.", 0) != 0 && name != "alpha") identify::apply_parameter(base, name, value);
+    base.afo = true;
+    identify::Trial barefoot;
+    if (real) {
+      const std::vector<identify::Trial> trials = cli::load_trials(c.trial_spec);
+      if (trials.empty()) throw std::runtime_error(config + ": trial section yields no trial");
+      barefoot = trials.front();
+      if (barefoot.orthosis) throw std::runtime_error(config + ": the trial is an orthosis trial; a barefoot trial is needed");
+      if (barefoot.time.size() < 2) throw std::runtime_error(config + ": the trial has fewer than two samples");
+      base.output_dt = barefoot.time[1] - barefoot.time[0];
+    } else {
+      identify::GaitPatternSpec sp = c.pattern;
+      sp.heel = base.heel;
+      sp.forefoot = base.forefoot;
+      barefoot = identify::make_gait_pattern(sp);
+    }
+    const std::vector<identify::ParameterSpec> specs{{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}};
+    std::printf("gaitid_coverage: %s, barefoot trial: %s (%s)\n", config.c_str(), barefoot.name.c_str(),
+                real ? "the config's trial" : "gaitid's synthetic pattern");
+    std::printf("  split: free");
+    for (const auto& f : base.free_coordinates) std::printf(" %s", f.c_str());
+    std::printf("; heel cN %.3g e %.2f, forefoot cN %.3g e %.2f, metatarsal k %.1f; stance %.3f-%.3f s, compared every %.4f s\n",
+                base.heel.cN, base.heel.e, base.forefoot.cN, base.forefoot.e, base.metatarsal_k, barefoot.stance_start,
+                barefoot.stance_end, base.output_dt);
+    std::printf("  search: LHS %d starts, %d evaluations, BOBYQA polish %d\n", starts, max_evals, local_max_evals);
+    std::printf("  %d seeds per case, noise %.2f deg, %d search thread(s); criteria: |k/k0 - 1| <= 0.10, |alpha - alpha0| <= 0.03\n\n",
+                seeds, noise, threads);
+    std::printf("%7s %6s | %4s %4s | %8s %8s | %8s %8s %8s | %9s %7s %7s %6s | %6s %6s\n", "k", "alpha", "n", "fail",
+                "k<=10%", "a<=0.03", "k CI", "a CI", "both CI", "k mean", "k sd", "a mean", "a sd", "RMSE", "s/fit");
+    Tally all;
+    const auto t_start = std::chrono::steady_clock::now();
+    for (std::size_t ci = 0; ci < cases.size(); ++ci) {
+      const Case& cs = cases[ci];
+      Tally t;
+      identify::ModelOptions truth = base;
+      truth.afo_k = cs.k;
+      truth.alpha = cs.alpha;
+      identify::Trial start;
+      double self_rmse = 0.0;
+      try {
+        start = noise_free_base(barefoot, truth, real, self_rmse);
+      } catch (const std::runtime_error& e) {
+        std::fprintf(stderr, "case k=%g alpha=%g: %s\n", cs.k, cs.alpha, e.what());
+        t.n = t.failed = seeds;
+      }
+      if (real) std::fprintf(stderr, "case k=%g alpha=%g: noise-free truth reproduces its own trial to %.4f deg RMSE\n", cs.k, cs.alpha, self_rmse);
+      for (int s = 1; s <= seeds && t.failed < seeds; ++s) {
+        const unsigned seed = static_cast<unsigned>(1000 * (ci + 1) + s);
+        ++t.n;
+        identify::Trial trial;
+        try {
+          trial = identify::synthesize_trial(start, truth, noise, seed, "gaitid_coverage");
+        } catch (const std::runtime_error& e) {
+          ++t.failed;  // the truth simulation itself failed: no trial to fit
+          std::fprintf(stderr, "case k=%g alpha=%g seed %u: %s\n", cs.k, cs.alpha, seed, e.what());
+          continue;
+        }
+        auto model = std::make_shared<identify::StanceModel>(trial, base);
+        identify::Objective obj({model}, identify::ParameterTransform(specs));
+        identify::SearchOptions so;
+        so.starts = starts;
+        so.max_evals = max_evals;
+        so.local_max_evals = local_max_evals;
+        so.seed = seed;
+        so.threads = threads;
+        const auto t0 = std::chrono::steady_clock::now();
+        const identify::SearchResult sr = identify::run_search(obj, so);
+        const identify::FitReport rep = identify::make_report(obj, sr);
+        t.wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        t.evals += rep.evaluations;
+        const auto& pk = rep.parameters[0];
+        const auto& pa = rep.parameters[1];
+        const bool kc = pk.ci_lo <= cs.k && cs.k <= pk.ci_hi, ac = pa.ci_lo <= cs.alpha && cs.alpha <= pa.ci_hi;
+        t.k_ok += std::abs(pk.value / cs.k - 1.0) <= 0.10;
+        t.a_ok += std::abs(pa.value - cs.alpha) <= 0.03;
+        t.k_cov += kc;
+        t.a_cov += ac;
+        t.both_cov += kc && ac;
+        t.sk += pk.value;
+        t.skk += pk.value * pk.value;
+        t.sa += pa.value;
+        t.saa += pa.value * pa.value;
+        t.srmse += rep.cost_final;
+        if (verbose)
+          std::fprintf(stderr, "k0 %g alpha0 %g seed %u: k %.3f [%.3f, %.3f] alpha %.4f [%.4f, %.4f] RMSE %.3f, %ld evaluations, %s\n",
+                       cs.k, cs.alpha, seed, pk.value, pk.ci_lo, pk.ci_hi, pa.value, pa.ci_lo, pa.ci_hi, rep.cost_final,
+                       rep.evaluations, rep.termination.c_str());
+      }
+      const int m = t.n - t.failed;
+      auto sd = [&](double s1, double s2) { return m > 1 ? std::sqrt(std::max(0.0, (s2 - s1 * s1 / m) / (m - 1))) : 0.0; };
+      std::printf("%7.1f %6.3f | %4d %4d | %3d/%-4d %3d/%-4d | %3d/%-4d %3d/%-4d %3d/%-4d | %9.3f %7.3f %7.4f %6.4f | %6.3f %6.2f\n",
+                  cs.k, cs.alpha, t.n, t.failed, t.k_ok, m, t.a_ok, m, t.k_cov, m, t.a_cov, m, t.both_cov, m,
+                  m ? t.sk / m : 0.0, sd(t.sk, t.skk), m ? t.sa / m : 0.0, sd(t.sa, t.saa), m ? t.srmse / m : 0.0,
+                  m ? t.wall / m : 0.0);
+      all.n += t.n;
+      all.failed += t.failed;
+      all.k_ok += t.k_ok;
+      all.a_ok += t.a_ok;
+      all.k_cov += t.k_cov;
+      all.a_cov += t.a_cov;
+      all.both_cov += t.both_cov;
+      all.evals += t.evals;
+      all.wall += t.wall;
+    }
+    const int m = all.n - all.failed;
+    std::printf("\nall: %d fits (%d truth simulations failed); k within 10 %%: %d/%d; alpha within 0.03: %d/%d; "
+                "95 %% intervals cover k: %d/%d, alpha: %d/%d, both: %d/%d\n",
+                m, all.failed, all.k_ok, m, all.a_ok, m, all.k_cov, m, all.a_cov, m, all.both_cov, m);
+    std::printf("evaluations %ld, fitting wall time %.1f s, total %.1f s\n", all.evals, all.wall,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "gaitid_coverage: " << e.what() << "\n";
+    return 1;
+  }
+}
