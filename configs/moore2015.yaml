@@ -15,6 +15,10 @@ trial:
   pad_s: 0.3
   belt_speed: {column: RightBeltSpeed, sign: -1}   # the file's speed is positive; the model's belt runs along -x
   pelvis_reference: com  # no pelvis data: the hip follows the measured whole-body centre of mass
+  pelvis_tilt: double_support  # Moore's hip angles are against a pelvis whose tilt is not given: the constant tilt that lets both feet touch in double support
+  foot_flat: mid_stance  # Moore's ankle zero (its own foot line, "about -90 deg") calibrated: the sole lies flat at mid-stance
+  pelvis_height: stance_foot  # ...but its height is where each loaded foot's lowest sphere touches the floor (the COM offset
+                               # of anthropometric geometry put the feet 2-6 cm into the floor at push-off)
   columns:
     pelvis_tx:  {column: COM_x, unit: m}
     pelvis_ty:  {column: COM_y, unit: m}
@@ -23,11 +27,11 @@ trial:
     hip_r:      {column: RightHipFlexionAngle, sign: 1, offset_deg: 0, unit: rad}
     knee_r:     {column: RightKneeFlexionAngle, sign: -1, offset_deg: 0, unit: rad}      # Moore: flexion +
     ankle_r:    {column: RightAnklePlantarFlexionAngle, sign: -1, offset_deg: -90, unit: rad}  # plantarflexion +, foot at -90 deg
-    mtp_r:      {constant: 0}
+    mtp_r:      {from: floor}   # no toe markers: the toe extension that keeps the toe sphere out of the floor (kinematic)
     hip_l:      {column: LeftHipFlexionAngle, sign: 1, offset_deg: 0, unit: rad}
     knee_l:     {column: LeftKneeFlexionAngle, sign: -1, offset_deg: 0, unit: rad}
     ankle_l:    {column: LeftAnklePlantarFlexionAngle, sign: -1, offset_deg: -90, unit: rad}
-    mtp_l:      {constant: 0}
+    mtp_l:      {from: floor}
   # Moore's moments are + plantarflexing; the trial's ankle moment is + dorsiflexing.
   moments: {r: {column: RightAnklePlantarFlexionMoment, sign: -1}, l: {column: LeftAnklePlantarFlexionMoment, sign: -1}}
   grf: {r: {column: RightGRF_y}, l: {column: LeftGRF_y}}

@@ -28,11 +28,11 @@ trial:
     hip_r:      {column: hip_flexion_r, sign: 1, offset_deg: 0, unit: deg}
     knee_r:     {column: knee_angle_r, sign: 1, offset_deg: 0, unit: deg}
     ankle_r:    {column: ankle_angle_r, sign: 1, offset_deg: 0, unit: deg}
-    mtp_r:      {constant: 0}      # the model file welds the toes: no metatarsal angle is measured
+    mtp_r:      {from: markers}    # the model file welds the toes: the metatarsal -> toe-tip marker line in the foot frame
     hip_l:      {column: hip_flexion_l, sign: 1, offset_deg: 0, unit: deg}
     knee_l:     {column: knee_angle_l, sign: 1, offset_deg: 0, unit: deg}
     ankle_l:    {column: ankle_angle_l, sign: 1, offset_deg: 0, unit: deg}
-    mtp_l:      {constant: 0}
+    mtp_l:      {from: markers}
   # ID generalized force of the ankle coordinate: the net moment on the foot, + dorsiflexing.
   moments: {r: {column: ankle_angle_r_moment, sign: 1}, l: {column: ankle_angle_l_moment, sign: 1}}
   grf: {r: {column: ground_force_vy}, l: {column: 1_ground_force_vy}}

@@ -204,7 +204,17 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
   }
   if (R["synthetic"]) {
     const YAML::Node& Y = R["synthetic"];
-    check_keys(c, Y, "synthetic", {"pattern", "truth", "noise_deg", "seed"});
+    check_keys(c, Y, "synthetic", {"base", "pattern", "truth", "noise_deg", "seed"});
+    if (Y["base"]) {
+      c.synthetic_base = str(c, Y["base"], "synthetic.base");
+      if (c.synthetic_base != "pattern" && c.synthetic_base != "trial")
+        throw ConfigError(where(c, "synthetic.base") + ": expected pattern (gaitid's gait pattern) or trial (the config's trial), found '" +
+                          c.synthetic_base + "'");
+      if (c.synthetic_base == "trial" && Y["pattern"])
+        throw ConfigError(where(c, "synthetic.pattern") + ": base: trial takes the kinematics from the trial section, not a pattern");
+      if (c.synthetic_base == "trial" && !R["trial"])
+        throw ConfigError(where(c, "synthetic.base") + ": base: trial needs a trial section");
+    }
     if (Y["pattern"]) {
       const YAML::Node& P = Y["pattern"];
       check_keys(c, P, "synthetic.pattern", {"period", "stance_fraction", "belt_speed", "mass", "height", "rate", "peak_moment_per_kg", "load_fraction", "consistent", "swing_clearance"});

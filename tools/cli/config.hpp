@@ -31,6 +31,7 @@ struct Config {
   identify::SearchOptions search;
   identify::ObjectiveOptions objective;
   // synthetic trial generation (gaitid simulate)
+  std::string synthetic_base = "pattern";  ///< pattern: gaitid's gait pattern; trial: the config's (real) trial section
   identify::GaitPatternSpec pattern;
   std::vector<std::pair<std::string, double>> truth;
   double noise_deg = 0.3;

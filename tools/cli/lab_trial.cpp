@@ -80,7 +80,16 @@ ColumnMap parse_column(const Ctx& cx, const YAML::Node& n, const std::string& ke
     m.column = n.Scalar();
     return m;
   }
-  cx.keys(n, key, {"column", "sign", "offset_deg", "offset", "unit", "constant"});
+  cx.keys(n, key, {"column", "sign", "offset_deg", "offset", "unit", "constant", "from"});
+  if (n["from"]) {
+    const bool mtp = key == "trial.columns.mtp_r" || key == "trial.columns.mtp_l";
+    if (!mtp) cx.fail(key + ".from", "only the metatarsal angles (mtp_r, mtp_l) can come from the foot markers or the floor");
+    const std::string from = cx.str(n["from"], key + ".from");
+    if (from != "markers" && from != "floor") cx.fail(key + ".from", "expected markers or floor, found '" + from + "'");
+    if (n.size() != 1) cx.fail(key, "from: " + from + " takes no other keys");
+    (from == "markers" ? m.from_markers : m.from_floor) = true;
+    return m;
+  }
   if (n["column"]) m.column = cx.str(n["column"], key + ".column");
   if (n["sign"]) m.sign = cx.num(n["sign"], key + ".sign");
   if (m.sign != 1.0 && m.sign != -1.0) cx.fail(key + ".sign", "expected 1 or -1, found " + fmt(m.sign));
@@ -174,6 +183,7 @@ std::vector<double> read_series(const Ctx& cx, const Source& src, const ColumnMa
                                 double max_gap_s, std::vector<std::string>* gaps) {
   const io::Table& t = *src.table;
   if (m.constant) return std::vector<double>(t.rows(), m.value);
+  if (m.from_markers || m.from_floor) return std::vector<double>(t.rows(), 0.0);  // replaced once the feet are placed
   int ci = t.find(m.column);
   if (ci < 0) {
     std::string have;
@@ -248,18 +258,33 @@ Eigen::VectorXd q_at(const std::map<std::string, std::vector<double>>& C, std::s
   return q;
 }
 
+/// What the foot markers give one foot: its geometry and, where the metatarsal and toe-tip markers
+/// exist, the metatarsal angle (toe extension +) at the trial's samples.
+struct FootFromMarkers {
+  core::FootGeometry geometry;
+  std::vector<double> mtp;  ///< rad; empty without a metatarsal marker
+};
+
 /// Heel, metatarsal-head and toe-tip markers expressed in the foot frame of the model driven by the
-/// coordinates, averaged over the samples in which that foot stands (the foot is rigid; skin and IK
-/// errors matter most where it touches the floor); each radius is the lowest height the marker
-/// reaches (the source's rule). Without a metatarsal marker the metatarsal joint comes from the
-/// model file. A label may join markers with '+' (their mean).
-core::FootGeometry foot_from_markers(const Ctx& cx, const core::Anthropometry& a, const std::string& side,
-                                     const std::map<std::string, std::vector<double>>& C, const std::vector<double>& time,
-                                     const io::TrcData& trc, const std::map<std::string, std::string>& labels,
-                                     const std::vector<std::array<double, 2>>& stance, double floor_y, const OsimLeg* leg,
-                                     TrialSummary* sum) {
+/// coordinates; each marker's place in the foot frame is its median over the samples in which that
+/// foot stands (the foot is rigid; skin and IK errors matter most where it touches the floor). The
+/// source's rule "radius = the lowest height the marker reaches" is applied to the marker as the
+/// model carries it (the median point replayed through the driven coordinates), so that each sphere
+/// centred on its marker just touches the floor at its lowest: the raw marker's lowest height is
+/// reported beside it. The metatarsal angle is the angle of the metatarsal -> toe-tip marker line in
+/// the foot frame (the source's psi = epsilon - gamma, eq. 4.4) less its median over the foot-flat
+/// part of stance (the middle half), so the toes are at rest while the foot is flat; the toe sphere sits
+/// toe_length ahead of the metatarsal joint on the metatarsal sphere's sole line (core/gait_model.hpp)
+/// and the toe radius is the toe-tip marker's lowest height (the source's rule). Without a metatarsal
+/// marker the metatarsal joint comes from the model file and no angle is measured. A label may join
+/// markers with '+' (their mean).
+FootFromMarkers foot_from_markers(const Ctx& cx, const core::Anthropometry& a, const std::string& side,
+                                  const std::map<std::string, std::vector<double>>& C, const std::vector<double>& time,
+                                  const io::TrcData& trc, const std::map<std::string, std::string>& labels,
+                                  const std::vector<std::array<double, 2>>& stance, double floor_y, const OsimLeg* leg,
+                                  TrialSummary* sum) {
   auto marker = [&](const std::string& role) {
-    std::array<std::vector<double>, 2> xy{std::vector<double>(time.size(), 0.0), std::vector<double>(time.size(), 0.0)};
+    std::vector<core::Vec2> xy(time.size(), core::Vec2::Zero());
     const std::string key = "trial.markers." + role + "_" + side;
     const std::string label = labels.at(role + "_" + side);
     std::stringstream ss(label);
@@ -272,10 +297,10 @@ core::FootGeometry foot_from_markers(const Ctx& cx, const core::Anthropometry& a
         cx.fail(key, "marker '" + one + "' is not in " + trc.table.source + " (the file has: " + have + ")");
       }
       const auto x = on_time(trc.table.time, trc.table[one + ".x"], time), y = on_time(trc.table.time, trc.table[one + ".y"], time);
-      for (std::size_t i = 0; i < time.size(); ++i) { xy[0][i] += x[i]; xy[1][i] += y[i]; }
+      for (std::size_t i = 0; i < time.size(); ++i) xy[i] += core::Vec2(x[i], y[i] - floor_y);
       ++n;
     }
-    for (auto& v : xy) for (double& x : v) x /= n;
+    for (auto& v : xy) v /= n;
     return xy;
   };
   const bool has_met = labels.count("met_" + side) > 0;
@@ -284,41 +309,67 @@ core::FootGeometry foot_from_markers(const Ctx& cx, const core::Anthropometry& a
   const core::Model model = kinematic_model(a);
   core::Workspace ws(model);
   const int foot = model.body("foot_" + side);
-  auto standing = [&](double t) {
+  auto in_window = [&](double t, double from, double to) {
     if (stance.empty()) return true;
-    for (const auto& w : stance) if (t >= w[0] && t <= w[1]) return true;
+    for (const auto& w : stance)
+      if (t >= w[0] + from * (w[1] - w[0]) && t <= w[0] + to * (w[1] - w[0])) return true;
     return false;
   };
-  core::Vec2 h_sum = core::Vec2::Zero(), t_sum = core::Vec2::Zero(), m_sum = core::Vec2::Zero();
-  double h_min = 1e9, t_min = 1e9, m_min = 1e9;
-  int n = 0;
-  for (std::size_t i = 0; i < time.size(); ++i) {
-    const core::Vec2 hw(heel[0][i], heel[1][i] - floor_y), tw(toe[0][i], toe[1][i] - floor_y), mw(met[0][i], met[1][i] - floor_y);
-    if (!hw.allFinite() || !tw.allFinite() || !mw.allFinite()) continue;
-    h_min = std::min(h_min, hw.y());
-    t_min = std::min(t_min, tw.y());
-    m_min = std::min(m_min, mw.y());
-    if (!standing(time[i])) continue;
+  // Foot frame per sample: origin (ankle) and unit x (along the sole) in the world.
+  const std::size_t N = time.size();
+  std::vector<core::Vec2> origin(N), ex(N);
+  for (std::size_t i = 0; i < N; ++i) {
     core::forward_kinematics(model, ws, q_at(C, i));
-    const core::Vec2 p = core::point_position(ws, foot, core::Vec2::Zero());
-    const core::Vec2 ex = core::point_position(ws, foot, core::Vec2(1, 0)) - p;
-    const core::Vec2 ey(-ex.y(), ex.x());
-    auto in_foot = [&](const core::Vec2& w) { return core::Vec2((w - p).dot(ex), (w - p).dot(ey)); };
-    h_sum += in_foot(hw);
-    t_sum += in_foot(tw);
-    m_sum += in_foot(mw);
-    ++n;
+    origin[i] = core::point_position(ws, foot, core::Vec2::Zero());
+    ex[i] = core::point_position(ws, foot, core::Vec2(1, 0)) - origin[i];
   }
-  if (n == 0) cx.fail("trial.markers", "the " + side_name(side) + " foot markers have no valid sample in " + trc.table.source);
-  const core::Vec2 hF = h_sum / n, tF = t_sum / n, mF = m_sum / n;
-  core::FootGeometry g;
-  g.heel_radius = std::max(h_min, 0.005);
+  auto in_foot = [&](const core::Vec2& w, std::size_t i) {
+    const core::Vec2 d = w - origin[i], ey(-ex[i].y(), ex[i].x());
+    return core::Vec2(d.dot(ex[i]), d.dot(ey));
+  };
+  auto to_world_y = [&](const core::Vec2& pF, std::size_t i) {
+    const core::Vec2 ey(-ex[i].y(), ex[i].x());
+    return origin[i].y() + pF.x() * ex[i].y() + pF.y() * ey.y();
+  };
+  std::vector<double> hx, hy, mx, my, tx, ty, flat_angle;
+  double h_min = 1e9, t_min = 1e9, m_min = 1e9;
+  for (std::size_t i = 0; i < N; ++i) {
+    if (!heel[i].allFinite() || !toe[i].allFinite() || !met[i].allFinite()) continue;
+    h_min = std::min(h_min, heel[i].y());
+    t_min = std::min(t_min, toe[i].y());
+    m_min = std::min(m_min, met[i].y());
+    if (!in_window(time[i], 0.0, 1.0)) continue;
+    const core::Vec2 h = in_foot(heel[i], i), m = in_foot(met[i], i), t = in_foot(toe[i], i);
+    hx.push_back(h.x()); hy.push_back(h.y());
+    mx.push_back(m.x()); my.push_back(m.y());
+    tx.push_back(t.x()); ty.push_back(t.y());
+    if (in_window(time[i], 0.25, 0.75)) flat_angle.push_back(std::atan2(t.y() - m.y(), t.x() - m.x()));
+  }
+  if (hx.empty()) cx.fail("trial.markers", "the " + side_name(side) + " foot markers have no valid sample in " + trc.table.source);
+  const core::Vec2 hF(median(hx), median(hy)), tF(median(tx), median(ty)), mF(median(mx), median(my));
+  // The lowest height of each marker as the model carries it (median point in the foot frame).
+  double h_rep = 1e9, m_rep = 1e9, t_rep = 1e9;
+  for (std::size_t i = 0; i < N; ++i) {
+    h_rep = std::min(h_rep, to_world_y(hF, i));
+    m_rep = std::min(m_rep, to_world_y(mF, i));
+    t_rep = std::min(t_rep, to_world_y(tF, i));
+  }
+  FootFromMarkers out;
+  core::FootGeometry& g = out.geometry;
+  g.heel_radius = std::max(h_rep, 0.005);
   g.toe_radius = std::max(t_min, 0.005);
   g.heel = hF - core::Vec2(0, g.heel_radius);
   core::Vec2 mtp_joint;  // the metatarsal sphere's centre and the toes' pivot
   if (has_met) {
-    g.metatarsal_radius = std::max(m_min, 0.005);
+    g.metatarsal_radius = std::max(m_rep, 0.005);
     mtp_joint = mF;
+    const double rest = median(flat_angle);
+    out.mtp.assign(N, 0.0);
+    for (std::size_t i = 0; i < N; ++i) {
+      if (!toe[i].allFinite() || !met[i].allFinite()) continue;
+      const core::Vec2 m = in_foot(met[i], i), t = in_foot(toe[i], i);
+      out.mtp[i] = std::remainder(std::atan2(t.y() - m.y(), t.x() - m.x()) - rest, 2 * M_PI);
+    }
   } else {
     if (!leg) cx.fail("trial.markers.met_" + side, "no metatarsal marker and no files.model to place the metatarsal joint");
     mtp_joint = core::Vec2(leg->mtp_x, leg->mtp_y);
@@ -328,19 +379,27 @@ core::FootGeometry foot_from_markers(const Ctx& cx, const core::Anthropometry& a
   g.toe_length = tF.x() - mtp_joint.x();
   if (sum) {
     sum->facts.push_back({"foot_" + side,
-                          "markers in the foot frame (mean over " + std::to_string(n) + " stance samples) and lowest heights: heel " +
+                          "markers in the foot frame (median over " + std::to_string(hx.size()) +
+                              " stance samples), lowest height of the raw marker / of the marker as the model carries it: heel " +
                               labels.at("heel_" + side) + " (" + fixed3(hF.x()) + ", " + fixed3(hF.y()) + ") " + fixed3(h_min) +
-                              " m; metatarsal " + (has_met ? labels.at("met_" + side) : std::string("joint of the model file")) + " (" +
-                              fixed3(mtp_joint.x()) + ", " + fixed3(mtp_joint.y()) + ")" + (has_met ? " " + fixed3(m_min) + " m" : std::string()) +
-                              "; toe tip " + labels.at("toe_" + side) + " (" + fixed3(tF.x()) + ", " + fixed3(tF.y()) + ") " + fixed3(t_min) + " m"});
-    const double toe_y_model = mtp_joint.y() + g.toe_radius - g.metatarsal_radius;
-    if (std::abs(toe_y_model - tF.y()) > 0.005)
-      sum->notes.push_back("foot_" + side + ": the model puts the toe sphere's centre " + fixed3(toe_y_model - tF.y()) +
-                           " m above the toe-tip marker (its toe sphere rests on the metatarsal sphere's sole line)");
+                              " / " + fixed3(h_rep) + " m; metatarsal " +
+                              (has_met ? labels.at("met_" + side) : std::string("joint of the model file")) + " (" +
+                              fixed3(mtp_joint.x()) + ", " + fixed3(mtp_joint.y()) + ")" +
+                              (has_met ? " " + fixed3(m_min) + " / " + fixed3(m_rep) + " m" : std::string()) + "; toe tip " +
+                              labels.at("toe_" + side) + " (" + fixed3(tF.x()) + ", " + fixed3(tF.y()) + ") " + fixed3(t_min) +
+                              " / " + fixed3(t_rep) + " m"});
+    if (!out.mtp.empty()) {
+      double lo = 1e9, hi = -1e9;
+      for (std::size_t i = 0; i < N; ++i)
+        if (in_window(time[i], 0.0, 1.0)) { lo = std::min(lo, out.mtp[i]); hi = std::max(hi, out.mtp[i]); }
+      sum->facts.push_back({"mtp_" + side, "metatarsal angle from the " + labels.at("met_" + side) + " -> " + labels.at("toe_" + side) +
+                                               " line in the foot frame, 0 at its mid-stance median: " + fmt(lo / kDeg, 3) + " to " +
+                                               fmt(hi / kDeg, 3) + " deg over stance"});
+    }
     if (g.toe_length <= 0.0) sum->notes.push_back("foot_" + side + ": the toe marker lies behind the metatarsal joint; toe length clamped to 0.01 m");
   }
   if (g.toe_length <= 0.0) g.toe_length = 0.01;
-  return g;
+  return out;
 }
 
 double belt_from_heel(const io::TrcData& trc, const std::string& label, const std::vector<std::array<double, 2>>& windows) {
@@ -482,6 +541,177 @@ void pelvis_to_hip(const TrialSpec& s, const core::Anthropometry& a, std::map<st
   }
 }
 
+/// The stance foot's lowest contact-sphere bottom (m above the floor) at each sample, from the model
+/// driven by the coordinates.
+std::vector<double> lowest_sphere(const core::Anthropometry& a, const std::map<std::string, std::vector<double>>& C,
+                                  std::size_t n, const std::string& side) {
+  const core::Model model = kinematic_model(a);
+  core::Workspace ws(model);
+  const std::size_t first = side == "r" ? core::gait::kHeelR : core::gait::kHeelL;
+  std::vector<double> low(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    core::forward_kinematics(model, ws, q_at(C, i));
+    double y = 1e300;
+    for (std::size_t c = first; c < first + 3; ++c) {
+      const auto& sph = model.contacts[c];
+      y = std::min(y, core::point_position(ws, sph.body, sph.center).y() - sph.radius);
+    }
+    low[i] = y;
+  }
+  return low;
+}
+
+/// foot_flat: mid_stance. A lab's ankle angle measures the shank against its own foot line (Moore's:
+/// "offset by about -90 deg"), which need not be parallel to the model's sole. Add to each side's ankle
+/// angle the constant that puts that foot's heel and metatarsal spheres at one height in the middle of
+/// its stance windows (30-70 %, the median of the height difference), so that a foot lying flat on the
+/// floor reads the measured angle there.
+void foot_flat_mid_stance(const core::Anthropometry& a, std::map<std::string, std::vector<double>>& C,
+                          const std::vector<double>& time, const std::map<std::string, std::vector<std::array<double, 2>>>& stance,
+                          TrialSummary* sum) {
+  const core::Model model = kinematic_model(a);
+  core::Workspace ws(model);
+  for (const auto& [side, windows] : stance) {
+    const std::size_t heel = side == "r" ? core::gait::kHeelR : core::gait::kHeelL;
+    const auto& H = model.contacts[heel];
+    const auto& M = model.contacts[heel + 1];
+    const core::Vec2 span = (M.center - core::Vec2(0, M.radius)) - (H.center - core::Vec2(0, H.radius));
+    std::vector<double> tilt;  // rad: how far the sole points up (toe above heel)
+    for (std::size_t i = 0; i < time.size(); ++i) {
+      bool mid = false;
+      for (const auto& w : windows) mid = mid || (time[i] >= w[0] + 0.3 * (w[1] - w[0]) && time[i] <= w[0] + 0.7 * (w[1] - w[0]));
+      if (!mid) continue;
+      core::forward_kinematics(model, ws, q_at(C, i));
+      const core::Vec2 h = core::point_position(ws, H.body, H.center) - core::Vec2(0, H.radius);
+      const core::Vec2 m = core::point_position(ws, M.body, M.center) - core::Vec2(0, M.radius);
+      tilt.push_back(std::atan2(m.y() - h.y(), m.x() - h.x()));
+    }
+    if (tilt.empty()) continue;
+    const double d = -median(tilt);
+    for (double& q : C["ankle_" + side]) q += d;
+    if (sum)
+      sum->facts.push_back({"ankle_" + side + " zero", "+" + fmt(d / kDeg, 3) + " deg added so that the sole lies flat at mid-stance (" +
+                                                        std::to_string(windows.size()) + " windows; heel-metatarsal span " + fixed3(span.norm()) + " m)"});
+  }
+}
+
+/// pelvis_tilt: double_support. A lab that gives hip angles against its pelvis but no pelvis angle
+/// (Moore's) leaves the pelvis tilt unknown; a constant tilt error rotates both thighs alike, which in
+/// double support lifts one foot and sinks the other. Choose the constant pelvis_rot (lumbar takes its
+/// negative, so the trunk keeps its measured angle) that makes the two feet's lowest spheres equally
+/// high where both carry at least 100 N: a golden-section search over -30..30 deg of the mean squared
+/// height difference.
+void pelvis_tilt_double_support(const Ctx& cx, const core::Anthropometry& a, std::map<std::string, std::vector<double>>& C,
+                                const std::vector<double>& time, const std::map<std::string, std::vector<double>>& grf_y,
+                                TrialSummary* sum) {
+  if (!grf_y.count("r") || !grf_y.count("l"))
+    cx.fail("trial.pelvis_tilt", "double_support needs the vertical force of both feet (trial.grf.r and trial.grf.l)");
+  std::vector<std::size_t> both;
+  for (std::size_t i = 0; i < time.size(); ++i)
+    if (grf_y.at("r")[i] >= 100.0 && grf_y.at("l")[i] >= 100.0) both.push_back(i);
+  if (both.size() < 5) cx.fail("trial.pelvis_tilt", "double_support: fewer than 5 samples with both feet loaded (>= 100 N)");
+  std::map<std::string, std::vector<double>> D;
+  for (const char* c : kCoordinateNames) {
+    auto& v = D[c];
+    for (std::size_t i : both) v.push_back(C.at(c)[i]);
+  }
+  const std::vector<double> rot0 = D["pelvis_rot"], lum0 = D["lumbar"];
+  auto cost = [&](double tilt) {
+    for (std::size_t k = 0; k < both.size(); ++k) { D["pelvis_rot"][k] = rot0[k] + tilt; D["lumbar"][k] = lum0[k] - tilt; }
+    const auto r = lowest_sphere(a, D, both.size(), "r"), l = lowest_sphere(a, D, both.size(), "l");
+    double e = 0;
+    for (std::size_t k = 0; k < both.size(); ++k) e += (r[k] - l[k]) * (r[k] - l[k]);
+    return e / static_cast<double>(both.size());
+  };
+  double lo = -30 * kDeg, hi = 30 * kDeg;
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo), f1 = cost(x1), f2 = cost(x2);
+  for (int it = 0; it < 40; ++it) {
+    if (f1 < f2) { hi = x2; x2 = x1; f2 = f1; x1 = hi - g * (hi - lo); f1 = cost(x1); }
+    else { lo = x1; x1 = x2; f1 = f2; x2 = lo + g * (hi - lo); f2 = cost(x2); }
+  }
+  const double tilt = 0.5 * (lo + hi), before = std::sqrt(cost(0.0)), after = std::sqrt(cost(tilt));
+  for (double& q : C["pelvis_rot"]) q += tilt;
+  for (double& q : C["lumbar"]) q -= tilt;
+  if (sum)
+    sum->facts.push_back({"pelvis tilt", fmt(tilt / kDeg, 3) + " deg (constant; lumbar " + fmt(-tilt / kDeg, 3) +
+                                             " deg) so that both feet touch in double support: RMS height difference of the feet " +
+                                             fmt(before * 1e3, 3) + " -> " + fmt(after * 1e3, 3) + " mm over " + std::to_string(both.size()) +
+                                             " samples"});
+}
+
+/// mtp_*: {from: floor}. Without toe markers, the metatarsal angle that keeps the toe sphere out of the
+/// floor: 0 while it clears it, otherwise the toe extension about the metatarsal joint that lifts its
+/// lowest point to the floor (the toes of a push-off stay on the ground while the foot rolls over them).
+/// Kinematic, not measured: reported as such.
+void mtp_from_floor(const core::Anthropometry& a, std::map<std::string, std::vector<double>>& C, std::size_t n,
+                    const std::string& side, TrialSummary* sum) {
+  const core::Model model = kinematic_model(a);
+  core::Workspace ws(model);
+  const auto& T = model.contacts[side == "r" ? core::gait::kToeR : core::gait::kToeL];
+  const int toes = T.body;
+  auto& mtp = C["mtp_" + side];
+  double hi = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    Eigen::VectorXd q = q_at(C, i);
+    q(side == "r" ? core::gait::kMtpR : core::gait::kMtpL) = 0.0;
+    core::forward_kinematics(model, ws, q);
+    const core::Vec2 j = core::point_position(ws, toes, core::Vec2::Zero());
+    const core::Vec2 c = core::point_position(ws, toes, T.center);
+    const double need = T.radius - j.y();  // the toe centre's height above the joint that touches the floor
+    const core::Vec2 d = c - j;
+    double psi = 0.0;
+    if (c.y() < T.radius && d.norm() > std::abs(need)) {
+      // rotate d counter-clockwise by psi until j.y + (R(psi) d).y = radius, on the forward branch
+      const double phi = std::atan2(d.y(), d.x()), target = std::asin(std::clamp(need / d.norm(), -1.0, 1.0));
+      psi = std::max(0.0, target - phi);
+    }
+    mtp[i] = psi;
+    hi = std::max(hi, psi);
+  }
+  if (sum)
+    sum->facts.push_back({"mtp_" + side, "metatarsal angle from the floor (no toe markers): the toe extension that keeps the toe sphere "
+                                         "out of the floor, 0 to " + fmt(hi / kDeg, 3) + " deg"});
+}
+
+/// pelvis_height: stance_foot. The pelvis height comes from a reference (the whole-body centre of
+/// mass) whose offset from the feet the model's anthropometric geometry does not reproduce, and the
+/// error changes over stance (2-7 cm of penetration at push-off on Moore's subject 15). Replace it by
+/// the height at which each loaded foot's lowest sphere just touches the floor, the feet weighted by
+/// their share of the measured vertical force (double support: a blend; a sample with less than 20 N
+/// in total keeps the weights of the nearest loaded sample). The horizontal pelvis path stays measured.
+void pelvis_on_stance_foot(const Ctx& cx, const core::Anthropometry& a, std::map<std::string, std::vector<double>>& C,
+                           const std::vector<double>& time, const std::map<std::string, std::vector<double>>& grf_y,
+                           TrialSummary* sum) {
+  if (!grf_y.count("r") || !grf_y.count("l"))
+    cx.fail("trial.pelvis_height", "stance_foot needs the vertical force of both feet (trial.grf.r and trial.grf.l)");
+  const std::vector<double> low_r = lowest_sphere(a, C, time.size(), "r"), low_l = lowest_sphere(a, C, time.size(), "l");
+  const auto& fr = grf_y.at("r");
+  const auto& fl = grf_y.at("l");
+  std::vector<double> w(time.size(), kNaN);  // right foot's share
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    const double r = std::max(fr[i], 0.0), l = std::max(fl[i], 0.0);
+    if (r + l >= 20.0) w[i] = r / (r + l);
+  }
+  double last = kNaN;
+  for (std::size_t i = 0; i < w.size(); ++i) (std::isfinite(w[i]) ? last : w[i]) = std::isfinite(w[i]) ? w[i] : last;
+  last = kNaN;
+  for (std::size_t i = w.size(); i-- > 0;) (std::isfinite(w[i]) ? last : w[i]) = std::isfinite(w[i]) ? w[i] : last;
+  auto& Y = C["pelvis_ty"];
+  double lo = 1e9, hi = -1e9;
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    if (!std::isfinite(w[i])) cx.fail("trial.pelvis_height", "stance_foot: no sample carries 20 N of vertical force");
+    const double d = -(w[i] * low_r[i] + (1.0 - w[i]) * low_l[i]);
+    Y[i] += d;
+    lo = std::min(lo, d);
+    hi = std::max(hi, d);
+  }
+  if (sum)
+    sum->facts.push_back({"pelvis height", "shifted " + fixed3(lo) + " to " + fixed3(hi) +
+                                               " m from the centre-of-mass path so that each loaded foot's lowest sphere touches the floor "
+                                               "(feet weighted by their share of the vertical force)"});
+}
+
 // ---- formats -------------------------------------------------------------------------------
 std::vector<identify::Trial> load_opensim(const Ctx& cx, TrialSpec s, TrialSummary* sum) {
   const std::string ik_path = must_file(cx, s, "coordinates"), id_path = must_file(cx, s, "moments"),
@@ -549,12 +779,25 @@ std::vector<identify::Trial> load_opensim(const Ctx& cx, TrialSpec s, TrialSumma
   const std::string foot_from = !s.foot_from.empty() ? s.foot_from : (trc ? "markers" : "anthropometric");
   if (foot_from == "markers") {
     if (!trc) cx.fail("trial.foot", "from: markers needs files.markers");
-    for (const std::string side : {"r", "l"})
-      (side == "r" ? a.foot_r : a.foot_l) =
-          foot_from_markers(cx, a, side, full.coordinates, full.time, *trc, s.markers, stance[side], s.floor_y,
-                            osim ? (side == "r" ? &osim->r : &osim->l) : nullptr, sum);
+    for (const std::string side : {"r", "l"}) {
+      FootFromMarkers f = foot_from_markers(cx, a, side, full.coordinates, full.time, *trc, s.markers, stance[side], s.floor_y,
+                                            osim ? (side == "r" ? &osim->r : &osim->l) : nullptr, sum);
+      (side == "r" ? a.foot_r : a.foot_l) = f.geometry;
+      if (s.columns.at("mtp_" + side).from_markers) {
+        if (f.mtp.empty()) cx.fail("trial.columns.mtp_" + side, "from: markers needs trial.markers.met_" + side);
+        full.coordinates["mtp_" + side] = f.mtp;
+      }
+    }
   } else if (foot_from == "anthropometric") {
     a.foot_r = a.foot_l = anthropometric_foot(a.height);
+  }
+  for (const std::string side : {"r", "l"})
+    if (s.columns.at("mtp_" + side).from_markers && foot_from != "markers")
+      cx.fail("trial.columns.mtp_" + side, "from: markers needs trial.foot.from: markers");
+  if (s.pelvis_height == "stance_foot") {
+    std::map<std::string, std::vector<double>> f;
+    for (const auto& [side, v] : full.grf_y) f[side] = v;
+    pelvis_on_stance_foot(cx, a, full.coordinates, full.time, f, sum);
   }
   if (s.belt_mode == "auto" || (s.belt_mode == "none" && trc)) {
     if (!trc) cx.fail("trial.belt_speed", "auto needs files.markers (the stance heel marker's velocity); or give a number in m/s");
@@ -616,16 +859,6 @@ std::vector<identify::Trial> load_moore(const Ctx& cx, TrialSpec s, TrialSummary
   if (s.foot_from == "markers") cx.fail("trial.foot", "moore2015 has no foot markers: use anthropometric or explicit values");
   pelvis_to_hip(s, a, full.coordinates);
   for (double& y : full.coordinates["pelvis_ty"]) y -= s.floor_y;
-  if (s.belt_mode == "column" || s.belt_mode == "none") {
-    ColumnMap m = s.belt_mode == "column" && !s.belt_column.column.empty()
-                      ? s.belt_column
-                      : col(s.stance_side == "r" ? "RightBeltSpeed" : "LeftBeltSpeed", -1);
-    full.belt_speed = read_series(cx, src, m, "trial.belt_speed", Kind::Speed, s.max_gap_s, G);
-  } else if (s.belt_mode == "value") {
-    full.belt_speed.assign(full.time.size(), s.belt_value);
-  } else {
-    cx.fail("trial.belt_speed", "auto needs heel markers, which moore2015 lacks; give {column: RightBeltSpeed, sign: -1} or a number");
-  }
   // Stance windows from the event file: heel strike to the next toe off of the same foot.
   std::map<std::string, std::vector<std::array<double, 2>>> stance;
   for (const std::string side : {"r", "l"}) {
@@ -638,6 +871,23 @@ std::vector<identify::Trial> load_moore(const Ctx& cx, TrialSpec s, TrialSummary
       if (hs[k] < full.time.front() || *it > full.time.back()) continue;
       stance[side].push_back({hs[k], *it});
     }
+  }
+  if (s.pelvis_tilt == "double_support") pelvis_tilt_double_support(cx, a, full.coordinates, full.time, full.grf_y, sum);
+  if (s.foot_flat == "mid_stance") foot_flat_mid_stance(a, full.coordinates, full.time, stance, sum);
+  for (const std::string side : {"r", "l"})
+    if (s.columns.at("mtp_" + side).from_floor) mtp_from_floor(a, full.coordinates, full.time.size(), side, sum);
+  if (s.pelvis_height == "stance_foot") pelvis_on_stance_foot(cx, a, full.coordinates, full.time, full.grf_y, sum);
+  for (const std::string side : {"r", "l"})
+    if (s.columns.at("mtp_" + side).from_floor) mtp_from_floor(a, full.coordinates, full.time.size(), side, nullptr);
+  if (s.belt_mode == "column" || s.belt_mode == "none") {
+    ColumnMap m = s.belt_mode == "column" && !s.belt_column.column.empty()
+                      ? s.belt_column
+                      : col(s.stance_side == "r" ? "RightBeltSpeed" : "LeftBeltSpeed", -1);
+    full.belt_speed = read_series(cx, src, m, "trial.belt_speed", Kind::Speed, s.max_gap_s, G);
+  } else if (s.belt_mode == "value") {
+    full.belt_speed.assign(full.time.size(), s.belt_value);
+  } else {
+    cx.fail("trial.belt_speed", "auto needs heel markers, which moore2015 lacks; give {column: RightBeltSpeed, sign: -1} or a number");
   }
   if (sum) {
     sum->files = {{"data", data_path}, {"events", ev_path}};
@@ -685,7 +935,7 @@ TrialSpec parse_trial_spec(const YAML::Node& T, const std::string& config_path, 
   s.config_dir = config_dir;
   const std::vector<std::string> top{"format", "name", "file", "files", "subject", "stance_side", "stance", "strides",
                                      "window", "pad_s", "belt_speed", "floor_y", "pelvis_reference", "pelvis_origin_to_hip",
-                                     "columns", "moments", "grf", "markers", "foot", "events", "max_gap_s"};
+                                     "pelvis_height", "pelvis_tilt", "foot_flat", "columns", "moments", "grf", "markers", "foot", "events", "max_gap_s"};
   cx.keys(T, "trial", top);
   if (T["format"]) s.format = cx.str(T["format"], "trial.format");
   const std::vector<std::string> formats{"gaitid_csv", "opensim", "moore2015"};
@@ -697,7 +947,7 @@ TrialSpec parse_trial_spec(const YAML::Node& T, const std::string& config_path, 
   if (s.stance_side != "r" && s.stance_side != "l") cx.fail("trial.stance_side", "expected r or l, found '" + s.stance_side + "'");
   if (s.format == "gaitid_csv") {
     for (const char* k : {"subject", "stance", "strides", "window", "pad_s", "belt_speed", "floor_y", "pelvis_reference",
-                          "pelvis_origin_to_hip", "columns", "moments", "grf", "markers", "foot", "events", "max_gap_s"})
+                          "pelvis_origin_to_hip", "pelvis_height", "pelvis_tilt", "foot_flat", "foot_flat", "columns", "moments", "grf", "markers", "foot", "events", "max_gap_s"})
       if (T[k]) cx.fail(std::string("trial.") + k, "only for lab formats (opensim, moore2015); a gaitid CSV trial carries its own");
     if (T["file"]) s.csv_files.push_back(expand_path(cx.str(T["file"], "trial.file"), config_dir));
     if (T["files"]) {
@@ -748,6 +998,25 @@ TrialSpec parse_trial_spec(const YAML::Node& T, const std::string& config_path, 
     s.pelvis_reference = cx.str(T["pelvis_reference"], "trial.pelvis_reference");
     if (s.pelvis_reference != "origin" && s.pelvis_reference != "hip" && s.pelvis_reference != "com")
       cx.fail("trial.pelvis_reference", "expected origin, hip or com, found '" + s.pelvis_reference + "'");
+  }
+  if (T["pelvis_height"]) {
+    s.pelvis_height = cx.str(T["pelvis_height"], "trial.pelvis_height");
+    if (s.pelvis_height != "measured" && s.pelvis_height != "stance_foot")
+      cx.fail("trial.pelvis_height", "expected measured or stance_foot, found '" + s.pelvis_height + "'");
+  }
+  if (T["pelvis_tilt"]) {
+    s.pelvis_tilt = cx.str(T["pelvis_tilt"], "trial.pelvis_tilt");
+    if (s.pelvis_tilt != "measured" && s.pelvis_tilt != "double_support")
+      cx.fail("trial.pelvis_tilt", "expected measured or double_support, found '" + s.pelvis_tilt + "'");
+    if (s.pelvis_tilt == "double_support" && s.format != "moore2015")
+      cx.fail("trial.pelvis_tilt", "double_support is for formats without a measured pelvis angle (moore2015)");
+  }
+  if (T["foot_flat"]) {
+    s.foot_flat = cx.str(T["foot_flat"], "trial.foot_flat");
+    if (s.foot_flat != "measured" && s.foot_flat != "mid_stance")
+      cx.fail("trial.foot_flat", "expected measured or mid_stance, found '" + s.foot_flat + "'");
+    if (s.foot_flat == "mid_stance" && s.format != "moore2015")
+      cx.fail("trial.foot_flat", "mid_stance is for formats whose ankle angle is not measured in the model's foot frame (moore2015)");
   }
   if (T["pelvis_origin_to_hip"]) {
     s.has_pelvis_offset = true;

@@ -14,7 +14,10 @@
 //     floor_y: -0.0075                            # floor height in the files' frame (m)
 //     pelvis_reference: origin | hip | com        # what the pelvis_tx/ty columns measure
 //     pelvis_origin_to_hip: [x, y]                # m, pelvis frame (default: from files.model)
-//     columns: {hip_r: {column: hip_flexion_r, sign: 1, offset_deg: 0, unit: deg}, mtp_r: {constant: 0}, ...}
+//     pelvis_height: measured | stance_foot       # pelvis height: the loaded foot touches the floor
+//     pelvis_tilt: measured | double_support      # moore2015: constant pelvis tilt that lets both feet touch
+//     foot_flat: measured | mid_stance            # moore2015: ankle zero so the sole is flat at mid-stance
+//     columns: {hip_r: {column: hip_flexion_r, sign: 1, offset_deg: 0, unit: deg}, mtp_r: {constant: 0} | {from: markers} | {from: floor}, ...}
 //     moments: {r: {column: ankle_angle_r_moment, sign: 1}, l: ...}
 //     grf:     {r: {column: ground_force_vy}, l: {column: 1_ground_force_vy}}
 //     markers: {heel_r: R.Heel, toe_r: R.Toe.Tip, heel_l: L.Heel, toe_l: L.Toe.Tip}
@@ -46,6 +49,8 @@ struct ColumnMap {
   std::string unit;            ///< deg, rad, m, mm, N, N.m, m/s; "" = the file's own
   bool constant = false;
   double value = 0.0;          ///< SI, with constant
+  bool from_markers = false;   ///< mtp_r/mtp_l: {from: markers}, the metatarsal -> toe-tip marker line in the foot frame
+  bool from_floor = false;     ///< mtp_r/mtp_l: {from: floor}, the toe extension that keeps the toe sphere out of the floor
 };
 
 struct TrialSpec {
@@ -67,6 +72,9 @@ struct TrialSpec {
   std::string pelvis_reference = "hip";       ///< origin, hip, com
   bool has_pelvis_offset = false;
   std::array<double, 2> pelvis_origin_to_hip{0, 0};
+  std::string pelvis_height = "measured";     ///< measured, stance_foot
+  std::string pelvis_tilt = "measured";       ///< measured, double_support (moore2015: constant tilt from double support)
+  std::string foot_flat = "measured";         ///< measured, mid_stance (moore2015: calibrate the ankle angle's zero)
   std::map<std::string, ColumnMap> columns;   ///< model coordinate -> source
   std::map<std::string, ColumnMap> moments;   ///< side -> source
   std::map<std::string, ColumnMap> grf;       ///< side -> vertical force source

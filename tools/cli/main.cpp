@@ -54,20 +54,32 @@ identify::ModelOptions truth_options(const cli::Config& c) {
 
 int cmd_simulate(const cli::Config& c, const std::string& out, double noise, bool noise_set, unsigned seed,
                  bool seed_set, const std::string& cmdline) {
-  identify::GaitPatternSpec sp = c.pattern;
   const identify::ModelOptions truth = truth_options(c);
-  sp.heel = truth.heel;
-  sp.forefoot = truth.forefoot;
-  identify::Trial pattern = identify::make_gait_pattern(sp);
-  pattern.name = c.trial_name;
+  identify::Trial pattern;
   std::ostringstream prov;
-  prov << "SYNTHETIC (gaitid simulate; gait pattern of gaitid, not measured). truth:";
+  if (c.synthetic_base == "trial") {
+    // The source's recipe for orthosis trials: the measured (barefoot) trial's driven kinematics and
+    // ankle moment; only the stance ankle (and toes) are replaced by the simulation with the truth.
+    const std::vector<identify::Trial> base = cli::load_trials(c.trial_spec);
+    if (base.size() != 1) throw std::runtime_error(c.path + ": synthetic.base: trial needs exactly one stance window (found " +
+                                                   std::to_string(base.size()) + "; select one with trial.stance or trial.strides)");
+    pattern = base.front();
+    prov << "SYNTHETIC (gaitid simulate from the measured trial '" << pattern.name << "': its driven kinematics and measured ankle "
+         << "moment, the stance ankle and toes simulated; not measured; base " << pattern.provenance << "). truth:";
+  } else {
+    identify::GaitPatternSpec sp = c.pattern;
+    sp.heel = truth.heel;
+    sp.forefoot = truth.forefoot;
+    pattern = identify::make_gait_pattern(sp);
+    prov << "SYNTHETIC (gaitid simulate; gait pattern of gaitid, not measured). truth:";
+  }
+  pattern.name = c.synthetic_base == "trial" ? c.trial_name + "_synthetic" + (truth.afo ? "_orthosis" : "") : c.trial_name;
   for (const auto& [k, v] : c.truth) prov << " " << k << "=" << v;
   const double nd = noise_set ? noise : c.noise_deg;
   const unsigned sd = seed_set ? seed : c.synthetic_seed;
   prov << "; noise " << nd << " deg; seed " << sd;
   identify::Trial trial = identify::synthesize_trial(pattern, truth, nd, sd, prov.str());
-  trial.name = c.trial_name;
+  trial.name = pattern.name;
   cli::write_trial_csv(out, trial, cmdline);
   std::cerr << "wrote " << out << " (" << trial.time.size() << " samples, stance " << trial.stance_start << "-"
             << trial.stance_end << " s)\n";

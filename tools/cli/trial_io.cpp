@@ -1,5 +1,7 @@
 #include "trial_io.hpp"
 
+#include <sstream>
+
 #include <cstdio>
 #include <stdexcept>
 
@@ -39,6 +41,27 @@ identify::Trial read_trial_csv(const std::string& path) {
   t.stance_end = meta_num(in, path, "stance_end", 0, true);
   t.subject.mass = meta_num(in, path, "subject_mass", 72.6, true);
   t.subject.height = meta_num(in, path, "subject_height", 1.8, true);
+  // Optional: the geometry a lab trial's loader derived (segment lengths, foot points and sphere
+  // radii), so a synthetic trial made from a real one is fitted with the model it was simulated with.
+  t.subject.thigh_length = meta_num(in, path, "subject_thigh_length", -1.0, false);
+  t.subject.shank_length = meta_num(in, path, "subject_shank_length", -1.0, false);
+  t.subject.hat_length = meta_num(in, path, "subject_hat_length", -1.0, false);
+  for (const std::string side : {"r", "l"}) {
+    const std::string key = "subject_foot_" + side, v = in.meta(key);
+    if (v.empty()) continue;
+    std::istringstream ss(v);
+    double x[8];
+    for (double& d : x)
+      if (!(ss >> d)) throw std::runtime_error(path + ": metadata '" + key + "': expected 8 numbers (heel x y, metatarsal x y, "
+                                               "toe length, heel/metatarsal/toe radius), found '" + v + "'");
+    core::FootGeometry& g = side == "r" ? t.subject.foot_r : t.subject.foot_l;
+    g.heel = core::Vec2(x[0], x[1]);
+    g.metatarsal = core::Vec2(x[2], x[3]);
+    g.toe_length = x[4];
+    g.heel_radius = x[5];
+    g.metatarsal_radius = x[6];
+    g.toe_radius = x[7];
+  }
   t.time = in.table.time;
   for (std::size_t c = 0; c < in.table.cols(); ++c) {
     const std::string& n = in.table.names[c];
@@ -72,7 +95,14 @@ void write_trial_csv(const std::string& path, const identify::Trial& t, const st
                   {"stance_start", num(t.stance_start)},
                   {"stance_end", num(t.stance_end)},
                   {"subject_mass", num(t.subject.mass)},
-                  {"subject_height", num(t.subject.height)}};
+                  {"subject_height", num(t.subject.height)},
+                  {"subject_thigh_length", num(t.subject.thigh_length)},
+                  {"subject_shank_length", num(t.subject.shank_length)},
+                  {"subject_hat_length", num(t.subject.hat_length)}};
+  for (const auto& [side, g] : {std::pair<std::string, const core::FootGeometry*>{"r", &t.subject.foot_r}, {"l", &t.subject.foot_l}})
+    out.metadata.push_back({"subject_foot_" + side, num(g->heel.x()) + " " + num(g->heel.y()) + " " + num(g->metatarsal.x()) + " " +
+                                                        num(g->metatarsal.y()) + " " + num(g->toe_length) + " " + num(g->heel_radius) +
+                                                        " " + num(g->metatarsal_radius) + " " + num(g->toe_radius)});
   out.table.time = t.time;
   for (const char* cn : core::gait::kCoordinateNames) {
     auto it = t.coordinates.find(cn);

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Real trials made fit-ready (read in place from $GAITID_DATA_DIR, default ../shared/datasets):
+# the kinematic replay (the source's "Reader" check: every coordinate driven, the feet must neither
+# sink into the floor nor slide on the belt) of subject01 with its marker foot geometry, and a
+# SYNTHETIC orthosis trial built from subject01's real barefoot trial (measured kinematics and moment,
+# moment x alpha plus an AFO spring, 0.3 deg noise) whose known k and alpha the fit must recover.
+set -u
+G="$1"; SRC="$2"; W=$(mktemp -d); trap 'rm -rf "$W"' EXIT
+D="${GAITID_DATA_DIR:-$SRC/../shared/datasets}"
+if [ ! -d "$D/opensim_subject01" ] || [ ! -d "$D/moore2015_s15" ]; then
+  case "${CI:-}" in true|TRUE|True|1) echo "FAIL: shared datasets missing at $D (CI=true)"; exit 1;; esac
+  echo "SKIP: shared datasets missing at $D"; exit 77
+fi
+export GAITID_DATA_DIR="$D"
+fail=0; pass=0
+ok() { pass=$((pass+1)); }
+bad() { echo "FAIL $*"; fail=$((fail+1)); }
+le() { awk -v a="$1" -v b="$2" 'BEGIN{exit !(a<=b)}'; }
+expect_error() {  # name, pattern, command...
+  local name="$1" pat="$2"; shift 2
+  local out; out=$("$@" 2>&1); local rc=$?
+  if [ $rc -ne 0 ] && grep -qF -- "$pat" <<<"$out"; then ok; else bad "$name (rc=$rc): $out"; fi
+}
+# Replay of subject01 (spheres from the foot markers, toes from the toe-tip marker): the welded-toe,
+# raw-marker geometry sank the toes 17 mm and slid them 35 mm; a consistent trial stays within a few mm.
+"$G" inspect "$SRC/configs/subject01.yaml" --out "$W/s01.yaml" > "$W/s01.txt" 2>&1 || bad "inspect subject01: $(cat "$W/s01.txt")"
+p=$(awk '/^  max_penetration_mm:/{print $2; exit}' "$W/s01.yaml"); s=$(awk '/^  max_slide_mm:/{print $2; exit}' "$W/s01.yaml")
+le "${p:-99}" 5 && le "${s:-99}" 5 && ok || bad "subject01 replay penetration '$p' mm, slide '$s' mm (expected <= 5)"
+# Moore 2015 (no markers; pelvis tilt, ankle zero and pelvis height calibrated): within 25 mm (was 53-58 mm).
+"$G" inspect "$SRC/configs/moore2015.yaml" --out "$W/m.yaml" > "$W/m.txt" 2>&1 || bad "inspect moore2015: $(cat "$W/m.txt")"
+p=$(awk '/^  max_penetration_mm:/{print $2; exit}' "$W/m.yaml")
+le "${p:-99}" 25 && ok || bad "moore2015 replay penetration '$p' mm (expected <= 25)"
+# Synthetic orthosis trial from the real barefoot trial: labelled SYNTHETIC, then (k, alpha) recovered.
+"$G" simulate "$SRC/configs/orthosis_subject01.yaml" --out "$W/orth.csv" --seed 1 > "$W/sim.txt" 2>&1 || bad "simulate: $(cat "$W/sim.txt")"
+grep -q "^# provenance: SYNTHETIC (gaitid simulate from the measured trial" "$W/orth.csv" && ok || bad "synthetic trial not labelled SYNTHETIC"
+grep -q "^# orthosis: true" "$W/orth.csv" && ok || bad "synthetic trial not marked as an orthosis trial"
+"$G" fit "$SRC/configs/orthosis_subject01_fit.yaml" --set "trial.file=$W/orth.csv" --out "$W/fit" --quiet --threads 1 > /dev/null 2>&1 || bad "fit of the synthetic orthosis trial"
+read -r k klo khi < <(awk '/^  afo.k:/{f=1} f&&/value:/{v=$2} f&&/ci95:/{gsub(/[\[\],]/," "); print v, $2, $3; exit}' "$W/fit/fit.yaml")
+read -r a alo ahi < <(awk '/^  alpha:/{f=1} f&&/value:/{v=$2} f&&/ci95:/{gsub(/[\[\],]/," "); print v, $2, $3; exit}' "$W/fit/fit.yaml")
+# truth (configs/orthosis_subject01.yaml): afo.k 50, alpha 0.85
+awk -v k="${k:-0}" 'BEGIN{exit !(k>45 && k<55)}' && ok || bad "k $k (truth 50, within 10 %)"
+awk -v a="${a:-0}" 'BEGIN{exit !(a>0.82 && a<0.88)}' && ok || bad "alpha $a (truth 0.85, within 0.03)"
+awk -v l="${klo:-1e9}" -v h="${khi:--1}" -v al="${alo:-9}" -v ah="${ahi:--9}" 'BEGIN{exit !(l<=50 && 50<=h && al<=0.85 && 0.85<=ah)}' && ok \
+  || bad "95 % intervals k [$klo, $khi], alpha [$alo, $ahi] do not cover the truth"
+expect_error base_unknown "expected pattern (gaitid's gait pattern) or trial" "$G" simulate "$SRC/configs/orthosis_subject01.yaml" --out "$W/x.csv" --set synthetic.base=trail
+expect_error base_two_windows "needs exactly one stance window" "$G" simulate "$SRC/configs/moore2015.yaml" --out "$W/x.csv" --set synthetic.base=trial
+[ ! -e "$W/x.csv" ] && ok || bad "a failed simulate left its output"
+expect_error mtp_from_bad "expected markers or floor" "$G" inspect "$SRC/configs/subject01.yaml" --set trial.columns.mtp_r.from=toes
+echo "real trial checks: $pass passed, $fail failed"
+[ $fail -eq 0 ]
