@@ -1,5 +1,6 @@
 #include "gaitid/identify/forward_model.hpp"
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <stdexcept>
 
@@ -71,7 +72,8 @@ StanceModel::StanceModel(const Trial& trial, ModelOptions base) : trial_(trial),
   }
   moment_fn_ = std::make_shared<core::CubicSpline>(trial_.time, trial_.ankle_moment.at(side));
   if (!trial_.belt_speed.empty()) belt_fn_ = std::make_shared<core::CubicSpline>(trial_.time, trial_.belt_speed);
-  const int n = static_cast<int>(std::floor((trial_.stance_end - trial_.stance_start) / base_.output_dt + 1e-9));
+  if (!(base_.end_trim >= 0.0)) throw std::invalid_argument("end_trim must be >= 0");
+  const int n = static_cast<int>(std::floor((trial_.stance_end - base_.end_trim - trial_.stance_start) / base_.output_dt + 1e-9));
   for (int k = 0; k <= n; ++k) t_out_.push_back(trial_.stance_start + k * base_.output_dt);
   if (t_out_.size() < 2) throw std::invalid_argument("stance window shorter than two output samples");
   const auto& meas = trial_.coordinate(core::gait::kCoordinateNames[static_cast<std::size_t>(ankle_index_)]);
@@ -115,6 +117,30 @@ core::Model StanceModel::build_model(const ModelOptions& o) const {
   }
   m.validate();
   return m;
+}
+
+void StanceModel::local_quadratic(int coordinate, double t0, double w, double& q, double& qd) const {
+  auto it = trial_.coordinates.find(core::gait::kCoordinateNames[static_cast<std::size_t>(coordinate)]);
+  if (it == trial_.coordinates.end()) return;
+  // Least squares q(t) = a + b (t - t0) + c (t - t0)^2 over the samples in [t0 - w, t0]: the end of
+  // swing, the state at contact onset. The motion has a kink at heel strike (the impact, which the
+  // simulation computes itself) that a two-sided fit would blur into the initial velocity.
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  int m = 0;
+  for (std::size_t k = 0; k < trial_.time.size(); ++k) {
+    const double dt = trial_.time[k] - t0;
+    if (dt > 1e-12 || dt < -w - 1e-12 || !std::isfinite(it->second[k])) continue;
+    const Eigen::Vector3d phi(1.0, dt, dt * dt);
+    A += phi * phi.transpose();
+    rhs += phi * it->second[k];
+    ++m;
+  }
+  if (m < 4) return;  // too few samples (no data before the window): keep the spline's values
+  const Eigen::Vector3d c = A.ldlt().solve(rhs);
+  if (!c.allFinite()) return;
+  q = c(0);
+  qd = c(1);
 }
 
 ModelOptions StanceModel::options_with(const std::vector<std::string>& names, const std::vector<double>& values) const {
@@ -162,6 +188,7 @@ StanceSimulation StanceModel::simulate(const ModelOptions& o) const {
       const core::TimeSample s = f->eval(t0);
       in.q0(i) = s.x;
       in.qd0(i) = s.xd;
+      if (o.initial_window > 0.0) local_quadratic(i, t0, o.initial_window, in.q0(i), in.qd0(i));
     }
   }
   std::shared_ptr<const core::TimeFunction> moment = moment_fn_;
@@ -175,6 +202,11 @@ StanceSimulation StanceModel::simulate(const ModelOptions& o) const {
   out.stats = r.stats;
   const int first_sphere = trial_.stance_side == "r" ? core::gait::kHeelR : core::gait::kHeelL;
   const double half = 0.5 * (t_out_.front() + t_out_.back());
+  std::vector<int> spheres{first_sphere, first_sphere + 1, first_sphere + 2};
+  if (o.midfoot) spheres.push_back(static_cast<int>(model.contacts.size()) - 1);
+  for (int c : spheres) out.sphere_names.push_back(model.contacts[static_cast<std::size_t>(c)].name);
+  out.sphere_fn.assign(spheres.size(), {});
+  out.sphere_slip.assign(spheres.size(), {});
   double last_loaded = -1.0;
   for (std::size_t k = 0; k < r.t.size(); ++k) {
     const auto row = static_cast<Eigen::Index>(k);
@@ -185,6 +217,10 @@ StanceSimulation StanceModel::simulate(const ModelOptions& o) const {
     for (int c = first_sphere; c < first_sphere + 3; ++c) fy += r.contact_fn(row, c);
     if (o.midfoot) fy += r.contact_fn(row, r.contact_fn.cols() - 1);
     out.grf_y.push_back(fy);
+    for (std::size_t j = 0; j < spheres.size(); ++j) {
+      out.sphere_fn[j].push_back(r.contact_fn(row, spheres[j]));
+      out.sphere_slip[j].push_back(r.contact_slip(row, spheres[j]));
+    }
     out.applied_moment.push_back(o.alpha * moment->value(r.t[k]));
     // build_model appends the AFO spring last.
     out.afo_moment.push_back(o.afo ? core::spring_torque(model.springs.back(), r.q(row, ankle_index_),

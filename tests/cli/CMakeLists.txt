@@ -4,3 +4,5 @@ add_test(NAME cli.inspect COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/inspect_check
 set_tests_properties(cli.inspect PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 add_test(NAME cli.real_trials COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/real_trial_checks.sh $<TARGET_FILE:gaitid> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.real_trials PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+add_test(NAME cli.diagnose COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/diagnose_checks.sh $<TARGET_FILE:gaitid> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.diagnose PROPERTIES TIMEOUT 600)

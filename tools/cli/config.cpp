@@ -95,7 +95,7 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     set_dotted(c.root, o.substr(0, eq), o.substr(eq + 1));
   }
   const YAML::Node& R = c.root;
-  check_keys(c, R, "", {"trial", "model", "parameters", "search", "objective", "synthetic"});
+  check_keys(c, R, "", {"trial", "model", "parameters", "search", "objective", "synthetic", "extensions", "diagnose"});
   c.trial_spec.config_path = c.path;
   c.trial_spec.config_dir = c.dir;
   if (R["trial"]) {
@@ -112,7 +112,7 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
   if (R["model"]) {
     const YAML::Node& M = R["model"];
     check_keys(c, M, "model", {"free", "law", "contact", "metatarsal", "afo", "alpha", "output_dt", "integrator",
-                               "smoothing_deg", "moment_delay", "ground_offset", "midfoot"});
+                               "smoothing_deg", "moment_delay", "ground_offset", "midfoot", "end_trim", "initial_window"});
     if (M["free"]) {
       m.free_coordinates.clear();
       for (std::size_t i = 0; i < M["free"].size(); ++i) m.free_coordinates.push_back(str(c, M["free"][i], "model.free"));
@@ -140,6 +140,8 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     if (M["alpha"]) m.alpha = num(c, M["alpha"], "model.alpha");
     if (M["output_dt"]) m.output_dt = num(c, M["output_dt"], "model.output_dt");
     if (M["smoothing_deg"]) m.smoothing_deg = num(c, M["smoothing_deg"], "model.smoothing_deg");
+    if (M["end_trim"]) m.end_trim = num(c, M["end_trim"], "model.end_trim");
+    if (M["initial_window"]) m.initial_window = num(c, M["initial_window"], "model.initial_window");
     if (M["moment_delay"]) m.moment_delay = num(c, M["moment_delay"], "model.moment_delay");
     if (M["ground_offset"]) m.ground_offset = num(c, M["ground_offset"], "model.ground_offset");
     if (M["integrator"]) {
@@ -152,6 +154,26 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
       if (I["max_step"]) m.integrator.max_step = num(c, I["max_step"], "model.integrator.max_step");
     }
     if (!(m.output_dt > 0)) throw ConfigError(where(c, "model.output_dt") + ": expected > 0");
+  }
+  if (R["extensions"]) {
+    // extensions.<name>.<parameter>: switch a catalogue entry on in the model (and so in simulate's truth).
+    const YAML::Node& E = R["extensions"];
+    std::vector<std::string> names;
+    for (const auto& e : identify::extension_catalogue()) names.push_back(e.name);
+    check_keys(c, E, "extensions", names);
+    for (const auto& kv : E) {
+      const std::string n = kv.first.as<std::string>();
+      const identify::Extension& e = identify::find_extension(n);
+      const std::string key = "extensions." + n;
+      std::vector<std::string> keys{e.parameter.key};
+      if (n == "midfoot_contact") keys.push_back("radius_mm");
+      check_keys(c, kv.second, key, keys);
+      if (n == "midfoot_contact" && kv.second["radius_mm"])
+        m.midfoot_radius = num(c, kv.second["radius_mm"], key + ".radius_mm") * 1e-3;
+      if (!kv.second[e.parameter.key]) throw ConfigError(where(c, key) + ": expected '" + e.parameter.key + "' (" + e.parameter.unit + ")");
+      const double v = num(c, kv.second[e.parameter.key], key + "." + e.parameter.key);
+      identify::enable_extension(m, e, v);
+    }
   }
   if (R["parameters"]) {
     const YAML::Node& P = R["parameters"];
@@ -201,6 +223,32 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     check_keys(c, R["objective"], "objective", {"failure_penalty_deg", "grf_weight"});
     if (R["objective"]["failure_penalty_deg"]) c.objective.failure_penalty_deg = num(c, R["objective"]["failure_penalty_deg"], "objective.failure_penalty_deg");
     if (R["objective"]["grf_weight"]) c.objective.grf_weight = num(c, R["objective"]["grf_weight"], "objective.grf_weight");
+  }
+  if (R["diagnose"]) {
+    const YAML::Node& D = R["diagnose"];
+    check_keys(c, D, "diagnose", {"candidates", "min_delta_bic", "lrt_alpha", "noise_deg", "profile_points", "iterations", "heldout"});
+    auto& d = c.diagnose;
+    if (D["candidates"]) {
+      for (std::size_t i = 0; i < D["candidates"].size(); ++i) {
+        const std::string n = str(c, D["candidates"][i], "diagnose.candidates");
+        try {
+          identify::find_extension(n);
+        } catch (const std::invalid_argument& e) {
+          throw ConfigError(where(c, "diagnose.candidates") + ": " + e.what());
+        }
+        d.candidates.push_back(n);
+      }
+    }
+    if (D["min_delta_bic"]) d.min_delta_bic = num(c, D["min_delta_bic"], "diagnose.min_delta_bic");
+    if (D["lrt_alpha"]) d.lrt_alpha = num(c, D["lrt_alpha"], "diagnose.lrt_alpha");
+    if (D["noise_deg"]) d.noise_deg = num(c, D["noise_deg"], "diagnose.noise_deg");
+    if (D["profile_points"]) d.profile_points = static_cast<int>(num(c, D["profile_points"], "diagnose.profile_points"));
+    if (D["iterations"]) d.refit.local_max_evals = static_cast<int>(num(c, D["iterations"], "diagnose.iterations"));
+    if (D["heldout"])
+      for (std::size_t i = 0; i < D["heldout"].size(); ++i)
+        c.diagnose_heldout.push_back(static_cast<int>(num(c, D["heldout"][i], "diagnose.heldout")));
+    if (!(d.lrt_alpha > 0 && d.lrt_alpha < 1)) throw ConfigError(where(c, "diagnose.lrt_alpha") + ": expected a number in (0, 1)");
+    if (d.profile_points < 3) throw ConfigError(where(c, "diagnose.profile_points") + ": expected at least 3");
   }
   if (R["synthetic"]) {
     const YAML::Node& Y = R["synthetic"];

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "gaitid/identify/diagnose.hpp"
 #include "gaitid/identify/forward_model.hpp"
 #include "gaitid/identify/objective.hpp"
 #include "gaitid/identify/parameters.hpp"
@@ -30,6 +31,8 @@ struct Config {
   std::vector<identify::ParameterSpec> parameters;
   identify::SearchOptions search;
   identify::ObjectiveOptions objective;
+  identify::DiagnoseOptions diagnose;     ///< the diagnose section (candidates, criterion, noise level)
+  std::vector<int> diagnose_heldout;      ///< indices of loaded trials only evaluated, never fitted
   // synthetic trial generation (gaitid simulate)
   std::string synthetic_base = "pattern";  ///< pattern: gaitid's gait pattern; trial: the config's (real) trial section
   identify::GaitPatternSpec pattern;

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "cmd_diagnose.hpp"
 #include "cmd_inspect.hpp"
 #include "config.hpp"
 #include "fit_yaml.hpp"
@@ -164,6 +165,15 @@ int main(int argc, char** argv) {
   auto* rep = app.add_subcommand("report", "print the fitted-parameter report of a fit.yaml");
   rep->add_option("FIT", fit_file, "fit.yaml written by gaitid fit")->required();
 
+  std::string diag_dir = "diagnosis";
+  auto* diag = app.add_subcommand("diagnose", "fit, analyse the residual, refit the catalogue's extensions and name the cause");
+  diag->add_option("CONFIG", cfg, "config file")->required();
+  diag->add_option("--out", diag_dir, "output folder (diagnosis.yaml, diagnosis.txt, SVG plots)");
+  auto* diag_seed = diag->add_option("--seed", seed, "search seed");
+  diag->add_option("--threads", threads, "worker threads (default: all cores)");
+  diag->add_flag("--quiet", quiet, "no progress lines on stderr");
+  diag->add_option("--set", overrides, "override a config value: dotted.key=value");
+
   std::string inspect_target, inspect_out;
   auto* insp = app.add_subcommand("inspect", "summarise a trial config or a lab file (stance windows, geometry, replay)");
   insp->add_option("CONFIG|FILE", inspect_target, "config (.yaml) or lab file (.c3d, .trc, .mot, .sto, Moore .csv)")->required();
@@ -185,6 +195,11 @@ int main(int argc, char** argv) {
       return cmd_fit(c, out_dir, seed, fit_seed->count() > 0, threads, quiet, cfg);
     }
     if (*insp) return cli::cmd_inspect(inspect_target, inspect_out, overrides);
+    if (*diag) {
+      cli::Config c = cli::load_config(cfg, overrides);
+      std::signal(SIGINT, on_sigint);
+      return cli::cmd_diagnose(c, diag_dir, seed, diag_seed->count() > 0, threads, quiet, &g_cancel);
+    }
     if (*rep) {
       std::cout << identify::full_report(cli::fit_from_yaml(fit_file));
       return 0;

@@ -33,6 +33,15 @@ struct ModelOptions {
   double output_dt = 0.01;              ///< s between compared samples (the source: 0.01)
   core::IntegratorOptions integrator;
   double smoothing_deg = 0.0;           ///< RMS of the smoothing spline fitted to measured angles (deg); 0 = interpolate
+  /// Initial angle and velocity of each free coordinate: a least-squares quadratic through the
+  /// measured samples in [start - initial_window, start] (s): the end of swing, before the heel-strike
+  /// impact that the simulation computes itself; 0 = the interpolating spline, whose slope at the
+  /// window start mixes swing and stance samples.
+  double initial_window = 0.0;
+  /// Simulate and compare up to this long before the trial's toe off (s). At toe off the stance
+  /// foot carries next to nothing: a simulated foot that unloads one sample early is spun by the
+  /// measured moment, which puts cliffs into the cost. 0 = up to toe off (the source).
+  double end_trim = 0.0;
 };
 
 /// Set a named parameter in the options. Throws std::invalid_argument for an unknown name.
@@ -50,6 +59,10 @@ struct StanceSimulation {
   std::vector<double> applied_moment;  ///< alpha * measured moment at the stance ankle (N m)
   std::vector<double> afo_moment;  ///< AFO spring-damper moment (N m)
   std::vector<double> ankle_velocity;  ///< rad/s
+  /// Stance-foot contact spheres (heel, metatarsal, toe, then midfoot when on): names and, per sphere
+  /// and output time, the normal force (N) and the contact point's tangential velocity relative to the belt (m/s).
+  std::vector<std::string> sphere_names;
+  std::vector<std::vector<double>> sphere_fn, sphere_slip;
   double toe_off = -1.0;           ///< s: when the stance foot's force last fell below 20 N; -1 if never
   core::SimulationStats stats;
   bool ok() const { return status == core::SimStatus::Success; }
@@ -75,6 +88,7 @@ class StanceModel {
   /// Build the core model for a set of options (public for replay and diagnosis).
   core::Model build_model(const ModelOptions& options) const;
  private:
+  void local_quadratic(int coordinate, double t0, double w, double& q, double& qd) const;
   Trial trial_;
   ModelOptions base_;
   std::vector<double> t_out_, measured_ankle_, measured_moment_, measured_grf_;

@@ -1,0 +1,44 @@
+# Diagnosis of the synthetic orthosis trial: baseline fit of (afo.k, alpha), residual analysis, every
+# catalogue extension refitted along its profile, verdict by Delta BIC (> 10) and a likelihood-ratio
+# test. The trial is SYNTHETIC (gaitid's gait pattern; see datasets/README.md). To hide an effect:
+#   gaitid simulate configs/diagnose_orthosis.yaml --out T.csv --set extensions.moment_delay.delay_ms=20
+#   gaitid diagnose configs/diagnose_orthosis.yaml --set trial.file=T.csv --out DIR
+trial:
+  name: synthetic_orthosis
+  file: ../datasets/synthetic_orthosis.csv
+  stance_side: r
+model:
+  free: [ankle_*, mtp_r]
+  law: source
+  contact:
+    heel:     {cN: 1.0e6, e: 0.4, cT: 1.0e6, eT: 0.01, mu_st: 0.5, mu_sl: 0.4}
+    forefoot: {cN: 2.0e6, e: 0.2, cT: 2.0e6, eT: 0.1, mu_st: 0.9, mu_sl: 0.8}
+  metatarsal: {k: 300}
+  afo: {worn: true, k: 20, c: 0, theta0: 0}
+  alpha: 1.0
+  output_dt: 0.01
+  end_trim: 0.03        # stop 30 ms before toe off: an unloading foot spun by the measured moment puts cliffs in the cost
+  initial_window: 0.05  # initial ankle state from the last 50 ms of swing
+  integrator: {rtol: 1.0e-6, atol: 1.0e-5}  # RMSEs a few thousandths of a degree apart are compared
+parameters:
+  afo.k: {initial: 20, lower: 1, upper: 300, log: true}
+  alpha: {initial: 1.0, lower: 0.4, upper: 1.2}
+search:
+  global: lhs
+  local: bobyqa
+  starts: 4
+  max_evals: 120
+  local_max_evals: 60
+  seed: 1
+diagnose:
+  min_delta_bic: 10     # a candidate must lower BIC by more than 10
+  lrt_alpha: 0.01
+  profile_points: 7
+  iterations: 8         # Levenberg-Marquardt iterations per profile point
+synthetic:
+  pattern: {period: 1.1, stance_fraction: 0.62, belt_speed: -1.1, mass: 72.6, height: 1.80, load_fraction: 0.6}
+  truth:
+    afo.k: 50
+    alpha: 0.85
+  noise_deg: 0.3
+  seed: 12

@@ -1,0 +1,140 @@
+#pragma once
+/// \file diagnose.hpp
+/// Diagnosis of a fit: what the simulation gets wrong (residual statistics per stance sub-phase,
+/// randomness tests against the noise level, correlation with physical regressors), which named
+/// model extension most likely explains it (a score test along each extension's sensitivity, then a
+/// warm-started refit of each), and what it buys (RMSE before -> after, Delta BIC / AIC, a
+/// likelihood-ratio test, held-out trials). Knows nothing of files.
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gaitid/identify/objective.hpp"
+#include "gaitid/identify/parameters.hpp"
+#include "gaitid/identify/report.hpp"
+#include "gaitid/identify/search.hpp"
+
+namespace gaitid::identify {
+
+/// One parameter of a catalogue extension, in the unit a user writes (deg, ms, mm, N m s/rad ...).
+struct ExtensionParameter {
+  std::string key;          ///< config key under extensions.<name>, e.g. "delay_ms"
+  std::string parameter;    ///< forward-model parameter, e.g. "moment_delay"
+  double to_model = 1.0;    ///< model value = user value * to_model
+  std::string unit;         ///< the user unit
+  double lower = 0, upper = 0;  ///< bounds of the refit (user units)
+  bool log_scale = false;
+  double probe = 0.0;       ///< step for the sensitivity (score test), user units
+};
+
+/// A named model element that the baseline lacks. Every entry has one fitted parameter, so the
+/// likelihood-ratio test has one degree of freedom and Delta BIC pays ln(n) for it.
+struct Extension {
+  std::string name, description;
+  ExtensionParameter parameter;
+  bool needs_afo = false;   ///< only meaningful when the AFO is worn
+};
+
+/// afo_damping, afo_neutral_angle, afo_bilinear, metatarsal_damping, midfoot_contact, moment_delay, ground_offset.
+const std::vector<Extension>& extension_catalogue();
+/// The entry of that name; throws std::invalid_argument naming the closest valid one.
+const Extension& find_extension(const std::string& name);
+/// The user value that leaves the baseline model unchanged (the start of a warm refit).
+double extension_off_value(const Extension& e, const ModelOptions& base);
+/// Switch an extension on with a value in user units (e.g. delay_ms = 20).
+void enable_extension(ModelOptions& options, const Extension& e, double user_value);
+/// Whether an extension is already part of these options (then it is not a candidate).
+bool extension_enabled(const ModelOptions& options, const Extension& e);
+
+/// Randomness and size of a residual (deg) against the noise level.
+struct ResidualStats {
+  int n = 0;
+  double rmse_deg = 0, bias_deg = 0;
+  double lag1_autocorrelation = 0;
+  double durbin_watson = 0;
+  int runs = 0;             ///< sign runs about zero
+  double runs_expected = 0, runs_z = 0, runs_p = 1;  ///< one-sided: too few runs = systematic
+  double noise_deg = 0;     ///< the noise level compared against (given, or estimated)
+  bool noise_estimated = false;  ///< from second differences (an upper bound when the residual is smooth)
+  bool systematic = false;  ///< runs test rejects randomness (p < 0.001) and RMSE exceeds 1.5 x noise
+};
+ResidualStats residual_stats(const std::vector<double>& residual_deg, double noise_deg = 0.0);
+
+struct RegressorCorrelation {
+  std::string name, unit;
+  double r = 0;             ///< Pearson correlation with the residual
+  double slope = 0;         ///< least-squares deg per unit
+};
+
+struct CandidateResult {
+  std::string name, description;
+  std::string key, unit;    ///< the fitted parameter (user units)
+  double score = 0;         ///< fraction of the residual sum of squares along the sensitivity (Frisch-Waugh)
+  double score_chi2 = 0;    ///< score (Lagrange-multiplier) statistic against the noise level
+  bool refit_ok = false;
+  std::string note;
+  double value = 0, stderr_ = -1, ci_lo = 0, ci_hi = 0;  ///< fitted parameter, user units
+  std::string at_bound = "no";
+  std::vector<ParameterReport> parameters;  ///< all refit parameters (model units)
+  double rmse_deg = 0, rss = 0;
+  double delta_bic = 0, delta_aic = 0, lrt = 0, lrt_p = 1;
+  double heldout_rmse_deg = -1;   ///< < 0 when no held-out trials
+  long evaluations = 0;
+  double wall_s = 0;
+  ResidualStats residual;
+  std::vector<double> profile_values, profile_rmse_deg;  ///< the refit's profile (user units, deg)
+  std::vector<double> residual_deg;                      ///< ankle residual at the refit (as Diagnosis::residual_deg)
+};
+
+struct Verdict {
+  std::string cause = "none";      ///< a catalogue name or "none"
+  std::string statement;           ///< one sentence
+  std::string key, unit;
+  double value = 0, ci_lo = 0, ci_hi = 0;
+  double rmse_before_deg = 0, rmse_after_deg = 0, delta_bic = 0, lrt_p = 1;
+  double heldout_before_deg = -1, heldout_after_deg = -1;
+  bool systematic_left = false;    ///< the residual after the verdict is still systematic
+};
+
+struct DiagnoseOptions {
+  std::vector<std::string> candidates;  ///< empty = every applicable catalogue entry
+  /// threads; local_max_evals = Levenberg-Marquardt iterations per profile point
+  SearchOptions refit = [] { SearchOptions s; s.local_max_evals = 8; return s; }();
+  int profile_points = 7;               ///< coarse grid of the extension parameter over its bounds (plus its off value)
+  double min_delta_bic = 10.0;          ///< a candidate must lower BIC by more than this (Kass-Raftery "very strong")
+  double lrt_alpha = 0.01;              ///< and pass the likelihood-ratio test at this level
+  double noise_deg = 0.0;               ///< known angle noise; 0 = estimate from second differences
+};
+
+struct Diagnosis {
+  FitReport baseline;
+  SearchResult baseline_search;
+  std::vector<double> t, residual_deg;           ///< fit trials concatenated (simulated - measured)
+  std::vector<int> trial_of_sample;
+  ResidualStats residual;
+  std::vector<std::vector<PhaseReport>> phases;  ///< per fit trial
+  std::vector<RegressorCorrelation> regressors;
+  std::vector<CandidateResult> candidates;       ///< ranked by score, highest first
+  double heldout_rmse_deg = -1;                  ///< baseline on held-out trials; < 0 = none
+  int n_residuals = 0, n_baseline_parameters = 0;
+  Verdict verdict;
+  double wall_s = 0;
+  long evaluations = 0;
+};
+
+/// Baseline fit with `baseline` parameters (search `baseline_search`), residual analysis, candidate
+/// ranking and refits. `heldout` trials (may be empty) are only evaluated, never fitted.
+/// `log` (may be empty) receives one line per stage.
+Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
+                   const std::vector<std::shared_ptr<const StanceModel>>& heldout,
+                   const std::vector<ParameterSpec>& baseline, const SearchOptions& baseline_search,
+                   const ObjectiveOptions& objective_options, const DiagnoseOptions& options,
+                   const std::atomic<bool>* cancel = nullptr,
+                   const std::function<void(const std::string&)>& log = {});
+
+/// Human-readable diagnosis (residual, regressors, candidates table, verdict).
+std::string diagnosis_text(const Diagnosis& d);
+
+}  // namespace gaitid::identify

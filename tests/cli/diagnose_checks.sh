@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# gaitid diagnose end to end: a moment delay hidden in a trial by `gaitid simulate --set
+# extensions...` is named by `gaitid diagnose` from the plain trial file, with its interval covering
+# the truth; diagnosis.yaml has the documented keys; bad input gives a named error and no output.
+set -u
+G="$1"; SRC="$2"; W=$(mktemp -d); trap 'rm -rf "$W"' EXIT
+fail=0; pass=0
+ok() { pass=$((pass+1)); }
+bad() { echo "FAIL $*"; fail=$((fail+1)); }
+cp "$SRC/configs/diagnose_orthosis.yaml" "$W/d.yaml"
+sed -i "s#../datasets/synthetic_orthosis.csv#$W/trial.csv#" "$W/d.yaml"
+"$G" simulate "$W/d.yaml" --out "$W/trial.csv" --seed 4 --set extensions.moment_delay.delay_ms=25 >/dev/null 2>&1 || bad simulate
+grep -q "SYNTHETIC" "$W/trial.csv" && ok || bad "trial not labelled synthetic"
+# Two candidates keep this check short; the full catalogue runs in test_diagnose.
+"$G" diagnose "$W/d.yaml" --out "$W/diag" --quiet --threads 2 --set 'diagnose.candidates=[moment_delay, afo_damping]' >/dev/null 2>&1 || bad "diagnose rc"
+Y="$W/diag/diagnosis.yaml"
+for k in "cause:" "rmse_before_deg:" "rmse_after_deg:" "delta_bic:" "candidates:" "delay_ms:"; do grep -q "$k" "$Y" && ok || bad "diagnosis.yaml lacks $k"; done
+cause=$(awk '/^verdict:/{f=1} f&&/cause:/{print $2; exit}' "$Y")
+[ "$cause" = moment_delay ] && ok || bad "verdict '$cause', hidden: moment_delay"
+ci=$(awk '/delay_ms:/{f=1} f&&/ci95:/{gsub(/[\[\],]/," "); print $2, $3; exit}' "$Y")
+awk -v lo="${ci% *}" -v hi="${ci#* }" 'BEGIN{exit !(lo<=25 && 25<=hi)}' && ok || bad "interval [$ci] misses 25 ms"
+for f in diagnosis.txt residual.svg profile_moment_delay.svg; do [ -s "$W/diag/$f" ] && ok || bad "missing $f"; done
+out=$("$G" diagnose "$W/d.yaml" --out "$W/bad" --set 'diagnose.candidates=[moment_dealy]' 2>&1); rc=$?
+[ $rc -ne 0 ] && grep -q "did you mean 'moment_delay'" <<<"$out" && ok || bad "unknown candidate: $out"
+out=$("$G" simulate "$W/d.yaml" --out "$W/t2.csv" --set extensions.afo_dampin.c=1 2>&1); rc=$?
+[ $rc -ne 0 ] && grep -q "afo_damping" <<<"$out" && ok || bad "unknown extension: $out"
+[ ! -e "$W/bad/diagnosis.yaml" ] && [ ! -e "$W/t2.csv" ] && ok || bad "a failed run left output"
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]

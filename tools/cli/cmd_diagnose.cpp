@@ -1,0 +1,176 @@
+#include "cmd_diagnose.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+
+#include "fit_yaml.hpp"
+#include "gaitid/identify/diagnose.hpp"
+#include "svg.hpp"
+
+namespace gaitid::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+double finite_or(double v, double alt) { return std::isfinite(v) ? v : alt; }
+
+void emit_stats(YAML::Emitter& y, const identify::ResidualStats& s) {
+  y << YAML::BeginMap;
+  y << YAML::Key << "rmse_deg" << YAML::Value << s.rmse_deg;
+  y << YAML::Key << "bias_deg" << YAML::Value << s.bias_deg;
+  y << YAML::Key << "lag1_autocorrelation" << YAML::Value << s.lag1_autocorrelation;
+  y << YAML::Key << "durbin_watson" << YAML::Value << s.durbin_watson;
+  y << YAML::Key << "runs" << YAML::Value << s.runs;
+  y << YAML::Key << "runs_expected" << YAML::Value << s.runs_expected;
+  y << YAML::Key << "runs_p" << YAML::Value << s.runs_p;
+  y << YAML::Key << "noise_deg" << YAML::Value << s.noise_deg;
+  y << YAML::Key << "noise_estimated" << YAML::Value << s.noise_estimated;
+  y << YAML::Key << "systematic" << YAML::Value << s.systematic;
+  y << YAML::EndMap;
+}
+
+std::string to_yaml(const identify::Diagnosis& d, const Config& c) {
+  YAML::Emitter y;
+  y.SetDoublePrecision(8);
+  y << YAML::BeginMap;
+  y << YAML::Key << "config" << YAML::Value << c.path;
+  y << YAML::Key << "verdict" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "cause" << YAML::Value << d.verdict.cause;
+  y << YAML::Key << "statement" << YAML::Value << d.verdict.statement;
+  y << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
+  if (d.verdict.cause != "none") {
+    y << YAML::Key << d.verdict.key << YAML::Value << YAML::BeginMap;
+    y << YAML::Key << "value" << YAML::Value << d.verdict.value;
+    y << YAML::Key << "ci95" << YAML::Value << YAML::Flow << YAML::BeginSeq << d.verdict.ci_lo << d.verdict.ci_hi << YAML::EndSeq;
+    y << YAML::Key << "unit" << YAML::Value << d.verdict.unit;
+    y << YAML::EndMap;
+  }
+  y << YAML::EndMap;
+  y << YAML::Key << "rmse_before_deg" << YAML::Value << d.verdict.rmse_before_deg;
+  y << YAML::Key << "rmse_after_deg" << YAML::Value << d.verdict.rmse_after_deg;
+  y << YAML::Key << "delta_bic" << YAML::Value << d.verdict.delta_bic;
+  y << YAML::Key << "lrt_p" << YAML::Value << d.verdict.lrt_p;
+  if (d.verdict.heldout_before_deg >= 0) {
+    y << YAML::Key << "heldout_rmse_before_deg" << YAML::Value << d.verdict.heldout_before_deg;
+    y << YAML::Key << "heldout_rmse_after_deg" << YAML::Value << d.verdict.heldout_after_deg;
+  }
+  y << YAML::Key << "systematic_residual_left" << YAML::Value << d.verdict.systematic_left;
+  y << YAML::EndMap;
+
+  y << YAML::Key << "baseline" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "rmse_initial_deg" << YAML::Value << d.baseline.cost_initial;
+  y << YAML::Key << "rmse_deg" << YAML::Value << d.baseline.cost_final;
+  y << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
+  for (const auto& p : d.baseline.parameters) {
+    y << YAML::Key << p.name << YAML::Value << YAML::BeginMap << YAML::Key << "value" << YAML::Value << p.value;
+    y << YAML::Key << "fixed" << YAML::Value << p.fixed;
+    if (!p.fixed)
+      y << YAML::Key << "ci95" << YAML::Value << YAML::Flow << YAML::BeginSeq << finite_or(p.ci_lo, p.lower)
+        << finite_or(p.ci_hi, p.upper) << YAML::EndSeq;
+    y << YAML::EndMap;
+  }
+  y << YAML::EndMap;
+  if (d.heldout_rmse_deg >= 0) y << YAML::Key << "heldout_rmse_deg" << YAML::Value << d.heldout_rmse_deg;
+  y << YAML::EndMap;
+
+  y << YAML::Key << "residual" << YAML::Value;
+  emit_stats(y, d.residual);
+  y << YAML::Key << "phases" << YAML::Value << YAML::BeginSeq;
+  for (std::size_t i = 0; i < d.phases.size(); ++i)
+    for (const auto& ph : d.phases[i])
+      y << YAML::Flow << YAML::BeginMap << YAML::Key << "trial" << YAML::Value << i << YAML::Key << "phase" << YAML::Value
+        << ph.name << YAML::Key << "rmse_deg" << YAML::Value << ph.rmse_deg << YAML::Key << "bias_deg" << YAML::Value
+        << ph.bias_deg << YAML::Key << "samples" << YAML::Value << ph.samples << YAML::EndMap;
+  y << YAML::EndSeq;
+  y << YAML::Key << "regressors" << YAML::Value << YAML::BeginSeq;
+  for (const auto& r : d.regressors)
+    y << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << r.name << YAML::Key << "unit" << YAML::Value
+      << r.unit << YAML::Key << "r" << YAML::Value << r.r << YAML::Key << "slope_deg_per_unit" << YAML::Value << r.slope
+      << YAML::EndMap;
+  y << YAML::EndSeq;
+
+  y << YAML::Key << "candidates" << YAML::Value << YAML::BeginSeq;
+  for (const auto& k : d.candidates) {
+    y << YAML::BeginMap;
+    y << YAML::Key << "name" << YAML::Value << k.name;
+    if (!k.note.empty()) {
+      y << YAML::Key << "note" << YAML::Value << k.note;
+    } else {
+      y << YAML::Key << "score" << YAML::Value << k.score;
+      y << YAML::Key << "score_chi2" << YAML::Value << k.score_chi2;
+      y << YAML::Key << "rmse_deg" << YAML::Value << k.rmse_deg;
+      y << YAML::Key << "delta_bic" << YAML::Value << k.delta_bic;
+      y << YAML::Key << "delta_aic" << YAML::Value << k.delta_aic;
+      y << YAML::Key << "lrt_p" << YAML::Value << k.lrt_p;
+      if (k.heldout_rmse_deg >= 0) y << YAML::Key << "heldout_rmse_deg" << YAML::Value << k.heldout_rmse_deg;
+      y << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
+      y << YAML::Key << k.key << YAML::Value << YAML::BeginMap << YAML::Key << "value" << YAML::Value << k.value
+        << YAML::Key << "ci95" << YAML::Value << YAML::Flow << YAML::BeginSeq << k.ci_lo << k.ci_hi << YAML::EndSeq
+        << YAML::Key << "unit" << YAML::Value << k.unit << YAML::Key << "at_bound" << YAML::Value << k.at_bound << YAML::EndMap;
+      for (const auto& p : k.parameters)
+        if (!p.fixed && p.name != k.parameters.back().name) y << YAML::Key << p.name << YAML::Value << p.value;
+      y << YAML::EndMap;
+      y << YAML::Key << "evaluations" << YAML::Value << k.evaluations;
+    }
+    y << YAML::EndMap;
+  }
+  y << YAML::EndSeq;
+  y << YAML::Key << "evaluations" << YAML::Value << d.evaluations;
+  y << YAML::Key << "wall_s" << YAML::Value << d.wall_s;
+  y << YAML::EndMap;
+  return std::string(y.c_str()) + "\n";
+}
+}  // namespace
+
+int cmd_diagnose(const Config& c, const std::string& out_dir, unsigned seed, bool seed_set, int threads, bool quiet,
+                 const std::atomic<bool>* cancel) {
+  if (c.parameters.empty()) throw std::runtime_error(c.path + ": parameters: nothing to fit for the baseline");
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec || !fs::is_directory(out_dir)) throw std::runtime_error(out_dir + ": output folder cannot be created");
+  const std::vector<identify::Trial> trials = load_trials(c.trial_spec);
+  std::vector<std::shared_ptr<const identify::StanceModel>> fit, held;
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    const bool h = std::find(c.diagnose_heldout.begin(), c.diagnose_heldout.end(), static_cast<int>(i)) != c.diagnose_heldout.end();
+    (h ? held : fit).push_back(std::make_shared<identify::StanceModel>(trials[i], c.model));
+  }
+  for (int i : c.diagnose_heldout)
+    if (i < 0 || i >= static_cast<int>(trials.size()))
+      throw std::runtime_error(c.path + ": diagnose.heldout: trial index " + std::to_string(i) + " outside 0.." +
+                               std::to_string(trials.size() - 1));
+  if (fit.empty()) throw std::runtime_error(c.path + ": diagnose.heldout: every trial is held out, none left to fit");
+  identify::SearchOptions so = c.search;
+  if (seed_set) so.seed = seed;
+  if (threads > 0) so.threads = threads;
+  identify::DiagnoseOptions dopt = c.diagnose;
+  dopt.refit.threads = so.threads;
+  auto log = [&](const std::string& s) { if (!quiet) std::cerr << "  " << s << "\n"; };
+  const identify::Diagnosis d = identify::diagnose(fit, held, c.parameters, so, c.objective, dopt, cancel, log);
+  write_atomic((fs::path(out_dir) / "diagnosis.yaml").string(), to_yaml(d, c));
+  const std::string text = identify::diagnosis_text(d);
+  write_atomic((fs::path(out_dir) / "diagnosis.txt").string(), text);
+  // Plots: the residual before and after the verdict, and every refitted candidate's profile.
+  std::vector<double> idx;
+  for (std::size_t i = 0; i < d.residual_deg.size(); ++i) idx.push_back(d.t[i]);
+  std::vector<Series> res{{"baseline", "#1f77b4", idx, d.residual_deg}};
+  for (const auto& k : d.candidates)
+    if (k.name == d.verdict.cause && !k.residual_deg.empty())
+      res.push_back({"with " + k.name, "#d62728", idx, k.residual_deg});
+  write_atomic((fs::path(out_dir) / "residual.svg").string(),
+               svg_plot("Residual over stance (simulated - measured)", "time (s)", "ankle angle residual (deg)", res));
+  for (const auto& k : d.candidates) {
+    if (k.profile_values.empty()) continue;
+    write_atomic((fs::path(out_dir) / ("profile_" + k.name + ".svg")).string(),
+                 svg_plot("Profile of " + k.name + " (baseline parameters refitted at each value)", k.key + " (" + k.unit + ")",
+                          "RMSE (deg)", {{k.name, "#2ca02c", k.profile_values, k.profile_rmse_deg}}));
+  }
+  std::cout << text;
+  return cancel && cancel->load() ? 130 : 0;
+}
+
+}  // namespace gaitid::cli

@@ -1,0 +1,118 @@
+// gaitid_detection_limits: for each catalogue extension, synthetic orthosis trials (gaitid's gait
+// pattern, AFO k = 50, alpha = 0.85, 0.3 deg noise) with the effect hidden at a ladder of
+// magnitudes, each handed to diagnose() as plain data. Prints, per entry and magnitude, the verdict
+// and whether its interval covers the truth; the detection limit is the smallest magnitude from
+// which every larger one was named. Minutes per entry: a study, not a test.
+//   gaitid_detection_limits [--entries a,b] [--seeds N] [--threads N]
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "gaitid/identify/diagnose.hpp"
+#include "gaitid/identify/synthetic.hpp"
+
+using namespace gaitid::identify;
+
+namespace {
+ModelOptions base_options() {
+  ModelOptions o;
+  o.free_coordinates = {"ankle_*", "mtp_r"};
+  o.heel.cN = 1e6;
+  o.heel.cT = 1e6;
+  o.heel.e = 0.4;
+  o.forefoot.cN = 2e6;
+  o.forefoot.cT = 2e6;
+  o.forefoot.e = 0.2;
+  o.forefoot.mu_st = 0.9;
+  o.forefoot.mu_sl = 0.8;
+  o.metatarsal_k = 300;
+  o.afo = true;
+  o.integrator.rtol = 1e-6;
+  o.integrator.atol = 1e-5;
+  return o;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> entries;
+  int seeds = 1, threads = 2;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--entries") && i + 1 < argc) {
+      std::stringstream ss(argv[++i]);
+      std::string e;
+      while (std::getline(ss, e, ',')) entries.push_back(e);
+    } else if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc) {
+      seeds = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) {
+      threads = std::atoi(argv[++i]);
+    } else {
+      std::fprintf(stderr, "usage: gaitid_detection_limits [--entries a,b] [--seeds N] [--threads N]\n");
+      return 2;
+    }
+  }
+  // Magnitude ladders (user units), from below to above the hidden-effect tests' ranges.
+  const std::map<std::string, std::vector<double>> ladder = {
+      {"afo_damping", {0.5, 1.0, 2.0, 4.0}},        {"afo_neutral_angle", {1.0, 2.0, 3.0, 5.0}},
+      {"afo_bilinear", {75.0, 100.0, 150.0, 250.0}}, {"metatarsal_damping", {5.0, 10.0, 20.0, 40.0}},
+      {"midfoot_contact", {1e6, 3e6, 1e7, 3e7}},    {"moment_delay", {5.0, 10.0, 15.0, 25.0}},
+      {"ground_offset", {0.5, 1.0, 2.0, 3.0}},
+  };
+  if (entries.empty())
+    for (const auto& e : extension_catalogue()) entries.push_back(e.name);
+  std::printf("%-20s %10s %5s  %-20s %10s %22s %8s\n", "entry", "magnitude", "seed", "verdict", "fitted", "95% interval", "dBIC");
+  for (const auto& name : entries) {
+    const Extension& ext = find_extension(name);
+    double limit = -1;
+    for (double mag : ladder.at(name)) {
+      int named = 0;
+      for (int s = 0; s < seeds; ++s) {
+        const unsigned seed = 500 + static_cast<unsigned>(s);
+        ModelOptions truth = base_options();
+        truth.afo_k = 50;
+        truth.alpha = 0.85;
+        enable_extension(truth, ext, mag);
+        GaitPatternSpec sp;
+        sp.load_fraction = 0.6;
+        sp.heel = truth.heel;
+        sp.forefoot = truth.forefoot;
+        Trial trial;
+        try {
+          trial = synthesize_trial(make_gait_pattern(sp), truth, 0.3, seed, "detection limit " + name);
+        } catch (const std::exception& e) {
+          std::printf("%-20s %10.4g %5u  truth simulation failed: %s\n", name.c_str(), mag, seed, e.what());
+          continue;
+        }
+        ModelOptions fo = base_options();
+        fo.end_trim = 0.03;
+        fo.initial_window = 0.05;
+        auto model = std::make_shared<StanceModel>(trial, fo);
+        SearchOptions so;
+        so.starts = 4;
+        so.max_evals = 120;
+        so.local_max_evals = 60;
+        so.seed = seed;
+        so.threads = threads;
+        DiagnoseOptions d;
+        d.refit.threads = threads;
+        const Diagnosis r = diagnose({model}, {}, {{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}}, so,
+                                     ObjectiveOptions{}, d);
+        const bool ok = r.verdict.cause == name;
+        named += ok;
+        char ci[64];
+        std::snprintf(ci, sizeof ci, "[%.4g, %.4g]", r.verdict.ci_lo, r.verdict.ci_hi);
+        std::printf("%-20s %10.4g %5u  %-20s %10.4g %22s %8.1f\n", name.c_str(), mag, seed, r.verdict.cause.c_str(),
+                    r.verdict.value, r.verdict.cause == "none" ? "-" : ci, r.verdict.delta_bic);
+        std::fflush(stdout);
+      }
+      if (named == seeds && limit < 0) limit = mag;
+      if (named < seeds) limit = -1;  // a larger magnitude missed: the limit lies above
+    }
+    std::printf("%-20s detection limit (all seeds named from here up): %s\n", name.c_str(),
+                limit < 0 ? "above the ladder" : std::to_string(limit).c_str());
+  }
+  return 0;
+}
