@@ -6,7 +6,7 @@
 set -u
 G="$1"; SRC="$2"; W=$(mktemp -d); trap 'rm -rf "$W"' EXIT
 D="${GAITID_DATA_DIR:-$SRC/../shared/datasets}"
-if [ ! -d "$D/opensim_subject01" ] || [ ! -f "$D/c3d/Qualisys.c3d" ]; then
+if [ ! -d "$D/opensim_subject01" ] || [ ! -f "$D/c3d/Qualisys.c3d" ] || [ ! -f "$D/gatk_2d/rawdata.txt" ]; then
   case "${CI:-}" in true|TRUE|True|1) echo "FAIL: shared datasets missing at $D (CI=true)"; exit 1;; esac
   echo "SKIP: shared datasets missing at $D"; exit 77
 fi
@@ -50,6 +50,47 @@ expect_error wrong_unit "stores hip_flexion_r in deg" "$G" inspect "$SRC/configs
 sed '/^  stance: 0/d' "$SRC/configs/subject01.yaml" > "$W/s01_window.yaml"
 expect_error no_heel_strike "no heel strike of the right foot in [0.000, 0.300] s" "$G" inspect "$W/s01_window.yaml" --set 'trial.window=[0.0,0.3]' --out "$W/x.yaml"
 expect_error unknown_key "did you mean 'trial.strides'" "$G" inspect "$SRC/configs/moore2015.yaml" --set trial.strdes=1
+# subject01 with events from the heel and toe-tip markers (trial.events: markers) against the README's
+# force events: measured -18 / +18 ms (right), -30 / +24 ms (left); within two 60 Hz frames.
+"$G" inspect "$SRC/configs/subject01.yaml" --set trial.events=markers --out "$W/s01m.yaml" > "$W/s01m.txt" 2>&1 || bad "inspect subject01 events=markers: $(cat "$W/s01m.txt")"
+r=$(awk '/^stance:/{f=1} f&&/^  right:/{getline; gsub(/[][,-]/," "); print $1, $2; exit}' "$W/s01m.yaml")
+l=$(awk '/^stance:/{f=1} f&&/^  left:/{getline; gsub(/[][,-]/," "); print $1, $2; exit}' "$W/s01m.yaml")
+set -- $r; { near "${1:-0}" 0.618 0.035 && near "${2:-0}" 1.410 0.035; } && ok || bad "subject01 marker events right '$r' (force: 0.618-1.410 s)"
+set -- $l; { near "${1:-0}" 1.247 0.035 && near "${2:-0}" 2.018 0.035; } && ok || bad "subject01 marker events left '$l' (force: 1.247-2.018 s)"
+grep -q "^stance_source: .*heel and toe marker kinematics" "$W/s01m.yaml" && ok || bad "subject01 events=markers: stance source not the markers"
+# gatk_2d (format gatk2d): the README's right stance 7.21-7.99 s and 8.41-9.18 s, its 22 missing marker
+# samples near 7.38-7.57 s filled and reported, its belt speed (about 0.98 m/s), replay figures.
+"$G" inspect "$SRC/configs/gatk2d.yaml" --out "$W/g.yaml" > "$W/g.txt" 2>&1 || bad "inspect gatk2d: $(cat "$W/g.txt")"
+w=$(awk '/^stance:/{f=1} f&&/^  right:/{getline a; getline b; gsub(/[][,-]/," ",a); gsub(/[][,-]/," ",b); print a, b; exit}' "$W/g.yaml")
+set -- $w; { near "${1:-0}" 7.21 0.015 && near "${2:-0}" 7.99 0.015 && near "${3:-0}" 8.41 0.015 && near "${4:-0}" 9.18 0.015; } && ok \
+  || bad "gatk2d right stance '$w' (README: 7.21-7.99, 8.41-9.18 s)"
+n=$(awk '/^gaps_filled:/{f=1; next} f&&/^  - /{split($0, a, ": "); split(a[3], b, " "); s+=b[1]; next} f{exit} END{print s+0}' "$W/g.yaml")
+[ "$n" = 22 ] && ok || bad "gatk2d: $n marker values filled (README: 22 missing samples)"
+grep -q "RLM.PosX: 4 samples 7.430-7.460 s filled" "$W/g.txt" && ok || bad "gatk2d: the RLM gap at 7.43-7.46 s is not reported"
+b=$(grep -o "belt speed: -[0-9.]*" "$W/g.txt" | awk '{print $3}')
+near "${b:-0}" -0.98 0.03 && ok || bad "gatk2d belt speed '$b' (README: about 0.98 m/s)"
+grep -q "segments: thigh 0\.[34][0-9]* m, shank 0\.[34][0-9]* m" "$W/g.txt" && ok || bad "gatk2d: segment lengths missing or implausible"
+grep -q "ankle moment r: gaitid planar inverse dynamics" "$W/g.txt" && ok || bad "gatk2d: the ankle moment's source is not reported"
+p=$(awk '/^replay:/{f=1} f&&/^  max_penetration_mm:/{print $2; exit}' "$W/g.yaml")
+awk -v p="${p:-99}" 'BEGIN{exit !(p>-50 && p<=10)}' && ok || bad "gatk2d replay penetration '$p' mm (expected at most 10)"
+# A gap longer than trial.max_gap_s is refused with its column and time range.
+expect_error gatk2d_long_gap "column 'RLM.PosX': expected gaps no longer than 0.045 s, found a gap of 4 missing samples at 7.43-7.46 s" \
+  "$G" inspect "$SRC/configs/gatk2d.yaml" --set trial.max_gap_s=0.045 --out "$W/x.yaml"
+sed '/^  stance: 0/d' "$SRC/configs/gatk2d.yaml" > "$W/g_window.yaml"
+expect_error gatk2d_no_heel_strike "no heel strike of the right foot in [9.300, 9.900] s" "$G" inspect "$W/g_window.yaml" --set 'trial.window=[9.3,9.9]' --out "$W/x.yaml"
+expect_error gatk2d_moment_column "rawdata.txt has no joint moments" "$G" inspect "$SRC/configs/gatk2d.yaml" --set 'trial.moments.r={column: FP2.MomZ}' 
+expect_error gatk2d_marker "marker 'RTOE' is not in" "$G" inspect "$SRC/configs/gatk2d.yaml" --set trial.markers.met_r=RTOE
+# stance: N beyond the windows found names the force file and lists the windows.
+expect_error stance_beyond "stride 5 does not exist: $D/opensim_subject01/subject01_walk_grf.mot has 1 complete right stance windows" \
+  "$G" inspect "$SRC/configs/subject01.yaml" --set trial.stance=5 --out "$W/x.yaml"
+# A column of the wrong unit in the mapping: millimetres declared as metres (a copy of the IK file in
+# the temporary folder with pelvis_ty in mm), and metres declared as millimetres.
+awk 'BEGIN{OFS="\t"} /^endheader/{print; h=1; next} h==1&&/^time/{for(i=1;i<=NF;i++) if($i=="pelvis_ty") c=i; print; h=2; next} h==2{$c=$c*1000; print; next} {print}' \
+  "$D/opensim_subject01/subject01_walk_IK.mot" > "$W/ik_mm.mot"
+expect_error mm_as_m "column pelvis_ty of $W/ik_mm.mot has a median of 1027: that looks like millimetres, not metres" \
+  "$G" inspect "$SRC/configs/subject01.yaml" --set "trial.files.coordinates=$W/ik_mm.mot" --out "$W/x.yaml"
+expect_error m_as_mm "trial.columns.pelvis_ty: column pelvis_ty of" "$G" inspect "$SRC/configs/subject01.yaml" --set trial.columns.pelvis_ty.unit=mm
+expect_error events_bad "expected markers, force or a mapping of thresholds, found 'marker'" "$G" inspect "$SRC/configs/subject01.yaml" --set trial.events=marker
 [ ! -e "$W/x.yaml" ] && ok || bad "a failed inspect left its --out file"
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

@@ -13,6 +13,7 @@ add_executable(test_io
   test_table_csv.cpp
   test_bad_input.cpp
   test_mat5.cpp
+  test_marker_events.cpp
 )
 # test_mat5 builds compressed MAT-files with zlib's compress().
 find_package(ZLIB REQUIRED)

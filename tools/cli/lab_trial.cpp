@@ -10,8 +10,11 @@
 
 #include "gaitid/core/kinematics.hpp"
 #include "gaitid/core/workspace.hpp"
+#include "gaitid/identify/inverse_dynamics.hpp"
+#include "gaitid/identify/markers.hpp"
 #include "gaitid/identify/parameters.hpp"
 #include "gaitid/io/data_dir.hpp"
+#include "gaitid/io/gatk2d.hpp"
 #include "gaitid/io/moore2015.hpp"
 #include "gaitid/io/opensim.hpp"
 #include "gaitid/io/table.hpp"
@@ -74,13 +77,28 @@ enum class Kind { Angle, Length, Force, Moment, Speed };
 
 Kind coordinate_kind(const std::string& c) { return c == "pelvis_tx" || c == "pelvis_ty" ? Kind::Length : Kind::Angle; }
 
-ColumnMap parse_column(const Ctx& cx, const YAML::Node& n, const std::string& key, Kind kind) {
+ColumnMap parse_column(const Ctx& cx, const YAML::Node& n, const std::string& key, Kind kind, const std::string& format = "") {
   ColumnMap m;
   if (n.IsScalar()) {
     m.column = n.Scalar();
     return m;
   }
   cx.keys(n, key, {"column", "sign", "offset_deg", "offset", "unit", "constant", "from"});
+  if (n["from"] && format == "gatk2d") {
+    const bool moment = kind == Kind::Moment;
+    const std::string want = moment ? "inverse_dynamics" : "markers";
+    const std::string from = cx.str(n["from"], key + ".from");
+    const bool mtp = key == "trial.columns.mtp_r" || key == "trial.columns.mtp_l";
+    if (mtp && from == "floor" && n.size() == 1) {
+      m.from_floor = true;
+      return m;
+    }
+    if (from != want || kind == Kind::Force || kind == Kind::Speed)
+      cx.fail(key + ".from", "expected " + want + " (gatk2d: angles from the markers, the ankle moment from gaitid's inverse dynamics), found '" + from + "'");
+    if (n.size() != 1) cx.fail(key, "from: " + from + " takes no other keys");
+    (moment ? m.from_inverse_dynamics : m.from_markers) = true;
+    return m;
+  }
   if (n["from"]) {
     const bool mtp = key == "trial.columns.mtp_r" || key == "trial.columns.mtp_l";
     if (!mtp) cx.fail(key + ".from", "only the metatarsal angles (mtp_r, mtp_l) can come from the foot markers or the floor");
@@ -161,6 +179,20 @@ void defaults_for(TrialSpec& s) {
     s.grf = {{"r", col("RightGRF_y")}, {"l", col("LeftGRF_y")}};
     s.pelvis_reference = "com";
     s.belt_mode = "column";
+  } else if (s.format == "gatk2d") {
+    // GaitAnalysisToolKit's planar right-leg trial: the right leg, pelvis (hip marker) and trunk from
+    // the markers; no left-leg or toe markers: held constant. The file has no joint moments.
+    ColumnMap mk;
+    mk.from_markers = true;
+    C = {{"pelvis_tx", mk}, {"pelvis_ty", mk}, {"pelvis_rot", constant(0)}, {"lumbar", mk}, {"hip_r", mk}, {"knee_r", mk},
+         {"ankle_r", mk}, {"mtp_r", constant(0)}, {"hip_l", constant(0)}, {"knee_l", constant(0)}, {"ankle_l", constant(0)},
+         {"mtp_l", constant(0)}};
+    ColumnMap id;
+    id.from_inverse_dynamics = true;
+    s.moments = {{"r", id}};
+    s.grf = {{"r", col("FP2.ForY")}};
+    s.markers = {{"hip_r", "RGTRO"}, {"knee_r", "RLEK"}, {"ankle_r", "RLM"}, {"heel_r", "RHEE"}, {"met_r", "RMT5"}, {"shoulders", "RSHO"}};
+    s.pelvis_reference = "hip";
   }
 }
 
@@ -713,14 +745,40 @@ void pelvis_on_stance_foot(const Ctx& cx, const core::Anthropometry& a, std::map
 }
 
 // ---- formats -------------------------------------------------------------------------------
+/// trial.events: markers. Complete stance windows of one foot from its heel and toe (or metatarsal)
+/// marker trajectories (x forward, y up); the belt speed used (estimated from the low heel unless
+/// trial.belt_speed gives a number) goes to *belt.
+std::vector<std::array<double, 2>> stance_from_markers(const Ctx& cx, const TrialSpec& s, const std::vector<double>& time,
+                                                       const std::vector<core::Vec2>& heel, const std::vector<core::Vec2>& toe,
+                                                       const std::string& side, double* belt) {
+  std::vector<double> hx, hy, tx, ty;
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    hx.push_back(heel[i].x()), hy.push_back(heel[i].y());
+    tx.push_back(toe[i].x()), ty.push_back(toe[i].y());
+  }
+  try {
+    return complete(io::detect_stance_markers(time, hx, hy, tx, ty, s.marker_events, belt));
+  } catch (const std::invalid_argument& e) {
+    cx.fail("trial.events", "markers (" + side_name(side) + " foot): " + e.what());
+  }
+}
+
+std::string marker_events_text(const TrialSpec& s) {
+  return "heel and toe marker kinematics (low: within " + fmt(s.marker_events.heel_height * 1e3, 3) + " / " +
+         fmt(s.marker_events.toe_height * 1e3, 3) + " mm of each marker's lowest height, moving with the floor within " +
+         fmt(s.marker_events.speed_tolerance, 3) + " m/s)";
+}
+
+
 std::vector<identify::Trial> load_opensim(const Ctx& cx, TrialSpec s, TrialSummary* sum) {
+  const bool force_events = s.events_from != "markers";  // events: markers works without a GRF file
   const std::string ik_path = must_file(cx, s, "coordinates"), id_path = must_file(cx, s, "moments"),
-                    grf_path = must_file(cx, s, "grf");
+                    grf_path = force_events || s.files.count("grf") ? must_file(cx, s, "grf") : "";
   io::StorageData ik, id, grf;
   try {
     ik = io::read_storage(ik_path);
     id = io::read_storage(id_path);
-    grf = io::read_storage(grf_path);
+    if (!grf_path.empty()) grf = io::read_storage(grf_path);
   } catch (const io::ReadError& e) {
     throw std::runtime_error(e.what());
   }
@@ -739,6 +797,7 @@ std::vector<identify::Trial> load_opensim(const Ctx& cx, TrialSpec s, TrialSumma
   Source grf_src{&grf.table, false, false};
   std::map<std::string, std::vector<std::array<double, 2>>> stance;
   for (const auto& [side, m] : s.grf) {
+    if (grf_path.empty()) break;
     const auto fy = read_series(cx, grf_src, m, "trial.grf." + side, Kind::Force, s.max_gap_s, G);
     stance[side] = complete(io::detect_stance(grf.table.time, fy, s.events));
     full.grf_y[side] = on_time(grf.table.time, fy, full.time);
@@ -776,6 +835,29 @@ std::vector<identify::Trial> load_opensim(const Ctx& cx, TrialSpec s, TrialSumma
       throw std::runtime_error(cx.path + ": trial.files.markers: " + e.what());
     }
   }
+  if (!force_events) {  // stance from the heel and toe markers instead of the force
+    if (!trc) cx.fail("trial.events", "markers needs files.markers");
+    auto xy = [&](const std::string& key) {
+      const std::string label = s.markers.at(key);
+      std::vector<core::Vec2> p(trc->table.rows(), core::Vec2::Zero());
+      std::stringstream ss(label);
+      int n = 0;
+      for (std::string one; std::getline(ss, one, '+'); ++n) {
+        if (!trc->table.has(one + ".x")) cx.fail("trial.markers." + key, "marker '" + one + "' is not in " + trc->table.source);
+        const auto& x = trc->table[one + ".x"];
+        const auto& y = trc->table[one + ".y"];
+        for (std::size_t i = 0; i < p.size(); ++i) p[i] += core::Vec2(x[i], y[i] - s.floor_y);
+      }
+      for (auto& v : p) v /= n;
+      return p;
+    };
+    for (const std::string side : {"r", "l"}) {
+      double belt = kNaN;
+      stance[side] = stance_from_markers(cx, s, trc->table.time, xy("heel_" + side), xy("toe_" + side), side, &belt);
+      if (sum) sum->facts.push_back({"marker events " + side, fixed3(belt) + " m/s floor speed under the " + side_name(side) +
+                                                               " foot (estimated from its low heel unless belt_speed gives a number)"});
+    }
+  }
   const std::string foot_from = !s.foot_from.empty() ? s.foot_from : (trc ? "markers" : "anthropometric");
   if (foot_from == "markers") {
     if (!trc) cx.fail("trial.foot", "from: markers needs files.markers");
@@ -811,20 +893,22 @@ std::vector<identify::Trial> load_opensim(const Ctx& cx, TrialSpec s, TrialSumma
     if (sum) sum->facts.push_back({"belt speed", fixed3(s.belt_value) + " m/s (config)"});
   }
   if (sum) {
-    sum->files = {{"coordinates", ik_path}, {"moments", id_path}, {"grf", grf_path}};
+    sum->files = {{"coordinates", ik_path}, {"moments", id_path}};
+    if (!grf_path.empty()) sum->files.push_back({"grf", grf_path});
     if (trc) sum->files.push_back({"markers", trc->table.source});
     if (osim) sum->files.push_back({"model", osim->source});
     sum->facts.push_back({"sampling", "coordinates " + fmt(1.0 / ik.table.mean_dt()) + " Hz (" + std::to_string(ik.table.rows()) +
                                           " rows, " + fixed3(ik.table.time.front()) + "-" + fixed3(ik.table.time.back()) +
                                           " s), moments " + fmt(1.0 / id.table.mean_dt()) + " Hz, GRF " +
-                                          fmt(1.0 / grf.table.mean_dt()) + " Hz" +
+                                          (grf_path.empty() ? std::string("none") : fmt(1.0 / grf.table.mean_dt()) + " Hz") +
                                           (trc ? ", markers " + fmt(trc->data_rate) + " Hz (" + std::to_string(trc->markers.size()) + ")" : std::string())});
     sum->stance = stance;
-    sum->stance_source = "vertical GRF of " + grf_path + " (on " + fmt(s.events.on_threshold) + " N, off " +
-                         fmt(s.events.off_threshold) + " N)";
+    sum->stance_source = force_events ? "vertical GRF of " + grf_path + " (on " + fmt(s.events.on_threshold) + " N, off " +
+                                            fmt(s.events.off_threshold) + " N)"
+                                      : marker_events_text(s) + " of " + trc->table.source;
     describe_subject(a, sum);
   }
-  return cut(cx, s, full, select(cx, s, stance[s.stance_side], grf_path));
+  return cut(cx, s, full, select(cx, s, stance[s.stance_side], force_events ? grf_path : trc->table.source + " (markers)"));
 }
 
 std::vector<identify::Trial> load_moore(const Ctx& cx, TrialSpec s, TrialSummary* sum) {
@@ -909,6 +993,183 @@ std::vector<identify::Trial> load_moore(const Ctx& cx, TrialSpec s, TrialSummary
   }
   return cut(cx, s, full, select(cx, s, stance[s.stance_side], ev_path));
 }
+
+/// GaitAnalysisToolKit's rawdata.txt: markers -> the source's joint angles (identify/markers.hpp), the
+/// subject's segments and foot from the same markers, the right ankle moment from gaitid's planar
+/// inverse dynamics with force plate 2 (the file has no moments), stance from FP2's vertical force or
+/// from the heel and metatarsal markers.
+std::vector<identify::Trial> load_gatk2d(const Ctx& cx, TrialSpec s, TrialSummary* sum) {
+  const std::string path = must_file(cx, s, "data");
+  io::Table raw;
+  try {
+    raw = io::read_gatk2d(path);
+  } catch (const io::ReadError& e) {
+    throw std::runtime_error(e.what());
+  }
+  std::vector<std::string> gaps;
+  std::vector<std::string>* G = sum ? &sum->gaps : &gaps;
+  try {
+    for (const auto& g : io::fill_gaps(raw, s.max_gap_s))
+      G->push_back(raw.source + ": " + g.column + ": " + std::to_string(g.count) + " samples " + fixed3(g.t_start) + "-" +
+                   fixed3(g.t_end) + " s filled linearly (bridging " + fixed3(g.span) + " s)");
+  } catch (const io::ReadError& e) {
+    cx.fail("trial.max_gap_s", std::string(e.what()) + " (gaps up to " + fmt(s.max_gap_s) + " s are filled)");
+  }
+  // Markers (floor at y = 0) and the roles the config gives them.
+  identify::SagittalMarkers m;
+  m.time = raw.time;
+  identify::MarkerRoles roles;
+  auto role = [&](const std::string& key) -> std::string {
+    auto it = s.markers.find(key);
+    if (it == s.markers.end()) return "";
+    std::stringstream ss(it->second);
+    for (std::string one; std::getline(ss, one, '+');) {
+      if (m.points.count(one)) continue;
+      if (!raw.has(one + ".PosX") || !raw.has(one + ".PosY")) {
+        std::string have;
+        for (const auto& n : raw.names)
+          if (n.size() > 5 && n.compare(n.size() - 5, 5, ".PosX") == 0) have += (have.empty() ? "" : ", ") + n.substr(0, n.size() - 5);
+        cx.fail("trial.markers." + key, "marker '" + one + "' is not in " + path + " (the file has: " + have + ")");
+      }
+      const auto& x = raw[one + ".PosX"];
+      const auto& y = raw[one + ".PosY"];
+      auto& p = m.points[one];
+      for (std::size_t i = 0; i < x.size(); ++i) p.emplace_back(x[i], y[i] - s.floor_y);
+    }
+    return it->second;
+  };
+  roles.right = {role("hip_r"), role("knee_r"), role("ankle_r"), role("heel_r"), role("met_r"), role("toe_r")};
+  roles.shoulders = role("shoulders");
+  for (const auto& [k, r] : {std::pair<const char*, const std::string*>{"hip_r", &roles.right.hip}, {"knee_r", &roles.right.knee},
+                             {"ankle_r", &roles.right.ankle}, {"heel_r", &roles.right.heel}})
+    if (r->empty()) cx.fail(std::string("trial.markers.") + k, "missing: gatk2d needs the hip, knee, ankle and heel markers");
+  if (roles.right.metatarsal.empty() && roles.right.toe_tip.empty())
+    cx.fail("trial.markers.met_r", "missing: gatk2d needs a metatarsal (met_r) or toe-tip (toe_r) marker");
+  // Subject: segments and foot from the markers; without a height, H from the leg (Winter's 0.245 H
+  // thigh, 0.246 H shank), used only for what the markers cannot give (the toes).
+  double H = s.height;
+  const double thigh_m = identify::mean_distance(m, roles.right.hip, roles.right.knee),
+               shank_m = identify::mean_distance(m, roles.right.knee, roles.right.ankle);
+  if (!(H > 0)) H = 0.5 * (thigh_m / 0.245 + shank_m / 0.246);
+  const identify::AnthropometryReport rep = identify::anthropometry_from_markers(m, roles, s.mass, H);
+  identify::Trial full;
+  full.name = s.name;
+  full.provenance = "measured: " + path + " (ankle moment: gaitid inverse dynamics)";
+  full.time = raw.time;
+  full.subject = rep.anthropometry;
+  core::Anthropometry& a = full.subject;
+  TrialSpec sub = s;
+  sub.height = H;
+  apply_subject(sub, a);
+  // Angles with the model's offsets, then the kinematics smoothed as inverse dynamics uses them.
+  const identify::MarkerAngles ang = identify::joint_angles(m, roles, identify::AngleOptions::for_model(a));
+  identify::Trial kin = full;
+  for (const auto& [c, map] : s.columns) {
+    if (!map.from_markers) continue;
+    auto it = ang.coordinates.find(c);
+    if (it == ang.coordinates.end())
+      cx.fail("trial.columns." + c, "the markers named in trial.markers do not give " + c + ": give {constant: X}");
+    kin.coordinates[c] = it->second;
+  }
+  const int fy_col = raw.find(s.grf.at("r").column);
+  if (fy_col < 0) {
+    std::string have;
+    for (const auto& n : raw.names) have += (have.empty() ? "" : ", ") + n;
+    cx.fail("trial.grf.r", "column '" + s.grf.at("r").column + "' is not in " + path + " (the file has: " + have + ")");
+  }
+  const std::string plate = s.grf.at("r").column.substr(0, s.grf.at("r").column.find('.'));
+  for (const char* c : {".ForX", ".MomZ"})
+    if (!raw.has(plate + c)) cx.fail("trial.grf.r", "inverse dynamics needs " + plate + c + " beside " + s.grf.at("r").column + " in " + path);
+  const auto& fx = raw[plate + ".ForX"];
+  const auto& fy = raw.columns[static_cast<std::size_t>(fy_col)];
+  const auto& mz = raw[plate + ".MomZ"];
+  std::vector<double> cop(fy.size(), kNaN);
+  // Moment about the lab origin M = x F_y - y F_x with the COP on the floor (lab y = floor_y).
+  for (std::size_t i = 0; i < fy.size(); ++i)
+    if (std::abs(fy[i]) > 1e-6) cop[i] = (mz[i] + s.floor_y * fx[i]) / fy[i];
+  kin.grf_x["r"] = fx, kin.grf_y["r"] = fy, kin.cop_x["r"] = cop;
+  const core::Model model = core::build_gait_model(a, core::ContactParams{}, core::ContactParams{});
+  identify::InverseDynamicsOptions io_opt;  // 6 Hz, as the toolkit's own analysis of this file
+  identify::InverseDynamicsResult id;
+  try {
+    id = identify::inverse_dynamics(model, kin, io_opt);
+  } catch (const std::invalid_argument& e) {
+    cx.fail("trial", std::string("inverse dynamics of ") + path + ": " + e.what());
+  }
+  for (const auto& [c, map] : s.columns) {
+    if (map.from_markers) {
+      full.coordinates[c] = id.q.at(c);
+      for (double v : full.coordinates[c])
+        if (!std::isfinite(v)) cx.fail("trial.columns." + c, "the smoothed marker angle is not finite everywhere in " + path);
+    } else {
+      full.coordinates[c].assign(full.time.size(), map.value);
+    }
+  }
+  for (const std::string side : {"r", "l"})
+    if (s.columns.at("mtp_" + side).from_floor) mtp_from_floor(a, full.coordinates, full.time.size(), side, sum);
+  full.ankle_moment["r"] = id.tau.at("ankle_r");
+  full.grf_y["r"] = fy;
+  full.grf_x["r"] = fx;
+  full.cop_x["r"] = cop;
+  // Stance windows, belt speed.
+  std::vector<core::Vec2> heel = m.trajectory(roles.right.heel),
+                          toe = m.trajectory(!roles.right.toe_tip.empty() ? roles.right.toe_tip : roles.right.metatarsal);
+  std::map<std::string, std::vector<std::array<double, 2>>> stance;
+  double belt = kNaN;
+  if (s.events_from == "markers") {
+    stance["r"] = stance_from_markers(cx, s, full.time, heel, toe, "r", &belt);
+  } else {
+    stance["r"] = complete(io::detect_stance(full.time, fy, s.events));
+  }
+  if (s.belt_mode == "value") {
+    belt = s.belt_value;
+  } else if (s.belt_mode == "auto" || s.belt_mode == "none") {
+    std::vector<double> v;
+    for (const auto& w : stance["r"]) {
+      const double lo = w[0] + 0.25 * (w[1] - w[0]), hi = w[1] - 0.25 * (w[1] - w[0]);
+      for (std::size_t i = 1; i + 1 < full.time.size(); ++i)
+        if (full.time[i] >= lo && full.time[i] <= hi)
+          v.push_back((heel[i + 1].x() - heel[i - 1].x()) / (full.time[i + 1] - full.time[i - 1]));
+    }
+    belt = median(v);
+    if (!std::isfinite(belt)) cx.fail("trial.belt_speed", "auto: no heel-marker samples inside a complete stance window");
+  }
+  full.belt_speed.assign(full.time.size(), belt);
+  if (sum) {
+    sum->files = {{"data", path}};
+    sum->facts.push_back({"sampling", fmt(1.0 / raw.mean_dt()) + " Hz (" + std::to_string(raw.rows()) + " rows, " +
+                                          fixed3(raw.time.front()) + "-" + fixed3(raw.time.back()) + " s), markers and " + plate});
+    sum->facts.push_back({"belt speed", fixed3(belt) + (s.belt_mode == "value" ? " m/s (config)"
+                                                                               : " m/s (median heel-marker velocity over the middle half of the right stance windows)")});
+    std::string src;
+    for (const auto& [k, v] : rep.source) src += (src.empty() ? "" : "; ") + k + ": " + v;
+    sum->facts.push_back({"segment sources", src});
+    sum->facts.push_back({"segment lengths (markers)", "thigh " + fixed3(thigh_m) + " m (" + roles.right.hip + "-" + roles.right.knee +
+                                                           "), shank " + fixed3(shank_m) + " m (" + roles.right.knee + "-" +
+                                                           roles.right.ankle + ")" +
+                                                           (s.height > 0 ? "" : "; height estimated from them: " + fixed3(H) + " m")});
+    double lo = 1e300, hi = -1e300;
+    for (std::size_t i = 0; i < full.time.size(); ++i)
+      for (const auto& w : stance["r"])
+        if (full.time[i] >= w[0] && full.time[i] <= w[1]) lo = std::min(lo, full.ankle_moment["r"][i]), hi = std::max(hi, full.ankle_moment["r"][i]);
+    if (lo <= hi)
+      sum->facts.push_back({"ankle moment r", "gaitid planar inverse dynamics (" + fmt(io_opt.cutoff_hz) + " Hz smoothing of the marker angles and " +
+                                                  plate + "): " + fmt(lo, 4) + " to " + fmt(hi, 4) + " N.m over stance (+ dorsiflexing)"});
+    sum->stance = stance;
+    sum->stance_source = s.events_from == "markers" ? marker_events_text(s) + " of " + path
+                                                    : "vertical force " + s.grf.at("r").column + " of " + path + " (on " +
+                                                          fmt(s.events.on_threshold) + " N, off " + fmt(s.events.off_threshold) + " N)";
+    for (const auto& [c, map] : s.columns)
+      if (map.constant && c.size() > 2 && c.compare(c.size() - 2, 2, "_l") == 0) {
+        sum->notes.push_back("the file has no left-leg markers: the left leg's coordinates are held constant (its spheres are not examined)");
+        break;
+      }
+    sum->notes.push_back("coordinates: the source's marker angles (eqs. 4.1-4.6) smoothed at " + fmt(io_opt.cutoff_hz) +
+                         " Hz; pelvis rotation " + (s.columns.at("pelvis_rot").constant ? "held at " + fmt(s.columns.at("pelvis_rot").value / kDeg) + " deg" : "from markers"));
+    describe_subject(a, sum);
+  }
+  return cut(cx, s, full, select(cx, s, stance["r"], s.events_from == "markers" ? path + " (markers)" : path));
+}
 }  // namespace
 
 std::string expand_path(const std::string& p, const std::string& dir) {
@@ -938,9 +1199,9 @@ TrialSpec parse_trial_spec(const YAML::Node& T, const std::string& config_path, 
                                      "pelvis_height", "pelvis_tilt", "foot_flat", "columns", "moments", "grf", "markers", "foot", "events", "max_gap_s"};
   cx.keys(T, "trial", top);
   if (T["format"]) s.format = cx.str(T["format"], "trial.format");
-  const std::vector<std::string> formats{"gaitid_csv", "opensim", "moore2015"};
+  const std::vector<std::string> formats{"gaitid_csv", "opensim", "moore2015", "gatk2d"};
   if (std::find(formats.begin(), formats.end(), s.format) == formats.end())
-    cx.fail("trial.format", "expected gaitid_csv, opensim or moore2015, found '" + s.format + "' (did you mean '" +
+    cx.fail("trial.format", "expected gaitid_csv, opensim, moore2015 or gatk2d, found '" + s.format + "' (did you mean '" +
                                 identify::closest_name(s.format, formats) + "'?)");
   s.name = T["name"] ? cx.str(T["name"], "trial.name") : (s.format == "gaitid_csv" ? "trial" : s.format);
   if (T["stance_side"]) s.stance_side = cx.str(T["stance_side"], "trial.stance_side");
@@ -948,7 +1209,7 @@ TrialSpec parse_trial_spec(const YAML::Node& T, const std::string& config_path, 
   if (s.format == "gaitid_csv") {
     for (const char* k : {"subject", "stance", "strides", "window", "pad_s", "belt_speed", "floor_y", "pelvis_reference",
                           "pelvis_origin_to_hip", "pelvis_height", "pelvis_tilt", "foot_flat", "foot_flat", "columns", "moments", "grf", "markers", "foot", "events", "max_gap_s"})
-      if (T[k]) cx.fail(std::string("trial.") + k, "only for lab formats (opensim, moore2015); a gaitid CSV trial carries its own");
+      if (T[k]) cx.fail(std::string("trial.") + k, "only for lab formats (opensim, moore2015, gatk2d); a gaitid CSV trial carries its own");
     if (T["file"]) s.csv_files.push_back(expand_path(cx.str(T["file"], "trial.file"), config_dir));
     if (T["files"]) {
       if (!T["files"].IsSequence()) cx.fail("trial.files", "expected a list of gaitid CSV files");
@@ -961,17 +1222,19 @@ TrialSpec parse_trial_spec(const YAML::Node& T, const std::string& config_path, 
   defaults_for(s);
   if (!T["files"] || !T["files"].IsMap()) cx.fail("trial.files", "expected a mapping of roles to paths for format " + s.format);
   const std::vector<std::string> roles = s.format == "opensim" ? std::vector<std::string>{"coordinates", "moments", "grf", "markers", "model"}
-                                                              : std::vector<std::string>{"data", "events"};
+                                         : s.format == "gatk2d" ? std::vector<std::string>{"data"}
+                                                                : std::vector<std::string>{"data", "events"};
   cx.keys(T["files"], "trial.files", roles);
   for (const auto& kv : T["files"])
     s.files[kv.first.as<std::string>()] = expand_path(cx.str(kv.second, "trial.files." + kv.first.as<std::string>()), config_dir);
-  if (!T["subject"]) cx.fail("trial.subject", "expected {mass: kg, height: m}");
+  if (!T["subject"]) cx.fail("trial.subject", "expected {mass: kg, height: m}" + std::string(s.format == "gatk2d" ? " (gatk2d: height optional)" : ""));
   cx.keys(T["subject"], "trial.subject", {"mass", "height", "thigh_length", "shank_length", "hat_length"});
   for (auto [k, v] : {std::pair<const char*, double*>{"mass", &s.mass}, {"height", &s.height}, {"thigh_length", &s.thigh_length},
                       {"shank_length", &s.shank_length}, {"hat_length", &s.hat_length}})
     if (T["subject"][k]) *v = cx.num(T["subject"][k], std::string("trial.subject.") + k);
   if (!(s.mass > 0)) cx.fail("trial.subject.mass", "expected a mass > 0 kg");
-  if (!(s.height > 0.5 && s.height < 2.6)) cx.fail("trial.subject.height", "expected a height in metres (0.5-2.6), found " + fmt(s.height));
+  const bool height_estimated = s.format == "gatk2d" && !T["subject"]["height"];  // from the leg markers
+  if (!height_estimated && !(s.height > 0.5 && s.height < 2.6)) cx.fail("trial.subject.height", "expected a height in metres (0.5-2.6), found " + fmt(s.height));
   if (T["stance"] && T["strides"]) cx.fail("trial.stance", "give stance: N or strides: [...], not both");
   if (T["stance"]) s.strides = {static_cast<int>(cx.num(T["stance"], "trial.stance"))};
   if (T["strides"]) {
@@ -1027,7 +1290,7 @@ TrialSpec parse_trial_spec(const YAML::Node& T, const std::string& config_path, 
     cx.keys(T["columns"], "trial.columns", names);
     for (const auto& kv : T["columns"]) {
       const std::string c = kv.first.as<std::string>();
-      s.columns[c] = parse_column(cx, kv.second, "trial.columns." + c, coordinate_kind(c));
+      s.columns[c] = parse_column(cx, kv.second, "trial.columns." + c, coordinate_kind(c), s.format);
     }
   }
   for (const auto& [key, target, kind] : {std::tuple<const char*, std::map<std::string, ColumnMap>*, Kind>{"moments", &s.moments, Kind::Moment},
@@ -1036,10 +1299,13 @@ TrialSpec parse_trial_spec(const YAML::Node& T, const std::string& config_path, 
     cx.keys(T[key], std::string("trial.") + key, {"r", "l"});
     for (const auto& kv : T[key]) {
       const std::string side = kv.first.as<std::string>();
-      (*target)[side] = parse_column(cx, kv.second, std::string("trial.") + key + "." + side, kind);
+      (*target)[side] = parse_column(cx, kv.second, std::string("trial.") + key + "." + side, kind, s.format);
     }
   }
-  if (T["markers"]) {
+  if (T["markers"] && s.format == "gatk2d") {
+    cx.keys(T["markers"], "trial.markers", {"hip_r", "knee_r", "ankle_r", "heel_r", "met_r", "toe_r", "shoulders"});
+    for (const auto& kv : T["markers"]) s.markers[kv.first.as<std::string>()] = cx.str(kv.second, "trial.markers." + kv.first.as<std::string>());
+  } else if (T["markers"]) {
     if (s.format != "opensim") cx.fail("trial.markers", "format " + s.format + " has no marker file");
     cx.keys(T["markers"], "trial.markers", {"heel_r", "met_r", "toe_r", "heel_l", "met_l", "toe_l"});
     s.markers.clear();
@@ -1053,7 +1319,23 @@ TrialSpec parse_trial_spec(const YAML::Node& T, const std::string& config_path, 
     if (s.foot_from != "markers" && s.foot_from != "anthropometric")
       cx.fail("trial.foot.from", "expected markers or anthropometric, found '" + s.foot_from + "'");
   }
-  if (T["events"]) {
+  s.marker_events.belt_speed = kNaN;  // estimated from the low heel unless belt_speed gives a number
+  if (T["events"] && T["events"].IsScalar()) {
+    const std::string e = T["events"].Scalar();
+    if (e != "markers" && e != "force") cx.fail("trial.events", "expected markers, force or a mapping of thresholds, found '" + e + "'");
+    s.events_from = e;
+  } else if (T["events"] && T["events"]["from"]) {
+    const YAML::Node& E = T["events"];
+    s.events_from = cx.str(E["from"], "trial.events.from");
+    if (s.events_from != "markers") cx.fail("trial.events.from", "expected markers (force events take on_threshold, off_threshold, ...), found '" + s.events_from + "'");
+    cx.keys(E, "trial.events", {"from", "heel_height", "toe_height", "speed_tolerance", "min_duration", "min_gap"});
+    auto& o = s.marker_events;
+    for (auto [k, v] : {std::pair<const char*, double*>{"heel_height", &o.heel_height}, {"toe_height", &o.toe_height},
+                        {"speed_tolerance", &o.speed_tolerance}, {"min_duration", &o.min_duration}, {"min_gap", &o.min_gap}})
+      if (E[k]) *v = cx.num(E[k], std::string("trial.events.") + k);
+    if (!(o.heel_height > 0 && o.toe_height > 0 && o.speed_tolerance > 0))
+      cx.fail("trial.events", "heel_height, toe_height (m) and speed_tolerance (m/s) must be > 0");
+  } else if (T["events"]) {
     cx.keys(T["events"], "trial.events", {"on_threshold", "off_threshold", "min_duration", "min_gap"});
     const YAML::Node& E = T["events"];
     if (E["on_threshold"]) s.events.on_threshold = cx.num(E["on_threshold"], "trial.events.on_threshold");
@@ -1065,6 +1347,15 @@ TrialSpec parse_trial_spec(const YAML::Node& T, const std::string& config_path, 
   for (const char* c : kCoordinateNames)
     if (!s.columns.count(c)) cx.fail(std::string("trial.columns.") + c, "no source for this model coordinate (give column: or constant:)");
   if (!s.moments.count(s.stance_side)) cx.fail("trial.moments." + s.stance_side, "the stance leg's ankle moment has no source");
+  if (s.events_from == "markers" && s.format == "moore2015") cx.fail("trial.events", "markers: moore2015 has no foot markers (its strides come from the event file)");
+  if (s.belt_mode == "value") s.marker_events.belt_speed = s.belt_value;
+  if (s.format == "gatk2d") {
+    if (s.stance_side != "r") cx.fail("trial.stance_side", "gatk2d holds the right leg only: expected r");
+    for (const auto& [c, m] : s.columns)
+      if (!m.from_markers && !m.constant && !m.from_floor) cx.fail("trial.columns." + c, "gatk2d coordinates come from the markers ({from: markers}) or a constant ({constant: X})");
+    for (const auto& [side, m] : s.moments)
+      if (!m.from_inverse_dynamics) cx.fail("trial.moments." + side, "rawdata.txt has no joint moments: expected {from: inverse_dynamics}");
+  }
   return s;
 }
 
@@ -1073,6 +1364,7 @@ std::vector<identify::Trial> load_trials(const TrialSpec& s, TrialSummary* sum) 
   if (sum) sum->format = s.format;
   if (s.format == "opensim") return load_opensim(cx, s, sum);
   if (s.format == "moore2015") return load_moore(cx, s, sum);
+  if (s.format == "gatk2d") return load_gatk2d(cx, s, sum);
   std::vector<identify::Trial> out;
   if (s.csv_files.empty()) cx.fail("trial.file", "no trial file given");
   for (const auto& f : s.csv_files) {

@@ -2,10 +2,10 @@
 // Real lab files -> identify::Trial, driven by the `trial:` section of a config.
 //
 //   trial:
-//     format: opensim | moore2015 | gaitid_csv
+//     format: opensim | moore2015 | gatk2d | gaitid_csv
 //     name: subject01
 //     files: {coordinates: ${data}/opensim_subject01/subject01_walk_IK.mot, moments: ..., grf: ...,
-//             markers: ..., model: ...}          # gaitid_csv: file: X or files: [X, Y]
+//             markers: ..., model: ...}          # gaitid_csv: file: X or files: [X, Y]; gatk2d: {data: rawdata.txt}
 //     subject: {mass: 72.6, height: 1.803, thigh_length: ..., shank_length: ..., hat_length: ...}
 //     stance_side: r
 //     stance: 0 | strides: [2, 3, 4] | window: [t0, t1]
@@ -18,11 +18,13 @@
 //     pelvis_tilt: measured | double_support      # moore2015: constant pelvis tilt that lets both feet touch
 //     foot_flat: measured | mid_stance            # moore2015: ankle zero so the sole is flat at mid-stance
 //     columns: {hip_r: {column: hip_flexion_r, sign: 1, offset_deg: 0, unit: deg}, mtp_r: {constant: 0} | {from: markers} | {from: floor}, ...}
-//     moments: {r: {column: ankle_angle_r_moment, sign: 1}, l: ...}
+//              (gatk2d: every coordinate {from: markers} (the source's eqs. 4.1-4.6) or {constant: X})
+//     moments: {r: {column: ankle_angle_r_moment, sign: 1}, l: ...}   (gatk2d: {r: {from: inverse_dynamics}})
 //     grf:     {r: {column: ground_force_vy}, l: {column: 1_ground_force_vy}}
 //     markers: {heel_r: R.Heel, toe_r: R.Toe.Tip, heel_l: L.Heel, toe_l: L.Toe.Tip}
+//              (gatk2d: {hip_r: RGTRO, knee_r: RLEK, ankle_r: RLM, heel_r: RHEE, met_r: RMT5, shoulders: RSHO})
 //     foot:    {from: markers | anthropometric} or explicit {heel: [x, y], metatarsal: [x, y], toe_length, *_radius}
-//     events:  {on_threshold: 20, off_threshold: 10}
+//     events:  {on_threshold: 20, off_threshold: 10} | markers | {from: markers, heel_height: 0.015, toe_height: 0.015, speed_tolerance: 0.5}
 //     max_gap_s: 0.1
 //
 // `${data}` expands to gaitid::io::data_dir(); relative paths resolve from the config's folder.
@@ -51,6 +53,7 @@ struct ColumnMap {
   double value = 0.0;          ///< SI, with constant
   bool from_markers = false;   ///< mtp_r/mtp_l: {from: markers}, the metatarsal -> toe-tip marker line in the foot frame
   bool from_floor = false;     ///< mtp_r/mtp_l: {from: floor}, the toe extension that keeps the toe sphere out of the floor
+  bool from_inverse_dynamics = false;  ///< moments (gatk2d): gaitid's own planar inverse dynamics
 };
 
 struct TrialSpec {
@@ -82,6 +85,8 @@ struct TrialSpec {
   std::string foot_from = "";                 ///< markers, anthropometric, explicit ("" = by format)
   std::map<std::string, double> foot_values;  ///< explicit foot geometry keys
   io::StanceOptions events;
+  std::string events_from = "force";          ///< force (vertical GRF) or markers (heel and toe marker kinematics)
+  io::MarkerStanceOptions marker_events;      ///< events_from == markers (belt_speed NaN = estimated)
   double max_gap_s = 0.1;
 };
 
