@@ -58,6 +58,12 @@ l=$(awk '/^stance:/{f=1} f&&/^  left:/{getline; gsub(/[][,-]/," "); print $1, $2
 set -- $r; { near "${1:-0}" 0.618 0.035 && near "${2:-0}" 1.410 0.035; } && ok || bad "subject01 marker events right '$r' (force: 0.618-1.410 s)"
 set -- $l; { near "${1:-0}" 1.247 0.035 && near "${2:-0}" 2.018 0.035; } && ok || bad "subject01 marker events left '$l' (force: 1.247-2.018 s)"
 grep -q "^stance_source: .*heel and toe marker kinematics" "$W/s01m.yaml" && ok || bad "subject01 events=markers: stance source not the markers"
+# ... and with no force file at all (files.grf and trial.grf removed): the same windows from the markers.
+sed '/grf: \${data}/d; /^  grf: {r:/d; s|^  events: {on_threshold.*|  events: markers|' "$SRC/configs/subject01.yaml" > "$W/s01_nogrf.yaml"
+"$G" inspect "$W/s01_nogrf.yaml" --out "$W/s01n.yaml" > "$W/s01n.txt" 2>&1 || bad "inspect subject01 without GRF: $(cat "$W/s01n.txt")"
+r=$(awk '/^stance:/{f=1} f&&/^  right:/{getline; gsub(/[][,-]/," "); print $1, $2; exit}' "$W/s01n.yaml")
+set -- $r; { near "${1:-0}" 0.618 0.035 && near "${2:-0}" 1.410 0.035; } && ok || bad "subject01 without GRF right '$r' (force: 0.618-1.410 s)"
+! grep -q "file grf:" "$W/s01n.txt" && ok || bad "subject01 without GRF still reads a GRF file"
 # gatk_2d (format gatk2d): the README's right stance 7.21-7.99 s and 8.41-9.18 s, its 22 missing marker
 # samples near 7.38-7.57 s filled and reported, its belt speed (about 0.98 m/s), replay figures.
 "$G" inspect "$SRC/configs/gatk2d.yaml" --out "$W/g.yaml" > "$W/g.txt" 2>&1 || bad "inspect gatk2d: $(cat "$W/g.txt")"
