@@ -63,7 +63,8 @@ int main(int argc, char** argv) {
   };
   if (entries.empty())
     for (const auto& e : extension_catalogue()) entries.push_back(e.name);
-  std::printf("%-20s %10s %5s  %-20s %10s %22s %8s\n", "entry", "magnitude", "seed", "verdict", "fitted", "95% interval", "dBIC");
+  std::printf("%-20s %10s %5s  %-20s %10s %22s %8s %s\n", "entry", "magnitude", "seed", "verdict", "fitted", "95% interval",
+              "dBIC", "(the hidden entry's own refit)");
   for (const auto& name : entries) {
     const Extension& ext = find_extension(name);
     double limit = -1;
@@ -102,10 +103,15 @@ int main(int argc, char** argv) {
                                      ObjectiveOptions{}, d);
         const bool ok = r.verdict.cause == name;
         named += ok;
-        char ci[64];
-        std::snprintf(ci, sizeof ci, "[%.4g, %.4g]", r.verdict.ci_lo, r.verdict.ci_hi);
-        std::printf("%-20s %10.4g %5u  %-20s %10.4g %22s %8.1f\n", name.c_str(), mag, seed, r.verdict.cause.c_str(),
-                    r.verdict.value, r.verdict.cause == "none" ? "-" : ci, r.verdict.delta_bic);
+        // The hidden entry's own refit, whatever the verdict: its estimate, interval and Delta BIC.
+        const CandidateResult* own = nullptr;
+        for (const auto& c : r.candidates)
+          if (c.name == name) own = &c;
+        char ci[64] = "-";
+        if (own) std::snprintf(ci, sizeof ci, "[%.4g, %.4g]", own->ci_lo, own->ci_hi);
+        const bool covers = own && own->ci_lo <= mag && mag <= own->ci_hi;
+        std::printf("%-20s %10.4g %5u  %-20s %10.4g %22s %8.1f %s\n", name.c_str(), mag, seed, r.verdict.cause.c_str(),
+                    own ? own->value : 0.0, ci, own ? own->delta_bic : 0.0, covers ? "covers" : "misses");
         std::fflush(stdout);
       }
       if (named == seeds && limit < 0) limit = mag;
