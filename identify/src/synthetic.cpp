@@ -422,6 +422,21 @@ Trial make_gait_pattern(const GaitPatternSpec& sp) {
   return tr;
 }
 
+ModelOptions synthetic_reference_model() {
+  ModelOptions o;
+  o.free_coordinates = {"ankle_*", "mtp_r"};
+  o.heel.cN = 1e6;
+  o.heel.cT = 1e6;
+  o.heel.e = 0.4;
+  o.forefoot.cN = 2e6;
+  o.forefoot.cT = 2e6;
+  o.forefoot.e = 0.2;
+  o.forefoot.mu_st = 0.9;
+  o.forefoot.mu_sl = 0.8;
+  o.metatarsal_k = 300;
+  return o;
+}
+
 Trial synthesize_trial(const Trial& pattern, const ModelOptions& truth, double noise_deg, unsigned seed,
                        const std::string& provenance) {
   ModelOptions o = truth;

@@ -13,17 +13,7 @@ using namespace gaitid::identify;
 
 namespace {
 ModelOptions base_options() {
-  ModelOptions o;
-  o.free_coordinates = {"ankle_*", "mtp_r"};
-  o.heel.cN = 1e6;
-  o.heel.cT = 1e6;
-  o.heel.e = 0.4;
-  o.forefoot.cN = 2e6;
-  o.forefoot.cT = 2e6;
-  o.forefoot.e = 0.2;
-  o.forefoot.mu_st = 0.9;
-  o.forefoot.mu_sl = 0.8;
-  o.metatarsal_k = 300;
+  ModelOptions o = synthetic_reference_model();
   return o;
 }
 Trial pattern_for(const ModelOptions& truth) {

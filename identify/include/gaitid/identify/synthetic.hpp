@@ -32,6 +32,11 @@ struct GaitPatternSpec {
   double swing_clearance = 0.015;  ///< m, consistent pattern only
 };
 
+/// The model of gaitid's synthetic orthosis and barefoot datasets (configs/orthosis.yaml): the
+/// pelvis driven, the stance ankle and its toes free, the source's contact law with heel
+/// cN 1e6 / e 0.4 and forefoot cN 2e6 / e 0.2, metatarsal spring 300 N m/rad, no AFO.
+ModelOptions synthetic_reference_model();
+
 /// Kinematics, moment and belt of one stride, right stance window [0, stance_fraction * period].
 /// The stance ankle holds the pattern's angle (to be replaced by a simulation's).
 Trial make_gait_pattern(const GaitPatternSpec& spec);
