@@ -18,19 +18,10 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 ModelOptions truth_options() {
-  ModelOptions o;
+  ModelOptions o = synthetic_reference_model();
   // mtp_l stays driven: the swing foot never touches the floor in this window, and its free toes
   // would be a stiff spring on a 0.1 kg body that costs ~11x the right-hand sides for nothing.
   o.free_coordinates = {"pelvis_tx", "pelvis_ty", "pelvis_rot", "ankle_*", "mtp_r"};
-  o.heel.cN = 1e6;
-  o.heel.cT = 1e6;
-  o.heel.e = 0.4;
-  o.forefoot.cN = 2e6;
-  o.forefoot.cT = 2e6;
-  o.forefoot.e = 0.2;
-  o.forefoot.mu_st = 0.9;
-  o.forefoot.mu_sl = 0.8;
-  o.metatarsal_k = 300;
   return o;
 }
 
