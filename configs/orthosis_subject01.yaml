@@ -3,6 +3,8 @@
 # moment x alpha plus an AFO spring k on the right ankle, contact and metatarsal values at the
 # barefoot fit (gaitid fit configs/subject01.yaml, pelvis driven), 0.3 deg noise on the ankle angle.
 # No public AFO trial exists: the trial this writes is labelled SYNTHETIC in its provenance.
+# The window start moves onto the next sample (0.618 -> 0.6333 s) and the truth is simulated to its fixed point
+# (identify::measured_truth_base); the fit config compares at the 60 Hz samples (model.output_dt = 1/60 s).
 #   gaitid simulate configs/orthosis_subject01.yaml --out out/synthetic_orthosis_subject01.csv [--seed N] \
 #          [--set synthetic.truth.afo.k=80 --set synthetic.truth.alpha=0.7]
 #   gaitid fit configs/orthosis_subject01_fit.yaml --out out/fit_orthosis_subject01

@@ -18,7 +18,7 @@ model:
   ground_offset: 0.006275
   afo: {worn: true, k: 20, c: 0, theta0: 0}
   alpha: 1.0
-  output_dt: 0.01
+  output_dt: 0.016666666666666666   # compare at the trial's own 60 Hz samples (the simulated stance starts on one); 0.01 s between them leaves 0.24 deg of spline error alone
   integrator: {rtol: 1.0e-5, atol: 1.0e-4}
 parameters:
   afo.k: {initial: 20, lower: 1, upper: 300, log: true}

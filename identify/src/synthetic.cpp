@@ -472,4 +472,29 @@ Trial synthesize_trial(const Trial& pattern, const ModelOptions& truth, double n
   return out;
 }
 
+MeasuredTruthBase measured_truth_base(const Trial& measured, const ModelOptions& truth, int passes) {
+  if (measured.time.size() < 2) throw std::runtime_error("measured trial '" + measured.name + "': fewer than two samples");
+  MeasuredTruthBase b;
+  b.trial = measured;
+  bool moved = false;
+  for (double x : b.trial.time)
+    if (x >= b.trial.stance_start - 1e-9) {
+      b.trial.stance_start = x;
+      moved = true;
+      break;
+    }
+  if (!moved || !(b.trial.stance_start < b.trial.stance_end))
+    throw std::runtime_error("measured trial '" + measured.name + "': no sample inside the stance window");
+  for (int pass = 0; pass < passes; ++pass) b.trial = synthesize_trial(b.trial, truth, 0.0, 0, measured.provenance);
+  ModelOptions o = truth;
+  o.output_dt = b.trial.time[1] - b.trial.time[0];
+  const StanceModel m(b.trial, o);
+  const StanceSimulation sim = m.simulate(o);
+  if (!sim.ok()) throw std::runtime_error("truth simulation on its own output failed: " + sim.message);
+  double ss = 0.0;
+  for (std::size_t k = 0; k < sim.ankle.size(); ++k) ss += std::pow((sim.ankle[k] - m.measured_ankle()[k]) / kDeg, 2);
+  b.self_rmse_deg = std::sqrt(ss / static_cast<double>(sim.ankle.size()));
+  return b;
+}
+
 }  // namespace gaitid::identify

@@ -34,6 +34,11 @@ le "${p:-99}" 25 && ok || bad "moore2015 replay penetration '$p' mm (expected <=
 "$G" simulate "$SRC/configs/orthosis_subject01.yaml" --out "$W/orth.csv" --seed 1 > "$W/sim.txt" 2>&1 || bad "simulate: $(cat "$W/sim.txt")"
 grep -q "^# provenance: SYNTHETIC (gaitid simulate from the measured trial" "$W/orth.csv" && ok || bad "synthetic trial not labelled SYNTHETIC"
 grep -q "^# orthosis: true" "$W/orth.csv" && ok || bad "synthetic trial not marked as an orthosis trial"
+# The window starts on a sample (the fit compares at the trial's own 60 Hz samples; measured trial: 0.618 s).
+grep -q "^# stance_start: 0.6333333" "$W/orth.csv" && ok || bad "stance start not moved onto the sample at 0.6333 s: $(grep '^# stance_start' "$W/orth.csv")"
+# synthetic.truth.<dotted name> from --set (was read as synthetic.truth.afo: {k: ...}, an unknown parameter).
+"$G" simulate "$SRC/configs/orthosis_subject01.yaml" --out "$W/orth80.csv" --set synthetic.truth.afo.k=80 --set synthetic.truth.alpha=0.7 > "$W/sim80.txt" 2>&1 \
+  && grep -q "truth: afo.k=80 alpha=0.7;" "$W/orth80.csv" && ok || bad "--set synthetic.truth.afo.k=80: $(cat "$W/sim80.txt")"
 "$G" fit "$SRC/configs/orthosis_subject01_fit.yaml" --set "trial.file=$W/orth.csv" --out "$W/fit" --quiet --threads 1 > /dev/null 2>&1 || bad "fit of the synthetic orthosis trial"
 read -r k klo khi < <(awk '/^  afo.k:/{f=1} f&&/value:/{v=$2} f&&/ci95:/{gsub(/[\[\],]/," "); print v, $2, $3; exit}' "$W/fit/fit.yaml")
 read -r a alo ahi < <(awk '/^  alpha:/{f=1} f&&/value:/{v=$2} f&&/ci95:/{gsub(/[\[\],]/," "); print v, $2, $3; exit}' "$W/fit/fit.yaml")

@@ -44,6 +44,13 @@ void set_dotted(YAML::Node root, const std::string& key, const std::string& valu
   std::stringstream ss(key);
   std::string p;
   while (std::getline(ss, p, '.')) parts.push_back(p);
+  // synthetic.truth.<name>: the truth's parameter names contain dots (afo.k), keep them whole.
+  if (parts.size() >= 4 && parts[0] == "synthetic" && parts[1] == "truth") {
+    std::string name;
+    for (std::size_t i = 2; i < parts.size(); ++i) name += (i > 2 ? "." : "") + parts[i];
+    root["synthetic"]["truth"][name] = YAML::Load(value);
+    return;
+  }
   // Parameter names contain dots: parameters.<name>.<field> keeps <name> whole.
   if (parts.size() >= 3 && (parts[0] == "parameters" || parts[0] == "truth")) {
     std::string name;

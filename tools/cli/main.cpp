@@ -67,6 +67,11 @@ int cmd_simulate(const cli::Config& c, const std::string& out, double noise, boo
     pattern = base.front();
     prov << "SYNTHETIC (gaitid simulate from the measured trial '" << pattern.name << "': its driven kinematics and measured ankle "
          << "moment, the stance ankle and toes simulated; not measured; base " << pattern.provenance << "). truth:";
+    // Sample-aligned, fixed-point truth (identify::measured_truth_base); fit it at the trial's own samples.
+    identify::MeasuredTruthBase b = identify::measured_truth_base(pattern, truth);
+    std::cerr << "stance start moved onto the sample at " << b.trial.stance_start << " s; the noise-free truth reproduces its own trial to "
+              << b.self_rmse_deg << " deg RMSE; fit it with model.output_dt = " << b.trial.time[1] - b.trial.time[0] << " s\n";
+    pattern = std::move(b.trial);
   } else {
     identify::GaitPatternSpec sp = c.pattern;
     sp.heel = truth.heel;

@@ -60,31 +60,15 @@ std::vector<Case> parse_cases(const std::string& s) {
 
 // The orthosis trial's noise-free base for one truth. For gaitid's pattern: the pattern itself
 // (synthesize_trial replaces the stance ankle and toes by the truth simulation). For a measured
-// trial the fit's initial state would not be the truth's: the window starts between samples, and
-// the spline's slope at the start mixes measured samples before it with simulated ones after it.
-// So the window start moves to the next sample and the truth simulation is repeated from its own
-// output until it reproduces itself (measured in subject01: 0.07, 0.03, 0.015, 0.007 deg after 1-4
-// passes); `self_rmse_deg` is what is left (the fit's floor besides noise). The fit then compares at
-// the trial's own samples (output_dt = sample interval): at 0.01 s between 60 Hz samples the spline
-// of the simulated angle alone leaves 0.24 deg.
+// trial: identify::measured_truth_base (window start on a sample, truth repeated to its fixed point;
+// `self_rmse_deg` is what is left), compared at the trial's own samples (output_dt = sample interval).
 identify::Trial noise_free_base(const identify::Trial& barefoot, const identify::ModelOptions& truth, bool real,
                                 double& self_rmse_deg) {
   self_rmse_deg = 0.0;
   if (!real) return barefoot;
-  identify::Trial t = barefoot;
-  for (double x : t.time)
-    if (x >= t.stance_start - 1e-9) {
-      t.stance_start = x;
-      break;
-    }
-  for (int pass = 0; pass < 6; ++pass) t = identify::synthesize_trial(t, truth, 0.0, 0, barefoot.provenance);
-  const identify::StanceModel m(t, truth);
-  const identify::StanceSimulation sim = m.simulate(truth);
-  if (!sim.ok()) throw std::runtime_error("truth simulation on its own output failed: " + sim.message);
-  double ss = 0.0;
-  for (std::size_t k = 0; k < sim.ankle.size(); ++k) ss += std::pow((sim.ankle[k] - m.measured_ankle()[k]) * 180.0 / M_PI, 2);
-  self_rmse_deg = std::sqrt(ss / static_cast<double>(sim.ankle.size()));
-  return t;
+  identify::MeasuredTruthBase b = identify::measured_truth_base(barefoot, truth);
+  self_rmse_deg = b.self_rmse_deg;
+  return std::move(b.trial);
 }
 
 struct Tally {

@@ -47,4 +47,19 @@ Trial make_gait_pattern(const GaitPatternSpec& spec);
 Trial synthesize_trial(const Trial& pattern, const ModelOptions& truth, double noise_deg, unsigned seed,
                        const std::string& provenance);
 
+/// The noise-free base of a synthetic trial built from a MEASURED (barefoot) trial (the source's
+/// recipe, thesis 4.4.2: its driven kinematics and measured ankle moment, the stance ankle and toes
+/// replaced by the truth's simulation). Done naively the fit's initial state would not be the truth's:
+/// the window starts between samples, and the spline's slope at the start mixes measured samples
+/// before it with simulated ones after it. So the window start moves onto the next sample and the
+/// truth simulation is repeated `passes` times from its own output until it reproduces itself
+/// (subject01: 0.07, 0.03, 0.015, 0.007 deg after 1-4 passes). Fit such a trial with
+/// output_dt = its sampling interval: at 0.01 s between 60 Hz samples the spline alone leaves 0.24 deg.
+/// Throws std::runtime_error when the window has no sample or a truth simulation fails.
+struct MeasuredTruthBase {
+  Trial trial;                ///< noise-free, stance window starting on a sample; add noise with synthesize_trial
+  double self_rmse_deg = 0.0;  ///< RMSE of the truth simulated on `trial` against its own ankle (the fit's floor besides noise)
+};
+MeasuredTruthBase measured_truth_base(const Trial& measured, const ModelOptions& truth, int passes = 6);
+
 }  // namespace gaitid::identify
