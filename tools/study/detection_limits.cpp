@@ -3,7 +3,8 @@
 // magnitudes, each handed to diagnose() as plain data. Prints, per entry and magnitude, the verdict
 // and whether its interval covers the truth; the detection limit is the smallest magnitude from
 // which every larger one was named. Minutes per entry: a study, not a test.
-//   gaitid_detection_limits [--entries a,b] [--seeds N] [--threads N]
+//   gaitid_detection_limits [--entries a,b] [--seeds N] [--threads N] [--top N]
+// --top N: only the N largest magnitudes of each ladder (interval coverage over seeds).
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -29,7 +30,7 @@ ModelOptions base_options() {
 
 int main(int argc, char** argv) {
   std::vector<std::string> entries;
-  int seeds = 1, threads = 2;
+  int seeds = 1, threads = 2, top = 0;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--entries") && i + 1 < argc) {
       std::stringstream ss(argv[++i]);
@@ -39,8 +40,10 @@ int main(int argc, char** argv) {
       seeds = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) {
       threads = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--top") && i + 1 < argc) {
+      top = std::atoi(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: gaitid_detection_limits [--entries a,b] [--seeds N] [--threads N]\n");
+      std::fprintf(stderr, "usage: gaitid_detection_limits [--entries a,b] [--seeds N] [--threads N] [--top N]\n");
       return 2;
     }
   }
@@ -58,7 +61,10 @@ int main(int argc, char** argv) {
   for (const auto& name : entries) {
     const Extension& ext = find_extension(name);
     double limit = -1;
-    for (double mag : ladder.at(name)) {
+    std::vector<double> mags = ladder.at(name);
+    if (top > 0 && top < static_cast<int>(mags.size())) mags.erase(mags.begin(), mags.end() - top);
+    int runs = 0, covered = 0;
+    for (double mag : mags) {
       int named = 0;
       for (int s = 0; s < seeds; ++s) {
         const unsigned seed = 500 + static_cast<unsigned>(s);
@@ -100,6 +106,8 @@ int main(int argc, char** argv) {
         char ci[64] = "-";
         if (own) std::snprintf(ci, sizeof ci, "[%.4g, %.4g]", own->ci_lo, own->ci_hi);
         const bool covers = own && own->ci_lo <= mag && mag <= own->ci_hi;
+        ++runs;
+        covered += covers;
         std::printf("%-20s %10.4g %5u  %-20s %10.4g %22s %8.1f %s\n", name.c_str(), mag, seed, r.verdict.cause.c_str(),
                     own ? own->value : 0.0, ci, own ? own->delta_bic : 0.0, covers ? "covers" : "misses");
         std::fflush(stdout);
@@ -107,8 +115,8 @@ int main(int argc, char** argv) {
       if (named == seeds && limit < 0) limit = mag;
       if (named < seeds) limit = -1;  // a larger magnitude missed: the limit lies above
     }
-    std::printf("%-20s detection limit (all seeds named from here up): %s\n", name.c_str(),
-                limit < 0 ? "above the ladder" : std::to_string(limit).c_str());
+    std::printf("%-20s detection limit (all seeds named from here up): %s; its own interval covered the truth in %d of %d\n",
+                name.c_str(), limit < 0 ? "above the ladder" : std::to_string(limit).c_str(), covered, runs);
   }
   return 0;
 }
