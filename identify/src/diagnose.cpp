@@ -256,7 +256,7 @@ struct Refit {
 Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit, const std::vector<ParameterSpec>& base_specs,
                       const std::vector<double>& base_values, const Extension& e, double off_user,
                       const ObjectiveOptions& oo, const SearchOptions& so_in, int grid_points, int n_params_total,
-                      const std::atomic<bool>* cancel) {
+                      std::size_t n_residuals, const std::atomic<bool>* cancel) {
   const auto t0 = std::chrono::steady_clock::now();
   const ExtensionParameter& ep = e.parameter;
   std::vector<ParameterSpec> specs = base_specs;
@@ -338,8 +338,7 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   // profile near its best point, the 95 % interval where that parabola has risen by
   // chi2(1, 0.95) s^2 (s^2 = RSS_min / (n - p)).
   const std::size_t b = best_index();
-  const double n = static_cast<double>(out.objective->evaluate_values(pts[b].values).residuals.size());
-  ++out.evaluations;
+  const double n = static_cast<double>(n_residuals);
   auto rss = [&](std::size_t i) { return n * pts[i].cost * pts[i].cost; };
   const double rss_min = rss(b);
   const double s2 = rss_min / std::max(1.0, n - n_params_total);
@@ -410,23 +409,6 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   return out;
 }
 
-Eigen::MatrixXd baseline_jacobian(const Objective& obj, const std::vector<double>& u_best, const std::vector<double>& r0) {
-  const int p = obj.transform().n_free();
-  const int n = static_cast<int>(r0.size());
-  Eigen::MatrixXd J(n, p);
-  for (int k = 0; k < p; ++k) {
-    const double h = 2e-3;
-    std::vector<double> up = u_best, um = u_best;
-    double hp = up[static_cast<std::size_t>(k)] + h <= 1.0 ? h : 0.0;
-    double hm = um[static_cast<std::size_t>(k)] - h >= 0.0 ? h : 0.0;
-    up[static_cast<std::size_t>(k)] += hp;
-    um[static_cast<std::size_t>(k)] -= hm;
-    const std::vector<double> rp = hp > 0 ? obj.evaluate_unit(up).residuals : r0;
-    const std::vector<double> rm = hm > 0 ? obj.evaluate_unit(um).residuals : r0;
-    for (int i = 0; i < n; ++i) J(i, k) = (rp[static_cast<std::size_t>(i)] - rm[static_cast<std::size_t>(i)]) / (hp + hm);
-  }
-  return J;
-}
 }  // namespace
 
 Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
@@ -531,7 +513,7 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   // The residual of the full evaluation (matches Objective: includes GRF terms when weighted).
   const std::vector<double> r0 = residuals_at(base_obj, vbest);
   const Eigen::Map<const Eigen::VectorXd> r0v(r0.data(), static_cast<Eigen::Index>(r0.size()));
-  const Eigen::MatrixXd J = baseline_jacobian(base_obj, d.baseline_search.u_best, r0);
+  const Eigen::MatrixXd J = unit_jacobian(base_obj, d.baseline_search.u_best, r0);
   Eigen::MatrixXd Q;  // orthonormal basis of the baseline Jacobian's columns
   if (J.cols() > 0) {
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinU);
@@ -590,7 +572,7 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
 
     // Warm-started refit along the extension's profile.
     Refit rf = refit_candidate(fit, baseline, vbest, *e, off, oo, opt.refit, opt.profile_points,
-                               d.baseline.n_free + 1, cancel);
+                               d.baseline.n_free + 1, r0.size(), cancel);
     c.evaluations = rf.evaluations;
     d.evaluations += rf.evaluations;
     c.wall_s = rf.wall_s;

@@ -44,4 +44,22 @@ Evaluation Objective::evaluate_values(const std::vector<double>& values) const {
   return ev;
 }
 
+Eigen::MatrixXd unit_jacobian(const Objective& objective, const std::vector<double>& u, const std::vector<double>& r0) {
+  const int p = objective.transform().n_free();
+  const int n = static_cast<int>(r0.size());
+  Eigen::MatrixXd J(n, p);
+  for (int k = 0; k < p; ++k) {
+    const double h = 2e-3;
+    std::vector<double> up = u, um = u;
+    const double hp = up[static_cast<std::size_t>(k)] + h <= 1.0 ? h : 0.0;
+    const double hm = um[static_cast<std::size_t>(k)] - h >= 0.0 ? h : 0.0;
+    up[static_cast<std::size_t>(k)] += hp;
+    um[static_cast<std::size_t>(k)] -= hm;
+    const std::vector<double> rp = hp > 0 ? objective.evaluate_unit(up).residuals : r0;
+    const std::vector<double> rm = hm > 0 ? objective.evaluate_unit(um).residuals : r0;
+    for (int i = 0; i < n; ++i) J(i, k) = (rp[static_cast<std::size_t>(i)] - rm[static_cast<std::size_t>(i)]) / (hp + hm);
+  }
+  return J;
+}
+
 }  // namespace gaitid::identify

@@ -71,20 +71,7 @@ FitReport make_report(const Objective& objective, const SearchResult& s) {
   const int n = static_cast<int>(best.residuals.size());
   r.n_residuals = n;
   r.n_free = p;
-  Eigen::MatrixXd J(n, p);
-  for (int k = 0; k < p; ++k) {
-    const double h = 2e-3;
-    std::vector<double> up = s.u_best, um = s.u_best;
-    double hp = h, hm = h;
-    if (up[static_cast<std::size_t>(k)] + h > 1.0) hp = 0.0;
-    if (um[static_cast<std::size_t>(k)] - h < 0.0) hm = 0.0;
-    up[static_cast<std::size_t>(k)] += hp;
-    um[static_cast<std::size_t>(k)] -= hm;
-    const Evaluation ep = hp > 0 ? objective.evaluate_unit(up) : best;
-    const Evaluation em = hm > 0 ? objective.evaluate_unit(um) : best;
-    for (int i = 0; i < n; ++i)
-      J(i, k) = (ep.residuals[static_cast<std::size_t>(i)] - em.residuals[static_cast<std::size_t>(i)]) / (hp + hm);
-  }
+  const Eigen::MatrixXd J = unit_jacobian(objective, s.u_best, best.residuals);
   double rr = 0.0;
   for (double v : best.residuals) rr += v * v;
   r.s2 = n > p ? rr / (n - p) : std::numeric_limits<double>::infinity();

@@ -2,6 +2,7 @@
 /// \file objective.hpp
 /// Error measures over one or more trials: RMSE of the stance ankle angle (deg), with a finite
 /// penalty for simulations that fail (a rejected point, never a crash).
+#include <Eigen/Core>
 #include <atomic>
 #include <memory>
 #include <vector>
@@ -42,5 +43,9 @@ class Objective {
   std::vector<std::string> names_;  ///< all parameter names, in spec order
   mutable std::atomic<long> evals_{0}, failures_{0};
 };
+
+/// Jacobian of the residuals with respect to the unit coordinates of the free parameters at u
+/// (central differences with step 2e-3, one-sided at a bound); r0 = the residuals at u.
+Eigen::MatrixXd unit_jacobian(const Objective& objective, const std::vector<double>& u, const std::vector<double>& r0);
 
 }  // namespace gaitid::identify
