@@ -6,6 +6,27 @@
 
 namespace gaitid::io {
 
+namespace {
+/// Merge windows separated by a dip shorter than min_gap, then drop complete windows shorter than
+/// min_duration (a window cut by the record's start or end is kept).
+std::vector<StanceWindow> merge_and_drop(const std::vector<StanceWindow>& raw, double min_gap, double min_duration) {
+  std::vector<StanceWindow> merged;
+  for (const auto& w : raw) {
+    if (!merged.empty() && w.start - merged.back().end < min_gap) {
+      merged.back().end = w.end;
+      merged.back().last = w.last;
+      merged.back().ends_in_contact = w.ends_in_contact;
+    } else {
+      merged.push_back(w);
+    }
+  }
+  std::vector<StanceWindow> out;
+  for (const auto& w : merged)
+    if (w.duration() >= min_duration || (!w.complete() && w.duration() > 0)) out.push_back(w);
+  return out;
+}
+}  // namespace
+
 std::vector<StanceWindow> detect_stance(const std::vector<double>& t, const std::vector<double>& f,
                                         const StanceOptions& o) {
   if (t.size() != f.size())
@@ -50,19 +71,7 @@ std::vector<StanceWindow> detect_stance(const std::vector<double>& t, const std:
     raw.push_back(cur);
   }
   // merge windows separated by short dips, then drop short ones
-  std::vector<StanceWindow> merged;
-  for (const auto& w : raw) {
-    if (!merged.empty() && w.start - merged.back().end < o.min_gap) {
-      merged.back().end = w.end;
-      merged.back().last = w.last;
-      merged.back().ends_in_contact = w.ends_in_contact;
-    } else {
-      merged.push_back(w);
-    }
-  }
-  std::vector<StanceWindow> out;
-  for (const auto& w : merged)
-    if (w.duration() >= o.min_duration || (!w.complete() && w.duration() > 0)) out.push_back(w);
+  std::vector<StanceWindow> out = merge_and_drop(raw, o.min_gap, o.min_duration);
   return out;
 }
 
@@ -172,19 +181,7 @@ std::vector<StanceWindow> detect_stance_markers(const std::vector<double>& t, co
     raw.push_back(w);
     i = j + 1;
   }
-  std::vector<StanceWindow> merged;
-  for (const auto& w : raw) {
-    if (!merged.empty() && w.start - merged.back().end < o.min_gap) {
-      merged.back().end = w.end;
-      merged.back().last = w.last;
-      merged.back().ends_in_contact = w.ends_in_contact;
-    } else {
-      merged.push_back(w);
-    }
-  }
-  std::vector<StanceWindow> out;
-  for (const auto& w : merged)
-    if (w.duration() >= o.min_duration || (!w.complete() && w.duration() > 0)) out.push_back(w);
+  std::vector<StanceWindow> out = merge_and_drop(raw, o.min_gap, o.min_duration);
   // An estimated belt speed is refined once: the median heel velocity over the middle half of the
   // windows found (the flat foot), which excludes the landing and the heel rise.
   if (estimate && pass == 0) {
