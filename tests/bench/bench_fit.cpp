@@ -18,19 +18,8 @@ using namespace gaitid;
 using namespace gaitid::identify;
 
 ModelOptions contact_truth(std::vector<std::string> free) {
-  ModelOptions o;
+  ModelOptions o = synthetic_reference_model();  // heel mu_st 0.5 / mu_sl 0.4: the ContactParams defaults
   o.free_coordinates = std::move(free);
-  o.heel.cN = 1e6;
-  o.heel.cT = 1e6;
-  o.heel.e = 0.4;
-  o.heel.mu_st = 0.5;
-  o.heel.mu_sl = 0.4;
-  o.forefoot.cN = 2e6;
-  o.forefoot.cT = 2e6;
-  o.forefoot.e = 0.2;
-  o.forefoot.mu_st = 0.9;
-  o.forefoot.mu_sl = 0.8;
-  o.metatarsal_k = 300;
   return o;
 }
 
