@@ -155,12 +155,10 @@ int cmd_diagnose(const Config& c, const std::string& out_dir, unsigned seed, boo
   const std::string text = identify::diagnosis_text(d);
   write_atomic((fs::path(out_dir) / "diagnosis.txt").string(), text);
   // Plots: the residual before and after the verdict, and every refitted candidate's profile.
-  std::vector<double> idx;
-  for (std::size_t i = 0; i < d.residual_deg.size(); ++i) idx.push_back(d.t[i]);
-  std::vector<Series> res{{"baseline", "#1f77b4", idx, d.residual_deg}};
+  std::vector<Series> res{{"baseline", "#1f77b4", d.t, d.residual_deg}};
   for (const auto& k : d.candidates)
     if (k.name == d.verdict.cause && !k.residual_deg.empty())
-      res.push_back({"with " + k.name, "#d62728", idx, k.residual_deg});
+      res.push_back({"with " + k.name, "#d62728", d.t, k.residual_deg});
   write_atomic((fs::path(out_dir) / "residual.svg").string(),
                svg_plot("Residual over stance (simulated - measured)", "time (s)", "ankle angle residual (deg)", res));
   for (const auto& k : d.candidates) {
