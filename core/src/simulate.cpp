@@ -368,8 +368,15 @@ SimulationResult simulate(const Model& model, const SimulationInputs& inputs, co
           } else if (rootsfound[static_cast<std::size_t>(2 * c + 1)] != 0 && cs.active) {
             if (!cs.sliding) {
               cs.sliding = true;
+              // Kinetic friction opposes the slip: the direction is the slip velocity's where there is
+              // one (above 1 mm/s), else opposite to the sticking force at breakaway. The
+              // deflection's sign alone is wrong when the damping term broke the stick: just after a
+              // re-stick the slip reverses with z still pointing the old way, and friction taken from
+              // z then pushes the sliding sphere along, which the slide-to-stick root never stops.
               const double z = y[2 * s.nf + c];
-              cs.slide_sign = z != 0.0 ? (z > 0.0 ? 1.0 : -1.0) : (e.v_slip >= 0.0 ? 1.0 : -1.0);
+              if (std::abs(e.v_slip) > 1e-3) cs.slide_sign = e.v_slip > 0.0 ? 1.0 : -1.0;
+              else if (e.FT_stick != 0.0) cs.slide_sign = e.FT_stick < 0.0 ? 1.0 : -1.0;
+              else cs.slide_sign = z != 0.0 ? (z > 0.0 ? 1.0 : -1.0) : (e.v_slip >= 0.0 ? 1.0 : -1.0);
               res.events.push_back({t, c, ContactEventKind::StickToSlide});
             } else {
               cs.sliding = false;

@@ -149,3 +149,57 @@ TEST(Friction, StickingSphereMovesWithTheBelt) {
   ASSERT_TRUE(r.ok);
   EXPECT_NEAR(r.v_end, -1.1, 1e-3);
 }
+
+namespace {
+class SineFunction final : public TimeFunction {
+ public:
+  SineFunction(double amplitude, double hz) : a_(amplitude), w_(2.0 * M_PI * hz) {}
+  TimeSample eval(double t) const override { return {a_ * std::sin(w_ * t), a_ * w_ * std::cos(w_ * t), -a_ * w_ * w_ * std::sin(w_ * t)}; }
+
+ private:
+  double a_, w_;
+};
+}  // namespace
+
+TEST(Friction, SlidingFrictionOpposesTheSlipAfterEveryReversal) {
+  // A sphere whose horizontal motion is driven, x = 5 cm sin(2 pi 2 t), resting on a flat floor under
+  // its weight (y free): at each reversal the slip passes through zero, the contact re-sticks, and the
+  // driven motion breaks it away the other way at once, through the damping term of the sticking law
+  // while the deflection still points the old way (as a foot moved by driven hips and knees does).
+  // Kinetic friction must oppose the slip on every sliding sample (friction is passive): a slide
+  // direction taken from the deflection's sign made friction push the sphere along (found on Moore
+  // 2015 strides: 114 of 955 stick-to-slide events of their truth simulations).
+  ContactParams p;
+  p.law = ContactLaw::HuntCrossley;
+  p.cN = 1e7;
+  p.n = 1.5;
+  p.e = 0.5;
+  p.cT = 1e4;  // a compliant tangential spring: millimetres of deflection at the friction limit
+  p.nT = 1.0;
+  p.eT = 0.0;
+  p.vT_ref_min = 0.01;
+  p.mu_st = 0.5;
+  p.mu_sl = 0.4;
+  const double mass = 10.0, r = 0.03, g = 9.81;
+  Model m = sphere_on_floor(mass, r, p);
+  SimulationInputs in = gaitid::test::free_inputs(m);
+  in.driven[0] = std::make_shared<SineFunction>(0.05, 2.0);
+  in.q0(1) = r - std::pow(mass * g / p.cN, 1.0 / p.n);
+  IntegratorOptions opt;
+  opt.rtol = 1e-8;
+  opt.atol = 1e-10;
+  opt.atol_tangential = 1e-12;
+  const SimulationResult res = simulate(m, in, linspace(0.0, 1.5, 3001), opt);
+  ASSERT_TRUE(res.ok()) << res.message;
+  int breakaways = 0, sliding = 0, pushing = 0;
+  for (const auto& ev : res.events) breakaways += ev.kind == ContactEventKind::StickToSlide;
+  EXPECT_GE(breakaways, 4) << "the sphere should break away at least twice each way";
+  for (Eigen::Index i = 0; i < res.contact_ft.rows(); ++i) {
+    const double v = res.contact_slip(i, 0), ft = res.contact_ft(i, 0), fn = res.contact_fn(i, 0);
+    if (std::abs(v) < 0.02 || fn <= 0.0) continue;  // clearly sliding only
+    ++sliding;
+    if (ft * v > 0.0 && std::abs(ft) > 0.1 * p.mu_sl * fn) ++pushing;
+  }
+  EXPECT_GT(sliding, 1000);
+  EXPECT_EQ(pushing, 0) << "samples where friction pushed the sliding sphere along, of " << sliding;
+}
