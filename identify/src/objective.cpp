@@ -1,6 +1,7 @@
 #include "gaitid/identify/objective.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace gaitid::identify {
 
@@ -45,11 +46,17 @@ Evaluation Objective::evaluate_values(const std::vector<double>& values) const {
 }
 
 Eigen::MatrixXd unit_jacobian(const Objective& objective, const std::vector<double>& u, const std::vector<double>& r0) {
+  return unit_jacobian(objective, u, r0, std::vector<double>(static_cast<std::size_t>(objective.transform().n_free()), 2e-3));
+}
+
+Eigen::MatrixXd unit_jacobian(const Objective& objective, const std::vector<double>& u, const std::vector<double>& r0,
+                              const std::vector<double>& steps) {
   const int p = objective.transform().n_free();
   const int n = static_cast<int>(r0.size());
+  if (static_cast<int>(steps.size()) != p) throw std::invalid_argument("unit_jacobian: one step per free parameter expected");
   Eigen::MatrixXd J(n, p);
   for (int k = 0; k < p; ++k) {
-    const double h = 2e-3;
+    const double h = steps[static_cast<std::size_t>(k)];
     std::vector<double> up = u, um = u;
     const double hp = up[static_cast<std::size_t>(k)] + h <= 1.0 ? h : 0.0;
     const double hm = um[static_cast<std::size_t>(k)] - h >= 0.0 ? h : 0.0;
@@ -58,6 +65,53 @@ Eigen::MatrixXd unit_jacobian(const Objective& objective, const std::vector<doub
     const std::vector<double> rp = hp > 0 ? objective.evaluate_unit(up).residuals : r0;
     const std::vector<double> rm = hm > 0 ? objective.evaluate_unit(um).residuals : r0;
     for (int i = 0; i < n; ++i) J(i, k) = (rp[static_cast<std::size_t>(i)] - rm[static_cast<std::size_t>(i)]) / (hp + hm);
+  }
+  return J;
+}
+
+Eigen::MatrixXd jump_aware_unit_jacobian(const Objective& objective, const std::vector<double>& u, const std::vector<double>& r0,
+                                         const std::vector<double>& steps, std::vector<int>& jump) {
+  const int p = objective.transform().n_free();
+  const int n = static_cast<int>(r0.size());
+  if (static_cast<int>(steps.size()) != p) throw std::invalid_argument("jump_aware_unit_jacobian: one step per free parameter expected");
+  const Eigen::Map<const Eigen::VectorXd> r0v(r0.data(), n);
+  Eigen::MatrixXd J(n, p);
+  jump.assign(static_cast<std::size_t>(p), 0);
+  for (int k = 0; k < p; ++k) {
+    const auto kk = static_cast<std::size_t>(k);
+    const double h = steps[kk];
+    const bool fwd = u[kk] + h <= 1.0, bwd = u[kk] - h >= 0.0;
+    Eigen::VectorXd f, b;
+    if (fwd) {
+      std::vector<double> up = u;
+      up[kk] += h;
+      const std::vector<double> rp = objective.evaluate_unit(up).residuals;
+      f = (Eigen::Map<const Eigen::VectorXd>(rp.data(), n) - r0v) / h;
+    }
+    if (bwd) {
+      std::vector<double> um = u;
+      um[kk] -= h;
+      const std::vector<double> rm = objective.evaluate_unit(um).residuals;
+      b = (r0v - Eigen::Map<const Eigen::VectorXd>(rm.data(), n)) / h;
+    }
+    if (fwd && bwd) {
+      const double nf = f.norm(), nb = b.norm();
+      if ((f - b).norm() <= 0.5 * std::max(nf, nb)) {
+        J.col(k) = 0.5 * (f + b);
+      } else if (nf <= nb) {
+        J.col(k) = f;
+        jump[kk] = -1;
+      } else {
+        J.col(k) = b;
+        jump[kk] = +1;
+      }
+    } else if (fwd) {
+      J.col(k) = f;
+    } else if (bwd) {
+      J.col(k) = b;
+    } else {
+      J.col(k).setZero();  // a box narrower than the step: no information
+    }
   }
   return J;
 }

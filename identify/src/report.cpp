@@ -1,5 +1,7 @@
 #include "gaitid/identify/report.hpp"
 
+#include <algorithm>
+
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
@@ -65,24 +67,35 @@ FitReport make_report(const Objective& objective, const SearchResult& s) {
                 {"xtol_rel", fmt(o.xtol_rel)}, {"seed", std::to_string(o.seed)},
                 {"threads", o.threads > 0 ? std::to_string(o.threads) : "all cores"}};
 
-  // Residual Jacobian in the unit box (central differences, one-sided at a bound).
+  // Residual Jacobian in the unit box. The cost of a stance simulation with stick-slip contact is
+  // not smooth: a touch-down or a re-stick that happens or not (a grazing event) changes the rest of
+  // the stance discontinuously, so a small difference step can straddle a jump and report an
+  // absurdly tight interval. Two defences: each column takes the side of the difference that does
+  // not jump (identify::jump_aware_unit_jacobian), and the step is the interval's own scale: a first
+  // pass at 0.01 of the box, then twice again with each parameter's step set to its standard error
+  // (kept within [3e-3, 0.1] of the box). For a smooth cost this changes nothing.
   const int p = tf.n_free();
   const Evaluation best = objective.evaluate_unit(s.u_best);
   const int n = static_cast<int>(best.residuals.size());
   r.n_residuals = n;
   r.n_free = p;
-  const Eigen::MatrixXd J = unit_jacobian(objective, s.u_best, best.residuals);
   double rr = 0.0;
   for (double v : best.residuals) rr += v * v;
   r.s2 = n > p ? rr / (n - p) : std::numeric_limits<double>::infinity();
   Eigen::MatrixXd cov_u = Eigen::MatrixXd::Constant(p, p, std::numeric_limits<double>::infinity());
   std::vector<bool> ident(static_cast<std::size_t>(p), true);
-  if (p > 0) {
+  std::vector<double> steps(static_cast<std::size_t>(p), 1e-2);
+  std::vector<int> jumps;
+  for (int pass = 0; pass < 3 && p > 0; ++pass) {
+    const Eigen::MatrixXd J = jump_aware_unit_jacobian(objective, s.u_best, best.residuals, steps, jumps);
+    r.jacobian_steps = steps;
+    r.jacobian_jumps = jumps;
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinU | Eigen::ComputeThinV);
     const Eigen::VectorXd sv = svd.singularValues();
-    for (int i = 0; i < sv.size(); ++i) r.singular_values.push_back(sv(i));
+    r.singular_values.assign(sv.data(), sv.data() + sv.size());
     const double smax = sv.size() ? sv(0) : 0.0;
     Eigen::MatrixXd inv = Eigen::MatrixXd::Zero(p, p);
+    std::fill(ident.begin(), ident.end(), true);
     for (int i = 0; i < sv.size(); ++i) {
       if (sv(i) > 1e-3 * smax && sv(i) > 1e-9) {
         inv += svd.matrixV().col(i) * svd.matrixV().col(i).transpose() / (sv(i) * sv(i));
@@ -93,6 +106,10 @@ FitReport make_report(const Objective& objective, const SearchResult& s) {
       }
     }
     cov_u = r.s2 * inv;
+    for (int k = 0; k < p; ++k) {
+      const double se = std::sqrt(std::max(0.0, cov_u(k, k)));
+      steps[static_cast<std::size_t>(k)] = std::isfinite(se) && se > 0.0 ? std::clamp(se, 3e-3, 0.1) : 0.1;
+    }
   }
   int k = 0;
   for (std::size_t i = 0; i < specs.size(); ++i) {
@@ -254,6 +271,22 @@ std::string full_report(const FitReport& r) {
   o << "Singular values:";
   for (double s : r.singular_values) o << " " << fmt(s);
   o << "\n";
+  if (!r.jacobian_steps.empty()) {
+    o << "Jacobian: differences over about one standard error, unit-box steps:";
+    for (double s : r.jacobian_steps) o << " " << fmt(s);
+    o << "\n";
+    std::string jumped;
+    std::size_t k = 0;
+    for (const auto& pr : r.parameters) {
+      if (pr.fixed) continue;
+      if (k < r.jacobian_jumps.size() && r.jacobian_jumps[k] != 0)
+        jumped += std::string(jumped.empty() ? "" : ", ") + pr.name + (r.jacobian_jumps[k] > 0 ? " (above)" : " (below)");
+      ++k;
+    }
+    if (!jumped.empty())
+      o << "  the cost jumps within one step of the fit (a contact event appears or vanishes); one-sided differences from the smooth side for: "
+        << jumped << "\n";
+  }
   for (const auto& t : r.trials) {
     o << "\nFit quality, " << t.name << ": RMSE " << fmt(t.rmse_deg) << " deg"
       << (t.simulation_ok ? "" : "  (simulation failed: " + t.simulation_message + ")") << "\n";

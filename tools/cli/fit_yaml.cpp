@@ -93,6 +93,8 @@ std::string fit_to_yaml(const identify::FitReport& r, const std::string& config_
   for (const auto& c : r.correlated_pairs) root["correlated_pairs"].push_back(c);
   for (const auto& u : r.unidentifiable) root["unidentifiable"].push_back(u);
   root["singular_values"] = vec(r.singular_values);
+  root["jacobian_steps"] = vec(r.jacobian_steps);
+  for (int j : r.jacobian_jumps) root["jacobian_jumps"].push_back(j);
   for (const auto& t : r.trials) {
     YAML::Node n;
     n["name"] = t.name;
@@ -178,6 +180,8 @@ identify::FitReport fit_from_yaml(const std::string& path) {
     if (root["correlated_pairs"]) for (const auto& c : root["correlated_pairs"]) r.correlated_pairs.push_back(c.as<std::string>());
     if (root["unidentifiable"]) for (const auto& c : root["unidentifiable"]) r.unidentifiable.push_back(c.as<std::string>());
     r.singular_values = unvec(root["singular_values"]);
+    if (root["jacobian_steps"]) r.jacobian_steps = unvec(root["jacobian_steps"]);
+    if (root["jacobian_jumps"]) for (const auto& j : root["jacobian_jumps"]) r.jacobian_jumps.push_back(j.as<int>());
     for (const auto& n : root["trials"]) {
       identify::TrialFit t;
       t.name = n["name"].as<std::string>();

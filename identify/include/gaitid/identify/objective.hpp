@@ -48,4 +48,18 @@ class Objective {
 /// (central differences with step 2e-3, one-sided at a bound); r0 = the residuals at u.
 Eigen::MatrixXd unit_jacobian(const Objective& objective, const std::vector<double>& u, const std::vector<double>& r0);
 
+/// The same with a step per free parameter (unit coordinates; steps.size() == n_free). A step that
+/// would leave [0, 1] on one side is taken on the other side only.
+Eigen::MatrixXd unit_jacobian(const Objective& objective, const std::vector<double>& u, const std::vector<double>& r0,
+                              const std::vector<double>& steps);
+
+/// Jacobian for intervals on a cost that may jump: a contact's stick-slip state or a touch-down
+/// that happens or not (a grazing event) changes the rest of a stance discontinuously with the
+/// parameters, so one side of a difference can straddle a jump. Per free parameter, the forward
+/// and backward differences are both taken; where they agree (|f - b| <= 0.5 max(|f|, |b|)) the
+/// column is their mean (the central difference), otherwise the side with the smaller norm (the
+/// smooth side) and `jump[k]` = +1 (the jump lies forward) or -1 (backward); 0 where they agree.
+Eigen::MatrixXd jump_aware_unit_jacobian(const Objective& objective, const std::vector<double>& u, const std::vector<double>& r0,
+                                         const std::vector<double>& steps, std::vector<int>& jump);
+
 }  // namespace gaitid::identify

@@ -53,6 +53,8 @@ struct FitReport {
   std::vector<std::string> correlated_pairs;    ///< "a ~ b: r = 0.97"
   std::vector<std::string> unidentifiable;  ///< null directions of the Jacobian, or 95 % interval wider than the box
   std::vector<double> singular_values;          ///< of the scaled (unit-box) Jacobian
+  std::vector<double> jacobian_steps;           ///< unit-box difference step per free parameter (the last pass: ~1 SE)
+  std::vector<int> jacobian_jumps;              ///< per free parameter: +1 / -1 the cost jumps above / below within the step, 0 none
   int n_residuals = 0, n_free = 0;
   double s2 = 0;                                ///< residual variance (deg^2)
   double cost_initial = 0, cost_final = 0;      ///< RMSE (deg)
