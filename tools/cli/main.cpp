@@ -56,33 +56,54 @@ identify::ModelOptions truth_options(const cli::Config& c) {
 int cmd_simulate(const cli::Config& c, const std::string& out, double noise, bool noise_set, unsigned seed,
                  bool seed_set, const std::string& cmdline) {
   const identify::ModelOptions truth = truth_options(c);
-  identify::Trial pattern;
-  std::ostringstream prov;
+  const double nd = noise_set ? noise : c.noise_deg;
+  const unsigned sd = seed_set ? seed : c.synthetic_seed;
   if (c.synthetic_base == "trial") {
     // The source's recipe for orthosis trials: the measured (barefoot) trial's driven kinematics and
     // ankle moment; only the stance ankle (and toes) are replaced by the simulation with the truth.
+    // Several stance windows (trial.strides) give one trial file per stride: OUT_0.csv, OUT_1.csv, ...
+    // (stride j's noise seeded with seed + 100000 j), fitted together with trial.files.
     const std::vector<identify::Trial> base = cli::load_trials(c.trial_spec);
-    if (base.size() != 1) throw std::runtime_error(c.path + ": synthetic.base: trial needs exactly one stance window (found " +
-                                                   std::to_string(base.size()) + "; select one with trial.stance or trial.strides)");
-    pattern = base.front();
-    prov << "SYNTHETIC (gaitid simulate from the measured trial '" << pattern.name << "': its driven kinematics and measured ankle "
-         << "moment, the stance ankle and toes simulated; not measured; base " << pattern.provenance << "). truth:";
-    // Sample-aligned, fixed-point truth (identify::measured_truth_base); fit it at the trial's own samples.
-    identify::MeasuredTruthBase b = identify::measured_truth_base(pattern, truth);
-    std::cerr << "stance start moved onto the sample at " << b.trial.stance_start << " s; the noise-free truth reproduces its own trial to "
-              << b.self_rmse_deg << " deg RMSE; fit it with model.output_dt = " << b.trial.time[1] - b.trial.time[0] << " s\n";
-    pattern = std::move(b.trial);
-  } else {
-    identify::GaitPatternSpec sp = c.pattern;
-    sp.heel = truth.heel;
-    sp.forefoot = truth.forefoot;
-    pattern = identify::make_gait_pattern(sp);
-    prov << "SYNTHETIC (gaitid simulate; gait pattern of gaitid, not measured). truth:";
+    if (base.empty()) throw std::runtime_error(c.path + ": synthetic.base: trial: the trial section yields no stance window");
+    std::vector<std::pair<std::string, identify::Trial>> outputs;
+    for (std::size_t j = 0; j < base.size(); ++j) {
+      identify::Trial pattern = base[j];
+      std::ostringstream prov;
+      prov << "SYNTHETIC (gaitid simulate from the measured trial '" << pattern.name << "': its driven kinematics and measured ankle "
+           << "moment, the stance ankle and toes simulated; not measured; base " << pattern.provenance << "). truth:";
+      // Sample-aligned, fixed-point truth (identify::measured_truth_base); fit it at the trial's own samples.
+      identify::MeasuredTruthBase b = identify::measured_truth_base(pattern, truth);
+      std::cerr << pattern.name << ": stance start moved onto the sample at " << b.trial.stance_start
+                << " s; the noise-free truth reproduces its own trial to " << b.self_rmse_deg << " deg RMSE; fit it with model.output_dt = "
+                << b.trial.time[1] - b.trial.time[0] << " s\n";
+      const std::string name = (base.size() > 1 ? pattern.name : c.trial_name) + "_synthetic" + (truth.afo ? "_orthosis" : "");
+      for (const auto& [k, v] : c.truth) prov << " " << k << "=" << v;
+      const unsigned sj = sd + static_cast<unsigned>(100000 * j);
+      prov << "; noise " << nd << " deg; seed " << sj;
+      identify::Trial trial = identify::synthesize_trial(b.trial, truth, nd, sj, prov.str());
+      trial.name = name;
+      std::string path = out;
+      if (base.size() > 1) {
+        const fs::path o(out);
+        path = (o.parent_path() / (o.stem().string() + "_" + std::to_string(j) + o.extension().string())).string();
+      }
+      outputs.emplace_back(path, std::move(trial));
+    }
+    for (const auto& [path, trial] : outputs) {  // every truth simulated before the first file is written
+      cli::write_trial_csv(path, trial, cmdline);
+      std::cerr << "wrote " << path << " (" << trial.time.size() << " samples, stance " << trial.stance_start << "-"
+                << trial.stance_end << " s)\n";
+    }
+    return 0;
   }
-  pattern.name = c.synthetic_base == "trial" ? c.trial_name + "_synthetic" + (truth.afo ? "_orthosis" : "") : c.trial_name;
+  identify::GaitPatternSpec sp = c.pattern;
+  sp.heel = truth.heel;
+  sp.forefoot = truth.forefoot;
+  identify::Trial pattern = identify::make_gait_pattern(sp);
+  std::ostringstream prov;
+  prov << "SYNTHETIC (gaitid simulate; gait pattern of gaitid, not measured). truth:";
+  pattern.name = c.trial_name;
   for (const auto& [k, v] : c.truth) prov << " " << k << "=" << v;
-  const double nd = noise_set ? noise : c.noise_deg;
-  const unsigned sd = seed_set ? seed : c.synthetic_seed;
   prov << "; noise " << nd << " deg; seed " << sd;
   identify::Trial trial = identify::synthesize_trial(pattern, truth, nd, sd, prov.str());
   trial.name = pattern.name;

@@ -7,11 +7,14 @@
 //   gaitid_coverage [--config configs/orthosis.yaml] [--seeds 20] [--noise-deg 0.3]
 //                   [--cases 50:0.85,120:0.7,25:0.95,80:0.8] [--threads 2] [--set key=value ...]
 //   gaitid_coverage --config configs/subject01.yaml --real-trial ...
+//   gaitid_coverage --config configs/orthosis_moore2015.yaml --real-trial ...   (several strides: one joint fit)
 //
 // Default: the barefoot trial is gaitid's synthetic gait pattern (the config's synthetic.pattern,
 // contact values from its model and synthetic.truth). --real-trial: the barefoot trial is the config's
 // own trial (any format the trial loader reads, e.g. OpenSim subject01): its driven kinematics and
-// measured ankle moment; the model (split, contact and metatarsal values) is the config's.
+// measured ankle moment; the model (split, contact and metatarsal values) is the config's. A trial
+// section with several stance windows (trial.strides) gives one orthosis trial per stride, each with
+// its own noise, fitted together (one k and alpha, the residuals of all strides in one objective).
 // The fit always frees afo.k (1..300, log, initial 20) and alpha (0.4..1.2, initial 1.0); the search
 // defaults to that of configs/orthosis.yaml (LHS 4 starts, 120 evaluations, BOBYQA 60; --starts,
 // --max-evals, --local-max-evals change it), seeded per repeat.
@@ -111,28 +114,31 @@ int main(int argc, char** argv) {
     for (const auto& [name, value] : c.truth)
       if (name.rfind("afo.", 0) != 0 && name != "alpha") identify::apply_parameter(base, name, value);
     base.afo = true;
-    identify::Trial barefoot;
+    std::vector<identify::Trial> barefoot;
     if (real) {
-      const std::vector<identify::Trial> trials = cli::load_trials(c.trial_spec);
-      if (trials.empty()) throw std::runtime_error(config + ": trial section yields no trial");
-      barefoot = trials.front();
-      if (barefoot.orthosis) throw std::runtime_error(config + ": the trial is an orthosis trial; a barefoot trial is needed");
-      if (barefoot.time.size() < 2) throw std::runtime_error(config + ": the trial has fewer than two samples");
-      base.output_dt = barefoot.time[1] - barefoot.time[0];
+      barefoot = cli::load_trials(c.trial_spec);
+      if (barefoot.empty()) throw std::runtime_error(config + ": trial section yields no trial");
+      for (const auto& b : barefoot) {
+        if (b.orthosis) throw std::runtime_error(config + ": trial '" + b.name + "' is an orthosis trial; a barefoot trial is needed");
+        if (b.time.size() < 2) throw std::runtime_error(config + ": trial '" + b.name + "' has fewer than two samples");
+      }
+      base.output_dt = barefoot.front().time[1] - barefoot.front().time[0];
     } else {
       identify::GaitPatternSpec sp = c.pattern;
       sp.heel = base.heel;
       sp.forefoot = base.forefoot;
-      barefoot = identify::make_gait_pattern(sp);
+      barefoot.push_back(identify::make_gait_pattern(sp));
     }
     const std::vector<identify::ParameterSpec> specs{{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}};
-    std::printf("gaitid_coverage: %s, barefoot trial: %s (%s)\n", config.c_str(), barefoot.name.c_str(),
-                real ? "the config's trial" : "gaitid's synthetic pattern");
+    std::printf("gaitid_coverage: %s, barefoot trial: %s (%s)%s\n", config.c_str(), barefoot.front().name.c_str(),
+                real ? "the config's trial" : "gaitid's synthetic pattern",
+                barefoot.size() > 1 ? (", " + std::to_string(barefoot.size()) + " strides fitted together").c_str() : "");
     std::printf("  split: free");
     for (const auto& f : base.free_coordinates) std::printf(" %s", f.c_str());
-    std::printf("; heel cN %.3g e %.2f, forefoot cN %.3g e %.2f, metatarsal k %.1f; stance %.3f-%.3f s, compared every %.4f s\n",
-                base.heel.cN, base.heel.e, base.forefoot.cN, base.forefoot.e, base.metatarsal_k, barefoot.stance_start,
-                barefoot.stance_end, base.output_dt);
+    std::printf("; heel cN %.3g e %.2f, forefoot cN %.3g e %.2f, metatarsal k %.1f; compared every %.4f s; stance",
+                base.heel.cN, base.heel.e, base.forefoot.cN, base.forefoot.e, base.metatarsal_k, base.output_dt);
+    for (const auto& b : barefoot) std::printf(" %.3f-%.3f s", b.stance_start, b.stance_end);
+    std::printf("\n");
     std::printf("  search: LHS %d starts, %d evaluations, BOBYQA polish %d\n", starts, max_evals, local_max_evals);
     std::printf("  %d seeds per case, noise %.2f deg, %d search thread(s); criteria: |k/k0 - 1| <= 0.10, |alpha - alpha0| <= 0.03\n\n",
                 seeds, noise, threads);
@@ -146,28 +152,36 @@ int main(int argc, char** argv) {
       identify::ModelOptions truth = base;
       truth.afo_k = cs.k;
       truth.alpha = cs.alpha;
-      identify::Trial start;
-      double self_rmse = 0.0;
+      std::vector<identify::Trial> start;
       try {
-        start = noise_free_base(barefoot, truth, real, self_rmse);
+        for (const auto& b : barefoot) {
+          double self_rmse = 0.0;
+          start.push_back(noise_free_base(b, truth, real, self_rmse));
+          if (real)
+            std::fprintf(stderr, "case k=%g alpha=%g, %s %.3f-%.3f s: noise-free truth reproduces its own trial to %.4f deg RMSE\n",
+                         cs.k, cs.alpha, b.name.c_str(), b.stance_start, b.stance_end, self_rmse);
+        }
       } catch (const std::runtime_error& e) {
         std::fprintf(stderr, "case k=%g alpha=%g: %s\n", cs.k, cs.alpha, e.what());
         t.n = t.failed = seeds;
       }
-      if (real) std::fprintf(stderr, "case k=%g alpha=%g: noise-free truth reproduces its own trial to %.4f deg RMSE\n", cs.k, cs.alpha, self_rmse);
       for (int s = 1; s <= seeds && t.failed < seeds; ++s) {
         const unsigned seed = static_cast<unsigned>(1000 * (ci + 1) + s);
         ++t.n;
-        identify::Trial trial;
+        std::vector<std::shared_ptr<const identify::StanceModel>> models;
         try {
-          trial = identify::synthesize_trial(start, truth, noise, seed, "gaitid_coverage");
+          for (std::size_t j = 0; j < start.size(); ++j) {
+            // each stride its own noise draw (stride 0 keeps the single-trial seed)
+            const identify::Trial trial =
+                identify::synthesize_trial(start[j], truth, noise, seed + static_cast<unsigned>(100000 * j), "gaitid_coverage");
+            models.push_back(std::make_shared<identify::StanceModel>(trial, base));
+          }
         } catch (const std::runtime_error& e) {
           ++t.failed;  // the truth simulation itself failed: no trial to fit
           std::fprintf(stderr, "case k=%g alpha=%g seed %u: %s\n", cs.k, cs.alpha, seed, e.what());
           continue;
         }
-        auto model = std::make_shared<identify::StanceModel>(trial, base);
-        identify::Objective obj({model}, identify::ParameterTransform(specs));
+        identify::Objective obj(models, identify::ParameterTransform(specs));
         identify::SearchOptions so;
         so.starts = starts;
         so.max_evals = max_evals;
