@@ -79,39 +79,41 @@ Eigen::MatrixXd jump_aware_unit_jacobian(const Objective& objective, const std::
   jump.assign(static_cast<std::size_t>(p), 0);
   for (int k = 0; k < p; ++k) {
     const auto kk = static_cast<std::size_t>(k);
-    const double h = steps[kk];
-    const bool fwd = u[kk] + h <= 1.0, bwd = u[kk] - h >= 0.0;
-    Eigen::VectorXd f, b;
-    if (fwd) {
-      std::vector<double> up = u;
-      up[kk] += h;
-      const std::vector<double> rp = objective.evaluate_unit(up).residuals;
-      f = (Eigen::Map<const Eigen::VectorXd>(rp.data(), n) - r0v) / h;
-    }
-    if (bwd) {
-      std::vector<double> um = u;
-      um[kk] -= h;
-      const std::vector<double> rm = objective.evaluate_unit(um).residuals;
-      b = (r0v - Eigen::Map<const Eigen::VectorXd>(rm.data(), n)) / h;
-    }
-    if (fwd && bwd) {
-      const double nf = f.norm(), nb = b.norm();
-      if ((f - b).norm() <= 0.5 * std::max(nf, nb)) {
-        J.col(k) = 0.5 * (f + b);
-      } else if (nf <= nb) {
-        J.col(k) = f;
-        jump[kk] = -1;
-      } else {
-        J.col(k) = b;
-        jump[kk] = +1;
+    // One-sided differences at h and h/4 on either side (inside the box): the fit often ends at the
+    // edge of a smooth piece, or inside a narrow one, so a step can straddle a jump on one side or
+    // on both; a shorter step stays inside the piece.
+    struct Diff { Eigen::VectorXd d; int side; };
+    std::vector<Diff> diffs;
+    for (double frac : {1.0, 0.25}) {
+      const double h = steps[kk] * frac;
+      for (int side : {+1, -1}) {
+        const double uk = u[kk] + side * h;
+        if (uk < 0.0 || uk > 1.0) continue;
+        std::vector<double> us = u;
+        us[kk] = uk;
+        const std::vector<double> rs = objective.evaluate_unit(us).residuals;
+        diffs.push_back({(Eigen::Map<const Eigen::VectorXd>(rs.data(), n) - r0v) / (side * h), side});
       }
-    } else if (fwd) {
-      J.col(k) = f;
-    } else if (bwd) {
-      J.col(k) = b;
-    } else {
-      J.col(k).setZero();  // a box narrower than the step: no information
     }
+    if (diffs.empty()) {
+      J.col(k).setZero();  // a box narrower than the step: no information
+      continue;
+    }
+    // Agreement of the two differences at the full step (forward and backward): their mean, the
+    // central difference. Otherwise the difference with the smallest norm: the smooth side.
+    if (diffs.size() >= 2 && diffs[0].side == +1 && diffs[1].side == -1) {
+      const Eigen::VectorXd& f = diffs[0].d;
+      const Eigen::VectorXd& b = diffs[1].d;
+      if ((f - b).norm() <= 0.5 * std::max(f.norm(), b.norm())) {
+        J.col(k) = 0.5 * (f + b);
+        continue;
+      }
+    }
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < diffs.size(); ++i)
+      if (diffs[i].d.norm() < diffs[best].d.norm()) best = i;
+    J.col(k) = diffs[best].d;
+    jump[kk] = -diffs[best].side;  // the jump lies on the other side (or on both: the shorter step won)
   }
   return J;
 }

@@ -55,10 +55,11 @@ Eigen::MatrixXd unit_jacobian(const Objective& objective, const std::vector<doub
 
 /// Jacobian for intervals on a cost that may jump: a contact's stick-slip state or a touch-down
 /// that happens or not (a grazing event) changes the rest of a stance discontinuously with the
-/// parameters, so one side of a difference can straddle a jump. Per free parameter, the forward
-/// and backward differences are both taken; where they agree (|f - b| <= 0.5 max(|f|, |b|)) the
-/// column is their mean (the central difference), otherwise the side with the smaller norm (the
-/// smooth side) and `jump[k]` = +1 (the jump lies forward) or -1 (backward); 0 where they agree.
+/// parameters, so one side of a difference can straddle a jump. Per free parameter, one-sided
+/// differences at the step and at a quarter of it on both sides; where the two full-step ones agree
+/// (|f - b| <= 0.5 max(|f|, |b|)) the column is their mean (the central difference), otherwise the
+/// difference with the smallest norm (the smooth side) and `jump[k]` = +1 (the jump lies above) or
+/// -1 (below); 0 where they agree.
 Eigen::MatrixXd jump_aware_unit_jacobian(const Objective& objective, const std::vector<double>& u, const std::vector<double>& r0,
                                          const std::vector<double>& steps, std::vector<int>& jump);
 
