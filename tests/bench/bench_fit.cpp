@@ -51,8 +51,8 @@ const Problem& orthosis() {
     Problem q{std::make_shared<StanceModel>(make_trial(truth, false, 0.6, 12), start),
               {{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}},
               {}};
-    q.search.starts = 4;
-    q.search.max_evals = 120;
+    q.search.starts = 8;
+    q.search.max_evals = 240;
     q.search.local_max_evals = 60;
     return q;
   }();

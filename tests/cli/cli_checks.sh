@@ -27,9 +27,9 @@ expect_error unwritable_file "cannot be created" "$G" fit "$W/o.yaml" --out "$W/
 "$G" fit "$W/o.yaml" --out "$W/fit" --quiet >/dev/null 2>&1 || { echo "FAIL fit"; fail=$((fail+1)); }
 k=$(awk '/^  afo.k:/{f=1} f&&/value:/{print $2; exit}' "$W/fit/fit.yaml")
 a=$(awk '/^  alpha:/{f=1} f&&/value:/{print $2; exit}' "$W/fit/fit.yaml")
-# alpha within 0.1: over 20 noise seeds of this case alpha scatters with SD 0.039 (mean 0.865) and k
-# with SD 2.8 (gaitid_coverage --seeds 20, noted on issue 4); seed 3 gives k 51.7, alpha 0.914.
-if awk -v k="$k" -v a="$a" 'BEGIN{exit !(k>45 && k<55 && a>0.75 && a<0.95)}'; then pass=$((pass+1)); else echo "FAIL recovery k=$k alpha=$a"; fail=$((fail+1)); fi
+# The issue's criteria (k within 10 %, alpha within 0.03). Seed 3 gives k 48.7, alpha 0.870; over 20
+# noise seeds of this case alpha scatters with SD 0.027 and k with SD 2.1 (gaitid_coverage --seeds 20).
+if awk -v k="$k" -v a="$a" 'BEGIN{exit !(k>45 && k<55 && a>0.82 && a<0.88)}'; then pass=$((pass+1)); else echo "FAIL recovery k=$k alpha=$a"; fail=$((fail+1)); fi
 for f in fit.yaml report.txt ankle_angle.svg residual.svg moment_angle.svg; do [ -s "$W/fit/$f" ] && pass=$((pass+1)) || { echo "FAIL missing $f"; fail=$((fail+1)); }; done
 "$G" report "$W/fit/fit.yaml" | grep -q "Termination:" && pass=$((pass+1)) || { echo "FAIL report"; fail=$((fail+1)); }
 # Same config and seed: the same numbers.

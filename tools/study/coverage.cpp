@@ -16,7 +16,7 @@
 // section with several stance windows (trial.strides) gives one orthosis trial per stride, each with
 // its own noise, fitted together (one k and alpha, the residuals of all strides in one objective).
 // The fit always frees afo.k (1..300, log, initial 20) and alpha (0.4..1.2, initial 1.0); the search
-// defaults to that of configs/orthosis.yaml (LHS 4 starts, 120 evaluations, BOBYQA 60; --starts,
+// defaults to that of configs/orthosis.yaml (LHS 8 starts, 240 evaluations, BOBYQA 60; --starts,
 // --max-evals, --local-max-evals change it), seeded per repeat.
 #include <CLI/CLI.hpp>
 
@@ -85,7 +85,7 @@ struct Tally {
 int main(int argc, char** argv) {
   CLI::App app{"gaitid_coverage: recovery and interval coverage of orthosis (k, alpha) fits over seeded repeats"};
   std::string config = "configs/orthosis.yaml", cases_s = "50:0.85,120:0.7,25:0.95,80:0.8";
-  int seeds = 20, threads = 2, starts = 4, max_evals = 120, local_max_evals = 60;
+  int seeds = 20, threads = 2, starts = 8, max_evals = 240, local_max_evals = 60;
   bool verbose = false;
   double noise = 0.3;
   bool real = false;
@@ -95,8 +95,8 @@ int main(int argc, char** argv) {
   app.add_option("--noise-deg", noise, "Gaussian noise on the ankle angle (deg)")->check(CLI::NonNegativeNumber);
   app.add_option("--cases", cases_s, "known (k N m/rad, alpha) pairs: K:A,K:A,...");
   app.add_option("--threads", threads, "search threads per fit")->check(CLI::PositiveNumber);
-  app.add_option("--starts", starts, "search: LHS starts (configs/orthosis.yaml: 4)")->check(CLI::PositiveNumber);
-  app.add_option("--max-evals", max_evals, "search: evaluation budget per fit (configs/orthosis.yaml: 120)")->check(CLI::PositiveNumber);
+  app.add_option("--starts", starts, "search: LHS starts (configs/orthosis.yaml: 8)")->check(CLI::PositiveNumber);
+  app.add_option("--max-evals", max_evals, "search: evaluation budget per fit (configs/orthosis.yaml: 240)")->check(CLI::PositiveNumber);
   app.add_option("--local-max-evals", local_max_evals, "search: budget per local polish (configs/orthosis.yaml: 60)")->check(CLI::PositiveNumber);
   app.add_flag("--verbose", verbose, "one line per fit on stderr");
   app.add_flag("--real-trial", real, "start from the config's own (measured barefoot) trial instead of the synthetic pattern");
