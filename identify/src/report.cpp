@@ -1,6 +1,11 @@
 #include "gaitid/identify/report.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <functional>
+#include <thread>
+
+#include <nlopt.hpp>
 
 #include <Eigen/Dense>
 #include <cmath>
@@ -47,7 +52,113 @@ void trapezoid_work(const std::vector<double>& t, const std::vector<double>& mom
 }
 }  // namespace
 
-FitReport make_report(const Objective& objective, const SearchResult& s) {
+namespace {
+
+// Profile of free parameter k in the unit box: the least residual sum of squares (deg^2) over the
+// other free parameters with u_k held, re-fitted by BOBYQA from `warm` (updated to the optimum).
+double profile_rss(const Objective& objective, int k, double uk, std::vector<double>& warm, int budget, long& evals) {
+  const int p = static_cast<int>(warm.size());
+  std::vector<double> u = warm;
+  u[static_cast<std::size_t>(k)] = uk;
+  auto rss_at = [&](const std::vector<double>& x) {
+    ++evals;
+    const Evaluation e = objective.evaluate_unit(x);
+    return e.cost * e.cost * static_cast<double>(e.residuals.size());
+  };
+  if (p == 1) return rss_at(u);
+  std::vector<double> x;  // the others
+  for (int j = 0; j < p; ++j)
+    if (j != k) x.push_back(u[static_cast<std::size_t>(j)]);
+  struct Ctx {
+    std::vector<double>* u;
+    int k;
+    const std::function<double(const std::vector<double>&)>* f;
+  };
+  const std::function<double(const std::vector<double>&)> f = rss_at;
+  Ctx ctx{&u, k, &f};
+  nlopt::opt o(nlopt::LN_BOBYQA, static_cast<unsigned>(p - 1));
+  o.set_lower_bounds(std::vector<double>(static_cast<std::size_t>(p - 1), 0.0));
+  o.set_upper_bounds(std::vector<double>(static_cast<std::size_t>(p - 1), 1.0));
+  o.set_min_objective(
+      [](unsigned n, const double* xx, double*, void* data) {
+        auto* c = static_cast<Ctx*>(data);
+        std::size_t i = 0;
+        for (std::size_t j = 0; j < c->u->size(); ++j)
+          if (static_cast<int>(j) != c->k) (*c->u)[j] = xx[i++];
+        (void)n;
+        return (*c->f)(*c->u);
+      },
+      &ctx);
+  o.set_maxeval(std::max(budget, 2 * (p - 1) + 2));
+  o.set_xtol_rel(1e-4);
+  o.set_initial_step(std::vector<double>(static_cast<std::size_t>(p - 1), 0.05));
+  double fx = 0.0;
+  try {
+    o.optimize(x, fx);
+  } catch (const std::exception&) {
+    // a forced stop or roundoff: keep the best point NLopt returned in x
+  }
+  std::size_t i = 0;
+  for (int j = 0; j < p; ++j)
+    if (j != k) u[static_cast<std::size_t>(j)] = x[i++];
+  const double best = rss_at(u);
+  warm = u;
+  return best;
+}
+
+// One side (+1 / -1) of parameter k's 95 % profile interval: walk out from the fit by doubling steps
+// until the profile crosses rss0 + chi2 s^2, then bisect. Returns the crossing in unit coordinates
+// (the bound where none is found); `lower_rss` gets the least profile value seen.
+double profile_side(const Objective& objective, int k, const std::vector<double>& u_best, double rss0, double threshold,
+                    double step0, int side, int budget, long& evals, double& lower_rss, bool& at_bound) {
+  std::vector<double> warm = u_best;
+  double a = u_best[static_cast<std::size_t>(k)], rss_a = rss0, step = step0;
+  at_bound = false;
+  for (int walk = 0; walk < 8; ++walk) {
+    const double b = std::clamp(a + side * step, 0.0, 1.0);
+    if (b == a) {
+      at_bound = true;
+      return a;
+    }
+    std::vector<double> w = warm;
+    const double rss_b = profile_rss(objective, k, b, w, budget, evals);
+    lower_rss = std::min(lower_rss, rss_b);
+    if (rss_b >= threshold) {
+      double lo = a, hi = b, rlo = rss_a, rhi = rss_b;
+      std::vector<double> wlo = warm;
+      for (int it = 0; it < 3; ++it) {
+        const double m = 0.5 * (lo + hi);
+        std::vector<double> wm = wlo;
+        const double rm = profile_rss(objective, k, m, wm, budget, evals);
+        lower_rss = std::min(lower_rss, rm);
+        if (rm >= threshold) {
+          hi = m;
+          rhi = rm;
+        } else {
+          lo = m;
+          rlo = rm;
+          wlo = wm;
+        }
+      }
+      const double f = rhi > rlo ? (threshold - rlo) / (rhi - rlo) : 0.5;
+      return lo + std::clamp(f, 0.0, 1.0) * (hi - lo);
+    }
+    a = b;
+    rss_a = rss_b;
+    warm = w;
+    step *= 2.0;
+    if (a == (side > 0 ? 1.0 : 0.0)) {
+      at_bound = true;
+      return a;
+    }
+  }
+  at_bound = true;  // never crossed within the walk: as far as the walk went
+  return a;
+}
+
+}  // namespace
+
+FitReport make_report(const Objective& objective, const SearchResult& s, const ReportOptions& options) {
   FitReport r;
   const ParameterTransform& tf = objective.transform();
   const auto& specs = tf.specs();
@@ -148,6 +259,45 @@ FitReport make_report(const Objective& objective, const SearchResult& s) {
       pr.ci_lo = pr.ci_hi = pr.value;
     }
     r.parameters.push_back(pr);
+  }
+  // Profile-likelihood intervals (small fits): both sides of every free parameter in parallel.
+  if (p > 0 && p <= options.profile_max_free && n > p && std::isfinite(r.s2)) {
+    const double threshold = rr + 3.8415 * r.s2;
+    struct Task { int k, side; double u = 0, lower_rss = 0; bool at_bound = false; long evals = 0; };
+    std::vector<Task> tasks;
+    for (int kk = 0; kk < p; ++kk)
+      for (int side : {-1, +1}) tasks.push_back({kk, side});
+    std::atomic<std::size_t> next{0};
+    auto work = [&] {
+      for (std::size_t i = next++; i < tasks.size(); i = next++) {
+        Task& t = tasks[i];
+        const double se = std::sqrt(std::max(0.0, cov_u(t.k, t.k)));
+        const double step0 = std::clamp(std::isfinite(se) && se > 0.0 ? se : 0.05, 0.01, 0.25);
+        t.lower_rss = rr;
+        t.u = profile_side(objective, t.k, s.u_best, rr, threshold, step0, t.side, options.profile_inner_evals, t.evals,
+                           t.lower_rss, t.at_bound);
+      }
+    };
+    const int nt = std::max(1, std::min<int>(options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency()),
+                                             static_cast<int>(tasks.size())));
+    std::vector<std::thread> pool;
+    for (int i = 0; i < nt; ++i) pool.emplace_back(work);
+    for (auto& th : pool) th.join();
+    std::vector<int> free_to_param;
+    for (std::size_t i = 0; i < r.parameters.size(); ++i)
+      if (!r.parameters[i].fixed) free_to_param.push_back(static_cast<int>(i));
+    for (const Task& t : tasks) {
+      ParameterReport& pr = r.parameters[static_cast<std::size_t>(free_to_param[static_cast<std::size_t>(t.k)])];
+      pr.profiled = true;
+      const double v = tf.value_at(t.k, t.u);
+      if (t.side < 0) pr.profile_lo = v;
+      else pr.profile_hi = v;
+      if (t.at_bound) pr.profile_note += std::string(pr.profile_note.empty() ? "" : "; ") + (t.side < 0 ? "reaches the lower bound" : "reaches the upper bound");
+      if (t.lower_rss < rr - 1e-9 * std::max(1.0, rr))
+        pr.profile_note += std::string(pr.profile_note.empty() ? "" : "; ") + "a lower cost lies on the profile (RMSE " +
+                           fmt(std::sqrt(t.lower_rss / n)) + " deg): the search stopped short";
+      r.profile_evaluations += t.evals;
+    }
   }
   for (int a = 0; a < p; ++a)
     for (int b = a + 1; b < p; ++b) {
@@ -262,6 +412,18 @@ std::string full_report(const FitReport& r) {
                   fmt(p.value).c_str(), fmt(p.lower).c_str(), fmt(p.upper).c_str(), se.c_str(), ci.c_str(),
                   p.at_bound.c_str(), p.source_value >= 0 ? fmt(p.source_value).c_str() : "-");
     o << b;
+  }
+  bool any_profile = false;
+  for (const auto& p : r.parameters) any_profile = any_profile || p.profiled;
+  if (any_profile) {
+    o << "\nProfile-likelihood 95 % intervals (each other parameter re-fitted; residual sum of squares within chi2(1, 0.95) s^2 of the fit's; "
+      << r.profile_evaluations << " simulations):\n";
+    for (const auto& p : r.parameters) {
+      if (!p.profiled) continue;
+      std::snprintf(b, sizeof b, "  %-24s %11s %23s  %s\n", p.name.c_str(), fmt(p.value).c_str(),
+                    ("[" + fmt(p.profile_lo) + ", " + fmt(p.profile_hi) + "]").c_str(), p.profile_note.c_str());
+      o << b;
+    }
   }
   o << "\nStrongly correlated pairs (|r| > 0.9): " << (r.correlated_pairs.empty() ? "none" : "") << "\n";
   for (const auto& c : r.correlated_pairs) o << "  " << c << "\n";

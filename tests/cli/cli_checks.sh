@@ -12,6 +12,8 @@ expect_error() {  # name, pattern, command...
 cp "$SRC/configs/orthosis.yaml" "$W/o.yaml"
 sed -i "s#../datasets/synthetic_orthosis.csv#$W/trial.csv#" "$W/o.yaml"
 expect_error unknown_key "did you mean 'search.starts'" "$G" fit "$W/o.yaml" --set search.startz=3 --out "$W/x"
+expect_error report_key "did you mean 'report.profile_max_free'" "$G" fit "$W/o.yaml" --set report.profile_max_fre=2 --out "$W/x"
+expect_error report_negative "expected a count >= 0" "$G" fit "$W/o.yaml" --set report.profile_max_free=-1 --out "$W/x"
 expect_error lower_above_upper "above the upper bound" "$G" fit "$W/o.yaml" --set parameters.afo.k.lower=500 --out "$W/x"
 expect_error initial_outside "outside its bounds" "$G" fit "$W/o.yaml" --set parameters.alpha.initial=3 --out "$W/x"
 expect_error log_nonpositive "log scale needs a lower bound > 0" "$G" fit "$W/o.yaml" --set parameters.afo.k.lower=0 --out "$W/x"

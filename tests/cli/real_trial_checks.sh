@@ -47,6 +47,9 @@ awk -v k="${k:-0}" 'BEGIN{exit !(k>45 && k<55)}' && ok || bad "k $k (truth 50, w
 awk -v a="${a:-0}" 'BEGIN{exit !(a>0.82 && a<0.88)}' && ok || bad "alpha $a (truth 0.85, within 0.03)"
 awk -v l="${klo:-1e9}" -v h="${khi:--1}" -v al="${alo:-9}" -v ah="${ahi:--9}" 'BEGIN{exit !(l<=50 && 50<=h && al<=0.85 && 0.85<=ah)}' && ok \
   || bad "95 % intervals k [$klo, $khi], alpha [$alo, $ahi] do not cover the truth"
+# The profile-likelihood intervals (report.profile_max_free: 3 by default) in fit.yaml hold the truth too.
+read -r pklo pkhi < <(awk '/^  afo.k:/{f=1} f&&/ci95_profile:/{gsub(/[\[\],]/," "); print $2, $3; exit}' "$W/fit/fit.yaml")
+awk -v l="${pklo:-1e9}" -v h="${pkhi:--1}" 'BEGIN{exit !(l<=50 && 50<=h)}' && ok || bad "profile interval of k [$pklo, $pkhi] does not hold 50"
 expect_error base_unknown "expected pattern (gaitid's gait pattern) or trial" "$G" simulate "$SRC/configs/orthosis_subject01.yaml" --out "$W/x.csv" --set synthetic.base=trail
 [ ! -e "$W/x.csv" ] && ok || bad "a failed simulate left its output"
 # Several strides: five SYNTHETIC orthosis strides from Moore 2015's real barefoot strides 2-6 (one CSV
@@ -57,7 +60,7 @@ expect_error base_unknown "expected pattern (gaitid's gait pattern) or trial" "$
 n=$(ls "$W"/om_*.csv 2>/dev/null | wc -l); [ "$n" -eq 5 ] && ok || bad "expected 5 stride files om_0..om_4.csv, found $n"
 grep -q "^# provenance: SYNTHETIC (gaitid simulate from the measured trial 'moore2015_s15_stride4'" "$W/om_2.csv" && ok || bad "stride file not labelled with its measured stride"
 "$G" fit "$SRC/configs/orthosis_moore2015_fit.yaml" --set "trial.files=[$W/om_0.csv, $W/om_1.csv, $W/om_2.csv, $W/om_3.csv, $W/om_4.csv]" \
-  --out "$W/fitm" --quiet --threads 1 > /dev/null 2>&1 || bad "fit of the synthetic orthosis strides"
+  --set report.profile_max_free=0 --out "$W/fitm" --quiet --threads 2 > /dev/null 2>&1 || bad "fit of the synthetic orthosis strides"
 read -r k klo khi < <(awk '/^  afo.k:/{f=1} f&&/value:/{v=$2} f&&/ci95:/{gsub(/[\[\],]/," "); print v, $2, $3; exit}' "$W/fitm/fit.yaml")
 read -r a alo ahi < <(awk '/^  alpha:/{f=1} f&&/value:/{v=$2} f&&/ci95:/{gsub(/[\[\],]/," "); print v, $2, $3; exit}' "$W/fitm/fit.yaml")
 awk -v k="${k:-0}" 'BEGIN{exit !(k>45 && k<55)}' && ok || bad "strides: k $k (truth 50, within 10 %)"

@@ -102,7 +102,7 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     set_dotted(c.root, o.substr(0, eq), o.substr(eq + 1));
   }
   const YAML::Node& R = c.root;
-  check_keys(c, R, "", {"trial", "model", "parameters", "search", "objective", "synthetic", "extensions", "diagnose"});
+  check_keys(c, R, "", {"trial", "model", "parameters", "search", "objective", "synthetic", "extensions", "diagnose", "report"});
   c.trial_spec.config_path = c.path;
   c.trial_spec.config_dir = c.dir;
   if (R["trial"]) {
@@ -230,6 +230,19 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     check_keys(c, R["objective"], "objective", {"failure_penalty_deg", "grf_weight"});
     if (R["objective"]["failure_penalty_deg"]) c.objective.failure_penalty_deg = num(c, R["objective"]["failure_penalty_deg"], "objective.failure_penalty_deg");
     if (R["objective"]["grf_weight"]) c.objective.grf_weight = num(c, R["objective"]["grf_weight"], "objective.grf_weight");
+  }
+  if (R["report"]) {
+    check_keys(c, R["report"], "report", {"profile_max_free", "profile_inner_evals"});
+    if (R["report"]["profile_max_free"]) {
+      const double v = num(c, R["report"]["profile_max_free"], "report.profile_max_free");
+      if (!(v >= 0)) throw ConfigError(where(c, "report.profile_max_free") + ": expected a count >= 0, found " + std::to_string(v));
+      c.report.profile_max_free = static_cast<int>(v);
+    }
+    if (R["report"]["profile_inner_evals"]) {
+      const double v = num(c, R["report"]["profile_inner_evals"], "report.profile_inner_evals");
+      if (!(v >= 1)) throw ConfigError(where(c, "report.profile_inner_evals") + ": expected a count >= 1, found " + std::to_string(v));
+      c.report.profile_inner_evals = static_cast<int>(v);
+    }
   }
   if (R["diagnose"]) {
     const YAML::Node& D = R["diagnose"];

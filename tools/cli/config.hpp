@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "gaitid/identify/report.hpp"
 #include "gaitid/identify/diagnose.hpp"
 #include "gaitid/identify/forward_model.hpp"
 #include "gaitid/identify/objective.hpp"
@@ -31,6 +32,7 @@ struct Config {
   std::vector<identify::ParameterSpec> parameters;
   identify::SearchOptions search;
   identify::ObjectiveOptions objective;
+  identify::ReportOptions report{3};      ///< the report section (profile intervals up to 3 free parameters by default)
   identify::DiagnoseOptions diagnose;     ///< the diagnose section (candidates, criterion, noise level)
   std::vector<int> diagnose_heldout;      ///< indices of loaded trials only evaluated, never fitted
   // synthetic trial generation (gaitid simulate)

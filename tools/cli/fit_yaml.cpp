@@ -86,6 +86,10 @@ std::string fit_to_yaml(const identify::FitReport& r, const std::string& config_
     n["bound"] = p.at_bound;
     n["identifiable"] = p.identifiable;
     if (p.source_value >= 0) n["source_hand_tuned"] = p.source_value;
+    if (p.profiled) {
+      n["ci95_profile"] = vec({p.profile_lo, p.profile_hi});
+      if (!p.profile_note.empty()) n["profile_note"] = p.profile_note;
+    }
     root["parameters"][p.name] = n;
   }
   root["parameter_order"] = YAML::Node(YAML::NodeType::Sequence);
@@ -94,6 +98,7 @@ std::string fit_to_yaml(const identify::FitReport& r, const std::string& config_
   for (const auto& u : r.unidentifiable) root["unidentifiable"].push_back(u);
   root["singular_values"] = vec(r.singular_values);
   root["jacobian_steps"] = vec(r.jacobian_steps);
+  root["profile_evaluations"] = r.profile_evaluations;
   for (int j : r.jacobian_jumps) root["jacobian_jumps"].push_back(j);
   for (const auto& t : r.trials) {
     YAML::Node n;
@@ -175,12 +180,19 @@ identify::FitReport fit_from_yaml(const std::string& path) {
       p.at_bound = n["bound"].as<std::string>();
       p.identifiable = n["identifiable"].as<bool>();
       p.source_value = n["source_hand_tuned"] ? as_num(n["source_hand_tuned"]) : -1.0;
+      if (n["ci95_profile"]) {
+        p.profiled = true;
+        p.profile_lo = as_num(n["ci95_profile"][0]);
+        p.profile_hi = as_num(n["ci95_profile"][1]);
+        if (n["profile_note"]) p.profile_note = n["profile_note"].as<std::string>();
+      }
       r.parameters.push_back(p);
     }
     if (root["correlated_pairs"]) for (const auto& c : root["correlated_pairs"]) r.correlated_pairs.push_back(c.as<std::string>());
     if (root["unidentifiable"]) for (const auto& c : root["unidentifiable"]) r.unidentifiable.push_back(c.as<std::string>());
     r.singular_values = unvec(root["singular_values"]);
     if (root["jacobian_steps"]) r.jacobian_steps = unvec(root["jacobian_steps"]);
+    if (root["profile_evaluations"]) r.profile_evaluations = root["profile_evaluations"].as<long>();
     if (root["jacobian_jumps"]) for (const auto& j : root["jacobian_jumps"]) r.jacobian_jumps.push_back(j.as<int>());
     for (const auto& n : root["trials"]) {
       identify::TrialFit t;

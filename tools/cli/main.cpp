@@ -151,7 +151,9 @@ int cmd_fit(const cli::Config& c, const std::string& out_dir, unsigned seed, boo
   };
   identify::SearchResult sr = identify::run_search(obj, so, &g_cancel, progress);
   if (!quiet) std::fprintf(stderr, "\n");
-  identify::FitReport rep = identify::make_report(obj, sr);
+  identify::ReportOptions ro = c.report;
+  ro.threads = so.threads;
+  identify::FitReport rep = identify::make_report(obj, sr, ro);
   cli::write_atomic((fs::path(out_dir) / "fit.yaml").string(), cli::fit_to_yaml(rep, config_path));
   const std::string text = identify::full_report(rep);
   cli::write_atomic((fs::path(out_dir) / "report.txt").string(), text);

@@ -75,7 +75,7 @@ identify::Trial noise_free_base(const identify::Trial& barefoot, const identify:
 }
 
 struct Tally {
-  int n = 0, failed = 0, k_ok = 0, a_ok = 0, k_cov = 0, a_cov = 0, both_cov = 0;
+  int n = 0, failed = 0, k_ok = 0, a_ok = 0, k_cov = 0, a_cov = 0, both_cov = 0, kp_cov = 0, ap_cov = 0, bothp_cov = 0;
   double sk = 0, skk = 0, sa = 0, saa = 0, srmse = 0, wall = 0;
   long evals = 0;
 };
@@ -142,8 +142,9 @@ int main(int argc, char** argv) {
     std::printf("  search: LHS %d starts, %d evaluations, BOBYQA polish %d\n", starts, max_evals, local_max_evals);
     std::printf("  %d seeds per case, noise %.2f deg, %d search thread(s); criteria: |k/k0 - 1| <= 0.10, |alpha - alpha0| <= 0.03\n\n",
                 seeds, noise, threads);
-    std::printf("%7s %6s | %4s %4s | %8s %8s | %8s %8s %8s | %9s %7s %7s %6s | %6s %6s\n", "k", "alpha", "n", "fail",
-                "k<=10%", "a<=0.03", "k CI", "a CI", "both CI", "k mean", "k sd", "a mean", "a sd", "RMSE", "s/fit");
+    std::printf("%7s %6s | %4s %4s | %8s %8s | %8s %8s %8s | %8s %8s %8s | %9s %7s %7s %6s | %6s %6s\n", "k", "alpha", "n", "fail",
+                "k<=10%", "a<=0.03", "k CI", "a CI", "both CI", "k pCI", "a pCI", "both pCI", "k mean", "k sd", "a mean", "a sd", "RMSE",
+                "s/fit");
     Tally all;
     const auto t_start = std::chrono::steady_clock::now();
     for (std::size_t ci = 0; ci < cases.size(); ++ci) {
@@ -190,7 +191,9 @@ int main(int argc, char** argv) {
         so.threads = threads;
         const auto t0 = std::chrono::steady_clock::now();
         const identify::SearchResult sr = identify::run_search(obj, so);
-        const identify::FitReport rep = identify::make_report(obj, sr);
+        identify::ReportOptions ro = c.report;
+        ro.threads = threads;
+        const identify::FitReport rep = identify::make_report(obj, sr, ro);
         t.wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         t.evals += rep.evaluations;
         const auto& pk = rep.parameters[0];
@@ -201,20 +204,26 @@ int main(int argc, char** argv) {
         t.k_cov += kc;
         t.a_cov += ac;
         t.both_cov += kc && ac;
+        const bool kpc = pk.profiled && pk.profile_lo <= cs.k && cs.k <= pk.profile_hi;
+        const bool apc = pa.profiled && pa.profile_lo <= cs.alpha && cs.alpha <= pa.profile_hi;
+        t.kp_cov += kpc;
+        t.ap_cov += apc;
+        t.bothp_cov += kpc && apc;
         t.sk += pk.value;
         t.skk += pk.value * pk.value;
         t.sa += pa.value;
         t.saa += pa.value * pa.value;
         t.srmse += rep.cost_final;
         if (verbose)
-          std::fprintf(stderr, "k0 %g alpha0 %g seed %u: k %.3f [%.3f, %.3f] alpha %.4f [%.4f, %.4f] RMSE %.3f, %ld evaluations, %s\n",
-                       cs.k, cs.alpha, seed, pk.value, pk.ci_lo, pk.ci_hi, pa.value, pa.ci_lo, pa.ci_hi, rep.cost_final,
-                       rep.evaluations, rep.termination.c_str());
+          std::fprintf(stderr, "k0 %g alpha0 %g seed %u: k %.3f [%.3f, %.3f] profile [%.3f, %.3f] alpha %.4f [%.4f, %.4f] profile [%.4f, %.4f] RMSE %.3f, %ld evaluations, %s\n",
+                       cs.k, cs.alpha, seed, pk.value, pk.ci_lo, pk.ci_hi, pk.profile_lo, pk.profile_hi, pa.value, pa.ci_lo, pa.ci_hi,
+                       pa.profile_lo, pa.profile_hi, rep.cost_final, rep.evaluations, rep.termination.c_str());
       }
       const int m = t.n - t.failed;
       auto sd = [&](double s1, double s2) { return m > 1 ? std::sqrt(std::max(0.0, (s2 - s1 * s1 / m) / (m - 1))) : 0.0; };
-      std::printf("%7.1f %6.3f | %4d %4d | %3d/%-4d %3d/%-4d | %3d/%-4d %3d/%-4d %3d/%-4d | %9.3f %7.3f %7.4f %6.4f | %6.3f %6.2f\n",
-                  cs.k, cs.alpha, t.n, t.failed, t.k_ok, m, t.a_ok, m, t.k_cov, m, t.a_cov, m, t.both_cov, m,
+      std::printf("%7.1f %6.3f | %4d %4d | %3d/%-4d %3d/%-4d | %3d/%-4d %3d/%-4d %3d/%-4d | %3d/%-4d %3d/%-4d %3d/%-4d | %9.3f %7.3f %7.4f %6.4f | %6.3f %6.2f\n",
+                  cs.k, cs.alpha, t.n, t.failed, t.k_ok, m, t.a_ok, m, t.k_cov, m, t.a_cov, m, t.both_cov, m, t.kp_cov, m, t.ap_cov, m,
+                  t.bothp_cov, m,
                   m ? t.sk / m : 0.0, sd(t.sk, t.skk), m ? t.sa / m : 0.0, sd(t.sa, t.saa), m ? t.srmse / m : 0.0,
                   m ? t.wall / m : 0.0);
       all.n += t.n;
@@ -224,13 +233,17 @@ int main(int argc, char** argv) {
       all.k_cov += t.k_cov;
       all.a_cov += t.a_cov;
       all.both_cov += t.both_cov;
+      all.kp_cov += t.kp_cov;
+      all.ap_cov += t.ap_cov;
+      all.bothp_cov += t.bothp_cov;
       all.evals += t.evals;
       all.wall += t.wall;
     }
     const int m = all.n - all.failed;
     std::printf("\nall: %d fits (%d truth simulations failed); k within 10 %%: %d/%d; alpha within 0.03: %d/%d; "
-                "95 %% intervals cover k: %d/%d, alpha: %d/%d, both: %d/%d\n",
-                m, all.failed, all.k_ok, m, all.a_ok, m, all.k_cov, m, all.a_cov, m, all.both_cov, m);
+                "95 %% intervals cover k: %d/%d, alpha: %d/%d, both: %d/%d; profile intervals cover k: %d/%d, alpha: %d/%d, both: %d/%d\n",
+                m, all.failed, all.k_ok, m, all.a_ok, m, all.k_cov, m, all.a_cov, m, all.both_cov, m, all.kp_cov, m, all.ap_cov, m,
+                all.bothp_cov, m);
     std::printf("evaluations %ld, fitting wall time %.1f s, total %.1f s\n", all.evals, all.wall,
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
     return 0;

@@ -21,6 +21,9 @@ struct ParameterReport {
   double ci_lo = 0, ci_hi = 0;                ///< 95 % interval (infinite when not identifiable)
   bool identifiable = true;
   double source_value = -1.0;                 ///< the source's hand-tuned value; < 0 = none
+  bool profiled = false;                      ///< a profile-likelihood interval was computed
+  double profile_lo = 0, profile_hi = 0;      ///< 95 % profile-likelihood interval (a bound where it reaches one)
+  std::string profile_note;                   ///< e.g. "reaches the upper bound", "lower cost found at ..."
 };
 
 struct PhaseReport {
@@ -63,10 +66,23 @@ struct FitReport {
   std::string termination;
   bool interrupted = false;
   unsigned seed = 0;
+  long profile_evaluations = 0;                 ///< simulations spent on profile-likelihood intervals
 };
 
-/// Build the report at the search's best point (adds 2 p simulations for the Jacobian).
-FitReport make_report(const Objective& objective, const SearchResult& search);
+struct ReportOptions {
+  /// Profile-likelihood intervals too when the fit has at most this many free parameters (0: never).
+  /// The stance cost jumps where a contact event appears or vanishes, so the Jacobian's interval is
+  /// the curvature of one smooth piece; the profile (each other parameter re-fitted at every value,
+  /// the interval where the residual sum of squares stays within chi2(1, 0.95) s^2 of the fit's)
+  /// follows the cost across the pieces.
+  int profile_max_free = 0;
+  int profile_inner_evals = 30;  ///< BOBYQA budget to re-fit the other parameters at one profile value
+  int threads = 0;               ///< 0: all cores
+};
+
+/// Build the report at the search's best point (adds 12 p simulations for the Jacobian, and the
+/// profiles when options.profile_max_free >= p).
+FitReport make_report(const Objective& objective, const SearchResult& search, const ReportOptions& options = {});
 /// The Ceres-like text.
 std::string full_report(const FitReport& r);
 /// One line: cost initial -> final, evaluations, time, termination.
