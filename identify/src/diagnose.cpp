@@ -274,12 +274,15 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   // Profile coordinate: u = value or log(value).
   auto to_u = [&](double v) { return x.log_scale ? std::log(v) : v; };
   auto from_u = [&](double u) { return x.log_scale ? std::exp(u) : u; };
-  struct Point { double u, cost; std::vector<double> values; long evals; };
+  /// A profile point; `tried` holds the warm starts (baseline parameters) it was polished from.
+  struct Point { double u, cost; std::vector<double> values; long evals; std::vector<std::vector<double>> tried; };
   std::vector<Point> pts;
   const int inner_iterations = std::max(2, so_in.local_max_evals);
   const int threads = so_in.threads > 0 ? so_in.threads : std::max(1u, std::thread::hardware_concurrency());
-  // Evaluate the profile at new u values in parallel, each warm-started from the nearest known point.
-  auto evaluate = [&](const std::vector<double>& us) {
+  // Evaluate the profile at u values in parallel, each warm-started from the nearest known point, or
+  // from `starts[i]` (baseline-parameter values) where given. A result at a u already in the profile
+  // replaces that point when it is lower (another warm start reached a better basin).
+  auto evaluate = [&](const std::vector<double>& us, const std::vector<std::vector<double>>& starts = {}) {
     std::vector<Point> fresh(us.size());
     std::atomic<std::size_t> next{0};
     std::vector<std::thread> pool;
@@ -293,8 +296,10 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
           const Point* near = nullptr;
           for (const auto& p : pts)
             if (!near || std::abs(p.u - us[i]) < std::abs(near->u - us[i])) near = &p;
-          if (near && !near->values.empty())
-            for (std::size_t k = 0; k + 1 < ps.size(); ++k) ps[k].initial = near->values[k];
+          const std::vector<double>* start = i < starts.size() ? &starts[i] : (near ? &near->values : nullptr);
+          if (start && !start->empty())
+            for (std::size_t k = 0; k + 1 < ps.size(); ++k) ps[k].initial = (*start)[k];
+          fresh[i].tried.push_back(start ? *start : std::vector<double>{});
           ps.back().initial = ps.back().lower = ps.back().upper = from_u(us[i]);
           ps.back().fixed = true;
           ps.back().log_scale = false;
@@ -309,7 +314,16 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
     for (auto& th : pool) th.join();
     for (auto& f : fresh) {
       out.evaluations += f.evals;
-      pts.push_back(std::move(f));
+      auto same = std::find_if(pts.begin(), pts.end(), [&](const Point& p) { return p.u == f.u; });
+      if (same == pts.end()) {
+        pts.push_back(std::move(f));
+      } else {
+        if (!f.tried.empty()) same->tried.push_back(f.tried.front());
+        if (f.cost < same->cost) {
+          same->cost = f.cost;
+          same->values = std::move(f.values);
+        }
+      }
     }
     std::sort(pts.begin(), pts.end(), [](const Point& a, const Point& b) { return a.u < b.u; });
   };
@@ -334,12 +348,38 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
     if (b + 1 < pts.size()) us.push_back(0.5 * (pts[b].u + pts[b + 1].u));
     evaluate(us);
   }
+  const double n = static_cast<double>(n_residuals);
+  auto rss = [&](std::size_t i) { return n * pts[i].cost * pts[i].cost; };
+  // Repair the profile where it is not convex near its minimum: a point whose neighbours' chord lies
+  // within twice the interval's threshold rise (chi2(1, 0.95) s^2) of the minimum, and which lies
+  // above that chord by more than a quarter of the rise, is polished again from its lower
+  // neighbour's solution. A polish started from the baseline fit or from a neighbour in another
+  // basin (a stiffer AFO standing in for a shifted neutral angle) can stall and leave a spike, which
+  // the parabola below reads as curvature: measured on afo_neutral_angle (truth 5.45 deg, seed 33)
+  // an interval [3.36, 3.72] deg where the other seeds gave 3 to 8 deg wide ones; repaired
+  // [1.61, 5.04]. No extra evaluations where the profile is convex.
+  for (int pass = 0; pass < 3; ++pass) {
+    const double m = rss(best_index());
+    const double quarter = 0.25 * 3.841 * m / std::max(1.0, n - n_params_total);
+    std::vector<double> us;
+    std::vector<std::vector<double>> starts;
+    for (std::size_t i = 1; i + 1 < pts.size(); ++i) {
+      const double f = (pts[i].u - pts[i - 1].u) / (pts[i + 1].u - pts[i - 1].u);
+      const double chord = rss(i - 1) + f * (rss(i + 1) - rss(i - 1));
+      if (!(rss(i) > chord + quarter) || chord > m + 8.0 * quarter) continue;
+      const Point& from = pts[i - 1].cost < pts[i + 1].cost ? pts[i - 1] : pts[i + 1];
+      if (from.values.empty() || std::find(pts[i].tried.begin(), pts[i].tried.end(), from.values) != pts[i].tried.end())
+        continue;  // already polished from there
+      us.push_back(pts[i].u);
+      starts.push_back(from.values);
+    }
+    if (us.empty()) break;
+    evaluate(us, starts);
+  }
   // Profile likelihood (RSS = n cost^2): the estimate is the vertex of a parabola fitted to the
   // profile near its best point, the 95 % interval where that parabola has risen by
   // chi2(1, 0.95) s^2 (s^2 = RSS_min / (n - p)).
   const std::size_t b = best_index();
-  const double n = static_cast<double>(n_residuals);
-  auto rss = [&](std::size_t i) { return n * pts[i].cost * pts[i].cost; };
   const double rss_min = rss(b);
   const double s2 = rss_min / std::max(1.0, n - n_params_total);
   const double thr = rss_min + 3.841 * s2;
