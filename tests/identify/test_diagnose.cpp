@@ -76,10 +76,15 @@ void print(const Outcome& o, const std::string& ext) {
 // Hidden-effect magnitudes: seeded draws from these ranges (user units; a random sign where the
 // effect has one). The ranges sit above each entry's detection limit at 0.3 deg noise, measured by
 // tools/study/detection_limits (see the issue note).
+// afo_bilinear: a plantarflexion stop, k_pf 8 to 16 times the AFO's k = 50. On gaitid's pattern the
+// stance ankle plantarflexes to only about -4.5 deg, so a stiffer plantarflexion side acts over a
+// small range: `gaitid_detection_limits --entries afo_bilinear --magnitudes 300,400,500,600,800
+// --seeds 2 --threads 1` named it at 400, 500, 600 and 800 with both seeds (300: one of two, the
+// other named ground_offset), i.e. a detection limit of k_pf = 400 N m/rad.
 const std::vector<HiddenCase>& hidden_cases() {
   static const std::vector<HiddenCase> c = {
       {"afo_damping", 2.0, 4.0, false},       {"afo_neutral_angle", 3.0, 6.0, true},
-      {"afo_bilinear", 150.0, 300.0, false},  {"metatarsal_damping", 20.0, 40.0, false},
+      {"afo_bilinear", 400.0, 800.0, false},  {"metatarsal_damping", 20.0, 40.0, false},
       {"midfoot_contact", 1e7, 1e8, false},   {"moment_delay", 15.0, 30.0, true},
       {"ground_offset", 2.0, 4.0, true},
   };
@@ -96,10 +101,18 @@ double draw(const HiddenCase& h, unsigned seed) {
 }
 
 TEST(HiddenEffect, VerdictNamesEveryCatalogueEntryAndItsIntervalsCoverTheTruth) {
-  // One seeded trial per entry. The verdict must name the hidden entry (afo_bilinear: see below);
-  // its 95 % profile-likelihood interval must cover the truth in at least 4 of the 7. Measured: 4 of
-  // 7 (afo_neutral_angle, afo_bilinear and midfoot_contact missed), short of the nominal 95 %: the
-  // profile's numerical noise makes the intervals too narrow (noted on the issue).
+  // One seeded trial per entry. The verdict must name the hidden entry; its 95 % profile-likelihood
+  // interval must cover the truth in at least 4 of the 7. Measured at e692507: 7 of 7 named, 4 of 7
+  // covered (afo_neutral_angle 2.60 [0.73, 4.47] against 5.45; metatarsal_damping 42.5 [28.80, 56.25]
+  // against 28.50; midfoot_contact 1.76e7 [1.52e7, 2.02e7] against 1.43e7); before the friction fix
+  // e44f2f5, 5 of 7 (metatarsal_damping covered). Short of the nominal 95 %, but the two persistent
+  // misses are not the profile's numerics: before e44f2f5, a multi-start fit with the extension held
+  // at the truth lay above the profile's minimum by more than the interval's rise (RSS 6.93 against
+  // 6.44 + 0.39 deg^2; 6.95 against 6.22 + 0.38), and the same trials without noise returned 5.51 and
+  // 1.43e7. With these trials' truths and seeds 30-41 besides (run_case, the entry as the only
+  // candidate, at e692507) afo_neutral_angle's interval covered 7 of 13 (in 5 of the 6 misses the
+  // estimate falls to 2.5-3.2 deg, seed 22 with k 73 against 50: a second basin the noise opens; in
+  // one it reads 10 [8.9, 11.3]), midfoot_contact's 12 of 13.
   int covered = 0;
   std::string missed;
   for (std::size_t i = 0; i < hidden_cases().size(); ++i) {
@@ -108,13 +121,7 @@ TEST(HiddenEffect, VerdictNamesEveryCatalogueEntryAndItsIntervalsCoverTheTruth) 
     const double truth = draw(h, seed);
     const Outcome o = run_case(h.extension, truth, seed);
     print(o, h.extension);
-    if (h.extension == "afo_bilinear") {
-      // Measured shortfall: on these trials the ankle spends little time plantarflexed, and a stiffer
-      // plantarflexion side is nearly the same moment as a shifted neutral angle; the two trade places.
-      EXPECT_TRUE(o.d.verdict.cause == "afo_bilinear" || o.d.verdict.cause == "afo_neutral_angle") << o.d.verdict.statement;
-    } else {
-      EXPECT_EQ(o.d.verdict.cause, h.extension) << o.d.verdict.statement;
-    }
+    EXPECT_EQ(o.d.verdict.cause, h.extension) << o.d.verdict.statement;
     EXPECT_LT(o.d.verdict.rmse_after_deg, o.d.verdict.rmse_before_deg) << h.extension;
     EXPECT_LT(o.d.verdict.rmse_after_deg, 0.38) << h.extension << ": with the effect modelled the residual falls towards the 0.3 deg noise";
     if (o.d.verdict.cause == h.extension && o.d.verdict.ci_lo <= truth && truth <= o.d.verdict.ci_hi) ++covered;

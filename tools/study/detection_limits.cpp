@@ -3,8 +3,9 @@
 // magnitudes, each handed to diagnose() as plain data. Prints, per entry and magnitude, the verdict
 // and whether its interval covers the truth; the detection limit is the smallest magnitude from
 // which every larger one was named. Minutes per entry: a study, not a test.
-//   gaitid_detection_limits [--entries a,b] [--seeds N] [--threads N] [--top N]
+//   gaitid_detection_limits [--entries a,b] [--seeds N] [--threads N] [--top N] [--magnitudes x,y]
 // --top N: only the N largest magnitudes of each ladder (interval coverage over seeds).
+// --magnitudes x,y: this ladder (user units) instead of each entry's own (with one --entries entry).
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -30,12 +31,17 @@ ModelOptions base_options() {
 
 int main(int argc, char** argv) {
   std::vector<std::string> entries;
+  std::vector<double> magnitudes;
   int seeds = 1, threads = 2, top = 0;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--entries") && i + 1 < argc) {
       std::stringstream ss(argv[++i]);
       std::string e;
       while (std::getline(ss, e, ',')) entries.push_back(e);
+    } else if (!std::strcmp(argv[i], "--magnitudes") && i + 1 < argc) {
+      std::stringstream ss(argv[++i]);
+      std::string m;
+      while (std::getline(ss, m, ',')) magnitudes.push_back(std::atof(m.c_str()));
     } else if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc) {
       seeds = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) {
@@ -43,7 +49,7 @@ int main(int argc, char** argv) {
     } else if (!std::strcmp(argv[i], "--top") && i + 1 < argc) {
       top = std::atoi(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: gaitid_detection_limits [--entries a,b] [--seeds N] [--threads N] [--top N]\n");
+      std::fprintf(stderr, "usage: gaitid_detection_limits [--entries a,b] [--seeds N] [--threads N] [--top N] [--magnitudes x,y]\n");
       return 2;
     }
   }
@@ -61,7 +67,7 @@ int main(int argc, char** argv) {
   for (const auto& name : entries) {
     const Extension& ext = find_extension(name);
     double limit = -1;
-    std::vector<double> mags = ladder.at(name);
+    std::vector<double> mags = magnitudes.empty() ? ladder.at(name) : magnitudes;
     if (top > 0 && top < static_cast<int>(mags.size())) mags.erase(mags.begin(), mags.end() - top);
     int runs = 0, covered = 0;
     for (double mag : mags) {
