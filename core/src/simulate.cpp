@@ -380,8 +380,11 @@ SimulationResult simulate(const Model& model, const SimulationInputs& inputs, co
               res.events.push_back({t, c, ContactEventKind::StickToSlide});
             } else {
               cs.sliding = false;
-              // Keep the friction force continuous: the deflection that gives mu_sl F_N.
-              y[2 * s.nf + c] = cs.slide_sign * std::pow(p.mu_sl * e.FN / p.cT, 1.0 / p.nT);
+              // Keep the friction force continuous: the deflection that gives mu_sl F_N. A fit may
+              // try mu_st below mu_sl; the stick then starts just inside the static cone (0.98 mu_st
+              // F_N), not outside or on it, which would break it at once and chatter to the event budget.
+              const double mu_restick = p.mu_sl < p.mu_st ? p.mu_sl : 0.98 * p.mu_st;
+              y[2 * s.nf + c] = cs.slide_sign * std::pow(mu_restick * e.FN / p.cT, 1.0 / p.nT);
               cs.vT_ref = p.vT_ref_min;
               res.events.push_back({t, c, ContactEventKind::SlideToStick});
             }
