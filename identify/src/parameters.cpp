@@ -81,8 +81,12 @@ std::vector<double> ParameterTransform::to_values(const std::vector<double>& u) 
 
 double ParameterTransform::value_at(int k, double u) const {
   const ParameterSpec& s = specs_[static_cast<std::size_t>(free_[static_cast<std::size_t>(k)])];
-  return s.log_scale ? std::exp(std::log(s.lower) + u * (std::log(s.upper) - std::log(s.lower)))
-                     : s.lower + u * (s.upper - s.lower);
+  const double v = s.log_scale ? std::exp(std::log(s.lower) + u * (std::log(s.upper) - std::log(s.lower)))
+                               : s.lower + u * (s.upper - s.lower);
+  // Inside the box the value stays inside the bounds: exp(log) round-off at u = 1 gave 1e8 (1 + eps)
+  // for an upper bound of 1e8, which a new transform started there refused as outside its bounds.
+  if (u >= 0.0 && u <= 1.0) return std::clamp(v, s.lower, s.upper);
+  return v;
 }
 
 std::vector<double> ParameterTransform::to_unit(const std::vector<double>& values) const {

@@ -215,3 +215,21 @@ TEST(ProfileInterval, EndsWhereTheCostCrossesTheChiSquareThresholdAndMatchesTheJ
   EXPECT_LE(k.profile_lo, 60.0);
   EXPECT_GE(k.profile_hi, 60.0);
 }
+
+TEST(Parameters, ValuesAtTheBoxEdgesStayWithinTheBounds) {
+  // A fitted value at a log-scaled upper bound restarts a new fit (diagnose's refits do): exp(log())
+  // round-off must not put it outside the bounds it came from. The heel cN box of configs/subject01.yaml.
+  const std::vector<ParameterSpec> specs{{"contact.heel.cN", 1e6, 1e5, 1e8, false, true}, {"contact.heel.e", 0.4, 0.1, 0.9, false, false}};
+  const ParameterTransform tf(specs);
+  for (double u : {0.0, 1.0}) {
+    const std::vector<double> v = tf.to_values({u, u});
+    EXPECT_GE(v[0], 1e5);
+    EXPECT_LE(v[0], 1e8);
+    EXPECT_GE(v[1], 0.1);
+    EXPECT_LE(v[1], 0.9);
+    std::vector<ParameterSpec> again = specs;
+    again[0].initial = v[0];
+    again[1].initial = v[1];
+    EXPECT_NO_THROW(ParameterTransform{again}) << "restart at u = " << u;
+  }
+}
