@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <exception>
+#include <mutex>
 
 namespace gaitid::identify {
 
@@ -286,8 +288,11 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
     std::vector<Point> fresh(us.size());
     std::atomic<std::size_t> next{0};
     std::vector<std::thread> pool;
+    std::mutex err_mutex;
+    std::exception_ptr err;  // an exception in a worker is rethrown after the join, not std::terminate
     for (int t = 0; t < std::min<int>(threads, static_cast<int>(us.size())); ++t)
       pool.emplace_back([&] {
+       try {
         for (std::size_t i = next++; i < us.size(); i = next++) {
           fresh[i].u = us[i];
           fresh[i].cost = std::numeric_limits<double>::infinity();
@@ -310,8 +315,14 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
           fresh[i].values = tf.to_values(r.u);
           fresh[i].evals = r.evaluations;
         }
+       } catch (...) {
+        const std::lock_guard<std::mutex> lock(err_mutex);
+        if (!err) err = std::current_exception();
+        next = us.size();  // the other workers stop at their next point
+       }
       });
     for (auto& th : pool) th.join();
+    if (err) std::rethrow_exception(err);
     for (auto& f : fresh) {
       out.evaluations += f.evals;
       auto same = std::find_if(pts.begin(), pts.end(), [&](const Point& p) { return p.u == f.u; });

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <exception>
+#include <mutex>
 #include <functional>
 #include <thread>
 
@@ -268,7 +270,10 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
     for (int kk = 0; kk < p; ++kk)
       for (int side : {-1, +1}) tasks.push_back({kk, side});
     std::atomic<std::size_t> next{0};
+    std::mutex err_mutex;
+    std::exception_ptr err;  // rethrown after the join (an exception in a std::thread would terminate)
     auto work = [&] {
+     try {
       for (std::size_t i = next++; i < tasks.size(); i = next++) {
         Task& t = tasks[i];
         const double se = std::sqrt(std::max(0.0, cov_u(t.k, t.k)));
@@ -277,12 +282,18 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
         t.u = profile_side(objective, t.k, s.u_best, rr, threshold, step0, t.side, options.profile_inner_evals, t.evals,
                            t.lower_rss, t.at_bound);
       }
+     } catch (...) {
+      const std::lock_guard<std::mutex> lock(err_mutex);
+      if (!err) err = std::current_exception();
+      next = tasks.size();
+     }
     };
     const int nt = std::max(1, std::min<int>(options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency()),
                                              static_cast<int>(tasks.size())));
     std::vector<std::thread> pool;
     for (int i = 0; i < nt; ++i) pool.emplace_back(work);
     for (auto& th : pool) th.join();
+    if (err) std::rethrow_exception(err);
     std::vector<int> free_to_param;
     for (std::size_t i = 0; i < r.parameters.size(); ++i)
       if (!r.parameters[i].fixed) free_to_param.push_back(static_cast<int>(i));
