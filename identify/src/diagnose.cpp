@@ -1,5 +1,7 @@
 #include "gaitid/identify/diagnose.hpp"
 
+#include "parallel.hpp"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <chrono>
@@ -8,9 +10,6 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
-#include <exception>
-#include <mutex>
 
 namespace gaitid::identify {
 
@@ -280,49 +279,33 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   struct Point { double u, cost; std::vector<double> values; long evals; std::vector<std::vector<double>> tried; };
   std::vector<Point> pts;
   const int inner_iterations = std::max(2, so_in.local_max_evals);
-  const int threads = so_in.threads > 0 ? so_in.threads : std::max(1u, std::thread::hardware_concurrency());
   // Evaluate the profile at u values in parallel, each warm-started from the nearest known point, or
   // from `starts[i]` (baseline-parameter values) where given. A result at a u already in the profile
   // replaces that point when it is lower (another warm start reached a better basin).
   auto evaluate = [&](const std::vector<double>& us, const std::vector<std::vector<double>>& starts = {}) {
     std::vector<Point> fresh(us.size());
-    std::atomic<std::size_t> next{0};
-    std::vector<std::thread> pool;
-    std::mutex err_mutex;
-    std::exception_ptr err;  // an exception in a worker is rethrown after the join, not std::terminate
-    for (int t = 0; t < std::min<int>(threads, static_cast<int>(us.size())); ++t)
-      pool.emplace_back([&] {
-       try {
-        for (std::size_t i = next++; i < us.size(); i = next++) {
-          fresh[i].u = us[i];
-          fresh[i].cost = std::numeric_limits<double>::infinity();
-          if (cancel && cancel->load()) continue;
-          std::vector<ParameterSpec> ps = specs;
-          const Point* near = nullptr;
-          for (const auto& p : pts)
-            if (!near || std::abs(p.u - us[i]) < std::abs(near->u - us[i])) near = &p;
-          const std::vector<double>* start = i < starts.size() ? &starts[i] : (near ? &near->values : nullptr);
-          if (start && !start->empty())
-            for (std::size_t k = 0; k + 1 < ps.size(); ++k) ps[k].initial = (*start)[k];
-          fresh[i].tried.push_back(start ? *start : std::vector<double>{});
-          ps.back().initial = ps.back().lower = ps.back().upper = from_u(us[i]);
-          ps.back().fixed = true;
-          ps.back().log_scale = false;
-          const ParameterTransform tf(ps);
-          const Objective obj(fit, tf, oo);
-          const LmResult r = polish_lm(obj, tf.initial_unit(), inner_iterations, cancel);
-          fresh[i].cost = r.cost;
-          fresh[i].values = tf.to_values(r.u);
-          fresh[i].evals = r.evaluations;
-        }
-       } catch (...) {
-        const std::lock_guard<std::mutex> lock(err_mutex);
-        if (!err) err = std::current_exception();
-        next = us.size();  // the other workers stop at their next point
-       }
-      });
-    for (auto& th : pool) th.join();
-    if (err) std::rethrow_exception(err);
+    detail::parallel_for(us.size(), so_in.threads, [&](std::size_t i) {
+      fresh[i].u = us[i];
+      fresh[i].cost = std::numeric_limits<double>::infinity();
+      if (cancel && cancel->load()) return;
+      std::vector<ParameterSpec> ps = specs;
+      const Point* near = nullptr;
+      for (const auto& p : pts)
+        if (!near || std::abs(p.u - us[i]) < std::abs(near->u - us[i])) near = &p;
+      const std::vector<double>* start = i < starts.size() ? &starts[i] : (near ? &near->values : nullptr);
+      if (start && !start->empty())
+        for (std::size_t k = 0; k + 1 < ps.size(); ++k) ps[k].initial = (*start)[k];
+      fresh[i].tried.push_back(start ? *start : std::vector<double>{});
+      ps.back().initial = ps.back().lower = ps.back().upper = from_u(us[i]);
+      ps.back().fixed = true;
+      ps.back().log_scale = false;
+      const ParameterTransform tf(ps);
+      const Objective obj(fit, tf, oo);
+      const LmResult r = polish_lm(obj, tf.initial_unit(), inner_iterations, cancel);
+      fresh[i].cost = r.cost;
+      fresh[i].values = tf.to_values(r.u);
+      fresh[i].evals = r.evaluations;
+    });
     for (auto& f : fresh) {
       out.evaluations += f.evals;
       auto same = std::find_if(pts.begin(), pts.end(), [&](const Point& p) { return p.u == f.u; });

@@ -46,17 +46,11 @@ Evaluation Objective::evaluate_values(const std::vector<double>& values) const {
 }
 
 Eigen::MatrixXd unit_jacobian(const Objective& objective, const std::vector<double>& u, const std::vector<double>& r0) {
-  return unit_jacobian(objective, u, r0, std::vector<double>(static_cast<std::size_t>(objective.transform().n_free()), 2e-3));
-}
-
-Eigen::MatrixXd unit_jacobian(const Objective& objective, const std::vector<double>& u, const std::vector<double>& r0,
-                              const std::vector<double>& steps) {
   const int p = objective.transform().n_free();
   const int n = static_cast<int>(r0.size());
-  if (static_cast<int>(steps.size()) != p) throw std::invalid_argument("unit_jacobian: one step per free parameter expected");
   Eigen::MatrixXd J(n, p);
   for (int k = 0; k < p; ++k) {
-    const double h = steps[static_cast<std::size_t>(k)];
+    const double h = 2e-3;
     std::vector<double> up = u, um = u;
     const double hp = up[static_cast<std::size_t>(k)] + h <= 1.0 ? h : 0.0;
     const double hm = um[static_cast<std::size_t>(k)] - h >= 0.0 ? h : 0.0;

@@ -1,11 +1,8 @@
 #include "gaitid/identify/report.hpp"
 
+#include "parallel.hpp"
+
 #include <algorithm>
-#include <atomic>
-#include <exception>
-#include <mutex>
-#include <functional>
-#include <thread>
 
 #include <nlopt.hpp>
 
@@ -56,39 +53,39 @@ void trapezoid_work(const std::vector<double>& t, const std::vector<double>& mom
 
 namespace {
 
-// Profile of free parameter k in the unit box: the least residual sum of squares (deg^2) over the
-// other free parameters with u_k held, re-fitted by BOBYQA from `warm` (updated to the optimum).
+// Residual sum of squares (deg^2) at unit coordinates u, counted in `evals`.
+double rss_at(const Objective& objective, const std::vector<double>& u, long& evals) {
+  ++evals;
+  const Evaluation e = objective.evaluate_unit(u);
+  return e.cost * e.cost * static_cast<double>(e.residuals.size());
+}
+
+// Profile of free parameter k in the unit box: the least residual sum of squares over the other
+// free parameters with u_k held, re-fitted by BOBYQA from `warm` (updated to the optimum).
 double profile_rss(const Objective& objective, int k, double uk, std::vector<double>& warm, int budget, long& evals) {
   const int p = static_cast<int>(warm.size());
   std::vector<double> u = warm;
   u[static_cast<std::size_t>(k)] = uk;
-  auto rss_at = [&](const std::vector<double>& x) {
-    ++evals;
-    const Evaluation e = objective.evaluate_unit(x);
-    return e.cost * e.cost * static_cast<double>(e.residuals.size());
-  };
-  if (p == 1) return rss_at(u);
+  if (p == 1) return rss_at(objective, u, evals);
   std::vector<double> x;  // the others
   for (int j = 0; j < p; ++j)
     if (j != k) x.push_back(u[static_cast<std::size_t>(j)]);
   struct Ctx {
+    const Objective* objective;
     std::vector<double>* u;
     int k;
-    const std::function<double(const std::vector<double>&)>* f;
-  };
-  const std::function<double(const std::vector<double>&)> f = rss_at;
-  Ctx ctx{&u, k, &f};
+    long* evals;
+  } ctx{&objective, &u, k, &evals};
   nlopt::opt o(nlopt::LN_BOBYQA, static_cast<unsigned>(p - 1));
   o.set_lower_bounds(std::vector<double>(static_cast<std::size_t>(p - 1), 0.0));
   o.set_upper_bounds(std::vector<double>(static_cast<std::size_t>(p - 1), 1.0));
   o.set_min_objective(
-      [](unsigned n, const double* xx, double*, void* data) {
+      [](unsigned, const double* xx, double*, void* data) {
         auto* c = static_cast<Ctx*>(data);
         std::size_t i = 0;
         for (std::size_t j = 0; j < c->u->size(); ++j)
           if (static_cast<int>(j) != c->k) (*c->u)[j] = xx[i++];
-        (void)n;
-        return (*c->f)(*c->u);
+        return rss_at(*c->objective, *c->u, *c->evals);
       },
       &ctx);
   o.set_maxeval(std::max(budget, 2 * (p - 1) + 2));
@@ -103,7 +100,7 @@ double profile_rss(const Objective& objective, int k, double uk, std::vector<dou
   std::size_t i = 0;
   for (int j = 0; j < p; ++j)
     if (j != k) u[static_cast<std::size_t>(j)] = x[i++];
-  const double best = rss_at(u);
+  const double best = rss_at(objective, u, evals);
   warm = u;
   return best;
 }
@@ -148,11 +145,7 @@ double profile_side(const Objective& objective, int k, const std::vector<double>
     a = b;
     rss_a = rss_b;
     warm = w;
-    step *= 2.0;
-    if (a == (side > 0 ? 1.0 : 0.0)) {
-      at_bound = true;
-      return a;
-    }
+    step *= 2.0;  // at a bound, the next clamp gives b == a and returns there
   }
   at_bound = true;  // never crossed within the walk: as far as the walk went
   return a;
@@ -269,31 +262,14 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
     std::vector<Task> tasks;
     for (int kk = 0; kk < p; ++kk)
       for (int side : {-1, +1}) tasks.push_back({kk, side});
-    std::atomic<std::size_t> next{0};
-    std::mutex err_mutex;
-    std::exception_ptr err;  // rethrown after the join (an exception in a std::thread would terminate)
-    auto work = [&] {
-     try {
-      for (std::size_t i = next++; i < tasks.size(); i = next++) {
-        Task& t = tasks[i];
-        const double se = std::sqrt(std::max(0.0, cov_u(t.k, t.k)));
-        const double step0 = std::clamp(std::isfinite(se) && se > 0.0 ? se : 0.05, 0.01, 0.25);
-        t.lower_rss = rr;
-        t.u = profile_side(objective, t.k, s.u_best, rr, threshold, step0, t.side, options.profile_inner_evals, t.evals,
-                           t.lower_rss, t.at_bound);
-      }
-     } catch (...) {
-      const std::lock_guard<std::mutex> lock(err_mutex);
-      if (!err) err = std::current_exception();
-      next = tasks.size();
-     }
-    };
-    const int nt = std::max(1, std::min<int>(options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency()),
-                                             static_cast<int>(tasks.size())));
-    std::vector<std::thread> pool;
-    for (int i = 0; i < nt; ++i) pool.emplace_back(work);
-    for (auto& th : pool) th.join();
-    if (err) std::rethrow_exception(err);
+    detail::parallel_for(tasks.size(), options.threads, [&](std::size_t i) {
+      Task& t = tasks[i];
+      const double se = std::sqrt(std::max(0.0, cov_u(t.k, t.k)));
+      const double step0 = std::clamp(std::isfinite(se) && se > 0.0 ? se : 0.05, 0.01, 0.25);
+      t.lower_rss = rr;
+      t.u = profile_side(objective, t.k, s.u_best, rr, threshold, step0, t.side, options.profile_inner_evals, t.evals,
+                         t.lower_rss, t.at_bound);
+    });
     std::vector<int> free_to_param;
     for (std::size_t i = 0; i < r.parameters.size(); ++i)
       if (!r.parameters[i].fixed) free_to_param.push_back(static_cast<int>(i));

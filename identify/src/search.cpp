@@ -1,5 +1,7 @@
 #include "gaitid/identify/search.hpp"
 
+#include "parallel.hpp"
+
 #include <nlopt.hpp>
 
 #include <algorithm>
@@ -8,7 +10,6 @@
 #include <mutex>
 #include <random>
 #include <stdexcept>
-#include <thread>
 
 namespace gaitid::identify {
 
@@ -156,17 +157,7 @@ SearchResult run_search(const Objective& objective, const SearchOptions& opt, co
     // the result does not depend on thread timing.
     std::vector<double> start_cost(starts.size(), 0.0);
     start_cost[0] = out.cost_initial;
-    const int threads = opt.threads > 0 ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
-    auto parallel = [&](std::size_t count, const std::function<void(std::size_t)>& work) {
-      std::atomic<std::size_t> next{0};
-      std::vector<std::thread> pool;
-      for (int t = 0; t < std::min<int>(threads, static_cast<int>(count)); ++t)
-        pool.emplace_back([&] {
-          for (std::size_t i = next++; i < count; i = next++) work(i);
-        });
-      for (auto& th : pool) th.join();
-    };
-    parallel(starts.size() - 1, [&](std::size_t i) {
+    detail::parallel_for(starts.size() - 1, opt.threads, [&](std::size_t i) {
       if (sh.stop()) { start_cost[i + 1] = std::numeric_limits<double>::infinity(); return; }
       start_cost[i + 1] = objective.evaluate_unit(starts[i + 1]).cost;
       sh.note(start_cost[i + 1]);
@@ -179,7 +170,7 @@ SearchResult run_search(const Objective& objective, const SearchOptions& opt, co
                                                            static_cast<long>(starts.size())));
     const int budget = static_cast<int>(std::min<long>(opt.local_max_evals, remaining / n_polish));
     std::vector<StartResult> results(static_cast<std::size_t>(n_polish));
-    parallel(static_cast<std::size_t>(n_polish), [&](std::size_t i) {
+    detail::parallel_for(static_cast<std::size_t>(n_polish), opt.threads, [&](std::size_t i) {
       results[i] = polish(sh, starts[order[i]], budget);
       results[i].cost_start = start_cost[order[i]];
     });

@@ -48,11 +48,6 @@ class Objective {
 /// (central differences with step 2e-3, one-sided at a bound); r0 = the residuals at u.
 Eigen::MatrixXd unit_jacobian(const Objective& objective, const std::vector<double>& u, const std::vector<double>& r0);
 
-/// The same with a step per free parameter (unit coordinates; steps.size() == n_free). A step that
-/// would leave [0, 1] on one side is taken on the other side only.
-Eigen::MatrixXd unit_jacobian(const Objective& objective, const std::vector<double>& u, const std::vector<double>& r0,
-                              const std::vector<double>& steps);
-
 /// Jacobian for intervals on a cost that may jump: a contact's stick-slip state or a touch-down
 /// that happens or not (a grazing event) changes the rest of a stance discontinuously with the
 /// parameters, so one side of a difference can straddle a jump. Per free parameter, one-sided
