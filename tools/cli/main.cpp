@@ -58,14 +58,14 @@ int cmd_simulate(const cli::Config& c, const std::string& out, double noise, boo
   const identify::ModelOptions truth = truth_options(c);
   const double nd = noise_set ? noise : c.noise_deg;
   const unsigned sd = seed_set ? seed : c.synthetic_seed;
+  std::vector<std::pair<std::string, identify::Trial>> outputs;  // path, trial
   if (c.synthetic_base == "trial") {
     // The source's recipe for orthosis trials: the measured (barefoot) trial's driven kinematics and
     // ankle moment; only the stance ankle (and toes) are replaced by the simulation with the truth.
     // Several stance windows (trial.strides) give one trial file per stride: OUT_0.csv, OUT_1.csv, ...
-    // (stride j's noise seeded with seed + 100000 j), fitted together with trial.files.
+    // (stride j's noise seeded by identify::stride_seed), fitted together with trial.files.
     const std::vector<identify::Trial> base = cli::load_trials(c.trial_spec);
     if (base.empty()) throw std::runtime_error(c.path + ": synthetic.base: trial: the trial section yields no stance window");
-    std::vector<std::pair<std::string, identify::Trial>> outputs;
     for (std::size_t j = 0; j < base.size(); ++j) {
       identify::Trial pattern = base[j];
       std::ostringstream prov;
@@ -78,7 +78,7 @@ int cmd_simulate(const cli::Config& c, const std::string& out, double noise, boo
                 << b.trial.time[1] - b.trial.time[0] << " s\n";
       const std::string name = (base.size() > 1 ? pattern.name : c.trial_name) + "_synthetic" + (truth.afo ? "_orthosis" : "");
       for (const auto& [k, v] : c.truth) prov << " " << k << "=" << v;
-      const unsigned sj = sd + static_cast<unsigned>(100000 * j);
+      const unsigned sj = identify::stride_seed(sd, j);
       prov << "; noise " << nd << " deg; seed " << sj;
       identify::Trial trial = identify::synthesize_trial(b.trial, truth, nd, sj, prov.str());
       trial.name = name;
@@ -89,27 +89,24 @@ int cmd_simulate(const cli::Config& c, const std::string& out, double noise, boo
       }
       outputs.emplace_back(path, std::move(trial));
     }
-    for (const auto& [path, trial] : outputs) {  // every truth simulated before the first file is written
-      cli::write_trial_csv(path, trial, cmdline);
-      std::cerr << "wrote " << path << " (" << trial.time.size() << " samples, stance " << trial.stance_start << "-"
-                << trial.stance_end << " s)\n";
-    }
-    return 0;
+  } else {
+    identify::GaitPatternSpec sp = c.pattern;
+    sp.heel = truth.heel;
+    sp.forefoot = truth.forefoot;
+    identify::Trial pattern = identify::make_gait_pattern(sp);
+    std::ostringstream prov;
+    prov << "SYNTHETIC (gaitid simulate; gait pattern of gaitid, not measured). truth:";
+    for (const auto& [k, v] : c.truth) prov << " " << k << "=" << v;
+    prov << "; noise " << nd << " deg; seed " << sd;
+    identify::Trial trial = identify::synthesize_trial(pattern, truth, nd, sd, prov.str());
+    trial.name = c.trial_name;
+    outputs.emplace_back(out, std::move(trial));
   }
-  identify::GaitPatternSpec sp = c.pattern;
-  sp.heel = truth.heel;
-  sp.forefoot = truth.forefoot;
-  identify::Trial pattern = identify::make_gait_pattern(sp);
-  std::ostringstream prov;
-  prov << "SYNTHETIC (gaitid simulate; gait pattern of gaitid, not measured). truth:";
-  pattern.name = c.trial_name;
-  for (const auto& [k, v] : c.truth) prov << " " << k << "=" << v;
-  prov << "; noise " << nd << " deg; seed " << sd;
-  identify::Trial trial = identify::synthesize_trial(pattern, truth, nd, sd, prov.str());
-  trial.name = pattern.name;
-  cli::write_trial_csv(out, trial, cmdline);
-  std::cerr << "wrote " << out << " (" << trial.time.size() << " samples, stance " << trial.stance_start << "-"
-            << trial.stance_end << " s)\n";
+  for (const auto& [path, trial] : outputs) {  // every truth simulated before the first file is written
+    cli::write_trial_csv(path, trial, cmdline);
+    std::cerr << "wrote " << path << " (" << trial.time.size() << " samples, stance " << trial.stance_start << "-"
+              << trial.stance_end << " s)\n";
+  }
   return 0;
 }
 

@@ -78,6 +78,22 @@ struct Tally {
   int n = 0, failed = 0, k_ok = 0, a_ok = 0, k_cov = 0, a_cov = 0, both_cov = 0, kp_cov = 0, ap_cov = 0, bothp_cov = 0;
   double sk = 0, skk = 0, sa = 0, saa = 0, srmse = 0, wall = 0;
   long evals = 0;
+  /// Counts and totals of another case (the per-case sums of values are not needed overall).
+  Tally& operator+=(const Tally& o) {
+    n += o.n;
+    failed += o.failed;
+    k_ok += o.k_ok;
+    a_ok += o.a_ok;
+    k_cov += o.k_cov;
+    a_cov += o.a_cov;
+    both_cov += o.both_cov;
+    kp_cov += o.kp_cov;
+    ap_cov += o.ap_cov;
+    bothp_cov += o.bothp_cov;
+    evals += o.evals;
+    wall += o.wall;
+    return *this;
+  }
 };
 
 }  // namespace
@@ -172,9 +188,8 @@ int main(int argc, char** argv) {
         std::vector<std::shared_ptr<const identify::StanceModel>> models;
         try {
           for (std::size_t j = 0; j < start.size(); ++j) {
-            // each stride its own noise draw (stride 0 keeps the single-trial seed)
             const identify::Trial trial =
-                identify::synthesize_trial(start[j], truth, noise, seed + static_cast<unsigned>(100000 * j), "gaitid_coverage");
+                identify::synthesize_trial(start[j], truth, noise, identify::stride_seed(seed, j), "gaitid_coverage");
             models.push_back(std::make_shared<identify::StanceModel>(trial, base));
           }
         } catch (const std::runtime_error& e) {
@@ -226,18 +241,7 @@ int main(int argc, char** argv) {
                   t.bothp_cov, m,
                   m ? t.sk / m : 0.0, sd(t.sk, t.skk), m ? t.sa / m : 0.0, sd(t.sa, t.saa), m ? t.srmse / m : 0.0,
                   m ? t.wall / m : 0.0);
-      all.n += t.n;
-      all.failed += t.failed;
-      all.k_ok += t.k_ok;
-      all.a_ok += t.a_ok;
-      all.k_cov += t.k_cov;
-      all.a_cov += t.a_cov;
-      all.both_cov += t.both_cov;
-      all.kp_cov += t.kp_cov;
-      all.ap_cov += t.ap_cov;
-      all.bothp_cov += t.bothp_cov;
-      all.evals += t.evals;
-      all.wall += t.wall;
+      all += t;
     }
     const int m = all.n - all.failed;
     std::printf("\nall: %d fits (%d truth simulations failed); k within 10 %%: %d/%d; alpha within 0.03: %d/%d; "

@@ -41,6 +41,10 @@ ModelOptions synthetic_reference_model();
 /// The stance ankle holds the pattern's angle (to be replaced by a simulation's).
 Trial make_gait_pattern(const GaitPatternSpec& spec);
 
+/// Noise seed of stride j of a multi-stride synthetic trial (stride 0 keeps `seed`): gaitid simulate
+/// and gaitid_coverage draw the same noise for the same seed.
+inline unsigned stride_seed(unsigned seed, std::size_t j) { return seed + static_cast<unsigned>(100000 * j); }
+
 /// Simulate `pattern` with `truth` and replace the stance ankle angle (and metatarsal angle) inside
 /// the window by the simulated one plus Gaussian noise (deg, seeded). Throws std::runtime_error
 /// when the truth simulation fails. The result is labelled synthetic with its provenance.
