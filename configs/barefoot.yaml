@@ -25,7 +25,7 @@ parameters:
   metatarsal.k:        {initial: 50, lower: 10, upper: 2000, log: true}
 search:
   global: lhs
-  local: bobyqa
+  local: lm
   starts: 8
   max_evals: 500
   local_max_evals: 120

@@ -25,7 +25,7 @@ parameters:
   alpha: {initial: 1.0, lower: 0.4, upper: 1.2}
 search:
   global: lhs
-  local: bobyqa
+  local: lm
   starts: 4
   max_evals: 120
   local_max_evals: 60

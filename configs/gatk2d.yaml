@@ -54,7 +54,7 @@ parameters:
   ground_offset:       {initial: 0.0, lower: -0.03, upper: 0.03}
 search:
   global: lhs
-  local: bobyqa
+  local: lm
   starts: 8
   max_evals: 600
   local_max_evals: 120

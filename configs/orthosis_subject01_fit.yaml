@@ -25,7 +25,7 @@ parameters:
   alpha: {initial: 1.0, lower: 0.4, upper: 1.2}
 search:
   global: lhs
-  local: bobyqa
+  local: lm
   starts: 8        # 8 starts, 3 polishes: on gaitid's pattern over 80 seeded fits k within 10 % 76/80, alpha within 0.03 56/80, both intervals cover 69/80
   max_evals: 240   # (4 starts / 120: 73, 52, 64 of 80; gaitid_coverage, noted on issue 4)
   local_max_evals: 60

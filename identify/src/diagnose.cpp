@@ -1,5 +1,6 @@
 #include "gaitid/identify/diagnose.hpp"
 
+#include "least_squares.hpp"
 #include "parallel.hpp"
 
 #include <Eigen/Dense>
@@ -181,61 +182,14 @@ std::vector<double> residuals_at(const Objective& obj, const std::vector<double>
   return obj.evaluate_values(values).residuals;
 }
 
-/// Levenberg-Marquardt on the residual vector in the unit box, forward-difference Jacobian: the
-/// inner polish of the profile and of the baseline. Least squares with small residuals converges in
-/// a few iterations where a derivative-free trust region needs many more evaluations.
-struct LmResult {
-  std::vector<double> u;
-  double cost = 0;
-  long evaluations = 0;
-};
-
+/// The inner polish of the profile and of the baseline: Levenberg-Marquardt with a forward-difference
+/// Jacobian (step 1e-3). Least squares with small residuals converges in a few iterations where a
+/// derivative-free trust region needs many more evaluations.
+using detail::LmResult;
 LmResult polish_lm(const Objective& obj, std::vector<double> u, int max_iter, const std::atomic<bool>* cancel) {
-  LmResult out;
-  const int p = static_cast<int>(u.size());
-  Evaluation cur = obj.evaluate_unit(u);
-  ++out.evaluations;
-  double lambda = 1e-2;
-  for (int it = 0; it < max_iter && p > 0; ++it) {
-    if (cancel && cancel->load()) break;
-    const int n = static_cast<int>(cur.residuals.size());
-    const Eigen::Map<const Eigen::VectorXd> r(cur.residuals.data(), n);
-    Eigen::MatrixXd J(n, p);
-    for (int k = 0; k < p; ++k) {
-      const double h = u[static_cast<std::size_t>(k)] + 1e-3 <= 1.0 ? 1e-3 : -1e-3;
-      std::vector<double> uh = u;
-      uh[static_cast<std::size_t>(k)] += h;
-      const Evaluation e = obj.evaluate_unit(uh);
-      ++out.evaluations;
-      for (int i = 0; i < n; ++i) J(i, k) = (e.residuals[static_cast<std::size_t>(i)] - r(i)) / h;
-    }
-    const Eigen::MatrixXd JtJ = J.transpose() * J;
-    const Eigen::VectorXd g = J.transpose() * r;
-    bool improved = false;
-    for (int tries = 0; tries < 4 && !improved; ++tries) {
-      Eigen::MatrixXd A = JtJ;
-      for (int k = 0; k < p; ++k) A(k, k) += lambda * std::max(JtJ(k, k), 1e-12);
-      const Eigen::VectorXd step = A.ldlt().solve(-g);
-      std::vector<double> un = u;
-      for (int k = 0; k < p; ++k) un[static_cast<std::size_t>(k)] = std::clamp(u[static_cast<std::size_t>(k)] + step(k), 0.0, 1.0);
-      const Evaluation e = obj.evaluate_unit(un);
-      ++out.evaluations;
-      if (e.cost < cur.cost) {
-        const double gain = cur.cost - e.cost;
-        u = un;
-        cur = e;
-        lambda = std::max(1e-6, lambda / 3.0);
-        improved = true;
-        if (gain < 1e-5) it = max_iter;  // converged: RMSE changes by less than 1e-5 deg
-      } else {
-        lambda *= 4.0;
-      }
-    }
-    if (!improved) break;
-  }
-  out.u = u;
-  out.cost = cur.cost;
-  return out;
+  detail::LmOptions o;
+  o.max_iterations = max_iter;
+  return detail::levenberg_marquardt(obj, std::move(u), o, {}, [cancel] { return cancel && cancel->load(); });
 }
 
 /// Refit one candidate by its profile: at each value of the extension parameter, the baseline

@@ -36,6 +36,8 @@ double* field(ModelOptions& o, const std::string& name) {
   if (name == "ground_offset") return &o.ground_offset;
   if (name == "midfoot.cN") return &o.midfoot_cN;
   if (name == "midfoot.radius") return &o.midfoot_radius;
+  if (name == "initial.ankle") return &o.initial_ankle_offset;
+  if (name == "initial.ankle_velocity") return &o.initial_ankle_velocity_offset;
   return nullptr;
 }
 }  // namespace
@@ -189,6 +191,10 @@ StanceSimulation StanceModel::simulate(const ModelOptions& o) const {
       in.q0(i) = s.x;
       in.qd0(i) = s.xd;
       if (o.initial_window > 0.0) local_quadratic(i, t0, o.initial_window, in.q0(i), in.qd0(i));
+      if (i == ankle_index_) {
+        in.q0(i) += o.initial_ankle_offset;
+        in.qd0(i) += o.initial_ankle_velocity_offset;
+      }
     }
   }
   std::shared_ptr<const core::TimeFunction> moment = moment_fn_;

@@ -13,7 +13,8 @@ const std::vector<std::string>& known_parameter_names() {
       for (const char* f : {"cN", "n", "e", "cT", "nT", "eT", "mu_st", "mu_sl"})
         v.push_back(std::string("contact.") + s + "." + f);
     for (const char* s : {"metatarsal.k", "metatarsal.c", "afo.k", "afo.k_pf", "afo.c", "afo.theta0", "alpha",
-                          "moment_delay", "ground_offset", "midfoot.cN", "midfoot.radius"})
+                          "moment_delay", "ground_offset", "midfoot.cN", "midfoot.radius", "initial.ankle",
+                          "initial.ankle_velocity"})
       v.emplace_back(s);
     return v;
   }();

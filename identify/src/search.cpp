@@ -1,5 +1,6 @@
 #include "gaitid/identify/search.hpp"
 
+#include "least_squares.hpp"
 #include "parallel.hpp"
 
 #include <nlopt.hpp>
@@ -20,7 +21,7 @@ nlopt::algorithm local_algorithm(const std::string& name) {
   if (name == "bobyqa") return nlopt::LN_BOBYQA;
   if (name == "sbplx") return nlopt::LN_SBPLX;
   if (name == "neldermead") return nlopt::LN_NELDERMEAD;
-  throw std::invalid_argument("search.local: expected bobyqa, sbplx or neldermead, found '" + name + "'");
+  throw std::invalid_argument("search.local: expected bobyqa, sbplx, neldermead or lm, found '" + name + "'");
 }
 
 std::string result_name(nlopt::result r) {
@@ -89,7 +90,47 @@ double local_objective(const std::vector<double>& u, std::vector<double>&, void*
   return cost;
 }
 
+/// Levenberg-Marquardt polish on the residual vector (search.local: lm). Its Jacobian starts at a
+/// step of 1 % of the box and follows the accepted steps down to 0.1 %: steps that large carry it
+/// across the small jumps that contact events put into the cost, where BOBYQA's quadratic model,
+/// built from points a jump apart, stalls (measured on the diagnosis' hidden-effect trials: from 8
+/// random starts, 4 reached the minimum in about 32 evaluations each, against 1 of 4 BOBYQA
+/// polishes in 80).
+StartResult polish_lm(Shared& sh, const std::vector<double>& u0, int budget) {
+  StartResult r;
+  r.u_start = u0;
+  detail::LmOptions o;
+  o.max_iterations = std::max(1, budget);
+  o.max_evaluations = std::max(budget, static_cast<int>(u0.size()) + 2);
+  o.step = 1e-2;
+  o.min_step = 1e-3;
+  o.adaptive = true;
+  o.ftol_abs = sh.opt.ftol_abs;
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<double> best_u;
+  const detail::LmResult lm = detail::levenberg_marquardt(
+      sh.objective, u0, o,
+      [&](const std::vector<double>& u) {
+        Evaluation e = sh.objective.evaluate_unit(u);
+        sh.note(e.cost);
+        if (e.cost < best) {
+          best = e.cost;
+          best_u = u;
+        }
+        return e;
+      },
+      [&] { return sh.stop(); });
+  r.evaluations = static_cast<int>(lm.evaluations);
+  r.u_best = best_u.empty() ? u0 : best_u;
+  r.cost_best = best;
+  r.termination = lm.converged ? "CONVERGENCE (Levenberg-Marquardt: no step lowers the RMSE by ftol_abs)"
+                  : (sh.cancel && sh.cancel->load()) ? "USER_STOP (interrupted or time budget)"
+                                                     : "NO_CONVERGENCE (evaluation budget reached)";
+  return r;
+}
+
 StartResult polish(Shared& sh, const std::vector<double>& u0, int budget) {
+  if (sh.opt.local == "lm") return polish_lm(sh, u0, budget);
   const int d = static_cast<int>(u0.size());
   StartResult r;
   r.u_start = u0;
@@ -165,15 +206,31 @@ SearchResult run_search(const Objective& objective, const SearchOptions& opt, co
     std::vector<std::size_t> order(starts.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return start_cost[a] < start_cost[b]; });
-    const long remaining = std::max<long>(0, opt.max_evals - static_cast<long>(starts.size()));
-    const int n_polish = static_cast<int>(std::clamp<long>(remaining / std::max(1, opt.local_max_evals), 1,
-                                                           static_cast<long>(starts.size())));
-    const int budget = static_cast<int>(std::min<long>(opt.local_max_evals, remaining / n_polish));
-    std::vector<StartResult> results(static_cast<std::size_t>(n_polish));
-    detail::parallel_for(static_cast<std::size_t>(n_polish), opt.threads, [&](std::size_t i) {
-      results[i] = polish(sh, starts[order[i]], budget);
-      results[i].cost_start = start_cost[order[i]];
-    });
+    // Polish in rounds, best screened starts first: each round takes as many starts as the budget
+    // left gives full polishes (at least one in the first round), and a round starts only when the
+    // previous one left budget for another full polish. A polish that converges early (Levenberg-
+    // Marquardt typically stops after 15-40 evaluations) so hands its budget to further starts. The
+    // evaluation counts of a round do not depend on thread timing, so neither does the result.
+    long remaining = std::max<long>(0, opt.max_evals - static_cast<long>(starts.size()));
+    const long per = std::max(1, opt.local_max_evals);
+    std::vector<StartResult> results;
+    std::size_t next = 0;
+    while (next < starts.size() && (results.empty() || !sh.stop())) {
+      const long fit_in = results.empty() ? std::max<long>(1, remaining / per) : remaining / per;
+      if (fit_in < 1) break;
+      const std::size_t count = static_cast<std::size_t>(std::min<long>(fit_in, static_cast<long>(starts.size() - next)));
+      const int budget = static_cast<int>(std::min<long>(per, std::max<long>(1, remaining / static_cast<long>(count))));
+      std::vector<StartResult> round(count);
+      detail::parallel_for(count, opt.threads, [&](std::size_t i) {
+        round[i] = polish(sh, starts[order[next + i]], budget);
+        round[i].cost_start = start_cost[order[next + i]];
+      });
+      for (auto& r : round) {
+        remaining -= r.evaluations;
+        results.push_back(std::move(r));
+      }
+      next += count;
+    }
     std::size_t best = 0;
     for (std::size_t i = 1; i < results.size(); ++i)
       if (results[i].cost_best < results[best].cost_best) best = i;
@@ -201,6 +258,7 @@ SearchResult run_search(const Objective& objective, const SearchOptions& opt, co
     o.set_maxeval(std::max(10, opt.max_evals / 2));
     o.set_population(0);
     if (g == nlopt::G_MLSL_LDS) {
+      if (opt.local == "lm") throw std::invalid_argument("search.local: lm cannot be MLSL's local optimizer (use bobyqa, sbplx or neldermead with global: mlsl)");
       nlopt::opt lo(local_algorithm(opt.local), static_cast<unsigned>(d));
       lo.set_xtol_rel(opt.xtol_rel);
       lo.set_maxeval(opt.local_max_evals);

@@ -55,6 +55,7 @@ Outcome run_case(const std::string& ext, double truth_value, unsigned seed) {
   so.starts = 4;
   so.max_evals = 120;
   so.local_max_evals = 60;
+  so.local = "lm";  // BOBYQA's polishes stalled in other basins of (k, alpha) on some of these trials
   so.seed = seed;
   so.threads = 2;
   DiagnoseOptions dopt;
@@ -102,17 +103,17 @@ double draw(const HiddenCase& h, unsigned seed) {
 
 TEST(HiddenEffect, VerdictNamesEveryCatalogueEntryAndItsIntervalsCoverTheTruth) {
   // One seeded trial per entry. The verdict must name the hidden entry; its 95 % profile-likelihood
-  // interval must cover the truth in at least 4 of the 7. Measured at e692507: 7 of 7 named, 4 of 7
-  // covered (afo_neutral_angle 2.60 [0.73, 4.47] against 5.45; metatarsal_damping 42.5 [28.80, 56.25]
-  // against 28.50; midfoot_contact 1.76e7 [1.52e7, 2.02e7] against 1.43e7); before the friction fix
-  // e44f2f5, 5 of 7 (metatarsal_damping covered). Short of the nominal 95 %, but the two persistent
-  // misses are not the profile's numerics: before e44f2f5, a multi-start fit with the extension held
-  // at the truth lay above the profile's minimum by more than the interval's rise (RSS 6.93 against
-  // 6.44 + 0.39 deg^2; 6.95 against 6.22 + 0.38), and the same trials without noise returned 5.51 and
-  // 1.43e7. With these trials' truths and seeds 30-41 besides (run_case, the entry as the only
-  // candidate, at e692507) afo_neutral_angle's interval covered 7 of 13 (in 5 of the 6 misses the
-  // estimate falls to 2.5-3.2 deg, seed 22 with k 73 against 50: a second basin the noise opens; in
-  // one it reads 10 [8.9, 11.3]), midfoot_contact's 12 of 13.
+  // interval must cover the truth in at least 5 of the 7. Measured with the Levenberg-Marquardt
+  // baseline search: 7 of 7 named, 5 of 7 covered (afo_neutral_angle 2.51 [1.32, 3.71] against
+  // 5.45; midfoot_contact 1.76e7 [1.52e7, 2.02e7] against 1.43e7); with BOBYQA polishes 4 of 7
+  // (metatarsal_damping 42.5 [28.8, 56.2] against 28.5 missed too). The two misses are these
+  // seeds' noise, not the profile: a multi-start fit of (k, alpha) at each grid value traces the same
+  // smooth profile (afo_neutral_angle: minimum near 2.6 deg, RSS at the truth 0.49 deg^2 above it
+  // where the threshold is 0.39; midfoot_contact: 0.66 above against 0.37), and over 10 further
+  // seeds each (seeds 300-309, the entry as the only extension, Levenberg-Marquardt) the likelihood-
+  // ratio statistic at the truth stayed below chi2(1, 0.95) in 9 of 10 for both entries. The one
+  // afo_neutral_angle outlier (23.5) was the heel-strike sample's noise carried into the initial
+  // state; with initial.ankle and initial.ankle_velocity fitted as nuisance parameters, 10 of 10.
   int covered = 0;
   std::string missed;
   for (std::size_t i = 0; i < hidden_cases().size(); ++i) {
@@ -128,7 +129,7 @@ TEST(HiddenEffect, VerdictNamesEveryCatalogueEntryAndItsIntervalsCoverTheTruth) 
     else missed += " " + h.extension;
   }
   std::printf("intervals covering the truth: %d of %zu; missed:%s\n", covered, hidden_cases().size(), missed.c_str());
-  EXPECT_GE(covered, 4) << "missed:" << missed;
+  EXPECT_GE(covered, 5) << "missed:" << missed;
 }
 
 class NullTrial : public ::testing::TestWithParam<unsigned> {};

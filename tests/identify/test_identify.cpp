@@ -65,7 +65,11 @@ TEST(OrthosisFit, RecoversStiffnessAndMomentScale) {
   EXPECT_GE(covered, n - 2) << covered << " of " << n << " intervals cover the truth";
 }
 
-TEST(Search, SameSeedSameResultDifferentThreads) {
+class Search : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Search, SameSeedSameResultDifferentThreads) {
+  // With Levenberg-Marquardt the polishes end early and hand their budget to further rounds of
+  // starts; the rounds must not depend on thread timing either.
   ModelOptions truth = base_options();
   truth.afo = true;
   truth.afo_k = 60;
@@ -80,6 +84,7 @@ TEST(Search, SameSeedSameResultDifferentThreads) {
     so.starts = 4;
     so.max_evals = 80;
     so.local_max_evals = 30;
+    so.local = GetParam();
     so.seed = 9;
     so.threads = threads;
     return run_search(obj, so);
@@ -87,6 +92,49 @@ TEST(Search, SameSeedSameResultDifferentThreads) {
   const SearchResult a = run(1), b = run(2);
   EXPECT_EQ(a.values_best, b.values_best);
   EXPECT_EQ(a.cost_final, b.cost_final);
+  EXPECT_EQ(a.starts.size(), b.starts.size());
+}
+
+INSTANTIATE_TEST_SUITE_P(Local, Search, ::testing::Values(std::string("bobyqa"), std::string("lm")));
+
+TEST(LevenbergMarquardt, ReachesTheNoiseFreeTruthFromAFarStart) {
+  // Noise-free orthosis trial: the minimum is the truth (RMSE 0). One Levenberg-Marquardt polish
+  // from k = 10, alpha = 1.15 must land on it; the search's other polishes are not used (global none).
+  ModelOptions truth = base_options();
+  truth.afo = true;
+  truth.afo_k = 70;
+  truth.alpha = 0.8;
+  Trial trial = synthesize_trial(pattern_for(truth), truth, 0.0, 1, "test");
+  ModelOptions start = base_options();
+  start.afo = true;
+  auto model = std::make_shared<StanceModel>(trial, start);
+  Objective obj({model}, ParameterTransform({{"afo.k", 10, 1, 300, false, true}, {"alpha", 1.15, 0.4, 1.2, false, false}}));
+  SearchOptions so;
+  so.global = "none";
+  so.local = "lm";
+  so.max_evals = 200;
+  so.local_max_evals = 200;
+  so.threads = 1;
+  const SearchResult r = run_search(obj, so);
+  EXPECT_GT(r.cost_initial, 1.0);
+  EXPECT_LT(r.cost_final, 0.02) << r.termination;
+  EXPECT_NEAR(r.values_best[0] / 70.0, 1.0, 0.01);
+  EXPECT_NEAR(r.values_best[1], 0.8, 0.003);
+  EXPECT_LT(r.evaluations, 200) << "converged before the budget: " << r.termination;
+}
+
+TEST(InitialState, OffsetsMoveTheSimulatedHeelStrikeState) {
+  // The first output sample is the initial state: initial.ankle shifts it by exactly its value, and
+  // initial.ankle_velocity shifts the first reported angular velocity by exactly its value.
+  ModelOptions truth = base_options();
+  Trial trial = synthesize_trial(pattern_for(truth), truth, 0.0, 1, "test");
+  StanceModel model(trial, base_options());
+  const StanceSimulation a = model.simulate({}, {});
+  const StanceSimulation b = model.simulate({"initial.ankle", "initial.ankle_velocity"}, {0.02, -0.3});
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_NEAR(b.ankle[0] - a.ankle[0], 0.02, 1e-12);
+  EXPECT_NEAR(b.ankle_velocity[0] - a.ankle_velocity[0], -0.3, 1e-9);
+  EXPECT_GT(std::abs(b.ankle[10] - a.ankle[10]), 1e-4) << "the stance after heel strike depends on the initial state";
 }
 
 TEST(Objective, FailedSimulationIsARejectedPointNotACrash) {

@@ -222,9 +222,9 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     if (S["ftol_abs"]) s.ftol_abs = num(c, S["ftol_abs"], "search.ftol_abs");
     if (S["seed"]) s.seed = static_cast<unsigned>(num(c, S["seed"], "search.seed"));
     if (S["threads"]) s.threads = static_cast<int>(num(c, S["threads"], "search.threads"));
-    const std::set<std::string> globals{"lhs", "crs2", "mlsl", "isres", "none"}, locals{"bobyqa", "sbplx", "neldermead"};
+    const std::set<std::string> globals{"lhs", "crs2", "mlsl", "isres", "none"}, locals{"bobyqa", "sbplx", "neldermead", "lm"};
     if (!globals.count(s.global)) throw ConfigError(where(c, "search.global") + ": expected lhs, crs2, mlsl, isres or none, found '" + s.global + "'");
-    if (!locals.count(s.local)) throw ConfigError(where(c, "search.local") + ": expected bobyqa, sbplx or neldermead, found '" + s.local + "'");
+    if (!locals.count(s.local)) throw ConfigError(where(c, "search.local") + ": expected bobyqa, sbplx, neldermead or lm, found '" + s.local + "'");
   }
   if (R["objective"]) {
     check_keys(c, R["objective"], "objective", {"failure_penalty_deg", "grf_weight"});

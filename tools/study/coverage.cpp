@@ -16,7 +16,7 @@
 // section with several stance windows (trial.strides) gives one orthosis trial per stride, each with
 // its own noise, fitted together (one k and alpha, the residuals of all strides in one objective).
 // The fit always frees afo.k (1..300, log, initial 20) and alpha (0.4..1.2, initial 1.0); the search
-// defaults to that of configs/orthosis.yaml (LHS 8 starts, 240 evaluations, BOBYQA 60; --starts,
+// defaults to that of configs/orthosis.yaml (LHS 8 starts, 240 evaluations, BOBYQA 60; --starts, --local,
 // --max-evals, --local-max-evals change it), seeded per repeat.
 #include <CLI/CLI.hpp>
 
@@ -102,6 +102,7 @@ int main(int argc, char** argv) {
   CLI::App app{"gaitid_coverage: recovery and interval coverage of orthosis (k, alpha) fits over seeded repeats"};
   std::string config = "configs/orthosis.yaml", cases_s = "50:0.85,120:0.7,25:0.95,80:0.8";
   int seeds = 20, threads = 2, starts = 8, max_evals = 240, local_max_evals = 60;
+  std::string local = "bobyqa";
   bool verbose = false;
   double noise = 0.3;
   bool real = false;
@@ -114,6 +115,7 @@ int main(int argc, char** argv) {
   app.add_option("--starts", starts, "search: LHS starts (configs/orthosis.yaml: 8)")->check(CLI::PositiveNumber);
   app.add_option("--max-evals", max_evals, "search: evaluation budget per fit (configs/orthosis.yaml: 240)")->check(CLI::PositiveNumber);
   app.add_option("--local-max-evals", local_max_evals, "search: budget per local polish (configs/orthosis.yaml: 60)")->check(CLI::PositiveNumber);
+  app.add_option("--local", local, "search: local polish, bobyqa | sbplx | neldermead | lm (configs/orthosis.yaml: lm)");
   app.add_flag("--verbose", verbose, "one line per fit on stderr");
   app.add_flag("--real-trial", real, "start from the config's own (measured barefoot) trial instead of the synthetic pattern");
   app.add_option("--set", overrides, "override a config value (dotted.key=value)");
@@ -155,7 +157,7 @@ int main(int argc, char** argv) {
                 base.heel.cN, base.heel.e, base.forefoot.cN, base.forefoot.e, base.metatarsal_k, base.output_dt);
     for (const auto& b : barefoot) std::printf(" %.3f-%.3f s", b.stance_start, b.stance_end);
     std::printf("\n");
-    std::printf("  search: LHS %d starts, %d evaluations, BOBYQA polish %d\n", starts, max_evals, local_max_evals);
+    std::printf("  search: LHS %d starts, %d evaluations, %s polish %d\n", starts, max_evals, local.c_str(), local_max_evals);
     std::printf("  %d seeds per case, noise %.2f deg, %d search thread(s); criteria: |k/k0 - 1| <= 0.10, |alpha - alpha0| <= 0.03\n\n",
                 seeds, noise, threads);
     std::printf("%7s %6s | %4s %4s | %8s %8s | %8s %8s %8s | %8s %8s %8s | %9s %7s %7s %6s | %6s %6s\n", "k", "alpha", "n", "fail",
@@ -202,6 +204,7 @@ int main(int argc, char** argv) {
         so.starts = starts;
         so.max_evals = max_evals;
         so.local_max_evals = local_max_evals;
+        so.local = local;
         so.seed = seed;
         so.threads = threads;
         const auto t0 = std::chrono::steady_clock::now();

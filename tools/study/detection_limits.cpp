@@ -3,7 +3,8 @@
 // magnitudes, each handed to diagnose() as plain data. Prints, per entry and magnitude, the verdict
 // and whether its interval covers the truth; the detection limit is the smallest magnitude from
 // which every larger one was named. Minutes per entry: a study, not a test.
-//   gaitid_detection_limits [--entries a,b] [--seeds N] [--threads N] [--top N] [--magnitudes x,y]
+//   gaitid_detection_limits [--entries a,b] [--seeds N] [--seed0 S] [--threads N] [--top N] [--magnitudes x,y] [--local lm]
+// --seed0 S: the first noise seed (500); --local: the baseline search's polish (lm, as the hidden-effect test).
 // --top N: only the N largest magnitudes of each ladder (interval coverage over seeds).
 // --magnitudes x,y: this ladder (user units) instead of each entry's own (with one --entries entry).
 #include <cmath>
@@ -33,6 +34,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> entries;
   std::vector<double> magnitudes;
   int seeds = 1, threads = 2, top = 0;
+  unsigned seed0 = 500;
+  std::string local = "lm";
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--entries") && i + 1 < argc) {
       std::stringstream ss(argv[++i]);
@@ -46,10 +49,14 @@ int main(int argc, char** argv) {
       seeds = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) {
       threads = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--local") && i + 1 < argc) {
+      local = argv[++i];
+    } else if (!std::strcmp(argv[i], "--seed0") && i + 1 < argc) {
+      seed0 = static_cast<unsigned>(std::atoi(argv[++i]));
     } else if (!std::strcmp(argv[i], "--top") && i + 1 < argc) {
       top = std::atoi(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: gaitid_detection_limits [--entries a,b] [--seeds N] [--threads N] [--top N] [--magnitudes x,y]\n");
+      std::fprintf(stderr, "usage: gaitid_detection_limits [--entries a,b] [--seeds N] [--seed0 S] [--threads N] [--top N] [--magnitudes x,y] [--local lm|bobyqa]\n");
       return 2;
     }
   }
@@ -73,7 +80,7 @@ int main(int argc, char** argv) {
     for (double mag : mags) {
       int named = 0;
       for (int s = 0; s < seeds; ++s) {
-        const unsigned seed = 500 + static_cast<unsigned>(s);
+        const unsigned seed = seed0 + static_cast<unsigned>(s);
         ModelOptions truth = base_options();
         truth.afo_k = 50;
         truth.alpha = 0.85;
@@ -97,6 +104,7 @@ int main(int argc, char** argv) {
         so.starts = 4;
         so.max_evals = 120;
         so.local_max_evals = 60;
+        so.local = local;
         so.seed = seed;
         so.threads = threads;
         DiagnoseOptions d;

@@ -38,6 +38,12 @@ struct ModelOptions {
   /// impact that the simulation computes itself; 0 = the interpolating spline, whose slope at the
   /// window start mixes swing and stance samples.
   double initial_window = 0.0;
+  /// Added to the stance ankle's initial angle (rad) and angular velocity (rad/s) taken from the
+  /// measured samples (parameters `initial.ankle`, `initial.ankle_velocity`). The measured state at
+  /// heel strike carries the measurement noise of one or a few samples, and the whole stance
+  /// depends on it; fitted as nuisance parameters, they keep that noise out of the physical ones.
+  double initial_ankle_offset = 0.0;
+  double initial_ankle_velocity_offset = 0.0;
   /// Simulate and compare up to this long before the trial's toe off (s). At toe off the stance
   /// foot carries next to nothing: a simulated foot that unloads one sample early is spun by the
   /// measured moment, which puts cliffs into the cost. 0 = up to toe off (the source).

@@ -1,0 +1,85 @@
+#include "least_squares.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+namespace gaitid::identify::detail {
+
+LmResult levenberg_marquardt(const Objective& obj, std::vector<double> u, const LmOptions& o,
+                             const std::function<Evaluation(const std::vector<double>&)>& evaluate,
+                             const std::function<bool()>& stop) {
+  LmResult out;
+  auto eval = [&](const std::vector<double>& x) {
+    ++out.evaluations;
+    return evaluate ? evaluate(x) : obj.evaluate_unit(x);
+  };
+  auto halt = [&] {
+    if ((stop && stop()) || (o.max_evaluations > 0 && out.evaluations >= o.max_evaluations)) {
+      out.stopped = true;
+      return true;
+    }
+    return false;
+  };
+  const int p = static_cast<int>(u.size());
+  Evaluation cur = eval(u);
+  double lambda = 1e-2;
+  double h = o.step;
+  for (int it = 0; it < o.max_iterations && p > 0; ++it) {
+    if (halt()) break;
+    const int n = static_cast<int>(cur.residuals.size());
+    const Eigen::Map<const Eigen::VectorXd> r(cur.residuals.data(), n);
+    Eigen::MatrixXd J(n, p);
+    bool complete = true;
+    for (int k = 0; k < p && complete; ++k) {
+      if (halt()) { complete = false; break; }
+      const double hk = u[static_cast<std::size_t>(k)] + h <= 1.0 ? h : -h;
+      std::vector<double> uh = u;
+      uh[static_cast<std::size_t>(k)] += hk;
+      const Evaluation e = eval(uh);
+      if (e.residuals.size() != cur.residuals.size()) { complete = false; break; }
+      for (int i = 0; i < n; ++i) J(i, k) = (e.residuals[static_cast<std::size_t>(i)] - r(i)) / hk;
+    }
+    if (!complete) break;
+    ++out.iterations;
+    const Eigen::MatrixXd JtJ = J.transpose() * J;
+    const Eigen::VectorXd g = J.transpose() * r;
+    bool improved = false;
+    for (int tries = 0; tries < 4 && !improved; ++tries) {
+      if (halt()) break;
+      Eigen::MatrixXd A = JtJ;
+      for (int k = 0; k < p; ++k) A(k, k) += lambda * std::max(JtJ(k, k), 1e-12);
+      const Eigen::VectorXd step = A.ldlt().solve(-g);
+      std::vector<double> un = u;
+      double moved = 0.0;
+      for (int k = 0; k < p; ++k) {
+        un[static_cast<std::size_t>(k)] = std::clamp(u[static_cast<std::size_t>(k)] + step(k), 0.0, 1.0);
+        moved = std::max(moved, std::abs(un[static_cast<std::size_t>(k)] - u[static_cast<std::size_t>(k)]));
+      }
+      const Evaluation e = eval(un);
+      if (e.cost < cur.cost) {
+        const double gain = cur.cost - e.cost;
+        u = un;
+        cur = e;
+        lambda = std::max(1e-6, lambda / 3.0);
+        improved = true;
+        if (o.adaptive) h = std::clamp(moved, o.min_step, o.step);
+        if (gain < o.ftol_abs) {
+          out.converged = true;
+          it = o.max_iterations;
+        }
+      } else {
+        lambda *= 4.0;
+      }
+    }
+    if (!improved) {
+      if (!out.stopped) out.converged = true;
+      break;
+    }
+  }
+  out.u = u;
+  out.cost = cur.cost;
+  return out;
+}
+
+}  // namespace gaitid::identify::detail
