@@ -21,8 +21,8 @@ parameters:
 search:
   global: lhs
   local: lm
-  starts: 8        # 8 starts, 3 polishes: on gaitid's pattern over 80 seeded fits k within 10 % 76/80, alpha within 0.03 56/80, both intervals cover 69/80
-  max_evals: 240   # (4 starts / 120: 73, 52, 64 of 80; gaitid_coverage, noted on issue 4)
+  starts: 8        # Levenberg-Marquardt polishes in rounds: on gaitid's pattern over 80 seeded fits k within 10 % 76/80, alpha within 0.03 60/80,
+  max_evals: 240   # both intervals cover 67/80, 1.0 s a fit (BOBYQA, 3 polishes: 76, 56, 69; gaitid_coverage --local, noted on issue 4)
   local_max_evals: 60
   seed: 1
 synthetic:

@@ -27,7 +27,7 @@ parameters:
 search:
   global: lhs
   local: lm
-  starts: 8
-  max_evals: 240
+  starts: 16       # five strides, 4 (k, alpha) x 10 seeds (gaitid_coverage --real-trial --starts 16 --local lm): k within 10 % 35/40,
+  max_evals: 240   # alpha within 0.03 32/40, both intervals cover 27/40 (BOBYQA, 8 starts: 33, 31, 22 of 40)
   local_max_evals: 60
   seed: 1

@@ -184,11 +184,14 @@ std::vector<double> residuals_at(const Objective& obj, const std::vector<double>
 
 /// The inner polish of the profile and of the baseline: Levenberg-Marquardt with a forward-difference
 /// Jacobian (step 1e-3). Least squares with small residuals converges in a few iterations where a
-/// derivative-free trust region needs many more evaluations.
+/// derivative-free trust region needs many more evaluations. (The search's adaptive 1 % step made
+/// these warm-started polishes worse: afo_neutral_angle, hidden-effect seed 22, RSS 7.12 against
+/// 6.96 at 5 deg.)
 using detail::LmResult;
 LmResult polish_lm(const Objective& obj, std::vector<double> u, int max_iter, const std::atomic<bool>* cancel) {
   detail::LmOptions o;
   o.max_iterations = max_iter;
+  o.retry_step = 1e-2;
   return detail::levenberg_marquardt(obj, std::move(u), o, {}, [cancel] { return cancel && cancel->load(); });
 }
 
@@ -324,18 +327,55 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
     if (us.empty()) break;
     evaluate(us, starts);
   }
-  // Profile likelihood (RSS = n cost^2): the estimate is the vertex of a parabola fitted to the
-  // profile near its best point, the 95 % interval where that parabola has risen by
-  // chi2(1, 0.95) s^2 (s^2 = RSS_min / (n - p)).
+  // Profile likelihood (RSS = n cost^2), s^2 = RSS_min / (n - p): the 95 % interval is where the
+  // profile lies below RSS_min + chi2(1, 0.95) s^2, its ends where the profile crosses that line.
+  auto threshold = [&] {
+    const double m = rss(best_index());
+    return m + 3.841 * m / std::max(1.0, n - n_params_total);
+  };
+  // Where the extension matters (the profile at its off value lies above the line), each end is
+  // refined twice: the outer point of the crossing is polished again from the inner point's
+  // solution, and a new point is put at the linear crossing, warm-started there too. Points far
+  // from the minimum are warm-started from the baseline fit or from a coarse neighbour, and their
+  // polish can stop short of the profile: measured on afo_neutral_angle (hidden-effect seed 22),
+  // RSS 6.96 at 5 deg where a multi-start fit reaches 6.83.
+  const double u_off = to_u(x.initial);
+  const auto off_it = std::find_if(pts.begin(), pts.end(), [&](const Point& p) { return p.u == u_off; });
+  const bool matters = off_it != pts.end() && n * off_it->cost * off_it->cost > threshold();
+  for (int round = 0; round < 2 && matters; ++round) {
+    const std::size_t b = best_index();
+    const double thr = threshold();
+    std::vector<double> us;
+    std::vector<std::vector<double>> starts;
+    auto refine = [&](std::size_t inner, std::size_t outer) {
+      const Point& in = pts[inner];
+      if (in.values.empty()) return;
+      if (std::find(pts[outer].tried.begin(), pts[outer].tried.end(), in.values) == pts[outer].tried.end()) {
+        us.push_back(pts[outer].u);
+        starts.push_back(in.values);
+      }
+      const double f = (thr - rss(inner)) / (rss(outer) - rss(inner));
+      const double uc = in.u + f * (pts[outer].u - in.u);
+      const double gap = std::abs(pts[outer].u - in.u);
+      if (std::abs(uc - in.u) > 0.02 * gap && std::abs(uc - pts[outer].u) > 0.02 * gap) {
+        us.push_back(uc);
+        starts.push_back(in.values);
+      }
+    };
+    for (std::size_t i = b; i-- > 0;)
+      if (rss(i) > thr) { refine(i + 1, i); break; }
+    for (std::size_t i = b + 1; i < pts.size(); ++i)
+      if (rss(i) > thr) { refine(i - 1, i); break; }
+    if (us.empty()) break;
+    evaluate(us, starts);
+  }
   const std::size_t b = best_index();
-  const double rss_min = rss(b);
-  const double s2 = rss_min / std::max(1.0, n - n_params_total);
-  const double thr = rss_min + 3.841 * s2;
-  double u_hat = pts[b].u, half = -1.0;
+  const double thr = threshold();
+  double u_hat = pts[b].u;
   {
-    // Least-squares parabola through the five profile points nearest the best one: averages the
-    // numerical noise of the profile (integration tolerance, inner polish) that a three-point
-    // parabola or a threshold crossing would read as curvature.
+    // The estimate: the vertex of a least-squares parabola through the five profile points nearest
+    // the best one, which averages the numerical noise of the profile (integration tolerance, inner
+    // polish) around a flat minimum.
     std::vector<std::size_t> idx(pts.size());
     for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
     std::stable_sort(idx.begin(), idx.end(), [&](std::size_t i, std::size_t j) {
@@ -344,7 +384,7 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
     idx.resize(std::min<std::size_t>(5, idx.size()));
     bool left = false, right = false;
     for (std::size_t i : idx) { left |= pts[i].u < pts[b].u; right |= pts[i].u > pts[b].u; }
-    if (idx.size() >= 4 && left && right && std::isfinite(rss_min)) {
+    if (idx.size() >= 4 && left && right && std::isfinite(rss(b))) {
       Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
       Eigen::Vector3d y = Eigen::Vector3d::Zero();
       double umin = pts[b].u, umax = pts[b].u;
@@ -358,32 +398,24 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
         umax = std::max(umax, pts[i].u);
       }
       const Eigen::Vector3d c = A.ldlt().solve(y);
-      if (c.allFinite() && c(2) > 0) {
-        u_hat = std::clamp(pts[b].u - c(1) / (2 * c(2)), umin, umax);
-        half = std::sqrt(3.841 * s2 / c(2));
-      }
+      if (c.allFinite() && c(2) > 0) u_hat = std::clamp(pts[b].u - c(1) / (2 * c(2)), umin, umax);
     }
   }
+  // The ends: the first crossing of the line on each side of the best point, linear between
+  // profile points; a bound where the profile never crosses it.
   double lo = ulo, hi = uhi;
-  if (half > 0) {
-    lo = std::max(ulo, u_hat - half);
-    hi = std::min(uhi, u_hat + half);
-  } else {
-    // No curvature to read (the best point at a bound, or a flat profile): where the profile has
-    // risen by chi2(1, 0.95) s^2 on each side, linear between points; a bound where it never does.
-    for (std::size_t i = b; i-- > 0;)
-      if (rss(i) > thr) {
-        const double f = (thr - rss(i + 1)) / (rss(i) - rss(i + 1));
-        lo = pts[i + 1].u + f * (pts[i].u - pts[i + 1].u);
-        break;
-      }
-    for (std::size_t i = b + 1; i < pts.size(); ++i)
-      if (rss(i) > thr) {
-        const double f = (thr - rss(i - 1)) / (rss(i) - rss(i - 1));
-        hi = pts[i - 1].u + f * (pts[i].u - pts[i - 1].u);
-        break;
-      }
-  }
+  for (std::size_t i = b; i-- > 0;)
+    if (rss(i) > thr) {
+      const double f = (thr - rss(i + 1)) / (rss(i) - rss(i + 1));
+      lo = pts[i + 1].u + f * (pts[i].u - pts[i + 1].u);
+      break;
+    }
+  for (std::size_t i = b + 1; i < pts.size(); ++i)
+    if (rss(i) > thr) {
+      const double f = (thr - rss(i - 1)) / (rss(i) - rss(i - 1));
+      hi = pts[i - 1].u + f * (pts[i].u - pts[i - 1].u);
+      break;
+    }
   out.value = from_u(u_hat);
   out.ci_lo = from_u(std::min(lo, u_hat));
   out.ci_hi = from_u(std::max(hi, u_hat));

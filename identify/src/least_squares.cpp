@@ -73,9 +73,14 @@ LmResult levenberg_marquardt(const Objective& obj, std::vector<double> u, const 
       }
     }
     if (!improved) {
+      if (!out.stopped && o.retry_step > h) {
+        h = o.retry_step;  // the same point, a wider Jacobian
+        continue;
+      }
       if (!out.stopped) out.converged = true;
       break;
     }
+    if (!o.adaptive) h = o.step;
   }
   out.u = u;
   out.cost = cur.cost;

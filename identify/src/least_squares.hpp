@@ -19,6 +19,9 @@ struct LmOptions {
   /// across them where one over 0.1 % reads a jump as a slope.
   double step = 1e-3, min_step = 1e-3;
   bool adaptive = false;
+  /// When no step along the Jacobian lowers the cost, build it once more with this step (if larger)
+  /// before giving up: a jump within `step` of the point makes the small-step Jacobian point nowhere.
+  double retry_step = 0.0;
   double ftol_abs = 1e-5;        ///< stop when an accepted step lowers the RMSE by less (deg)
 };
 

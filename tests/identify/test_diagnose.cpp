@@ -8,6 +8,7 @@
 #include <random>
 
 #include "gaitid/identify/diagnose.hpp"
+#include "gaitid/identify/search.hpp"
 #include "gaitid/identify/synthetic.hpp"
 
 using namespace gaitid;
@@ -31,7 +32,8 @@ struct Outcome {
   double truth;
 };
 
-Outcome run_case(const std::string& ext, double truth_value, unsigned seed) {
+Outcome run_case(const std::string& ext, double truth_value, unsigned seed, std::vector<std::string> only = {},
+                 std::shared_ptr<const StanceModel>* model_out = nullptr) {
   ModelOptions truth = base_options();
   truth.afo_k = 50;
   truth.alpha = 0.85;
@@ -58,7 +60,9 @@ Outcome run_case(const std::string& ext, double truth_value, unsigned seed) {
   so.local = "lm";  // BOBYQA's polishes stalled in other basins of (k, alpha) on some of these trials
   so.seed = seed;
   so.threads = 2;
+  if (model_out) *model_out = model;
   DiagnoseOptions dopt;
+  dopt.candidates = std::move(only);
   dopt.refit = so;
   dopt.refit.local_max_evals = 8;
   std::vector<ParameterSpec> specs{{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}};
@@ -104,12 +108,13 @@ double draw(const HiddenCase& h, unsigned seed) {
 TEST(HiddenEffect, VerdictNamesEveryCatalogueEntryAndItsIntervalsCoverTheTruth) {
   // One seeded trial per entry. The verdict must name the hidden entry; its 95 % profile-likelihood
   // interval must cover the truth in at least 5 of the 7. Measured with the Levenberg-Marquardt
-  // baseline search: 7 of 7 named, 5 of 7 covered (afo_neutral_angle 2.51 [1.32, 3.71] against
-  // 5.45; midfoot_contact 1.76e7 [1.52e7, 2.02e7] against 1.43e7); with BOBYQA polishes 4 of 7
-  // (metatarsal_damping 42.5 [28.8, 56.2] against 28.5 missed too). The two misses are these
-  // seeds' noise, not the profile: a multi-start fit of (k, alpha) at each grid value traces the same
-  // smooth profile (afo_neutral_angle: minimum near 2.6 deg, RSS at the truth 0.49 deg^2 above it
-  // where the threshold is 0.39; midfoot_contact: 0.66 above against 0.37), and over 10 further
+  // baseline search and threshold-crossing interval ends: 7 of 7 named, 5 of 7 covered
+  // (afo_neutral_angle 2.58 [1.30, 4.98] against 5.45; midfoot_contact 1.74e7 [1.53e7, 2.03e7]
+  // against 1.43e7); with BOBYQA polishes and symmetric parabola ends 4 of 7 (metatarsal_damping
+  // 42.5 [28.8, 56.2] against 28.5 missed too). The two misses are these seeds' noise, not the
+  // profile: a multi-start fit of (k, alpha) at each grid value traces the same smooth profile
+  // (afo_neutral_angle: minimum near 2.6 deg, RSS at the truth 0.49 deg^2 above it where the
+  // threshold is 0.39; midfoot_contact: 0.66 above against 0.37), and over 10 further
   // seeds each (seeds 300-309, the entry as the only extension, Levenberg-Marquardt) the likelihood-
   // ratio statistic at the truth stayed below chi2(1, 0.95) in 9 of 10 for both entries. The one
   // afo_neutral_angle outlier (23.5) was the heel-strike sample's noise carried into the initial
@@ -130,6 +135,43 @@ TEST(HiddenEffect, VerdictNamesEveryCatalogueEntryAndItsIntervalsCoverTheTruth) 
   }
   std::printf("intervals covering the truth: %d of %zu; missed:%s\n", covered, hidden_cases().size(), missed.c_str());
   EXPECT_GE(covered, 5) << "missed:" << missed;
+}
+
+TEST(DiagnoseProfile, IntervalEndsLieWhereAnIndependentFitCrossesTheChiSquareLine) {
+  // The afo_neutral_angle trial of the hidden-effect test (seed 22), whose profile is asymmetric:
+  // steep towards 0 deg, flat towards larger angles. At each end of the reported interval, an
+  // independent fit of (k, alpha) with theta0 held there (the search from 8 LHS starts, not the
+  // profile's polish warm-started from its neighbours) must reach RSS_min + chi2(1, 0.95) s^2 to within
+  // 20 % of that rise. A symmetric parabola through the points near the minimum put the upper end at
+  // 3.71 deg, where the independent fit lies only 0.37 of the rise above the minimum; threshold
+  // crossings of polishes that stopped short put it at 4.25 deg (0.65 of the rise).
+  const HiddenCase& h = hidden_cases()[1];
+  ASSERT_EQ(h.extension, "afo_neutral_angle");
+  const double truth = draw(h, 22);
+  std::shared_ptr<const StanceModel> model;
+  const Outcome o = run_case(h.extension, truth, 22, {h.extension}, &model);
+  print(o, h.extension);
+  ASSERT_EQ(o.d.candidates.size(), 1u);
+  const CandidateResult& c = o.d.candidates.front();
+  const double n = o.d.n_residuals;
+  const double rise = 3.841 * c.rss / (n - (o.d.n_baseline_parameters + 1));
+  for (double end_deg : {c.ci_lo, c.ci_hi}) {
+    const double theta0 = end_deg * M_PI / 180.0;
+    std::vector<ParameterSpec> specs{{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false},
+                                     {"afo.theta0", theta0, theta0 - 1, theta0 + 1, true, false}};
+    Objective obj({model}, ParameterTransform(specs));
+    SearchOptions so;
+    so.starts = 8;
+    so.max_evals = 400;
+    so.local_max_evals = 80;
+    so.seed = 3;
+    so.threads = 2;
+    const SearchResult r = run_search(obj, so);
+    const double rss = n * r.cost_final * r.cost_final;
+    std::printf("interval end %.3f deg: independent fit RSS %.4f, profile minimum %.4f, rise %.4f (%.2f of it)\n", end_deg, rss,
+                c.rss, rise, (rss - c.rss) / rise);
+    EXPECT_NEAR((rss - c.rss) / rise, 1.0, 0.2) << "end " << end_deg << " deg";
+  }
 }
 
 class NullTrial : public ::testing::TestWithParam<unsigned> {};
