@@ -28,7 +28,7 @@ parameters:
   alpha:               {initial: 1.1, lower: 0.7, upper: 1.3}
 search:
   global: lhs
-  local: lm
+  local: bobyqa
   starts: 8
   max_evals: 1200
   local_max_evals: 300

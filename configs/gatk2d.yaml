@@ -54,7 +54,7 @@ parameters:
   ground_offset:       {initial: 0.0, lower: -0.03, upper: 0.03}
 search:
   global: lhs
-  local: lm
+  local: bobyqa
   starts: 8
   max_evals: 600
   local_max_evals: 120

@@ -161,6 +161,7 @@ TEST(DiagnoseProfile, IntervalEndsLieWhereAnIndependentFitCrossesTheChiSquareLin
                                      {"afo.theta0", theta0, theta0 - 1, theta0 + 1, true, false}};
     Objective obj({model}, ParameterTransform(specs));
     SearchOptions so;
+    so.local = "lm";
     so.starts = 8;
     so.max_evals = 400;
     so.local_max_evals = 80;

@@ -13,7 +13,7 @@ namespace gaitid::identify {
 
 struct SearchOptions {
   std::string global = "lhs";     ///< lhs | crs2 | mlsl | isres | none
-  std::string local = "lm";       ///< lm (Levenberg-Marquardt on the residuals) | bobyqa | sbplx | neldermead
+  std::string local = "bobyqa";   ///< bobyqa | sbplx | neldermead | lm (Levenberg-Marquardt on the residuals)
   int starts = 8;                 ///< multi-start points (lhs), including the initial point
   int max_evals = 2000;           ///< total evaluation budget
   int local_max_evals = 200;      ///< per local polish
