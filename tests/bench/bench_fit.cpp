@@ -54,6 +54,7 @@ const Problem& orthosis() {
     q.search.starts = 8;
     q.search.max_evals = 240;
     q.search.local_max_evals = 60;
+    q.search.local = "lm";  // as configs/orthosis.yaml
     return q;
   }();
   return p;
