@@ -4,3 +4,6 @@ target_link_libraries(gaitid_coverage PRIVATE gaitid_cli_lib)
 # gaitid_detection_limits: smallest magnitude of each catalogue extension that diagnose names.
 add_executable(gaitid_detection_limits detection_limits.cpp)
 target_link_libraries(gaitid_detection_limits PRIVATE gaitid_identify)
+# gaitid_lr_calibration: likelihood-ratio statistic at the truth over seeds (is the chi2 threshold calibrated?).
+add_executable(gaitid_lr_calibration lr_calibration.cpp)
+target_link_libraries(gaitid_lr_calibration PRIVATE gaitid_identify)
