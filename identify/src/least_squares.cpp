@@ -25,6 +25,7 @@ LmResult levenberg_marquardt(const Objective& obj, std::vector<double> u, const 
   Evaluation cur = eval(u);
   double lambda = 1e-2;
   double h = o.step;
+  double cap = 1.0;  // largest step (max norm on the unit box) after a failed simulation
   for (int it = 0; it < o.max_iterations && p > 0; ++it) {
     if (halt()) break;
     const int n = static_cast<int>(cur.residuals.size());
@@ -33,10 +34,17 @@ LmResult levenberg_marquardt(const Objective& obj, std::vector<double> u, const 
     bool complete = true;
     for (int k = 0; k < p && complete; ++k) {
       if (halt()) { complete = false; break; }
-      const double hk = u[static_cast<std::size_t>(k)] + h <= 1.0 ? h : -h;
+      double hk = u[static_cast<std::size_t>(k)] + h <= 1.0 ? h : -h;
       std::vector<double> uh = u;
       uh[static_cast<std::size_t>(k)] += hk;
-      const Evaluation e = eval(uh);
+      Evaluation e = eval(uh);
+      if (e.failed && !cur.failed && u[static_cast<std::size_t>(k)] - hk >= 0.0 && u[static_cast<std::size_t>(k)] - hk <= 1.0) {
+        // The simulation failed on this side (its penalty is no slope): difference on the other.
+        if (halt()) { complete = false; break; }
+        hk = -hk;
+        uh[static_cast<std::size_t>(k)] = u[static_cast<std::size_t>(k)] + hk;
+        e = eval(uh);
+      }
       if (e.residuals.size() != cur.residuals.size()) { complete = false; break; }
       for (int i = 0; i < n; ++i) J(i, k) = (e.residuals[static_cast<std::size_t>(i)] - r(i)) / hk;
     }
@@ -49,7 +57,11 @@ LmResult levenberg_marquardt(const Objective& obj, std::vector<double> u, const 
       if (halt()) break;
       Eigen::MatrixXd A = JtJ;
       for (int k = 0; k < p; ++k) A(k, k) += lambda * std::max(JtJ(k, k), 1e-12);
-      const Eigen::VectorXd step = A.ldlt().solve(-g);
+      Eigen::VectorXd step = A.ldlt().solve(-g);
+      // A step that ran into a failing simulation caps the next ones at half its length (max norm
+      // on the unit box); a successful step lets the cap grow again. Without failures, no cap.
+      const double len = step.cwiseAbs().maxCoeff();
+      if (len > cap) step *= cap / len;
       std::vector<double> un = u;
       double moved = 0.0;
       for (int k = 0; k < p; ++k) {
@@ -62,6 +74,7 @@ LmResult levenberg_marquardt(const Objective& obj, std::vector<double> u, const 
         u = un;
         cur = e;
         lambda = std::max(1e-6, lambda / 3.0);
+        cap = std::min(1.0, 2.0 * cap);
         improved = true;
         if (o.adaptive) h = std::clamp(moved, o.min_step, o.step);
         if (gain < o.ftol_abs) {
@@ -69,6 +82,7 @@ LmResult levenberg_marquardt(const Objective& obj, std::vector<double> u, const 
           it = o.max_iterations;
         }
       } else {
+        if (e.failed && !cur.failed) cap = 0.5 * std::max(moved, 1e-6);
         lambda *= 4.0;
       }
     }
