@@ -23,18 +23,23 @@ Trial pattern_for(const ModelOptions& truth) {
   sp.forefoot = truth.forefoot;
   return make_gait_pattern(sp);
 }
-struct OrthosisFit {
-  double k, alpha, k_lo, k_hi, a_lo, a_hi, rmse;
-};
-OrthosisFit fit_orthosis(double k_true, double alpha_true, unsigned seed) {
+/// The model of a synthetic orthosis trial made with AFO stiffness k and moment scale alpha (noise in
+/// deg, seeded), to be fitted with the AFO worn and the rest of the model at the truth.
+std::shared_ptr<StanceModel> orthosis_model(double k_true, double alpha_true, double noise_deg, unsigned seed) {
   ModelOptions truth = base_options();
   truth.afo = true;
   truth.afo_k = k_true;
   truth.alpha = alpha_true;
-  Trial trial = synthesize_trial(pattern_for(truth), truth, 0.3, seed, "test");
+  Trial trial = synthesize_trial(pattern_for(truth), truth, noise_deg, seed, "test");
   ModelOptions start = base_options();
   start.afo = true;
-  auto model = std::make_shared<StanceModel>(trial, start);
+  return std::make_shared<StanceModel>(trial, start);
+}
+struct OrthosisFit {
+  double k, alpha, k_lo, k_hi, a_lo, a_hi, rmse;
+};
+OrthosisFit fit_orthosis(double k_true, double alpha_true, unsigned seed) {
+  auto model = orthosis_model(k_true, alpha_true, 0.3, seed);
   Objective obj({model}, ParameterTransform({{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}}));
   SearchOptions so;
   so.starts = 4;
@@ -70,14 +75,7 @@ class Search : public ::testing::TestWithParam<std::string> {};
 TEST_P(Search, SameSeedSameResultDifferentThreads) {
   // With Levenberg-Marquardt the polishes end early and hand their budget to further rounds of
   // starts; the rounds must not depend on thread timing either.
-  ModelOptions truth = base_options();
-  truth.afo = true;
-  truth.afo_k = 60;
-  truth.alpha = 0.8;
-  Trial trial = synthesize_trial(pattern_for(truth), truth, 0.3, 5, "test");
-  ModelOptions start = base_options();
-  start.afo = true;
-  auto model = std::make_shared<StanceModel>(trial, start);
+  auto model = orthosis_model(60, 0.8, 0.3, 5);
   auto run = [&](int threads) {
     Objective obj({model}, ParameterTransform({{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}}));
     SearchOptions so;
@@ -100,14 +98,7 @@ INSTANTIATE_TEST_SUITE_P(Local, Search, ::testing::Values(std::string("bobyqa"),
 TEST(LevenbergMarquardt, ReachesTheNoiseFreeTruthFromAFarStart) {
   // Noise-free orthosis trial: the minimum is the truth (RMSE 0). One Levenberg-Marquardt polish
   // from k = 10, alpha = 1.15 must land on it; the search's other polishes are not used (global none).
-  ModelOptions truth = base_options();
-  truth.afo = true;
-  truth.afo_k = 70;
-  truth.alpha = 0.8;
-  Trial trial = synthesize_trial(pattern_for(truth), truth, 0.0, 1, "test");
-  ModelOptions start = base_options();
-  start.afo = true;
-  auto model = std::make_shared<StanceModel>(trial, start);
+  auto model = orthosis_model(70, 0.8, 0.0, 1);
   Objective obj({model}, ParameterTransform({{"afo.k", 10, 1, 300, false, true}, {"alpha", 1.15, 0.4, 1.2, false, false}}));
   SearchOptions so;
   so.global = "none";
