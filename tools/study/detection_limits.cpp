@@ -17,18 +17,10 @@
 
 #include "gaitid/identify/diagnose.hpp"
 #include "gaitid/identify/synthetic.hpp"
+#include "hidden_trial.hpp"
 
 using namespace gaitid::identify;
-
-namespace {
-ModelOptions base_options() {
-  ModelOptions o = synthetic_reference_model();
-  o.afo = true;
-  o.integrator.rtol = 1e-6;
-  o.integrator.atol = 1e-5;
-  return o;
-}
-}  // namespace
+using namespace gaitid::study;
 
 int main(int argc, char** argv) {
   std::vector<std::string> entries;
@@ -81,25 +73,15 @@ int main(int argc, char** argv) {
       int named = 0;
       for (int s = 0; s < seeds; ++s) {
         const unsigned seed = seed0 + static_cast<unsigned>(s);
-        ModelOptions truth = base_options();
-        truth.afo_k = 50;
-        truth.alpha = 0.85;
-        enable_extension(truth, ext, mag);
-        GaitPatternSpec sp;
-        sp.load_fraction = 0.6;
-        sp.heel = truth.heel;
-        sp.forefoot = truth.forefoot;
+        const ModelOptions truth = hidden_truth(ext, mag);
         Trial trial;
         try {
-          trial = synthesize_trial(make_gait_pattern(sp), truth, 0.3, seed, "detection limit " + name);
+          trial = synthesize_trial(hidden_pattern(truth), truth, 0.3, seed, "detection limit " + name);
         } catch (const std::exception& e) {
           std::printf("%-20s %10.4g %5u  truth simulation failed: %s\n", name.c_str(), mag, seed, e.what());
           continue;
         }
-        ModelOptions fo = base_options();
-        fo.end_trim = 0.03;
-        fo.initial_window = 0.05;
-        auto model = std::make_shared<StanceModel>(trial, fo);
+        auto model = std::make_shared<StanceModel>(trial, hidden_fit_options());
         SearchOptions so;
         so.starts = 4;
         so.max_evals = 120;

@@ -17,8 +17,10 @@
 #include "gaitid/identify/diagnose.hpp"
 #include "gaitid/identify/search.hpp"
 #include "gaitid/identify/synthetic.hpp"
+#include "hidden_trial.hpp"
 
 using namespace gaitid::identify;
+using namespace gaitid::study;
 
 int main(int argc, char** argv) {
   std::string entry, local = "lm";
@@ -53,22 +55,9 @@ int main(int argc, char** argv) {
   try {
     const Extension& e = find_extension(entry);
     const ExtensionParameter& P = e.parameter;
-    ModelOptions base = synthetic_reference_model();
-    base.afo = true;
-    base.integrator.rtol = 1e-6;
-    base.integrator.atol = 1e-5;
-    ModelOptions truth = base;
-    truth.afo_k = 50;
-    truth.alpha = 0.85;
-    enable_extension(truth, e, magnitude);
-    GaitPatternSpec sp;
-    sp.load_fraction = 0.6;
-    sp.heel = truth.heel;
-    sp.forefoot = truth.forefoot;
-    const Trial pattern = make_gait_pattern(sp);
-    ModelOptions fo = base;
-    fo.end_trim = 0.03;
-    fo.initial_window = 0.05;
+    const ModelOptions truth = hidden_truth(e, magnitude);
+    const Trial pattern = hidden_pattern(truth);
+    const ModelOptions fo = hidden_fit_options();
     const double lo = std::min(P.lower, P.upper) * P.to_model, hi = std::max(P.lower, P.upper) * P.to_model;
     std::printf("gaitid_lr_calibration: %s = %g %s, %d seeds from %u, %s, %s polish, %d starts, %d evaluations\n", entry.c_str(),
                 magnitude, P.unit.c_str(), seeds, seed0, nuisance ? "initial.ankle and initial.ankle_velocity free" : "no nuisance parameters",
