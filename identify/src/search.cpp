@@ -124,8 +124,8 @@ StartResult polish_lm(Shared& sh, const std::vector<double>& u0, int budget) {
   r.u_best = best_u.empty() ? u0 : best_u;
   r.cost_best = best;
   r.termination = lm.converged ? "CONVERGENCE (Levenberg-Marquardt: no step lowers the RMSE by ftol_abs)"
-                  : (sh.cancel && sh.cancel->load()) ? "USER_STOP (interrupted or time budget)"
-                                                     : "NO_CONVERGENCE (evaluation budget reached)";
+                  : ((sh.cancel && sh.cancel->load()) || sh.time_up()) ? "USER_STOP (interrupted or time budget)"
+                                                                       : "NO_CONVERGENCE (evaluation budget reached)";
   return r;
 }
 

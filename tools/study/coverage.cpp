@@ -16,8 +16,9 @@
 // section with several stance windows (trial.strides) gives one orthosis trial per stride, each with
 // its own noise, fitted together (one k and alpha, the residuals of all strides in one objective).
 // The fit always frees afo.k (1..300, log, initial 20) and alpha (0.4..1.2, initial 1.0); the search
-// defaults to that of configs/orthosis.yaml (LHS 8 starts, 240 evaluations, BOBYQA 60; --starts, --local,
-// --max-evals, --local-max-evals change it), seeded per repeat.
+// defaults to LHS 8 starts, 240 evaluations, BOBYQA 60 (configs/orthosis.yaml before it moved to the
+// Levenberg-Marquardt polish: pass --local lm for today's config), seeded per repeat; --starts,
+// --local, --max-evals, --local-max-evals change it.
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -115,7 +116,7 @@ int main(int argc, char** argv) {
   app.add_option("--starts", starts, "search: LHS starts (configs/orthosis.yaml: 8)")->check(CLI::PositiveNumber);
   app.add_option("--max-evals", max_evals, "search: evaluation budget per fit (configs/orthosis.yaml: 240)")->check(CLI::PositiveNumber);
   app.add_option("--local-max-evals", local_max_evals, "search: budget per local polish (configs/orthosis.yaml: 60)")->check(CLI::PositiveNumber);
-  app.add_option("--local", local, "search: local polish, bobyqa | sbplx | neldermead | lm (configs/orthosis.yaml: lm)");
+  app.add_option("--local", local, "search: local polish, bobyqa | sbplx | neldermead | lm (default bobyqa; configs/orthosis.yaml: lm)");
   app.add_flag("--verbose", verbose, "one line per fit on stderr");
   app.add_flag("--real-trial", real, "start from the config's own (measured barefoot) trial instead of the synthetic pattern");
   app.add_option("--set", overrides, "override a config value (dotted.key=value)");
