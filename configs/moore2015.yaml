@@ -17,8 +17,10 @@ trial:
   pelvis_reference: com  # no pelvis data: the hip follows the measured whole-body centre of mass
   pelvis_tilt: double_support  # Moore's hip angles are against a pelvis whose tilt is not given: the constant tilt that lets both feet touch in double support
   foot_flat: mid_stance  # Moore's ankle zero (its own foot line, "about -90 deg") calibrated: the sole lies flat at mid-stance
-  pelvis_height: stance_foot  # ...but its height is where each loaded foot's lowest sphere touches the floor (the COM offset
-                               # of anthropometric geometry put the feet 2-6 cm into the floor at push-off)
+  pelvis_height: stance_side  # ...but its height is where the loaded foot's lowest sphere touches the floor (the COM offset
+                               # of anthropometric geometry put the feet 2-6 cm into the floor at push-off); inside the right
+                               # stance windows the right foot alone sets it (stance_foot's blend of both feet left the right
+                               # heel up to 2 cm in the floor in double support: RMSE 2.86 deg against 1.90 with the same parameters)
   columns:
     pelvis_tx:  {column: COM_x, unit: m}
     pelvis_ty:  {column: COM_y, unit: m}
@@ -48,11 +50,15 @@ model:
   integrator: {rtol: 1.0e-5, atol: 1.0e-4}
 parameters:
   contact.heel.cN:     {initial: 1.0e6, lower: 1.0e5, upper: 1.0e8, log: true}
-  contact.forefoot.cN: {initial: 1.0e7, lower: 3.0e5, upper: 1.0e9, log: true}
+  contact.forefoot.cN: {initial: 1.0e7, lower: 3.0e5, upper: 1.0e8, log: true}   # stiffer gained < 0.01 deg and made a held-out stride exhaust the step budget
   contact.heel.e:      {initial: 0.4, lower: 0.1, upper: 0.9}
   contact.forefoot.e:  {initial: 0.3, lower: 0.1, upper: 0.9}
-  metatarsal.k:        {initial: 300, lower: 10, upper: 3000, log: true}
+  metatarsal.k:        {initial: 300, lower: 1, upper: 3000, log: true}
   ground_offset:       {initial: 0.0, lower: -0.03, upper: 0.03}
+  # No foot markers: the heel and metatarsal spheres come from anthropometric ratios of the height, a few
+  # cm uncertain (and the subject walks in shoes). Their positions along the sole are fitted (m, + forward).
+  foot.heel.dx:        {initial: 0.0, lower: -0.03, upper: 0.03}
+  foot.metatarsal.dx:  {initial: 0.0, lower: -0.04, upper: 0.06}
 search:
   global: lhs
   local: lm

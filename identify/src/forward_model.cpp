@@ -36,6 +36,9 @@ double* field(ModelOptions& o, const std::string& name) {
   if (name == "ground_offset") return &o.ground_offset;
   if (name == "midfoot.cN") return &o.midfoot_cN;
   if (name == "midfoot.radius") return &o.midfoot_radius;
+  if (name == "foot.heel.dx") return &o.foot_heel_dx;
+  if (name == "foot.metatarsal.dx") return &o.foot_metatarsal_dx;
+  if (name == "foot.toe.dlength") return &o.foot_toe_dlength;
   if (name == "initial.ankle") return &o.initial_ankle_offset;
   if (name == "initial.ankle_velocity") return &o.initial_ankle_velocity_offset;
   return nullptr;
@@ -92,7 +95,16 @@ StanceModel::StanceModel(const Trial& trial, ModelOptions base) : trial_(trial),
 }
 
 core::Model StanceModel::build_model(const ModelOptions& o) const {
-  core::Model m = core::build_gait_model(trial_.subject, o.heel, o.forefoot, o.metatarsal_k);
+  core::Anthropometry subject = trial_.subject;
+  if (o.foot_heel_dx != 0.0 || o.foot_metatarsal_dx != 0.0 || o.foot_toe_dlength != 0.0) {
+    core::FootGeometry& g = trial_.stance_side == "r" ? subject.foot_r : subject.foot_l;
+    g.heel.x() += o.foot_heel_dx;
+    g.metatarsal.x() += o.foot_metatarsal_dx;
+    g.toe_length += o.foot_toe_dlength;
+    if (!(g.metatarsal.x() > g.heel.x()) || !(g.toe_length > 0.0))
+      throw std::invalid_argument("foot geometry offsets put the metatarsal sphere behind the heel or the toe length <= 0");
+  }
+  core::Model m = core::build_gait_model(subject, o.heel, o.forefoot, o.metatarsal_k);
   for (auto& s : m.springs) s.c = o.metatarsal_c;
   m.floor_height = o.ground_offset;
   const int foot = m.body(std::string("foot_") + trial_.stance_side);

@@ -14,7 +14,7 @@ const std::vector<std::string>& known_parameter_names() {
         v.push_back(std::string("contact.") + s + "." + f);
     for (const char* s : {"metatarsal.k", "metatarsal.c", "afo.k", "afo.k_pf", "afo.c", "afo.theta0", "alpha",
                           "moment_delay", "ground_offset", "midfoot.cN", "midfoot.radius", "initial.ankle",
-                          "initial.ankle_velocity"})
+                          "initial.ankle_velocity", "foot.heel.dx", "foot.metatarsal.dx", "foot.toe.dlength"})
       v.emplace_back(s);
     return v;
   }();

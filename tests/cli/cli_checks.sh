@@ -38,6 +38,14 @@ for f in fit.yaml report.txt ankle_angle.svg residual.svg moment_angle.svg; do [
 "$G" fit "$W/o.yaml" --out "$W/fit2" --quiet --threads 1 >/dev/null 2>&1
 grep -A1 "^  afo.k:" "$W/fit/fit.yaml" > "$W/a1"; grep -A1 "^  afo.k:" "$W/fit2/fit.yaml" > "$W/a2"
 cmp -s "$W/a1" "$W/a2" && pass=$((pass+1)) || { echo "FAIL reproducibility"; fail=$((fail+1)); }
+# --fixed-from: the earlier fit's parameters, all fixed, evaluated once on the same trial give its RMSE.
+"$G" fit "$W/o.yaml" --fixed-from "$W/fit/fit.yaml" --out "$W/fixed" --quiet >/dev/null 2>&1 || { echo "FAIL fit --fixed-from"; fail=$((fail+1)); }
+r1=$(awk '/^rmse_deg:/{print $2; exit}' "$W/fit/fit.yaml"); r2=$(awk '/^rmse_deg:/{print $2; exit}' "$W/fixed/fit.yaml")
+e2=$(awk '/^evaluations:/{print $2; exit}' "$W/fixed/fit.yaml")
+awk -v a="${r1:-1}" -v b="${r2:-2}" 'BEGIN{exit !(a-b < 1e-9 && b-a < 1e-9)}' && [ "${e2:-0}" = 1 ] && pass=$((pass+1)) \
+  || { echo "FAIL --fixed-from: RMSE $r2 in $e2 evaluations, the fit's $r1"; fail=$((fail+1)); }
+expect_error fixed_from_missing "cannot open the fit file" "$G" fit "$W/o.yaml" --fixed-from "$W/nope/fit.yaml" --out "$W/y"
+[ ! -e "$W/y" ] && pass=$((pass+1)) || { echo "FAIL: a failed --fixed-from run left its output folder"; fail=$((fail+1)); }
 "$G" --version | grep -q "gaitid " && pass=$((pass+1)) || { echo "FAIL --version"; fail=$((fail+1)); }
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

@@ -26,10 +26,25 @@ expect_error() {  # name, pattern, command...
 "$G" inspect "$SRC/configs/subject01.yaml" --out "$W/s01.yaml" > "$W/s01.txt" 2>&1 || bad "inspect subject01: $(cat "$W/s01.txt")"
 p=$(awk '/^  max_penetration_mm:/{print $2; exit}' "$W/s01.yaml"); s=$(awk '/^  max_slide_mm:/{print $2; exit}' "$W/s01.yaml")
 le "${p:-99}" 5 && le "${s:-99}" 5 && ok || bad "subject01 replay penetration '$p' mm, slide '$s' mm (expected <= 5)"
-# Moore 2015 (no markers; pelvis tilt, ankle zero and pelvis height calibrated): within 25 mm (was 53-58 mm).
+# Moore 2015 (no markers; pelvis tilt, ankle zero and pelvis height calibrated). Over the right stance
+# windows the right foot neither sinks nor slides (pelvis_height: stance_side): 0.2-0.3 mm and 4.5 mm;
+# stance_foot's blend of both feet left 19-21 mm and 19-31 mm there (and before the calibrations, 53-58 mm).
 "$G" inspect "$SRC/configs/moore2015.yaml" --out "$W/m.yaml" > "$W/m.txt" 2>&1 || bad "inspect moore2015: $(cat "$W/m.txt")"
-p=$(awk '/^  max_penetration_mm:/{print $2; exit}' "$W/m.yaml")
-le "${p:-99}" 25 && ok || bad "moore2015 replay penetration '$p' mm (expected <= 25)"
+p=$(awk '/^  max_penetration_mm:/{print $2; exit}' "$W/m.yaml"); s=$(awk '/^  max_slide_mm:/{print $2; exit}' "$W/m.yaml")
+le "${p:-99}" 1 && le "${s:-99}" 6 && ok || bad "moore2015 replay penetration '$p' mm, slide '$s' mm (expected <= 1 and <= 6)"
+"$G" inspect "$SRC/configs/moore2015.yaml" --set trial.pelvis_height=stance_foot --out "$W/mb.yaml" > /dev/null 2>&1
+p=$(awk '/^  max_penetration_mm:/{print $2; exit}' "$W/mb.yaml")
+awk -v p="${p:-0}" 'BEGIN{exit !(p > 10)}' && ok || bad "moore2015 with stance_foot: penetration '$p' mm, expected the blend's > 10 mm (is stance_side doing anything?)"
+# Real barefoot fit (issue 4's target: <= 1.5 deg on the fitted stance): Moore strides 2-4, with the
+# anthropometric foot's heel and metatarsal positions fitted; then the fitted model on strides 5-7,
+# which the fit never saw (--fixed-from). Measured: 1.104 deg fitted, 1.286 deg held out.
+"$G" fit "$SRC/configs/moore2015.yaml" --out "$W/mf" --quiet --threads 2 > /dev/null 2>&1 || bad "fit moore2015"
+r=$(awk '/^rmse_deg:/{print $2; exit}' "$W/mf/fit.yaml")
+le "${r:-99}" 1.5 && ok || bad "moore2015 strides 2-4: RMSE '$r' deg (expected <= 1.5)"
+"$G" fit "$SRC/configs/moore2015.yaml" --set 'trial.strides=[5, 6, 7]' --fixed-from "$W/mf/fit.yaml" --out "$W/mv" --quiet > /dev/null 2>&1 \
+  || bad "evaluate moore2015 strides 5-7 with --fixed-from"
+r=$(awk '/^rmse_deg:/{print $2; exit}' "$W/mv/fit.yaml"); e=$(awk '/^evaluations:/{print $2; exit}' "$W/mv/fit.yaml")
+le "${r:-99}" 1.5 && [ "${e:-0}" = 1 ] && ok || bad "moore2015 held-out strides 5-7: RMSE '$r' deg in '$e' evaluations (expected <= 1.5 in 1)"
 # Synthetic orthosis trial from the real barefoot trial: labelled SYNTHETIC, then (k, alpha) recovered.
 "$G" simulate "$SRC/configs/orthosis_subject01.yaml" --out "$W/orth.csv" --seed 1 > "$W/sim.txt" 2>&1 || bad "simulate: $(cat "$W/sim.txt")"
 grep -q "^# provenance: SYNTHETIC (gaitid simulate from the measured trial" "$W/orth.csv" && ok || bad "synthetic trial not labelled SYNTHETIC"

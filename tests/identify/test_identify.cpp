@@ -128,6 +128,65 @@ TEST(InitialState, OffsetsMoveTheSimulatedHeelStrikeState) {
   EXPECT_GT(std::abs(b.ankle[10] - a.ankle[10]), 1e-4) << "the stance after heel strike depends on the initial state";
 }
 
+TEST(FootGeometry, OffsetsMoveTheStanceFootsSpheresAndJoint) {
+  // foot.heel.dx / foot.metatarsal.dx move the stance foot's spheres along the sole by exactly their
+  // value (the metatarsal joint with its sphere); foot.toe.dlength lengthens the toes; the other foot
+  // keeps the trial's geometry.
+  ModelOptions o = base_options();
+  Trial trial = synthesize_trial(pattern_for(o), o, 0.0, 1, "test");
+  StanceModel model(trial, o);
+  const core::Model a = model.build_model(o);
+  ModelOptions moved = o;
+  apply_parameter(moved, "foot.heel.dx", -0.01);
+  apply_parameter(moved, "foot.metatarsal.dx", 0.02);
+  apply_parameter(moved, "foot.toe.dlength", 0.015);
+  const core::Model b = model.build_model(moved);
+  using namespace core::gait;
+  const int heel = trial.stance_side == "r" ? kHeelR : kHeelL, other = trial.stance_side == "r" ? kHeelL : kHeelR;
+  EXPECT_NEAR(b.contacts[heel].center.x() - a.contacts[heel].center.x(), -0.01, 1e-15);
+  EXPECT_NEAR(b.contacts[heel + 1].center.x() - a.contacts[heel + 1].center.x(), 0.02, 1e-15);
+  EXPECT_NEAR(b.contacts[heel + 2].center.x() - a.contacts[heel + 2].center.x(), 0.015, 1e-15) << "toe tip in the toes' frame";
+  const int toes = b.contacts[heel + 2].body;
+  EXPECT_NEAR(b.bodies[toes].p_PJ.x() - a.bodies[toes].p_PJ.x(), 0.02, 1e-15) << "the metatarsal joint moves with its sphere";
+  for (int c = other; c < other + 3; ++c) EXPECT_EQ(b.contacts[c].center, a.contacts[c].center);
+  EXPECT_EQ(get_parameter(moved, "foot.metatarsal.dx"), 0.02);
+  ModelOptions bad = o;
+  apply_parameter(bad, "foot.toe.dlength", -1.0);
+  EXPECT_FALSE(model.simulate(bad).ok()) << "a toe length <= 0 is a rejected point";
+}
+
+TEST(FootGeometry, HiddenRockerOffsetsAreRecovered) {
+  // A synthetic barefoot trial whose foot has its heel 8 mm further back and its metatarsal heads
+  // 20 mm further forward than the model's geometry (0.3 deg noise): the fit of the two offsets
+  // must find them, with 95 % intervals that hold them. Over seeds 11-18 (a scratch sweep, noted on issue 4)
+  // the heel offset came back within 2 mm in 8 of 8 and its interval held it in 6 of 8, the metatarsal
+  // offset within 0.5 mm and held in 8 of 8.
+  ModelOptions truth = base_options();
+  truth.foot_heel_dx = -0.008;
+  truth.foot_metatarsal_dx = 0.02;
+  Trial trial = synthesize_trial(pattern_for(base_options()), truth, 0.3, 12, "test");
+  auto model = std::make_shared<StanceModel>(trial, base_options());
+  Objective obj({model}, ParameterTransform({{"foot.heel.dx", 0.0, -0.03, 0.03, false, false},
+                                             {"foot.metatarsal.dx", 0.0, -0.04, 0.06, false, false}}));
+  EXPECT_GT(obj.evaluate_values({0.0, 0.0}).cost, 0.6) << "the offsets matter: the model's own foot misses the trial";
+  SearchOptions so;
+  so.local = "lm";
+  so.starts = 4;
+  so.max_evals = 160;
+  so.local_max_evals = 60;
+  so.seed = 3;
+  so.threads = 2;
+  const SearchResult sr = run_search(obj, so);
+  const FitReport rep = make_report(obj, sr);
+  EXPECT_LT(rep.cost_final, 0.36);
+  EXPECT_NEAR(rep.parameters[0].value, -0.008, 0.003);
+  EXPECT_NEAR(rep.parameters[1].value, 0.02, 0.002);
+  EXPECT_TRUE(rep.parameters[0].ci_lo <= -0.008 && -0.008 <= rep.parameters[0].ci_hi)
+      << rep.parameters[0].ci_lo << " " << rep.parameters[0].ci_hi;
+  EXPECT_TRUE(rep.parameters[1].ci_lo <= 0.02 && 0.02 <= rep.parameters[1].ci_hi)
+      << rep.parameters[1].ci_lo << " " << rep.parameters[1].ci_hi;
+}
+
 TEST(Objective, FailedSimulationIsARejectedPointNotACrash) {
   ModelOptions truth = base_options();
   Trial trial = synthesize_trial(pattern_for(truth), truth, 0.3, 7, "test");

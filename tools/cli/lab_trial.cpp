@@ -712,9 +712,17 @@ void mtp_from_floor(const core::Anthropometry& a, std::map<std::string, std::vec
 /// the height at which each loaded foot's lowest sphere just touches the floor, the feet weighted by
 /// their share of the measured vertical force (double support: a blend; a sample with less than 20 N
 /// in total keeps the weights of the nearest loaded sample). The horizontal pelvis path stays measured.
+///
+/// pelvis_height: stance_side. The same, except that inside each stance window of the trial's stance
+/// side that foot alone sets the height, double support included. With the pelvis driven the two legs
+/// do not share load, so the stance foot's contact is what the fit must explain; the blend of
+/// stance_foot puts it up to 2 cm into (or above) the floor in double support when the two legs'
+/// anthropometric geometry disagree. The change to the blend fades in over the 0.1 s before heel
+/// strike and out over the 0.1 s after toe off (smoothstep), so the driven path stays smooth.
 void pelvis_on_stance_foot(const Ctx& cx, const core::Anthropometry& a, std::map<std::string, std::vector<double>>& C,
                            const std::vector<double>& time, const std::map<std::string, std::vector<double>>& grf_y,
-                           TrialSummary* sum) {
+                           TrialSummary* sum, const std::string& side_only = "",
+                           const std::vector<std::array<double, 2>>& side_windows = {}) {
   if (!grf_y.count("r") || !grf_y.count("l"))
     cx.fail("trial.pelvis_height", "stance_foot needs the vertical force of both feet (trial.grf.r and trial.grf.l)");
   const std::vector<double> low_r = lowest_sphere(a, C, time.size(), "r"), low_l = lowest_sphere(a, C, time.size(), "l");
@@ -730,18 +738,44 @@ void pelvis_on_stance_foot(const Ctx& cx, const core::Anthropometry& a, std::map
   last = kNaN;
   for (std::size_t i = w.size(); i-- > 0;) (std::isfinite(w[i]) ? last : w[i]) = std::isfinite(w[i]) ? w[i] : last;
   auto& Y = C["pelvis_ty"];
-  double lo = 1e9, hi = -1e9;
+  std::vector<double> d(time.size());
   for (std::size_t i = 0; i < time.size(); ++i) {
     if (!std::isfinite(w[i])) cx.fail("trial.pelvis_height", "stance_foot: no sample carries 20 N of vertical force");
-    const double d = -(w[i] * low_r[i] + (1.0 - w[i]) * low_l[i]);
-    Y[i] += d;
-    lo = std::min(lo, d);
-    hi = std::max(hi, d);
+    d[i] = -(w[i] * low_r[i] + (1.0 - w[i]) * low_l[i]);
+  }
+  double moved = 0.0;
+  if (!side_only.empty()) {
+    const std::vector<double>& own = side_only == "r" ? low_r : low_l;
+    const double ramp = 0.1;
+    auto smooth = [](double x) { x = std::clamp(x, 0.0, 1.0); return x * x * (3.0 - 2.0 * x); };
+    std::vector<double> c(time.size(), 0.0);  // change to the blend
+    for (const auto& win : side_windows) {
+      std::size_t a0 = time.size(), a1 = 0;
+      for (std::size_t i = 0; i < time.size(); ++i)
+        if (time[i] >= win[0] && time[i] <= win[1]) { a0 = std::min(a0, i); a1 = i; }
+      if (a0 > a1) continue;
+      const double c0 = -own[a0] - d[a0], c1 = -own[a1] - d[a1];
+      for (std::size_t i = 0; i < time.size(); ++i) {
+        if (i >= a0 && i <= a1) c[i] = -own[i] - d[i];
+        else if (i < a0 && time[i] > win[0] - ramp) c[i] = c0 * smooth((time[i] - (win[0] - ramp)) / ramp);
+        else if (i > a1 && time[i] < win[1] + ramp) c[i] = c1 * smooth(((win[1] + ramp) - time[i]) / ramp);
+      }
+    }
+    for (std::size_t i = 0; i < time.size(); ++i) { d[i] += c[i]; moved = std::max(moved, std::abs(c[i])); }
+  }
+  double lo = 1e9, hi = -1e9;
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    Y[i] += d[i];
+    lo = std::min(lo, d[i]);
+    hi = std::max(hi, d[i]);
   }
   if (sum)
     sum->facts.push_back({"pelvis height", "shifted " + fixed3(lo) + " to " + fixed3(hi) +
                                                " m from the centre-of-mass path so that each loaded foot's lowest sphere touches the floor "
-                                               "(feet weighted by their share of the vertical force)"});
+                                               "(feet weighted by their share of the vertical force)" +
+                                               (side_only.empty() ? std::string()
+                                                                  : "; inside the " + side_name(side_only) + " stance windows that foot alone (" +
+                                                                        fmt(moved * 1e3, 3) + " mm at most from the blend)")});
 }
 
 // ---- formats -------------------------------------------------------------------------------
@@ -876,10 +910,11 @@ std::vector<identify::Trial> load_opensim(const Ctx& cx, TrialSpec s, TrialSumma
   for (const std::string side : {"r", "l"})
     if (s.columns.at("mtp_" + side).from_markers && foot_from != "markers")
       cx.fail("trial.columns.mtp_" + side, "from: markers needs trial.foot.from: markers");
-  if (s.pelvis_height == "stance_foot") {
+  if (s.pelvis_height == "stance_foot" || s.pelvis_height == "stance_side") {
     std::map<std::string, std::vector<double>> f;
     for (const auto& [side, v] : full.grf_y) f[side] = v;
-    pelvis_on_stance_foot(cx, a, full.coordinates, full.time, f, sum);
+    if (s.pelvis_height == "stance_foot") pelvis_on_stance_foot(cx, a, full.coordinates, full.time, f, sum);
+    else pelvis_on_stance_foot(cx, a, full.coordinates, full.time, f, sum, s.stance_side, stance[s.stance_side]);
   }
   if (s.belt_mode == "auto" || (s.belt_mode == "none" && trc)) {
     if (!trc) cx.fail("trial.belt_speed", "auto needs files.markers (the stance heel marker's velocity); or give a number in m/s");
@@ -961,6 +996,8 @@ std::vector<identify::Trial> load_moore(const Ctx& cx, TrialSpec s, TrialSummary
   for (const std::string side : {"r", "l"})
     if (s.columns.at("mtp_" + side).from_floor) mtp_from_floor(a, full.coordinates, full.time.size(), side, sum);
   if (s.pelvis_height == "stance_foot") pelvis_on_stance_foot(cx, a, full.coordinates, full.time, full.grf_y, sum);
+  if (s.pelvis_height == "stance_side")
+    pelvis_on_stance_foot(cx, a, full.coordinates, full.time, full.grf_y, sum, s.stance_side, stance[s.stance_side]);
   for (const std::string side : {"r", "l"})
     if (s.columns.at("mtp_" + side).from_floor) mtp_from_floor(a, full.coordinates, full.time.size(), side, nullptr);
   if (s.belt_mode == "column" || s.belt_mode == "none") {
@@ -1264,8 +1301,8 @@ TrialSpec parse_trial_spec(const YAML::Node& T, const std::string& config_path, 
   }
   if (T["pelvis_height"]) {
     s.pelvis_height = cx.str(T["pelvis_height"], "trial.pelvis_height");
-    if (s.pelvis_height != "measured" && s.pelvis_height != "stance_foot")
-      cx.fail("trial.pelvis_height", "expected measured or stance_foot, found '" + s.pelvis_height + "'");
+    if (s.pelvis_height != "measured" && s.pelvis_height != "stance_foot" && s.pelvis_height != "stance_side")
+      cx.fail("trial.pelvis_height", "expected measured, stance_foot or stance_side, found '" + s.pelvis_height + "'");
   }
   if (T["pelvis_tilt"]) {
     s.pelvis_tilt = cx.str(T["pelvis_tilt"], "trial.pelvis_tilt");

@@ -14,7 +14,8 @@
 //     floor_y: -0.0075                            # floor height in the files' frame (m)
 //     pelvis_reference: origin | hip | com        # what the pelvis_tx/ty columns measure
 //     pelvis_origin_to_hip: [x, y]                # m, pelvis frame (default: from files.model)
-//     pelvis_height: measured | stance_foot       # pelvis height: the loaded foot touches the floor
+//     pelvis_height: measured | stance_foot | stance_side  # the loaded foot touches the floor (stance_side: inside
+//                                                 # the stance side's windows that foot alone, double support included)
 //     pelvis_tilt: measured | double_support      # moore2015: constant pelvis tilt that lets both feet touch
 //     foot_flat: measured | mid_stance            # moore2015: ankle zero so the sole is flat at mid-stance
 //     columns: {hip_r: {column: hip_flexion_r, sign: 1, offset_deg: 0, unit: deg}, mtp_r: {constant: 0} | {from: markers} | {from: floor}, ...}
@@ -75,7 +76,7 @@ struct TrialSpec {
   std::string pelvis_reference = "hip";       ///< origin, hip, com
   bool has_pelvis_offset = false;
   std::array<double, 2> pelvis_origin_to_hip{0, 0};
-  std::string pelvis_height = "measured";     ///< measured, stance_foot
+  std::string pelvis_height = "measured";     ///< measured, stance_foot, stance_side
   std::string pelvis_tilt = "measured";       ///< measured, double_support (moore2015: constant tilt from double support)
   std::string foot_flat = "measured";         ///< measured, mid_stance (moore2015: calibrate the ankle angle's zero)
   std::map<std::string, ColumnMap> columns;   ///< model coordinate -> source

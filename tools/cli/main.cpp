@@ -1,6 +1,7 @@
 // gaitid: the command line. Wires tools/io (files) and identify/ (fits) together.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -129,6 +130,24 @@ void write_plots(const identify::FitReport& r, const std::string& dir) {
   }
 }
 
+/// --fixed-from FIT.yaml: every parameter of that fit, fixed at its fitted value (declared in the
+/// config or not), so that `fit` evaluates the fitted model on the config's trials, e.g. held-out strides.
+void fix_from_fit(cli::Config& c, const std::string& fit_path) {
+  const identify::FitReport prev = cli::fit_from_yaml(fit_path);
+  if (prev.parameters.empty()) throw std::runtime_error(fit_path + ": parameters: the fit has none");
+  for (const auto& p : prev.parameters) {
+    auto it = std::find_if(c.parameters.begin(), c.parameters.end(), [&](const identify::ParameterSpec& s) { return s.name == p.name; });
+    if (it == c.parameters.end()) {
+      c.parameters.push_back({p.name, p.value, p.value, p.value, true, p.log_scale});
+      continue;
+    }
+    it->initial = p.value;
+    it->lower = std::min(it->lower, p.value);
+    it->upper = std::max(it->upper, p.value);
+    it->fixed = true;
+  }
+}
+
 int cmd_fit(const cli::Config& c, const std::string& out_dir, unsigned seed, bool seed_set, int threads, bool quiet,
             const std::string& config_path) {
   if (c.parameters.empty()) throw std::runtime_error(c.path + ": parameters: nothing to fit");
@@ -167,7 +186,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   app.add_option("--set", overrides, "override a config value: dotted.key=value (repeatable)");
 
-  std::string cfg, out, fit_file, out_dir = "fit";
+  std::string cfg, out, fit_file, fixed_from, out_dir = "fit";
   double noise = 0.0;
   unsigned seed = 1;
   int threads = 0;
@@ -185,6 +204,7 @@ int main(int argc, char** argv) {
   auto* fit_seed = fit->add_option("--seed", seed, "search seed");
   fit->add_option("--threads", threads, "worker threads (default: all cores)");
   fit->add_flag("--quiet", quiet, "no progress line on stderr");
+  fit->add_option("--fixed-from", fixed_from, "fix every parameter at its value in this fit.yaml (evaluate on other trials)");
   fit->add_option("--set", overrides, "override a config value: dotted.key=value");
 
   auto* rep = app.add_subcommand("report", "print the fitted-parameter report of a fit.yaml");
@@ -217,6 +237,7 @@ int main(int argc, char** argv) {
     }
     if (*fit) {
       cli::Config c = cli::load_config(cfg, overrides);
+      if (!fixed_from.empty()) fix_from_fit(c, fixed_from);
       return cmd_fit(c, out_dir, seed, fit_seed->count() > 0, threads, quiet, cfg);
     }
     if (*insp) return cli::cmd_inspect(inspect_target, inspect_out, overrides);

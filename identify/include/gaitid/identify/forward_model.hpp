@@ -30,6 +30,14 @@ struct ModelOptions {
   bool midfoot = false;                 ///< a fourth sphere under the midfoot (extension midfoot_contact)
   double midfoot_cN = 1e6;              ///< N/m^n
   double midfoot_radius = 0.015;        ///< m
+  /// Offsets (m) to the stance foot's geometry taken from the trial (parameters `foot.heel.dx`,
+  /// `foot.metatarsal.dx`: + forward along the sole; `foot.toe.dlength`: + longer toes). Where the
+  /// foot comes from anthropometric ratios rather than markers, its spheres are a few centimetres
+  /// uncertain, and the heel and forefoot rockers set the ankle angle in loading response and push-off.
+  /// The metatarsal joint moves with the metatarsal sphere.
+  double foot_heel_dx = 0.0;
+  double foot_metatarsal_dx = 0.0;
+  double foot_toe_dlength = 0.0;
   double output_dt = 0.01;              ///< s between compared samples (the source: 0.01)
   core::IntegratorOptions integrator;
   double smoothing_deg = 0.0;           ///< RMS of the smoothing spline fitted to measured angles (deg); 0 = interpolate
