@@ -38,7 +38,8 @@ Trial make_trial(const ModelOptions& truth, bool consistent, double load_fractio
   return synthesize_trial(make_gait_pattern(sp), truth, 0.3, seed, "bench_fit");
 }
 
-// configs/orthosis.yaml: driven pelvis, AFO k 50, alpha 0.85; fit afo.k and alpha.
+// configs/orthosis.yaml's recipe: driven pelvis, AFO k 50, alpha 0.85; fit afo.k and alpha (the
+// issue's (k, alpha) speed target).
 const Problem& orthosis() {
   static const Problem p = [] {
     ModelOptions truth = contact_truth({"ankle_*", "mtp_r"});
@@ -55,6 +56,18 @@ const Problem& orthosis() {
     q.search.max_evals = 240;
     q.search.local_max_evals = 60;
     q.search.local = "lm";  // as configs/orthosis.yaml
+    return q;
+  }();
+  return p;
+}
+
+// configs/orthosis.yaml as it is now: (k, alpha) plus the heel-strike state's nuisance offsets
+// (initial.ankle, initial.ankle_velocity); the search only (the report's profiles are not timed).
+const Problem& orthosis_nuisance() {
+  static const Problem p = [] {
+    Problem q = orthosis();
+    q.specs.push_back({"initial.ankle", 0.0, -0.05, 0.05, false, false});
+    q.specs.push_back({"initial.ankle_velocity", 0.0, -1.0, 1.0, false, false});
     return q;
   }();
   return p;
@@ -129,6 +142,8 @@ void run_fit(benchmark::State& state, const Problem& p) {
 
 void BM_FitOrthosis(benchmark::State& state) { run_fit(state, orthosis()); }
 BENCHMARK(BM_FitOrthosis)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+void BM_FitOrthosisNuisance(benchmark::State& state) { run_fit(state, orthosis_nuisance()); }
+BENCHMARK(BM_FitOrthosisNuisance)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 void BM_FitBarefoot8(benchmark::State& state) { run_fit(state, barefoot8()); }
 BENCHMARK(BM_FitBarefoot8)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 void BM_FitBarefoot8FreePelvis(benchmark::State& state) { run_fit(state, barefoot8_free_pelvis()); }

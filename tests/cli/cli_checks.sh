@@ -29,8 +29,10 @@ expect_error unwritable_file "cannot be created" "$G" fit "$W/o.yaml" --out "$W/
 "$G" fit "$W/o.yaml" --out "$W/fit" --quiet >/dev/null 2>&1 || { echo "FAIL fit"; fail=$((fail+1)); }
 k=$(awk '/^  afo.k:/{f=1} f&&/value:/{print $2; exit}' "$W/fit/fit.yaml")
 a=$(awk '/^  alpha:/{f=1} f&&/value:/{print $2; exit}' "$W/fit/fit.yaml")
-# The issue's criteria (k within 10 %, alpha within 0.03). Seed 3 gives k 48.7, alpha 0.870; over 20
-# noise seeds of this case alpha scatters with SD 0.027 and k with SD 2.1 (gaitid_coverage --seeds 20).
+# The issue's criteria (k within 10 %, alpha within 0.03). Seed 3 gives k 48.7, alpha 0.873 (with the heel-strike
+# nuisance offsets of configs/orthosis.yaml; 0.870 without); over 20
+# noise seeds of this case alpha scatters with SD 0.024 and k with SD 2.0 (gaitid_coverage --seeds 20 --local lm --nuisance;
+# the Cramer-Rao bound there: 0.025 and 2.1).
 if awk -v k="$k" -v a="$a" 'BEGIN{exit !(k>45 && k<55 && a>0.82 && a<0.88)}'; then pass=$((pass+1)); else echo "FAIL recovery k=$k alpha=$a"; fail=$((fail+1)); fi
 for f in fit.yaml report.txt ankle_angle.svg residual.svg moment_angle.svg; do [ -s "$W/fit/$f" ] && pass=$((pass+1)) || { echo "FAIL missing $f"; fail=$((fail+1)); }; done
 "$G" report "$W/fit/fit.yaml" | grep -q "Termination:" && pass=$((pass+1)) || { echo "FAIL report"; fail=$((fail+1)); }

@@ -2,7 +2,9 @@
 // do its reported 95 % intervals cover it? For several known (k, alpha) and N noise seeds it builds
 // synthetic orthosis trials with the source's recipe (barefoot driven kinematics and ankle moment,
 // moment x alpha plus an AFO spring k on the stance ankle, Gaussian angle noise), fits (k, alpha)
-// and counts. Not a ctest test (a study: minutes).
+// and counts; per case also the Cramer-Rao bound at the truth (the least scatter any unbiased estimator
+// can have with this data and noise) and the best counts within the criteria it allows. Not a ctest
+// test (a study: minutes).
 //
 //   gaitid_coverage [--config configs/orthosis.yaml] [--seeds 20] [--noise-deg 0.3]
 //                   [--cases 50:0.85,120:0.7,25:0.95,80:0.8] [--threads 2] [--set key=value ...]
@@ -20,6 +22,7 @@
 // Levenberg-Marquardt polish: pass --local lm for today's config), seeded per repeat; --starts,
 // --local, --max-evals, --local-max-evals change it.
 #include <CLI/CLI.hpp>
+#include <Eigen/Dense>
 
 #include <chrono>
 #include <cmath>
@@ -75,6 +78,43 @@ identify::Trial noise_free_base(const identify::Trial& barefoot, const identify:
   return std::move(b.trial);
 }
 
+/// Cramer-Rao bound at the truth: the Jacobian of the residuals (deg) with respect to k and alpha by
+/// central differences (1 % of k, 0.005 of alpha) on the noise-free trials, cov = noise^2 (J^T J)^-1:
+/// the smallest standard deviation any unbiased estimator reaches with this much data and noise, and
+/// from it the best fraction of repeats within the criteria (|k/k0 - 1| <= 0.10, |alpha - alpha0| <= 0.03).
+struct Bound {
+  double sd_k = std::nan(""), sd_a = std::nan(""), best_k = std::nan(""), best_a = std::nan("");
+};
+Bound cramer_rao(const std::vector<identify::Trial>& start, const identify::ModelOptions& truth, const identify::ModelOptions& base,
+                 const std::vector<identify::ParameterSpec>& specs, double noise, double k, double a) {
+  std::vector<std::shared_ptr<const identify::StanceModel>> models;
+  for (const auto& b : start)
+    models.push_back(std::make_shared<identify::StanceModel>(identify::synthesize_trial(b, truth, 0.0, 1, "crb"), base));
+  identify::Objective obj(models, identify::ParameterTransform(specs));
+  // The truth: k, alpha, and 0 for the nuisance offsets of the initial state (which the noise-free
+  // trial's own samples give exactly). Steps: 1 % of k, 0.005 of alpha, 0.002 rad, 0.05 rad/s.
+  std::vector<double> x0(specs.size(), 0.0), h(specs.size(), 0.0);
+  x0[0] = k, x0[1] = a, h[0] = 0.01 * k, h[1] = 0.005;
+  for (std::size_t j = 2; j < specs.size(); ++j) h[j] = specs[j].name == "initial.ankle" ? 0.002 : 0.05;
+  Bound b;
+  Eigen::MatrixXd J;
+  for (std::size_t j = 0; j < specs.size(); ++j) {
+    std::vector<double> xp = x0, xm = x0;
+    xp[j] += h[j], xm[j] -= h[j];
+    const identify::Evaluation ep = obj.evaluate_values(xp), em = obj.evaluate_values(xm);
+    if (ep.failed || em.failed) return b;
+    if (j == 0) J.resize(static_cast<Eigen::Index>(ep.residuals.size()), static_cast<Eigen::Index>(specs.size()));
+    for (std::size_t i = 0; i < ep.residuals.size(); ++i)
+      J(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = (ep.residuals[i] - em.residuals[i]) / (2 * h[j]);
+  }
+  const Eigen::MatrixXd cov = noise * noise * (J.transpose() * J).inverse();
+  b.sd_k = std::sqrt(cov(0, 0));
+  b.sd_a = std::sqrt(cov(1, 1));
+  b.best_k = std::erf(0.10 * k / (b.sd_k * std::sqrt(2.0)));
+  b.best_a = std::erf(0.03 / (b.sd_a * std::sqrt(2.0)));
+  return b;
+}
+
 struct Tally {
   int n = 0, failed = 0, k_ok = 0, a_ok = 0, k_cov = 0, a_cov = 0, both_cov = 0, kp_cov = 0, ap_cov = 0, bothp_cov = 0;
   double sk = 0, skk = 0, sa = 0, saa = 0, srmse = 0, wall = 0;
@@ -106,10 +146,11 @@ int main(int argc, char** argv) {
   std::string local = "bobyqa";
   bool verbose = false;
   double noise = 0.3;
-  bool real = false;
+  bool real = false, nuisance = false;
   std::vector<std::string> overrides;
   app.add_option("--config", config, "config: the model, and the barefoot trial (synthetic pattern or, with --real-trial, its trial section)");
   app.add_option("--seeds", seeds, "noise seeds per case")->check(CLI::PositiveNumber);
+  app.add_flag("--nuisance", nuisance, "also fit initial.ankle and initial.ankle_velocity (nuisance offsets of the heel-strike state)");
   app.add_option("--noise-deg", noise, "Gaussian noise on the ankle angle (deg)")->check(CLI::NonNegativeNumber);
   app.add_option("--cases", cases_s, "known (k N m/rad, alpha) pairs: K:A,K:A,...");
   app.add_option("--threads", threads, "search threads per fit")->check(CLI::PositiveNumber);
@@ -148,7 +189,11 @@ int main(int argc, char** argv) {
       sp.forefoot = base.forefoot;
       barefoot.push_back(identify::make_gait_pattern(sp));
     }
-    const std::vector<identify::ParameterSpec> specs{{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}};
+    std::vector<identify::ParameterSpec> specs{{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}};
+    if (nuisance) {  // the heel-strike state's offsets (the last swing sample carries noise)
+      specs.push_back({"initial.ankle", 0.0, -0.05, 0.05, false, false});
+      specs.push_back({"initial.ankle_velocity", 0.0, -1.0, 1.0, false, false});
+    }
     std::printf("gaitid_coverage: %s, barefoot trial: %s (%s)%s\n", config.c_str(), barefoot.front().name.c_str(),
                 real ? "the config's trial" : "gaitid's synthetic pattern",
                 barefoot.size() > 1 ? (", " + std::to_string(barefoot.size()) + " strides fitted together").c_str() : "");
@@ -158,13 +203,15 @@ int main(int argc, char** argv) {
                 base.heel.cN, base.heel.e, base.forefoot.cN, base.forefoot.e, base.metatarsal_k, base.output_dt);
     for (const auto& b : barefoot) std::printf(" %.3f-%.3f s", b.stance_start, b.stance_end);
     std::printf("\n");
-    std::printf("  search: LHS %d starts, %d evaluations, %s polish %d\n", starts, max_evals, local.c_str(), local_max_evals);
+    std::printf("  search: LHS %d starts, %d evaluations, %s polish %d%s\n", starts, max_evals, local.c_str(), local_max_evals,
+                nuisance ? "; initial.ankle and initial.ankle_velocity free (nuisance)" : "");
     std::printf("  %d seeds per case, noise %.2f deg, %d search thread(s); criteria: |k/k0 - 1| <= 0.10, |alpha - alpha0| <= 0.03\n\n",
                 seeds, noise, threads);
-    std::printf("%7s %6s | %4s %4s | %8s %8s | %8s %8s %8s | %8s %8s %8s | %9s %7s %7s %6s | %6s %6s\n", "k", "alpha", "n", "fail",
-                "k<=10%", "a<=0.03", "k CI", "a CI", "both CI", "k pCI", "a pCI", "both pCI", "k mean", "k sd", "a mean", "a sd", "RMSE",
-                "s/fit");
+    std::printf("%7s %6s | %4s %4s | %8s %8s | %8s %8s %8s | %8s %8s %8s | %9s %7s %7s %6s | %6s %6s | %7s %6s %6s %6s\n", "k", "alpha", "n",
+                "fail", "k<=10%", "a<=0.03", "k CI", "a CI", "both CI", "k pCI", "a pCI", "both pCI", "k mean", "k sd", "a mean", "a sd",
+                "RMSE", "s/fit", "CRB k", "CRB a", "best k", "best a");
     Tally all;
+    double all_best_k = 0.0, all_best_a = 0.0;
     const auto t_start = std::chrono::steady_clock::now();
     for (std::size_t ci = 0; ci < cases.size(); ++ci) {
       const Case& cs = cases[ci];
@@ -240,11 +287,13 @@ int main(int argc, char** argv) {
       }
       const int m = t.n - t.failed;
       auto sd = [&](double s1, double s2) { return m > 1 ? std::sqrt(std::max(0.0, (s2 - s1 * s1 / m) / (m - 1))) : 0.0; };
-      std::printf("%7.1f %6.3f | %4d %4d | %3d/%-4d %3d/%-4d | %3d/%-4d %3d/%-4d %3d/%-4d | %3d/%-4d %3d/%-4d %3d/%-4d | %9.3f %7.3f %7.4f %6.4f | %6.3f %6.2f\n",
+      const Bound crb = start.empty() ? Bound{} : cramer_rao(start, truth, base, specs, noise, cs.k, cs.alpha);
+      if (std::isfinite(crb.best_k)) all_best_k += crb.best_k * m, all_best_a += crb.best_a * m;
+      std::printf("%7.1f %6.3f | %4d %4d | %3d/%-4d %3d/%-4d | %3d/%-4d %3d/%-4d %3d/%-4d | %3d/%-4d %3d/%-4d %3d/%-4d | %9.3f %7.3f %7.4f %6.4f | %6.3f %6.2f | %7.3f %6.4f %6.2f %6.2f\n",
                   cs.k, cs.alpha, t.n, t.failed, t.k_ok, m, t.a_ok, m, t.k_cov, m, t.a_cov, m, t.both_cov, m, t.kp_cov, m, t.ap_cov, m,
                   t.bothp_cov, m,
                   m ? t.sk / m : 0.0, sd(t.sk, t.skk), m ? t.sa / m : 0.0, sd(t.sa, t.saa), m ? t.srmse / m : 0.0,
-                  m ? t.wall / m : 0.0);
+                  m ? t.wall / m : 0.0, crb.sd_k, crb.sd_a, crb.best_k * m, crb.best_a * m);
       all += t;
     }
     const int m = all.n - all.failed;
@@ -252,6 +301,8 @@ int main(int argc, char** argv) {
                 "95 %% intervals cover k: %d/%d, alpha: %d/%d, both: %d/%d; profile intervals cover k: %d/%d, alpha: %d/%d, both: %d/%d\n",
                 m, all.failed, all.k_ok, m, all.a_ok, m, all.k_cov, m, all.a_cov, m, all.both_cov, m, all.kp_cov, m, all.ap_cov, m,
                 all.bothp_cov, m);
+    std::printf("Cramer-Rao bound at the truth (noise-free Jacobian): an unbiased estimator lands k within 10 %% in %.1f and alpha "
+                "within 0.03 in %.1f of the %d fits at best\n", all_best_k, all_best_a, m);
     std::printf("evaluations %ld, fitting wall time %.1f s, total %.1f s\n", all.evals, all.wall,
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
     return 0;
