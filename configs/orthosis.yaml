@@ -26,8 +26,8 @@ search:
   global: lhs
   local: lm
   starts: 8        # Levenberg-Marquardt polishes in rounds: on gaitid's pattern over 80 seeded fits k within 10 % 76/80, alpha within 0.03 66/80,
-  max_evals: 240   # both intervals cover 74/80, 1.9 s a fit (without the nuisance offsets 75, 59, 67; BOBYQA 76, 56, 69; the Cramer-Rao bound
-                   # allows alpha within 0.03 in about 60-64 of 80: gaitid_coverage --local lm [--nuisance], noted on issue 4)
+  max_evals: 240   # both intervals cover 74/80, 1.9 s a fit (without the nuisance offsets 75, 59, 67; BOBYQA 76, 56, 69; an efficient estimator
+                   # is expected to land alpha within 0.03 in about 60-64 of 80 (Cramer-Rao): gaitid_coverage --local lm [--nuisance], noted on issue 4)
   local_max_evals: 60
   seed: 1
 report:

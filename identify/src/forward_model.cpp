@@ -109,7 +109,7 @@ core::Model StanceModel::build_model(const ModelOptions& o) const {
   m.floor_height = o.ground_offset;
   const int foot = m.body(std::string("foot_") + trial_.stance_side);
   if (o.midfoot) {
-    const core::FootGeometry& g = trial_.stance_side == "r" ? trial_.subject.foot_r : trial_.subject.foot_l;
+    const core::FootGeometry& g = trial_.stance_side == "r" ? subject.foot_r : subject.foot_l;  // with the foot.* offsets
     core::ContactSphere s;
     s.name = "midfoot_" + trial_.stance_side;
     s.body = foot;

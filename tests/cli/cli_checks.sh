@@ -47,6 +47,12 @@ e2=$(awk '/^evaluations:/{print $2; exit}' "$W/fixed/fit.yaml")
 awk -v a="${r1:-1}" -v b="${r2:-2}" 'BEGIN{exit !(a-b < 1e-9 && b-a < 1e-9)}' && [ "${e2:-0}" = 1 ] && pass=$((pass+1)) \
   || { echo "FAIL --fixed-from: RMSE $r2 in $e2 evaluations, the fit's $r1"; fail=$((fail+1)); }
 expect_error fixed_from_missing "cannot open the fit file" "$G" fit "$W/o.yaml" --fixed-from "$W/nope/fit.yaml" --out "$W/y"
+# A parameter the config frees but the fit lacks would be fitted to the "held-out" trials: an error.
+expect_error fixed_from_absent "absent from" "$G" fit "$W/o.yaml" --fixed-from "$W/fit/fit.yaml" --out "$W/y" \
+  --set parameters.afo.c.initial=0.5 --set parameters.afo.c.lower=0 --set parameters.afo.c.upper=5
+# A non-finite value in the fit file is named with that file, before any output is made.
+awk '/^  alpha:/{f=1} f&&/^    value:/{sub(/value: .*/, "value: .nan"); f=0} {print}' "$W/fit/fit.yaml" > "$W/nan.yaml"
+expect_error fixed_from_nan "nan.yaml: parameters.alpha.value: expected a finite number" "$G" fit "$W/o.yaml" --fixed-from "$W/nan.yaml" --out "$W/y"
 [ ! -e "$W/y" ] && pass=$((pass+1)) || { echo "FAIL: a failed --fixed-from run left its output folder"; fail=$((fail+1)); }
 "$G" --version | grep -q "gaitid " && pass=$((pass+1)) || { echo "FAIL --version"; fail=$((fail+1)); }
 echo "$pass passed, $fail failed"

@@ -149,7 +149,19 @@ TEST(FootGeometry, OffsetsMoveTheStanceFootsSpheresAndJoint) {
   const int toes = b.contacts[heel + 2].body;
   EXPECT_NEAR(b.bodies[toes].p_PJ.x() - a.bodies[toes].p_PJ.x(), 0.02, 1e-15) << "the metatarsal joint moves with its sphere";
   for (int c = other; c < other + 3; ++c) EXPECT_EQ(b.contacts[c].center, a.contacts[c].center);
-  EXPECT_EQ(get_parameter(moved, "foot.metatarsal.dx"), 0.02);
+  // The midfoot sphere (extension midfoot_contact) stays halfway between the moved heel and metatarsal.
+  apply_parameter(moved, "midfoot.cN", 1e6);
+  const core::Model mid = model.build_model(moved);
+  const core::Vec2 want = 0.5 * (mid.contacts[heel].center + mid.contacts[heel + 1].center);
+  EXPECT_NEAR(mid.contacts.back().center.x(), want.x(), 1e-12);
+  // The same offsets on a left-stance trial move the left foot and leave the right one.
+  Trial left = trial;
+  left.stance_side = "l";
+  left.ankle_moment["l"] = left.ankle_moment.at("r");
+  StanceModel lmodel(left, o);
+  const core::Model la = lmodel.build_model(o), lb = lmodel.build_model(moved);
+  EXPECT_NEAR(lb.contacts[kHeelL + 1].center.x() - la.contacts[kHeelL + 1].center.x(), 0.02, 1e-15);
+  for (int c = kHeelR; c < kHeelR + 3; ++c) EXPECT_EQ(lb.contacts[c].center, la.contacts[c].center);
   ModelOptions bad = o;
   apply_parameter(bad, "foot.toe.dlength", -1.0);
   EXPECT_FALSE(model.simulate(bad).ok()) << "a toe length <= 0 is a rejected point";

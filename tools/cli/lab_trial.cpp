@@ -723,8 +723,11 @@ void pelvis_on_stance_foot(const Ctx& cx, const core::Anthropometry& a, std::map
                            const std::vector<double>& time, const std::map<std::string, std::vector<double>>& grf_y,
                            TrialSummary* sum, const std::string& side_only = "",
                            const std::vector<std::array<double, 2>>& side_windows = {}) {
+  const std::string mode = side_only.empty() ? "stance_foot" : "stance_side";
   if (!grf_y.count("r") || !grf_y.count("l"))
-    cx.fail("trial.pelvis_height", "stance_foot needs the vertical force of both feet (trial.grf.r and trial.grf.l)");
+    cx.fail("trial.pelvis_height", mode + " needs the vertical force of both feet (trial.grf.r and trial.grf.l)");
+  if (!side_only.empty() && side_windows.empty())
+    cx.fail("trial.pelvis_height", "stance_side: no complete " + side_name(side_only) + " stance window in the recording");
   const std::vector<double> low_r = lowest_sphere(a, C, time.size(), "r"), low_l = lowest_sphere(a, C, time.size(), "l");
   const auto& fr = grf_y.at("r");
   const auto& fl = grf_y.at("l");
@@ -740,16 +743,22 @@ void pelvis_on_stance_foot(const Ctx& cx, const core::Anthropometry& a, std::map
   auto& Y = C["pelvis_ty"];
   std::vector<double> d(time.size());
   for (std::size_t i = 0; i < time.size(); ++i) {
-    if (!std::isfinite(w[i])) cx.fail("trial.pelvis_height", "stance_foot: no sample carries 20 N of vertical force");
+    if (!std::isfinite(w[i])) cx.fail("trial.pelvis_height", mode + ": no sample carries 20 N of vertical force");
     d[i] = -(w[i] * low_r[i] + (1.0 - w[i]) * low_l[i]);
   }
   double moved = 0.0;
   if (!side_only.empty()) {
     const std::vector<double>& own = side_only == "r" ? low_r : low_l;
-    const double ramp = 0.1;
     auto smooth = [](double x) { x = std::clamp(x, 0.0, 1.0); return x * x * (3.0 - 2.0 * x); };
     std::vector<double> c(time.size(), 0.0);  // change to the blend
-    for (const auto& win : side_windows) {
+    for (std::size_t j = 0; j < side_windows.size(); ++j) {
+      const auto& win = side_windows[j];
+      // Ramps of 0.1 s, but never past the middle of the gap to a neighbouring window (windows in time order).
+      const double before = j > 0 ? std::min(0.1, 0.5 * (win[0] - side_windows[j - 1][1])) : 0.1;
+      const double after = j + 1 < side_windows.size() ? std::min(0.1, 0.5 * (side_windows[j + 1][0] - win[1])) : 0.1;
+      if (!(before > 0.0) || !(after > 0.0))
+        cx.fail("trial.pelvis_height", "stance_side: the " + side_name(side_only) + " stance windows overlap or are out of order near " +
+                                           fixed3(win[0]) + " s");
       std::size_t a0 = time.size(), a1 = 0;
       for (std::size_t i = 0; i < time.size(); ++i)
         if (time[i] >= win[0] && time[i] <= win[1]) { a0 = std::min(a0, i); a1 = i; }
@@ -757,8 +766,8 @@ void pelvis_on_stance_foot(const Ctx& cx, const core::Anthropometry& a, std::map
       const double c0 = -own[a0] - d[a0], c1 = -own[a1] - d[a1];
       for (std::size_t i = 0; i < time.size(); ++i) {
         if (i >= a0 && i <= a1) c[i] = -own[i] - d[i];
-        else if (i < a0 && time[i] > win[0] - ramp) c[i] = c0 * smooth((time[i] - (win[0] - ramp)) / ramp);
-        else if (i > a1 && time[i] < win[1] + ramp) c[i] = c1 * smooth(((win[1] + ramp) - time[i]) / ramp);
+        else if (i < a0 && time[i] > win[0] - before) c[i] = c0 * smooth((time[i] - (win[0] - before)) / before);
+        else if (i > a1 && time[i] < win[1] + after) c[i] = c1 * smooth(((win[1] + after) - time[i]) / after);
       }
     }
     for (std::size_t i = 0; i < time.size(); ++i) { d[i] += c[i]; moved = std::max(moved, std::abs(c[i])); }

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include "cmd_inspect.hpp"
 #include "config.hpp"
 #include "fit_yaml.hpp"
+#include "gaitid/identify/parameters.hpp"
 #include "gaitid/identify/report.hpp"
 #include "gaitid/identify/search.hpp"
 #include "gaitid/identify/synthetic.hpp"
@@ -131,20 +133,32 @@ void write_plots(const identify::FitReport& r, const std::string& dir) {
 }
 
 /// --fixed-from FIT.yaml: every parameter of that fit, fixed at its fitted value (declared in the
-/// config or not), so that `fit` evaluates the fitted model on the config's trials, e.g. held-out strides.
+/// config or not), so that `fit` evaluates the fitted model on the config's trials, e.g. held-out
+/// strides. A parameter the config frees but the fit file lacks is an error: it would be fitted to
+/// the held-out trials.
 void fix_from_fit(cli::Config& c, const std::string& fit_path) {
   const identify::FitReport prev = cli::fit_from_yaml(fit_path);
   if (prev.parameters.empty()) throw std::runtime_error(fit_path + ": parameters: the fit has none");
   for (const auto& p : prev.parameters) {
+    if (!std::isfinite(p.value))
+      throw std::runtime_error(fit_path + ": parameters." + p.name + ".value: expected a finite number, found " + std::to_string(p.value));
+    const auto& known = identify::known_parameter_names();
+    if (std::find(known.begin(), known.end(), p.name) == known.end())
+      throw std::runtime_error(fit_path + ": parameters." + p.name + ": unknown parameter (did you mean '" +
+                               identify::closest_name(p.name, known) + "'?)");
+  }
+  for (const auto& s : c.parameters) {
+    const bool in_fit = std::any_of(prev.parameters.begin(), prev.parameters.end(), [&](const auto& p) { return p.name == s.name; });
+    if (!s.fixed && !in_fit)
+      throw std::runtime_error(c.path + ": parameters." + s.name + ": free here but absent from " + fit_path +
+                               " (--fixed-from would fit it to these trials); fix it with --set parameters." + s.name + ".fixed=true");
+  }
+  for (const auto& p : prev.parameters) {
+    // Fixed at the fitted value; the bounds collapse onto it (a fixed parameter needs no transform).
+    const identify::ParameterSpec fixed{p.name, p.value, p.value, p.value, true, false};
     auto it = std::find_if(c.parameters.begin(), c.parameters.end(), [&](const identify::ParameterSpec& s) { return s.name == p.name; });
-    if (it == c.parameters.end()) {
-      c.parameters.push_back({p.name, p.value, p.value, p.value, true, p.log_scale});
-      continue;
-    }
-    it->initial = p.value;
-    it->lower = std::min(it->lower, p.value);
-    it->upper = std::max(it->upper, p.value);
-    it->fixed = true;
+    if (it == c.parameters.end()) c.parameters.push_back(fixed);
+    else *it = fixed;
   }
 }
 

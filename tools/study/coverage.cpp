@@ -2,9 +2,9 @@
 // do its reported 95 % intervals cover it? For several known (k, alpha) and N noise seeds it builds
 // synthetic orthosis trials with the source's recipe (barefoot driven kinematics and ankle moment,
 // moment x alpha plus an AFO spring k on the stance ankle, Gaussian angle noise), fits (k, alpha)
-// and counts; per case also the Cramer-Rao bound at the truth (the least scatter any unbiased estimator
-// can have with this data and noise) and the best counts within the criteria it allows. Not a ctest
-// test (a study: minutes).
+// and counts; per case also the Cramer-Rao bound at the truth (the least scatter an unbiased estimator
+// has with this data and noise, linearised) and the counts within the criteria that an efficient
+// estimator is expected to reach. Not a ctest test (a study: minutes).
 //
 //   gaitid_coverage [--config configs/orthosis.yaml] [--seeds 20] [--noise-deg 0.3]
 //                   [--cases 50:0.85,120:0.7,25:0.95,80:0.8] [--threads 2] [--set key=value ...]
@@ -80,8 +80,11 @@ identify::Trial noise_free_base(const identify::Trial& barefoot, const identify:
 
 /// Cramer-Rao bound at the truth: the Jacobian of the residuals (deg) with respect to k and alpha by
 /// central differences (1 % of k, 0.005 of alpha) on the noise-free trials, cov = noise^2 (J^T J)^-1:
-/// the smallest standard deviation any unbiased estimator reaches with this much data and noise, and
-/// from it the best fraction of repeats within the criteria (|k/k0 - 1| <= 0.10, |alpha - alpha0| <= 0.03).
+/// the least standard deviation an unbiased estimator has with this much data and noise, and from it
+/// the expected fraction of repeats within the criteria (|k/k0 - 1| <= 0.10, |alpha - alpha0| <= 0.03)
+/// for an efficient one. A local (linearised) figure: where the cost jumps at contact events within a
+/// step it understates the scatter; and the noisy heel-strike state, which the noise-free trials lack,
+/// adds scatter that only --nuisance models.
 struct Bound {
   double sd_k = std::nan(""), sd_a = std::nan(""), best_k = std::nan(""), best_a = std::nan("");
 };
@@ -107,7 +110,11 @@ Bound cramer_rao(const std::vector<identify::Trial>& start, const identify::Mode
     for (std::size_t i = 0; i < ep.residuals.size(); ++i)
       J(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = (ep.residuals[i] - em.residuals[i]) / (2 * h[j]);
   }
-  const Eigen::MatrixXd cov = noise * noise * (J.transpose() * J).inverse();
+  const Eigen::MatrixXd F = J.transpose() * J;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(F);
+  const auto& sv = svd.singularValues();
+  if (!(sv(sv.size() - 1) > 1e-12 * sv(0))) return b;  // not identifiable at the truth: no bound
+  const Eigen::MatrixXd cov = noise * noise * F.inverse();
   b.sd_k = std::sqrt(cov(0, 0));
   b.sd_a = std::sqrt(cov(1, 1));
   b.best_k = std::erf(0.10 * k / (b.sd_k * std::sqrt(2.0)));
@@ -212,6 +219,7 @@ int main(int argc, char** argv) {
                 "RMSE", "s/fit", "CRB k", "CRB a", "best k", "best a");
     Tally all;
     double all_best_k = 0.0, all_best_a = 0.0;
+    int all_bounded = 0;
     const auto t_start = std::chrono::steady_clock::now();
     for (std::size_t ci = 0; ci < cases.size(); ++ci) {
       const Case& cs = cases[ci];
@@ -288,7 +296,7 @@ int main(int argc, char** argv) {
       const int m = t.n - t.failed;
       auto sd = [&](double s1, double s2) { return m > 1 ? std::sqrt(std::max(0.0, (s2 - s1 * s1 / m) / (m - 1))) : 0.0; };
       const Bound crb = start.empty() ? Bound{} : cramer_rao(start, truth, base, specs, noise, cs.k, cs.alpha);
-      if (std::isfinite(crb.best_k)) all_best_k += crb.best_k * m, all_best_a += crb.best_a * m;
+      if (std::isfinite(crb.best_k)) all_best_k += crb.best_k * m, all_best_a += crb.best_a * m, all_bounded += m;
       std::printf("%7.1f %6.3f | %4d %4d | %3d/%-4d %3d/%-4d | %3d/%-4d %3d/%-4d %3d/%-4d | %3d/%-4d %3d/%-4d %3d/%-4d | %9.3f %7.3f %7.4f %6.4f | %6.3f %6.2f | %7.3f %6.4f %6.2f %6.2f\n",
                   cs.k, cs.alpha, t.n, t.failed, t.k_ok, m, t.a_ok, m, t.k_cov, m, t.a_cov, m, t.both_cov, m, t.kp_cov, m, t.ap_cov, m,
                   t.bothp_cov, m,
@@ -301,8 +309,8 @@ int main(int argc, char** argv) {
                 "95 %% intervals cover k: %d/%d, alpha: %d/%d, both: %d/%d; profile intervals cover k: %d/%d, alpha: %d/%d, both: %d/%d\n",
                 m, all.failed, all.k_ok, m, all.a_ok, m, all.k_cov, m, all.a_cov, m, all.both_cov, m, all.kp_cov, m, all.ap_cov, m,
                 all.bothp_cov, m);
-    std::printf("Cramer-Rao bound at the truth (noise-free Jacobian): an unbiased estimator lands k within 10 %% in %.1f and alpha "
-                "within 0.03 in %.1f of the %d fits at best\n", all_best_k, all_best_a, m);
+    std::printf("Cramer-Rao bound at the truth (noise-free Jacobian): an efficient unbiased estimator is expected to land k within 10 %% "
+                "in %.1f and alpha within 0.03 in %.1f of the %d fits whose case has a bound\n", all_best_k, all_best_a, all_bounded);
     std::printf("evaluations %ld, fitting wall time %.1f s, total %.1f s\n", all.evals, all.wall,
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
     return 0;
