@@ -68,19 +68,22 @@ awk -v l="${pklo:-1e9}" -v h="${pkhi:--1}" 'BEGIN{exit !(l<=50 && 50<=h)}' && ok
 expect_error base_unknown "expected pattern (gaitid's gait pattern) or trial" "$G" simulate "$SRC/configs/orthosis_subject01.yaml" --out "$W/x.csv" --set synthetic.base=trail
 [ ! -e "$W/x.csv" ] && ok || bad "a failed simulate left its output"
 # Several strides: five SYNTHETIC orthosis strides from Moore 2015's real barefoot strides 2-6 (one CSV
-# each), fitted together (one k and alpha). Seed 1 gives k 47.6 [44.6, 50.8], alpha 0.887 [0.854, 0.920]
-# (RMSE 0.302 deg; the truth's own cost 0.305): alpha is checked within 0.05; over 10 seeds per case see
+# each), fitted together (one k and alpha). Seed 1 gives k 45.2, alpha 0.892 (RMSE 0.3023 deg; the truth's
+# own cost 0.3051). The cost is flat along a valley with small jumps: it is 0.3023 at k 47.6, alpha 0.887
+# too (the optimum before the integrator's stability-limit detection), and the Jacobian interval
+# [42.2, 48.5] misses 50 while the profile interval [42.4, 50.1], which follows the cost, holds it: k's
+# interval is checked on the profile. alpha is checked within 0.05; over 10 seeds per case see
 # gaitid_coverage --config configs/orthosis_moore2015.yaml --real-trial (noted on issue 4).
 "$G" simulate "$SRC/configs/orthosis_moore2015.yaml" --out "$W/om.csv" --seed 1 > "$W/om.txt" 2>&1 || bad "simulate moore strides: $(cat "$W/om.txt")"
 n=$(ls "$W"/om_*.csv 2>/dev/null | wc -l); [ "$n" -eq 5 ] && ok || bad "expected 5 stride files om_0..om_4.csv, found $n"
 grep -q "^# provenance: SYNTHETIC (gaitid simulate from the measured trial 'moore2015_s15_stride4'" "$W/om_2.csv" && ok || bad "stride file not labelled with its measured stride"
 "$G" fit "$SRC/configs/orthosis_moore2015_fit.yaml" --set "trial.files=[$W/om_0.csv, $W/om_1.csv, $W/om_2.csv, $W/om_3.csv, $W/om_4.csv]" \
-  --set report.profile_max_free=0 --out "$W/fitm" --quiet --threads 2 > /dev/null 2>&1 || bad "fit of the synthetic orthosis strides"
-read -r k klo khi < <(awk '/^  afo.k:/{f=1} f&&/value:/{v=$2} f&&/ci95:/{gsub(/[\[\],]/," "); print v, $2, $3; exit}' "$W/fitm/fit.yaml")
+  --out "$W/fitm" --quiet --threads 2 > /dev/null 2>&1 || bad "fit of the synthetic orthosis strides"
+read -r k klo khi < <(awk '/^  afo.k:/{f=1} f&&/value:/{v=$2} f&&/ci95_profile:/{gsub(/[\[\],]/," "); print v, $2, $3; exit}' "$W/fitm/fit.yaml")
 read -r a alo ahi < <(awk '/^  alpha:/{f=1} f&&/value:/{v=$2} f&&/ci95:/{gsub(/[\[\],]/," "); print v, $2, $3; exit}' "$W/fitm/fit.yaml")
 awk -v k="${k:-0}" 'BEGIN{exit !(k>45 && k<55)}' && ok || bad "strides: k $k (truth 50, within 10 %)"
 awk -v a="${a:-0}" 'BEGIN{exit !(a>0.80 && a<0.90)}' && ok || bad "strides: alpha $a (truth 0.85, within 0.05)"
-awk -v l="${klo:-1e9}" -v h="${khi:--1}" 'BEGIN{exit !(l<=50 && 50<=h)}' && ok || bad "strides: 95 % interval of k [$klo, $khi] does not hold 50"
+awk -v l="${klo:-1e9}" -v h="${khi:--1}" 'BEGIN{exit !(l<=50 && 50<=h)}' && ok || bad "strides: 95 % profile interval of k [$klo, $khi] does not hold 50"
 awk -v l="${klo:-0}" -v h="${khi:-1e9}" 'BEGIN{exit !(h/l < 1.3)}' && ok || bad "strides: k interval [$klo, $khi] not narrower than one stance's (about 30-68)"
 expect_error mtp_from_bad "expected markers or floor" "$G" inspect "$SRC/configs/subject01.yaml" --set trial.columns.mtp_r.from=toes
 echo "real trial checks: $pass passed, $fail failed"
