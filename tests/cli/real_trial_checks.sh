@@ -37,7 +37,7 @@ p=$(awk '/^  max_penetration_mm:/{print $2; exit}' "$W/mb.yaml")
 awk -v p="${p:-0}" 'BEGIN{exit !(p > 10)}' && ok || bad "moore2015 with stance_foot: penetration '$p' mm, expected the blend's > 10 mm (is stance_side doing anything?)"
 # Real barefoot fit (issue 4's target: <= 1.5 deg on the fitted stance): Moore strides 2-4, with the
 # anthropometric foot's heel and metatarsal positions fitted; then the fitted model on strides 5-7,
-# which the fit never saw (--fixed-from). Measured: 1.104 deg fitted, 1.286 deg held out.
+# which the fit never saw (--fixed-from). Measured: 1.102 deg fitted, 1.313 deg held out.
 "$G" fit "$SRC/configs/moore2015.yaml" --out "$W/mf" --quiet --threads 2 > /dev/null 2>&1 || bad "fit moore2015"
 r=$(awk '/^rmse_deg:/{print $2; exit}' "$W/mf/fit.yaml")
 le "${r:-99}" 1.5 && ok || bad "moore2015 strides 2-4: RMSE '$r' deg (expected <= 1.5)"
