@@ -325,10 +325,6 @@ SimulationResult simulate(const Model& model, const SimulationInputs& inputs, co
   if (nc > 0) CVodeRootInit(h.mem, 2 * nc, &CvodeCallbacks::roots);
   if (opt.max_step > 0.0) CVodeSetMaxStep(h.mem, opt.max_step);
   CVodeSetMaxNumSteps(h.mem, opt.max_steps);
-  // BDF of order 3-5 is unstable for modes near the imaginary axis: the undamped metatarsal spring
-  // and stiff contact give such modes, and without the detection CVODES shrank its step to ~1e-8 s
-  // and ran out of steps on a sliding, loaded forefoot (Moore stride 6, forefoot cN 1e9).
-  CVodeSetStabLimDet(h.mem, SUNTRUE);
 
   // CVodeReInit resets CVODES' counters: accumulate them before each re-initialisation.
   auto add_stats = [&]() {
