@@ -19,14 +19,14 @@ parameters:
   afo.k: {initial: 20, lower: 1, upper: 300, log: true}
   alpha: {initial: 1.0, lower: 0.4, upper: 1.2}
   # Nuisance: offsets of the heel-strike state taken from the last swing samples, whose noise the whole
-  # stance inherits (rad, rad/s). With them both intervals cover the truth in 76/80 seeded fits, not 67/80.
+  # stance inherits (rad, rad/s). With them both intervals cover the truth in 74/80 seeded fits, not 67/80.
   initial.ankle:          {initial: 0.0, lower: -0.05, upper: 0.05}
   initial.ankle_velocity: {initial: 0.0, lower: -1.0, upper: 1.0}
 search:
   global: lhs
   local: lm
-  starts: 8        # Levenberg-Marquardt polishes in rounds: on gaitid's pattern over 80 seeded fits k within 10 % 75/80, alpha within 0.03 66/80,
-  max_evals: 240   # both intervals cover 76/80, 2.3 s a fit (without the nuisance offsets 75, 59, 67; BOBYQA 76, 56, 69; an efficient estimator
+  starts: 8        # Levenberg-Marquardt polishes in rounds: on gaitid's pattern over 80 seeded fits k within 10 % 76/80, alpha within 0.03 66/80,
+  max_evals: 240   # both intervals cover 74/80, 1.9 s a fit (without the nuisance offsets 75, 59, 67; BOBYQA 76, 56, 69; an efficient estimator
                    # is expected to land alpha within 0.03 in about 60-64 of 80 (Cramer-Rao): gaitid_coverage --local lm [--nuisance], noted on issue 4)
   local_max_evals: 60
   seed: 1

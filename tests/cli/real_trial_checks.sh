@@ -37,7 +37,7 @@ p=$(awk '/^  max_penetration_mm:/{print $2; exit}' "$W/mb.yaml")
 awk -v p="${p:-0}" 'BEGIN{exit !(p > 10)}' && ok || bad "moore2015 with stance_foot: penetration '$p' mm, expected the blend's > 10 mm (is stance_side doing anything?)"
 # Real barefoot fit (issue 4's target: <= 1.5 deg on the fitted stance): Moore strides 2-4, with the
 # anthropometric foot's heel and metatarsal positions fitted; then the fitted model on strides 5-7,
-# which the fit never saw (--fixed-from). Measured: 1.102 deg fitted, 1.313 deg held out.
+# which the fit never saw (--fixed-from). Measured: 1.104 deg fitted, 1.286 deg held out.
 "$G" fit "$SRC/configs/moore2015.yaml" --out "$W/mf" --quiet --threads 2 > /dev/null 2>&1 || bad "fit moore2015"
 r=$(awk '/^rmse_deg:/{print $2; exit}' "$W/mf/fit.yaml")
 le "${r:-99}" 1.5 && ok || bad "moore2015 strides 2-4: RMSE '$r' deg (expected <= 1.5)"
@@ -68,11 +68,12 @@ awk -v l="${pklo:-1e9}" -v h="${pkhi:--1}" 'BEGIN{exit !(l<=50 && 50<=h)}' && ok
 expect_error base_unknown "expected pattern (gaitid's gait pattern) or trial" "$G" simulate "$SRC/configs/orthosis_subject01.yaml" --out "$W/x.csv" --set synthetic.base=trail
 [ ! -e "$W/x.csv" ] && ok || bad "a failed simulate left its output"
 # Several strides: five SYNTHETIC orthosis strides from Moore 2015's real barefoot strides 2-6 (one CSV
-# each), fitted together (one k and alpha). Seed 1 gives k 45.2, alpha 0.892 (RMSE 0.3023 deg; the truth's
-# own cost 0.3051). The cost is flat along a valley with small jumps: it is 0.3023 at k 47.6, alpha 0.887
-# too (the optimum before the integrator's stability-limit detection), and the Jacobian interval
-# [42.2, 48.5] misses 50 while the profile interval [42.4, 50.1], which follows the cost, holds it: k's
-# interval is checked on the profile. alpha is checked within 0.05; over 10 seeds per case see
+# each), fitted together (one k and alpha). Seed 1 gives k 47.4 (Jacobian interval [44.3, 50.6], profile
+# [43.5, 50.8]), alpha 0.882 (RMSE 0.3024 deg). The cost is flat along a valley with small jumps: with
+# CVODES' stability-limit detection on (tried and reverted, noted on issue 4) the same seed went to
+# k 45.2 at the same cost, whose Jacobian interval [42.2, 48.5] missed 50 while the profile interval
+# [42.4, 50.1], which follows the cost, held it; so k's interval is checked on the profile. alpha is
+# checked within 0.05; over 10 seeds per case see
 # gaitid_coverage --config configs/orthosis_moore2015.yaml --real-trial (noted on issue 4).
 "$G" simulate "$SRC/configs/orthosis_moore2015.yaml" --out "$W/om.csv" --seed 1 > "$W/om.txt" 2>&1 || bad "simulate moore strides: $(cat "$W/om.txt")"
 n=$(ls "$W"/om_*.csv 2>/dev/null | wc -l); [ "$n" -eq 5 ] && ok || bad "expected 5 stride files om_0..om_4.csv, found $n"
