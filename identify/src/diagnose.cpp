@@ -441,6 +441,13 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   auto say = [&](const std::string& s) { if (log) log(s); };
   Diagnosis d;
   validate(baseline);
+  for (const auto& b : baseline) {
+    int trial = -1;
+    split_trial_suffix(b.name, &trial);
+    if (trial >= 0)
+      throw std::invalid_argument("parameters." + b.name + ": diagnose does not take per-trial parameters (name@j): its held-out "
+                                  "trials and candidate refits share every parameter");
+  }
   // 1. Baseline fit.
   const Objective base_obj(fit, ParameterTransform(baseline), oo);
   d.baseline_search = run_search(base_obj, baseline_search, cancel);

@@ -9,6 +9,39 @@ Objective::Objective(std::vector<std::shared_ptr<const StanceModel>> models, Par
                      ObjectiveOptions options)
     : models_(std::move(models)), transform_(std::move(transform)), options_(options) {
   for (const auto& s : transform_.specs()) names_.push_back(s.name);
+  trial_specs_.assign(models_.size(), {});
+  trial_names_.assign(models_.size(), {});
+  for (std::size_t i = 0; i < names_.size(); ++i) {
+    int trial = -1;
+    const std::string base = split_trial_suffix(names_[i], &trial);
+    if (trial >= static_cast<int>(models_.size()))
+      throw std::invalid_argument("parameters." + names_[i] + ": trial index " + std::to_string(trial) + ", but the fit has " +
+                                  std::to_string(models_.size()) + " trial(s), numbered from 0");
+    for (std::size_t j = 0; j < models_.size(); ++j)
+      if (trial < 0 || trial == static_cast<int>(j)) {
+        for (std::size_t q = 0; q < trial_names_[j].size(); ++q)
+          if (trial_names_[j][q] == base)
+            throw std::invalid_argument("parameters." + names_[i] + ": " + base + " of trial " + std::to_string(j) +
+                                        " is already set by parameters." + names_[trial_specs_[j][q]]);
+        trial_specs_[j].push_back(i);
+        trial_names_[j].push_back(base);
+      }
+  }
+}
+
+std::vector<double> Objective::trial_values(std::size_t j, const std::vector<double>& values) const {
+  std::vector<double> v;
+  v.reserve(trial_specs_[j].size());
+  for (std::size_t i : trial_specs_[j]) v.push_back(values[i]);
+  return v;
+}
+
+StanceSimulation Objective::simulate_trial(std::size_t j, const std::vector<double>& values) const {
+  return models_[j]->simulate(trial_names_[j], trial_values(j, values));
+}
+
+ModelOptions Objective::trial_options(std::size_t j, const std::vector<double>& values) const {
+  return models_[j]->options_with(trial_names_[j], trial_values(j, values));
 }
 
 Evaluation Objective::evaluate_unit(const std::vector<double>& u) const { return evaluate_values(transform_.to_values(u)); }
@@ -16,9 +49,9 @@ Evaluation Objective::evaluate_unit(const std::vector<double>& u) const { return
 Evaluation Objective::evaluate_values(const std::vector<double>& values) const {
   ++evals_;
   Evaluation ev;
-  const std::vector<std::string>& nm = names_;
-  for (const auto& model : models_) {
-    StanceSimulation sim = model->simulate(nm, values);
+  for (std::size_t j = 0; j < models_.size(); ++j) {
+    const auto& model = models_[j];
+    StanceSimulation sim = simulate_trial(j, values);
     const auto& meas = model->measured_ankle();
     const std::size_t n = meas.size();
     if (!sim.ok()) ev.failed = true;

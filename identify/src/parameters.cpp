@@ -21,6 +21,22 @@ const std::vector<std::string>& known_parameter_names() {
   return names;
 }
 
+std::string split_trial_suffix(const std::string& name, int* trial) {
+  const auto at = name.rfind('@');
+  if (trial) *trial = -1;
+  if (at == std::string::npos) return name;
+  const std::string digits = name.substr(at + 1);
+  if (digits.empty() || digits.size() > 6 || digits.find_first_not_of("0123456789") != std::string::npos)
+    throw std::invalid_argument("parameters." + name + ": expected a trial index after '@' (e.g. initial.ankle@0), found '" + digits + "'");
+  if (trial) *trial = std::stoi(digits);
+  return name.substr(0, at);
+}
+
+bool is_known_parameter(const std::string& name) {
+  const auto& known = known_parameter_names();
+  return std::find(known.begin(), known.end(), split_trial_suffix(name)) != known.end();
+}
+
 std::string closest_name(const std::string& name, const std::vector<std::string>& candidates) {
   auto dist = [](const std::string& a, const std::string& b) {
     std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
@@ -46,8 +62,8 @@ void validate(const std::vector<ParameterSpec>& specs) {
   const auto& known = known_parameter_names();
   for (const auto& s : specs) {
     const std::string who = "parameters." + s.name;
-    if (std::find(known.begin(), known.end(), s.name) == known.end())
-      throw std::invalid_argument(who + ": unknown parameter (did you mean '" + closest_name(s.name, known) + "'?)");
+    if (!is_known_parameter(s.name))
+      throw std::invalid_argument(who + ": unknown parameter (did you mean '" + closest_name(split_trial_suffix(s.name), known) + "'?)");
     if (!std::isfinite(s.lower) || !std::isfinite(s.upper) || !std::isfinite(s.initial))
       throw std::invalid_argument(who + ": bounds and initial value must be finite numbers");
     if (s.lower > s.upper)

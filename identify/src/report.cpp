@@ -299,8 +299,8 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
     }
 
   // Per-trial curves, sub-phases, toe off and energies at the best point.
-  const std::vector<std::string>& names = objective.names();
-  for (const auto& model : objective.models()) {
+  for (std::size_t ti = 0; ti < objective.models().size(); ++ti) {
+    const auto& model = objective.models()[ti];
     const Trial& trial = model->trial();
     TrialFit tfit;
     tfit.name = trial.name;
@@ -309,7 +309,7 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
     tfit.orthosis = trial.orthosis;
     tfit.stance_start = trial.stance_start;
     tfit.stance_end = trial.stance_end;
-    const StanceSimulation sim = model->simulate(names, s.values_best);
+    const StanceSimulation sim = objective.simulate_trial(ti, s.values_best);
     tfit.simulation_ok = sim.ok();
     tfit.simulation_message = sim.message;
     const auto& meas = model->measured_ankle();
@@ -350,7 +350,7 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
     tfit.toe_off_simulated = sim.toe_off;
     trapezoid_work(tfit.t, tfit.moment, tfit.ankle_velocity, tfit.muscle_work_pos, tfit.muscle_work_neg);
     std::vector<double> unscaled;
-    const double alpha = model->options_with(names, s.values_best).alpha;
+    const double alpha = objective.trial_options(ti, s.values_best).alpha;
     for (double m : tfit.moment) unscaled.push_back(alpha != 0.0 ? m / alpha : 0.0);
     trapezoid_work(tfit.t, unscaled, tfit.ankle_velocity, tfit.muscle_work_unscaled_pos, tfit.muscle_work_unscaled_neg);
     double ret = 0, sto = 0;

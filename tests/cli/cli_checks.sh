@@ -54,6 +54,11 @@ expect_error fixed_from_absent "absent from" "$G" fit "$W/o.yaml" --fixed-from "
 awk '/^  alpha:/{f=1} f&&/^    value:/{sub(/value: .*/, "value: .nan"); f=0} {print}' "$W/fit/fit.yaml" > "$W/nan.yaml"
 expect_error fixed_from_nan "nan.yaml: parameters.alpha.value: expected a finite number" "$G" fit "$W/o.yaml" --fixed-from "$W/nan.yaml" --out "$W/y"
 [ ! -e "$W/y" ] && pass=$((pass+1)) || { echo "FAIL: a failed --fixed-from run left its output folder"; fail=$((fail+1)); }
+# Per-trial parameters (name@j): an index past the trials, or a malformed one, names the config and the parameter.
+expect_error trial_index_past "o.yaml: parameters.initial.ankle@3: trial index 3, but the fit has 1 trial" "$G" fit "$W/o.yaml" --out "$W/y" \
+  --set parameters.initial.ankle@3.initial=0 --set parameters.initial.ankle@3.lower=-0.05 --set parameters.initial.ankle@3.upper=0.05
+expect_error trial_index_bad "expected a trial index after '@'" "$G" fit "$W/o.yaml" --out "$W/y" --set parameters.initial.ankle@z.initial=0
+[ ! -e "$W/y" ] && pass=$((pass+1)) || { echo "FAIL: a refused per-trial parameter left its output folder"; fail=$((fail+1)); }
 "$G" --version | grep -q "gaitid " && pass=$((pass+1)) || { echo "FAIL --version"; fail=$((fail+1)); }
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

@@ -98,7 +98,7 @@ Bound cramer_rao(const std::vector<identify::Trial>& start, const identify::Mode
   // trial's own samples give exactly). Steps: 1 % of k, 0.005 of alpha, 0.002 rad, 0.05 rad/s.
   std::vector<double> x0(specs.size(), 0.0), h(specs.size(), 0.0);
   x0[0] = k, x0[1] = a, h[0] = 0.01 * k, h[1] = 0.005;
-  for (std::size_t j = 2; j < specs.size(); ++j) h[j] = specs[j].name == "initial.ankle" ? 0.002 : 0.05;
+  for (std::size_t j = 2; j < specs.size(); ++j) h[j] = identify::split_trial_suffix(specs[j].name) == "initial.ankle" ? 0.002 : 0.05;
   Bound b;
   Eigen::MatrixXd J;
   for (std::size_t j = 0; j < specs.size(); ++j) {
@@ -157,7 +157,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   app.add_option("--config", config, "config: the model, and the barefoot trial (synthetic pattern or, with --real-trial, its trial section)");
   app.add_option("--seeds", seeds, "noise seeds per case")->check(CLI::PositiveNumber);
-  app.add_flag("--nuisance", nuisance, "also fit initial.ankle and initial.ankle_velocity (nuisance offsets of the heel-strike state)");
+  app.add_flag("--nuisance", nuisance, "also fit initial.ankle and initial.ankle_velocity (nuisance offsets of the heel-strike state; one pair per stride, name@j)");
   app.add_option("--noise-deg", noise, "Gaussian noise on the ankle angle (deg)")->check(CLI::NonNegativeNumber);
   app.add_option("--cases", cases_s, "known (k N m/rad, alpha) pairs: K:A,K:A,...");
   app.add_option("--threads", threads, "search threads per fit")->check(CLI::PositiveNumber);
@@ -197,9 +197,12 @@ int main(int argc, char** argv) {
       barefoot.push_back(identify::make_gait_pattern(sp));
     }
     std::vector<identify::ParameterSpec> specs{{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}};
-    if (nuisance) {  // the heel-strike state's offsets (the last swing sample carries noise)
-      specs.push_back({"initial.ankle", 0.0, -0.05, 0.05, false, false});
-      specs.push_back({"initial.ankle_velocity", 0.0, -1.0, 1.0, false, false});
+    if (nuisance) {  // the heel-strike state's offsets (the last swing sample carries noise): one pair per stride
+      for (std::size_t j = 0; j < barefoot.size(); ++j) {
+        const std::string at = barefoot.size() > 1 ? "@" + std::to_string(j) : "";
+        specs.push_back({"initial.ankle" + at, 0.0, -0.05, 0.05, false, false});
+        specs.push_back({"initial.ankle_velocity" + at, 0.0, -1.0, 1.0, false, false});
+      }
     }
     std::printf("gaitid_coverage: %s, barefoot trial: %s (%s)%s\n", config.c_str(), barefoot.front().name.c_str(),
                 real ? "the config's trial" : "gaitid's synthetic pattern",

@@ -34,6 +34,11 @@ class Objective {
   const ParameterTransform& transform() const { return transform_; }
   const std::vector<std::shared_ptr<const StanceModel>>& models() const { return models_; }
   const std::vector<std::string>& names() const { return names_; }
+  /// Trial j's simulation at full parameter values: the parameters without a trial suffix and those
+  /// ending in "@j" (the suffix removed). Thread-safe.
+  StanceSimulation simulate_trial(std::size_t j, const std::vector<double>& values) const;
+  /// Trial j's model options at full parameter values (the same selection).
+  ModelOptions trial_options(std::size_t j, const std::vector<double>& values) const;
   long evaluations() const { return evals_.load(); }
   long failures() const { return failures_.load(); }
  private:
@@ -41,6 +46,10 @@ class Objective {
   ParameterTransform transform_;
   ObjectiveOptions options_;
   std::vector<std::string> names_;  ///< all parameter names, in spec order
+  /// Per trial: the indices of the specs that apply to it and their names without the trial suffix.
+  std::vector<std::vector<std::size_t>> trial_specs_;
+  std::vector<std::vector<std::string>> trial_names_;
+  std::vector<double> trial_values(std::size_t j, const std::vector<double>& values) const;
   mutable std::atomic<long> evals_{0}, failures_{0};
 };
 

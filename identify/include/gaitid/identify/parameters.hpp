@@ -16,6 +16,12 @@ struct ParameterSpec {
 
 /// The known parameter names, for validation and "did you mean" suggestions.
 const std::vector<std::string>& known_parameter_names();
+/// A parameter name may end in "@j" (j = 0, 1, ...): it then applies to the j-th trial of a fit only,
+/// e.g. initial.ankle@2, the heel-strike offset of one stride of several. Returns the name without the
+/// suffix and sets *trial to j (-1 without one); throws std::invalid_argument for a malformed suffix.
+std::string split_trial_suffix(const std::string& name, int* trial = nullptr);
+/// Whether `name`, with or without a trial suffix, is a known parameter.
+bool is_known_parameter(const std::string& name);
 /// Closest known name by edit distance.
 std::string closest_name(const std::string& name, const std::vector<std::string>& candidates);
 /// Throws std::invalid_argument naming the parameter and the problem (bounds, initial, log <= 0, unknown name).
