@@ -21,20 +21,35 @@ const std::vector<std::string>& known_parameter_names() {
   return names;
 }
 
-std::string split_trial_suffix(const std::string& name, int* trial) {
+namespace {
+/// The malformed-suffix message for `name`, or "" (a name without '@', or with '@' and an index).
+std::string suffix_error(const std::string& name) {
   const auto at = name.rfind('@');
-  if (trial) *trial = -1;
-  if (at == std::string::npos) return name;
+  if (at == std::string::npos) return "";
   const std::string digits = name.substr(at + 1);
   if (digits.empty() || digits.size() > 6 || digits.find_first_not_of("0123456789") != std::string::npos)
-    throw std::invalid_argument("parameters." + name + ": expected a trial index after '@' (e.g. initial.ankle@0), found '" + digits + "'");
-  if (trial) *trial = std::stoi(digits);
+    return "expected a trial index after '@' (e.g. initial.ankle@0), found '" + digits + "'";
+  return "";
+}
+}  // namespace
+
+std::string split_trial_suffix(const std::string& name, int* trial) {
+  if (trial) *trial = -1;
+  const std::string bad = suffix_error(name);
+  if (!bad.empty()) throw std::invalid_argument("parameters." + name + ": " + bad);
+  const auto at = name.rfind('@');
+  if (at == std::string::npos) return name;
+  if (trial) *trial = std::stoi(name.substr(at + 1));
   return name.substr(0, at);
 }
 
-bool is_known_parameter(const std::string& name) {
+std::string parameter_name_error(const std::string& name) {
+  const std::string bad = suffix_error(name);
+  if (!bad.empty()) return bad;
   const auto& known = known_parameter_names();
-  return std::find(known.begin(), known.end(), split_trial_suffix(name)) != known.end();
+  const std::string base = split_trial_suffix(name);
+  if (std::find(known.begin(), known.end(), base) != known.end()) return "";
+  return "unknown parameter (did you mean '" + closest_name(base, known) + "'?)";
 }
 
 std::string closest_name(const std::string& name, const std::vector<std::string>& candidates) {
@@ -59,11 +74,9 @@ std::string closest_name(const std::string& name, const std::vector<std::string>
 }
 
 void validate(const std::vector<ParameterSpec>& specs) {
-  const auto& known = known_parameter_names();
   for (const auto& s : specs) {
     const std::string who = "parameters." + s.name;
-    if (!is_known_parameter(s.name))
-      throw std::invalid_argument(who + ": unknown parameter (did you mean '" + closest_name(split_trial_suffix(s.name), known) + "'?)");
+    if (const std::string e = parameter_name_error(s.name); !e.empty()) throw std::invalid_argument(who + ": " + e);
     if (!std::isfinite(s.lower) || !std::isfinite(s.upper) || !std::isfinite(s.initial))
       throw std::invalid_argument(who + ": bounds and initial value must be finite numbers");
     if (s.lower > s.upper)

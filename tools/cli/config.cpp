@@ -189,18 +189,10 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
       identify::ParameterSpec s;
       s.name = kv.first.as<std::string>();
       const std::string key = "parameters." + s.name;
-      const auto& known = identify::known_parameter_names();
-      std::string base;
-      try {
-        base = identify::split_trial_suffix(s.name);
-      } catch (const std::invalid_argument& e) {
-        throw ConfigError(c.path + ": " + e.what());
-      }
-      if (std::find(known.begin(), known.end(), base) == known.end())
-        throw ConfigError(where(c, key) + ": unknown parameter (did you mean '" + identify::closest_name(base, known) + "'?)");
+      if (const std::string e = identify::parameter_name_error(s.name); !e.empty()) throw ConfigError(where(c, key) + ": " + e);
       const YAML::Node& v = kv.second;
       check_keys(c, v, key, {"initial", "lower", "upper", "fixed", "log"});
-      s.initial = v["initial"] ? num(c, v["initial"], key + ".initial") : identify::get_parameter(m, base);
+      s.initial = v["initial"] ? num(c, v["initial"], key + ".initial") : identify::get_parameter(m, identify::split_trial_suffix(s.name));
       s.fixed = v["fixed"] ? v["fixed"].as<bool>() : false;
       s.log_scale = v["log"] ? v["log"].as<bool>() : false;
       s.lower = v["lower"] ? num(c, v["lower"], key + ".lower") : s.initial;

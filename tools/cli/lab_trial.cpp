@@ -721,8 +721,7 @@ void mtp_from_floor(const core::Anthropometry& a, std::map<std::string, std::vec
 /// strike and out over the 0.1 s after toe off (smoothstep), so the driven path stays smooth.
 void pelvis_on_stance_foot(const Ctx& cx, const core::Anthropometry& a, std::map<std::string, std::vector<double>>& C,
                            const std::vector<double>& time, const std::map<std::string, std::vector<double>>& grf_y,
-                           TrialSummary* sum, const std::string& side_only = "",
-                           const std::vector<std::array<double, 2>>& side_windows = {}) {
+                           TrialSummary* sum, const std::string& side_only, const std::vector<std::array<double, 2>>& side_windows) {
   const std::string mode = side_only.empty() ? "stance_foot" : "stance_side";
   if (!grf_y.count("r") || !grf_y.count("l"))
     cx.fail("trial.pelvis_height", mode + " needs the vertical force of both feet (trial.grf.r and trial.grf.l)");
@@ -922,8 +921,8 @@ std::vector<identify::Trial> load_opensim(const Ctx& cx, TrialSpec s, TrialSumma
   if (s.pelvis_height == "stance_foot" || s.pelvis_height == "stance_side") {
     std::map<std::string, std::vector<double>> f;
     for (const auto& [side, v] : full.grf_y) f[side] = v;
-    if (s.pelvis_height == "stance_foot") pelvis_on_stance_foot(cx, a, full.coordinates, full.time, f, sum);
-    else pelvis_on_stance_foot(cx, a, full.coordinates, full.time, f, sum, s.stance_side, stance[s.stance_side]);
+    pelvis_on_stance_foot(cx, a, full.coordinates, full.time, f, sum, s.pelvis_height == "stance_side" ? s.stance_side : "",
+                          stance[s.stance_side]);
   }
   if (s.belt_mode == "auto" || (s.belt_mode == "none" && trc)) {
     if (!trc) cx.fail("trial.belt_speed", "auto needs files.markers (the stance heel marker's velocity); or give a number in m/s");
@@ -1004,9 +1003,9 @@ std::vector<identify::Trial> load_moore(const Ctx& cx, TrialSpec s, TrialSummary
   if (s.foot_flat == "mid_stance") foot_flat_mid_stance(a, full.coordinates, full.time, stance, sum);
   for (const std::string side : {"r", "l"})
     if (s.columns.at("mtp_" + side).from_floor) mtp_from_floor(a, full.coordinates, full.time.size(), side, sum);
-  if (s.pelvis_height == "stance_foot") pelvis_on_stance_foot(cx, a, full.coordinates, full.time, full.grf_y, sum);
-  if (s.pelvis_height == "stance_side")
-    pelvis_on_stance_foot(cx, a, full.coordinates, full.time, full.grf_y, sum, s.stance_side, stance[s.stance_side]);
+  if (s.pelvis_height == "stance_foot" || s.pelvis_height == "stance_side")
+    pelvis_on_stance_foot(cx, a, full.coordinates, full.time, full.grf_y, sum, s.pelvis_height == "stance_side" ? s.stance_side : "",
+                          stance[s.stance_side]);
   for (const std::string side : {"r", "l"})
     if (s.columns.at("mtp_" + side).from_floor) mtp_from_floor(a, full.coordinates, full.time.size(), side, nullptr);
   if (s.belt_mode == "column" || s.belt_mode == "none") {

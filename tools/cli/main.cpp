@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <memory>
 #include <sstream>
 
 #include "cmd_diagnose.hpp"
@@ -143,14 +142,8 @@ void fix_from_fit(cli::Config& c, const std::string& fit_path) {
   for (const auto& p : prev.parameters) {
     if (!std::isfinite(p.value))
       throw std::runtime_error(fit_path + ": parameters." + p.name + ".value: expected a finite number, found " + std::to_string(p.value));
-    bool known = false;
-    try {
-      known = identify::is_known_parameter(p.name);
-    } catch (const std::invalid_argument&) {
-    }
-    if (!known)
-      throw std::runtime_error(fit_path + ": parameters." + p.name + ": unknown parameter (did you mean '" +
-                               identify::closest_name(p.name, identify::known_parameter_names()) + "'?)");
+    if (const std::string e = identify::parameter_name_error(p.name); !e.empty())
+      throw std::runtime_error(fit_path + ": parameters." + p.name + ": " + e);
   }
   for (const auto& s : c.parameters) {
     const bool in_fit = std::any_of(prev.parameters.begin(), prev.parameters.end(), [&](const auto& p) { return p.name == s.name; });
@@ -173,14 +166,14 @@ int cmd_fit(const cli::Config& c, const std::string& out_dir, unsigned seed, boo
   const std::vector<identify::Trial> trials = cli::load_trials(c.trial_spec);  // any trial format (lab_trial.hpp)
   std::vector<std::shared_ptr<const identify::StanceModel>> models;
   for (const auto& t : trials) models.push_back(std::make_shared<identify::StanceModel>(t, c.model));
-  std::unique_ptr<identify::Objective> objp;
-  try {
-    objp = std::make_unique<identify::Objective>(models, identify::ParameterTransform(c.parameters), c.objective);
-  } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(c.path + ": " + e.what());
-  }
+  const identify::Objective obj = [&] {
+    try {
+      return identify::Objective(models, identify::ParameterTransform(c.parameters), c.objective);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(c.path + ": " + e.what());
+    }
+  }();
   ensure_writable_dir(out_dir);
-  const identify::Objective& obj = *objp;
   identify::SearchOptions so = c.search;
   if (seed_set) so.seed = seed;
   if (threads > 0) so.threads = threads;

@@ -20,8 +20,9 @@ const std::vector<std::string>& known_parameter_names();
 /// e.g. initial.ankle@2, the heel-strike offset of one stride of several. Returns the name without the
 /// suffix and sets *trial to j (-1 without one); throws std::invalid_argument for a malformed suffix.
 std::string split_trial_suffix(const std::string& name, int* trial = nullptr);
-/// Whether `name`, with or without a trial suffix, is a known parameter.
-bool is_known_parameter(const std::string& name);
+/// What is wrong with a parameter name, with or without a trial suffix: "" for a known one, else
+/// "unknown parameter (did you mean '...'?)" or the malformed suffix. Callers prefix where it came from.
+std::string parameter_name_error(const std::string& name);
 /// Closest known name by edit distance.
 std::string closest_name(const std::string& name, const std::vector<std::string>& candidates);
 /// Throws std::invalid_argument naming the parameter and the problem (bounds, initial, log <= 0, unknown name).
