@@ -4,6 +4,3 @@ add_library(gaitid_identify
 target_include_directories(gaitid_identify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(gaitid_identify PUBLIC gaitid_core PRIVATE NLopt::nlopt Threads::Threads)
 target_compile_options(gaitid_identify PRIVATE -O2)
-# Lab data -> model quantities: marker angles, anthropometry, smoothing, inverse dynamics.
-target_sources(gaitid_identify PRIVATE src/smoothing.cpp src/markers.cpp src/inverse_dynamics.cpp)
-target_sources(gaitid_identify PRIVATE src/replay.cpp)  # kinematic replay (the source's Reader check)

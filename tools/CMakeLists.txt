@@ -1,4 +1,5 @@
 add_subdirectory(io)
-add_subdirectory(cli)
 add_subdirectory(lab)
+add_subdirectory(config)
+add_subdirectory(cli)
 add_subdirectory(study)

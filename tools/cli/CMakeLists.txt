@@ -1,6 +1,6 @@
-add_library(gaitid_cli_lib STATIC config.cpp trial_io.cpp fit_yaml.cpp svg.cpp lab_trial.cpp osim_geometry.cpp cmd_inspect.cpp cmd_diagnose.cpp)
+add_library(gaitid_cli_lib STATIC fit_yaml.cpp svg.cpp cmd_inspect.cpp cmd_diagnose.cpp)
 target_include_directories(gaitid_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gaitid_cli_lib PUBLIC gaitid_identify gaitid_io yaml-cpp)
+target_link_libraries(gaitid_cli_lib PUBLIC gaitid_config gaitid_lab gaitid_identify gaitid_io yaml-cpp)
 add_executable(gaitid main.cpp)
 target_compile_definitions(gaitid PRIVATE GAITID_VERSION="${PROJECT_VERSION}")
 target_link_libraries(gaitid PRIVATE gaitid_cli_lib)

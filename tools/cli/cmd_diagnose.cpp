@@ -10,6 +10,7 @@
 
 #include "fit_yaml.hpp"
 #include "gaitid/identify/diagnose.hpp"
+#include "gaitid/lab/trial_formats.hpp"
 #include "svg.hpp"
 
 namespace gaitid::cli {
@@ -34,7 +35,7 @@ void emit_stats(YAML::Emitter& y, const identify::ResidualStats& s) {
   y << YAML::EndMap;
 }
 
-std::string to_yaml(const identify::Diagnosis& d, const Config& c) {
+std::string to_yaml(const identify::Diagnosis& d, const config::Config& c) {
   YAML::Emitter y;
   y.SetDoublePrecision(8);
   y << YAML::BeginMap;
@@ -127,13 +128,13 @@ std::string to_yaml(const identify::Diagnosis& d, const Config& c) {
 }
 }  // namespace
 
-int cmd_diagnose(const Config& c, const std::string& out_dir, unsigned seed, bool seed_set, int threads, bool quiet,
+int cmd_diagnose(const config::Config& c, const std::string& out_dir, unsigned seed, bool seed_set, int threads, bool quiet,
                  const std::atomic<bool>* cancel) {
   if (c.parameters.empty()) throw std::runtime_error(c.path + ": parameters: nothing to fit for the baseline");
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec || !fs::is_directory(out_dir)) throw std::runtime_error(out_dir + ": output folder cannot be created");
-  const std::vector<identify::Trial> trials = load_trials(c.trial_spec);
+  const std::vector<identify::Trial> trials = lab::load_trials(c.trial_spec);
   std::vector<std::shared_ptr<const identify::StanceModel>> fit, held;
   for (std::size_t i = 0; i < trials.size(); ++i) {
     const bool h = std::find(c.diagnose_heldout.begin(), c.diagnose_heldout.end(), static_cast<int>(i)) != c.diagnose_heldout.end();

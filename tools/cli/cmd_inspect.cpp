@@ -15,20 +15,21 @@
 
 #include "config.hpp"
 #include "fit_yaml.hpp"
-#include "gaitid/identify/replay.hpp"
 #include "gaitid/io/c3d.hpp"
 #include "gaitid/io/events.hpp"
 #include "gaitid/io/moore2015.hpp"
 #include "gaitid/io/opensim.hpp"
-#include "lab_trial.hpp"
-#include "trial_io.hpp"
+#include "gaitid/lab/gaitid_csv_trial.hpp"
+#include "gaitid/lab/replay.hpp"
+#include "gaitid/lab/stance_windows.hpp"
+#include "gaitid/lab/trial_formats.hpp"
 
 namespace gaitid::cli {
 
 namespace fs = std::filesystem;
 
 namespace {
-using Windows = std::vector<std::array<double, 2>>;
+using lab::Windows;
 
 std::string f3(double v) {
   char b[48];
@@ -57,7 +58,7 @@ struct Inspection {
   struct TrialLine {
     std::string name, side;
     double t0, t1, start, end;
-    identify::ReplayResult replay;
+    lab::ReplayResult replay;
   };
   std::vector<TrialLine> trials;
   bool has_replay = false;
@@ -169,26 +170,19 @@ std::string to_yaml(const Inspection& in) {
   return std::string(e.c_str()) + "\n";
 }
 
-Windows complete(const std::vector<io::StanceWindow>& w) {
-  Windows out;
-  for (const auto& s : w)
-    if (s.complete()) out.push_back({s.start, s.end});
-  return out;
-}
-
 /// Replay of each trial over every complete stance window (both feet) that lies inside it.
 void add_replays(Inspection& in, const std::vector<identify::Trial>& trials, const std::map<std::string, Windows>& by_side) {
   in.has_replay = !trials.empty();
   in.max_pen = -1e300;
   in.max_slide = 0;
   for (const auto& t : trials) {
-    identify::ReplayOptions o;
+    lab::ReplayOptions o;
     for (const auto& [side, ws] : by_side)
       for (const auto& w : ws)
         if (w[0] >= t.time.front() - 1e-9 && w[1] <= t.time.back() + 1e-9) o.windows.push_back({side, w[0], w[1]});
     if (o.windows.empty()) o.windows.push_back({t.stance_side, t.stance_start, t.stance_end});
     std::sort(o.windows.begin(), o.windows.end(), [](const auto& a, const auto& b) { return a.start < b.start; });
-    Inspection::TrialLine line{t.name, t.stance_side, t.time.front(), t.time.back(), t.stance_start, t.stance_end, identify::replay(t, o)};
+    Inspection::TrialLine line{t.name, t.stance_side, t.time.front(), t.time.back(), t.stance_start, t.stance_end, lab::replay(t, o)};
     in.max_pen = std::max(in.max_pen, line.replay.max_penetration_mm);
     in.max_slide = std::max(in.max_slide, line.replay.max_slide_mm);
     in.trials.push_back(std::move(line));
@@ -196,9 +190,9 @@ void add_replays(Inspection& in, const std::vector<identify::Trial>& trials, con
 }
 
 void inspect_config(Inspection& in, const std::string& path, const std::vector<std::string>& overrides) {
-  Config c = load_config(path, overrides);
-  TrialSummary sum;
-  const auto trials = load_trials(c.trial_spec, &sum);
+  config::Config c = config::load_config(path, overrides);
+  lab::TrialSummary sum;
+  const auto trials = lab::load_trials(c.trial_spec, &sum);
   in.kind = "config, trial format " + sum.format;
   in.files = sum.files;
   in.facts = sum.facts;
@@ -285,7 +279,7 @@ void inspect_c3d(Inspection& in, const std::string& path) {
 void storage_stance(Inspection& in, const io::Table& t, const std::vector<std::pair<std::string, std::string>>& columns) {
   for (const auto& [col, side] : columns) {
     if (!t.has(col)) continue;
-    in.stance[side] = complete(io::detect_stance(t.time, t[col]));
+    in.stance[side] = lab::complete_windows(io::detect_stance(t.time, t[col]));
     in.stance_source += (in.stance_source.empty() ? "vertical force (on 20 N, off 10 N): " : ", ") + col + " -> " + side;
   }
 }
@@ -328,7 +322,7 @@ void inspect_file(Inspection& in, const std::string& path) {
     std::string first;
     std::getline(f, first);
     if (first.rfind("# gaitid trial", 0) == 0) {
-      identify::Trial t = read_trial_csv(path);
+      identify::Trial t = lab::read_trial_csv(path);
       in.kind = "gaitid trial CSV";
       in.files = {{"trial", path}};
       in.facts.push_back({"trial", t.name + (t.synthetic ? " (SYNTHETIC)" : "") + ", " + std::to_string(t.time.size()) + " samples"});

@@ -13,13 +13,14 @@
 #include "cmd_diagnose.hpp"
 #include "cmd_inspect.hpp"
 #include "config.hpp"
+#include "gaitid/lab/gaitid_csv_trial.hpp"
+#include "gaitid/lab/trial_formats.hpp"
 #include "fit_yaml.hpp"
 #include "gaitid/identify/parameters.hpp"
 #include "gaitid/identify/report.hpp"
 #include "gaitid/identify/search.hpp"
 #include "gaitid/identify/synthetic.hpp"
 #include "svg.hpp"
-#include "trial_io.hpp"
 
 #ifndef GAITID_VERSION
 #define GAITID_VERSION "0.0.0"
@@ -50,13 +51,13 @@ void ensure_writable_dir(const std::string& dir) {
   std::remove(probe.c_str());
 }
 
-identify::ModelOptions truth_options(const cli::Config& c) {
+identify::ModelOptions truth_options(const config::Config& c) {
   identify::ModelOptions o = c.model;
   for (const auto& [k, v] : c.truth) identify::apply_parameter(o, k, v);
   return o;
 }
 
-int cmd_simulate(const cli::Config& c, const std::string& out, double noise, bool noise_set, unsigned seed,
+int cmd_simulate(const config::Config& c, const std::string& out, double noise, bool noise_set, unsigned seed,
                  bool seed_set, const std::string& cmdline) {
   const identify::ModelOptions truth = truth_options(c);
   const double nd = noise_set ? noise : c.noise_deg;
@@ -67,7 +68,7 @@ int cmd_simulate(const cli::Config& c, const std::string& out, double noise, boo
     // ankle moment; only the stance ankle (and toes) are replaced by the simulation with the truth.
     // Several stance windows (trial.strides) give one trial file per stride: OUT_0.csv, OUT_1.csv, ...
     // (stride j's noise seeded by identify::stride_seed), fitted together with trial.files.
-    const std::vector<identify::Trial> base = cli::load_trials(c.trial_spec);
+    const std::vector<identify::Trial> base = lab::load_trials(c.trial_spec);
     if (base.empty()) throw std::runtime_error(c.path + ": synthetic.base: trial: the trial section yields no stance window");
     for (std::size_t j = 0; j < base.size(); ++j) {
       identify::Trial pattern = base[j];
@@ -106,7 +107,7 @@ int cmd_simulate(const cli::Config& c, const std::string& out, double noise, boo
     outputs.emplace_back(out, std::move(trial));
   }
   for (const auto& [path, trial] : outputs) {  // every truth simulated before the first file is written
-    cli::write_trial_csv(path, trial, cmdline);
+    lab::write_trial_csv(path, trial, cmdline);
     std::cerr << "wrote " << path << " (" << trial.time.size() << " samples, stance " << trial.stance_start << "-"
               << trial.stance_end << " s)\n";
   }
@@ -136,7 +137,7 @@ void write_plots(const identify::FitReport& r, const std::string& dir) {
 /// config or not), so that `fit` evaluates the fitted model on the config's trials, e.g. held-out
 /// strides. A parameter the config frees but the fit file lacks is an error: it would be fitted to
 /// the held-out trials.
-void fix_from_fit(cli::Config& c, const std::string& fit_path) {
+void fix_from_fit(config::Config& c, const std::string& fit_path) {
   const identify::FitReport prev = cli::fit_from_yaml(fit_path);
   if (prev.parameters.empty()) throw std::runtime_error(fit_path + ": parameters: the fit has none");
   for (const auto& p : prev.parameters) {
@@ -160,10 +161,10 @@ void fix_from_fit(cli::Config& c, const std::string& fit_path) {
   }
 }
 
-int cmd_fit(const cli::Config& c, const std::string& out_dir, unsigned seed, bool seed_set, int threads, bool quiet,
+int cmd_fit(const config::Config& c, const std::string& out_dir, unsigned seed, bool seed_set, int threads, bool quiet,
             const std::string& config_path) {
   if (c.parameters.empty()) throw std::runtime_error(c.path + ": parameters: nothing to fit");
-  const std::vector<identify::Trial> trials = cli::load_trials(c.trial_spec);  // any trial format (lab_trial.hpp)
+  const std::vector<identify::Trial> trials = lab::load_trials(c.trial_spec);  // any trial format (gaitid/lab/trial_formats.hpp)
   std::vector<std::shared_ptr<const identify::StanceModel>> models;
   for (const auto& t : trials) models.push_back(std::make_shared<identify::StanceModel>(t, c.model));
   const identify::Objective obj = [&] {
@@ -250,17 +251,17 @@ int main(int argc, char** argv) {
   }
   try {
     if (*sim) {
-      cli::Config c = cli::load_config(cfg, overrides);
+      config::Config c = config::load_config(cfg, overrides);
       return cmd_simulate(c, out, noise, noise_opt->count() > 0, seed, sim_seed->count() > 0, command_line(argc, argv));
     }
     if (*fit) {
-      cli::Config c = cli::load_config(cfg, overrides);
+      config::Config c = config::load_config(cfg, overrides);
       if (!fixed_from.empty()) fix_from_fit(c, fixed_from);
       return cmd_fit(c, out_dir, seed, fit_seed->count() > 0, threads, quiet, cfg);
     }
     if (*insp) return cli::cmd_inspect(inspect_target, inspect_out, overrides);
     if (*diag) {
-      cli::Config c = cli::load_config(cfg, overrides);
+      config::Config c = config::load_config(cfg, overrides);
       std::signal(SIGINT, on_sigint);
       return cli::cmd_diagnose(c, diag_dir, seed, diag_seed->count() > 0, threads, quiet, &g_cancel);
     }

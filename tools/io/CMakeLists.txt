@@ -11,6 +11,7 @@ add_library(gaitid_io
   src/data_dir.cpp
   src/mat5.cpp
   src/gatk2d.cpp
+  src/osim.cpp
 )
 add_library(gaitid::io ALIAS gaitid_io)
 target_include_directories(gaitid_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

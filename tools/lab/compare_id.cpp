@@ -6,7 +6,7 @@
 #include <string>
 
 #include "gaitid/io/data_dir.hpp"
-#include "lab_compare.hpp"
+#include "gaitid/lab/lab_compare.hpp"
 
 int main(int argc, char** argv) {
   using namespace gaitid;
@@ -27,8 +27,8 @@ int main(int argc, char** argv) {
     const lab::Subject01Result s = lab::compare_subject01(dir + "/opensim_subject01");
     std::printf("== subject01: mass %.1f kg (osim bodies %.2f kg), thigh %.4f m, shank %.4f m (osim joints), hip "
                 "(%.4f, %.4f) m in the pelvis; right stance %.3f-%.3f s\n",
-                s.subject.mass, s.leg.total_mass, s.subject.thigh_length, s.subject.shank_length,
-                s.leg.hip_in_pelvis.x(), s.leg.hip_in_pelvis.y(), s.stance_start, s.stance_end);
+                s.subject.mass, s.osim_mass, s.subject.thigh_length, s.subject.shank_length,
+                s.leg.hip_x, s.leg.hip_y, s.stance_start, s.stance_end);
     std::printf("%s", lab::format_comparison(s.moments).c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gaitid_compare_id: %s\n", e.what());

@@ -1,6 +1,6 @@
 # Studies (minutes, not ctest): gaitid_coverage, interval coverage of orthosis fits over seeded repeats.
 add_executable(gaitid_coverage coverage.cpp)
-target_link_libraries(gaitid_coverage PRIVATE gaitid_cli_lib)
+target_link_libraries(gaitid_coverage PRIVATE gaitid_config gaitid_lab)
 # gaitid_detection_limits: smallest magnitude of each catalogue extension that diagnose names.
 add_executable(gaitid_detection_limits detection_limits.cpp)
 target_link_libraries(gaitid_detection_limits PRIVATE gaitid_identify)

@@ -31,7 +31,7 @@
 #include <sstream>
 
 #include "config.hpp"
-#include "lab_trial.hpp"
+#include "gaitid/lab/trial_formats.hpp"
 #include "gaitid/identify/report.hpp"
 #include "gaitid/identify/search.hpp"
 #include "gaitid/identify/synthetic.hpp"
@@ -176,14 +176,14 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
-    const cli::Config c = cli::load_config(config, overrides);
+    const config::Config c = config::load_config(config, overrides);
     identify::ModelOptions base = c.model;
     for (const auto& [name, value] : c.truth)
       if (name.rfind("afo.", 0) != 0 && name != "alpha") identify::apply_parameter(base, name, value);
     base.afo = true;
     std::vector<identify::Trial> barefoot;
     if (real) {
-      barefoot = cli::load_trials(c.trial_spec);
+      barefoot = lab::load_trials(c.trial_spec);
       if (barefoot.empty()) throw std::runtime_error(config + ": trial section yields no trial");
       for (const auto& b : barefoot) {
         if (b.orthosis) throw std::runtime_error(config + ": trial '" + b.name + "' is an orthosis trial; a barefoot trial is needed");

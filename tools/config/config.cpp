@@ -1,0 +1,255 @@
+#include "config.hpp"
+
+#include <algorithm>
+
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include "trial_config.hpp"
+
+namespace gaitid::config {
+
+namespace fs = std::filesystem;
+
+namespace {
+void read_contact(const YamlReader& y, const YAML::Node& n, const std::string& key, core::ContactParams& p) {
+  y.keys(n, key, {"cN", "n", "e", "cT", "nT", "eT", "mu_st", "mu_sl", "v_impact_min", "vT_ref_min"});
+  auto get = [&](const char* f, double& v) { if (n[f]) v = y.num(n[f], key + "." + f); };
+  get("cN", p.cN); get("n", p.n); get("e", p.e); get("cT", p.cT); get("nT", p.nT); get("eT", p.eT);
+  get("mu_st", p.mu_st); get("mu_sl", p.mu_sl); get("v_impact_min", p.v_impact_min); get("vT_ref_min", p.vT_ref_min);
+}
+
+core::ContactLaw read_law(const YamlReader& y, const std::string& s) {
+  if (s == "source") return core::ContactLaw::Source;
+  if (s == "hunt_crossley") return core::ContactLaw::HuntCrossley;
+  if (s == "lankarani_nikravesh") return core::ContactLaw::LankaraniNikravesh;
+  if (s == "flores") return core::ContactLaw::Flores;
+  if (s == "restitution") return core::ContactLaw::Restitution;
+  y.fail("model.law", "expected source, hunt_crossley, lankarani_nikravesh, flores or restitution, found '" + s + "'");
+}
+}  // namespace
+
+Config load_config(const std::string& path, const std::vector<std::string>& overrides) {
+  Config c;
+  c.path = path;
+  if (!fs::exists(path)) throw ConfigError(path + ": config file does not exist");
+  try {
+    c.root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path + ": line " + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+  c.dir = fs::path(path).parent_path().string();
+  const YamlReader y{c.path};
+  for (const auto& o : overrides) {
+    const auto eq = o.find('=');
+    if (eq == std::string::npos || eq == 0) throw ConfigError("--set " + o + ": expected dotted.key=value");
+    set_dotted(c.root, o.substr(0, eq), o.substr(eq + 1));
+  }
+  const YAML::Node& R = c.root;
+  y.keys(R, "", {"trial", "model", "parameters", "search", "objective", "synthetic", "extensions", "diagnose", "report"});
+  c.trial_spec.config_path = c.path;
+  c.trial_spec.config_dir = c.dir;
+  if (R["trial"]) {
+    try {
+      c.trial_spec = parse_trial_spec(R["trial"], c.path, c.dir);
+    } catch (const std::runtime_error& e) {
+      throw ConfigError(e.what());
+    }
+    c.trial_files = c.trial_spec.csv_files;
+    c.stance_side = c.trial_spec.stance_side;
+    c.trial_name = c.trial_spec.name;
+  }
+  identify::ModelOptions& m = c.model;
+  if (R["model"]) {
+    const YAML::Node& M = R["model"];
+    y.keys(M, "model", {"free", "law", "contact", "metatarsal", "afo", "alpha", "output_dt", "integrator",
+                               "smoothing_deg", "moment_delay", "ground_offset", "midfoot", "end_trim", "initial_window"});
+    if (M["free"]) {
+      m.free_coordinates.clear();
+      for (std::size_t i = 0; i < M["free"].size(); ++i) m.free_coordinates.push_back(y.str(M["free"][i], "model.free"));
+    }
+    if (M["law"]) m.heel.law = m.forefoot.law = read_law(y, y.str(M["law"], "model.law"));
+    if (M["contact"]) {
+      y.keys(M["contact"], "model.contact", {"heel", "forefoot"});
+      if (M["contact"]["heel"]) read_contact(y, M["contact"]["heel"], "model.contact.heel", m.heel);
+      if (M["contact"]["forefoot"]) read_contact(y, M["contact"]["forefoot"], "model.contact.forefoot", m.forefoot);
+    }
+    if (M["metatarsal"]) {
+      y.keys(M["metatarsal"], "model.metatarsal", {"k", "c"});
+      if (M["metatarsal"]["k"]) m.metatarsal_k = y.num(M["metatarsal"]["k"], "model.metatarsal.k");
+      if (M["metatarsal"]["c"]) m.metatarsal_c = y.num(M["metatarsal"]["c"], "model.metatarsal.c");
+    }
+    if (M["afo"]) {
+      const YAML::Node& A = M["afo"];
+      y.keys(A, "model.afo", {"worn", "k", "k_pf", "c", "theta0"});
+      if (A["worn"]) m.afo = y.flag(A["worn"], "model.afo.worn");
+      if (A["k"]) m.afo_k = y.num(A["k"], "model.afo.k");
+      if (A["k_pf"]) m.afo_k_pf = y.num(A["k_pf"], "model.afo.k_pf");
+      if (A["c"]) m.afo_c = y.num(A["c"], "model.afo.c");
+      if (A["theta0"]) m.afo_theta0 = y.num(A["theta0"], "model.afo.theta0");
+    }
+    if (M["alpha"]) m.alpha = y.num(M["alpha"], "model.alpha");
+    if (M["output_dt"]) m.output_dt = y.num(M["output_dt"], "model.output_dt");
+    if (M["smoothing_deg"]) m.smoothing_deg = y.num(M["smoothing_deg"], "model.smoothing_deg");
+    if (M["end_trim"]) m.end_trim = y.num(M["end_trim"], "model.end_trim");
+    if (M["initial_window"]) m.initial_window = y.num(M["initial_window"], "model.initial_window");
+    if (M["moment_delay"]) m.moment_delay = y.num(M["moment_delay"], "model.moment_delay");
+    if (M["ground_offset"]) m.ground_offset = y.num(M["ground_offset"], "model.ground_offset");
+    if (M["integrator"]) {
+      const YAML::Node& I = M["integrator"];
+      y.keys(I, "model.integrator", {"rtol", "atol", "atol_tangential", "max_steps", "max_step"});
+      if (I["rtol"]) m.integrator.rtol = y.num(I["rtol"], "model.integrator.rtol");
+      if (I["atol"]) m.integrator.atol = y.num(I["atol"], "model.integrator.atol");
+      if (I["atol_tangential"]) m.integrator.atol_tangential = y.num(I["atol_tangential"], "model.integrator.atol_tangential");
+      if (I["max_steps"]) m.integrator.max_steps = static_cast<long>(y.num(I["max_steps"], "model.integrator.max_steps"));
+      if (I["max_step"]) m.integrator.max_step = y.num(I["max_step"], "model.integrator.max_step");
+    }
+    if (!(m.output_dt > 0)) y.fail("model.output_dt", "expected > 0");
+  }
+  if (R["extensions"]) {
+    // extensions.<name>.<parameter>: switch a catalogue entry on in the model (and so in simulate's truth).
+    const YAML::Node& E = R["extensions"];
+    std::vector<std::string> names;
+    for (const auto& e : identify::extension_catalogue()) names.push_back(e.name);
+    y.keys(E, "extensions", names);
+    for (const auto& kv : E) {
+      const std::string n = kv.first.as<std::string>();
+      const identify::Extension& e = identify::find_extension(n);
+      const std::string key = "extensions." + n;
+      std::vector<std::string> keys{e.parameter.key};
+      if (n == "midfoot_contact") keys.push_back("radius_mm");
+      y.keys(kv.second, key, keys);
+      if (n == "midfoot_contact" && kv.second["radius_mm"])
+        m.midfoot_radius = y.num(kv.second["radius_mm"], key + ".radius_mm") * 1e-3;
+      if (!kv.second[e.parameter.key]) y.fail(key, "expected '" + e.parameter.key + "' (" + e.parameter.unit + ")");
+      const double v = y.num(kv.second[e.parameter.key], key + "." + e.parameter.key);
+      identify::enable_extension(m, e, v);
+    }
+  }
+  if (R["parameters"]) {
+    const YAML::Node& P = R["parameters"];
+    if (!P.IsMap()) y.fail("parameters", "expected a mapping of parameter names");
+    for (const auto& kv : P) {
+      identify::ParameterSpec s;
+      s.name = kv.first.as<std::string>();
+      const std::string key = "parameters." + s.name;
+      if (const std::string e = identify::parameter_name_error(s.name); !e.empty()) y.fail(key, e);
+      const YAML::Node& v = kv.second;
+      y.keys(v, key, {"initial", "lower", "upper", "fixed", "log"});
+      s.initial = v["initial"] ? y.num(v["initial"], key + ".initial") : identify::get_parameter(m, identify::split_trial_suffix(s.name));
+      s.fixed = v["fixed"] ? y.flag(v["fixed"], key + ".fixed") : false;
+      s.log_scale = v["log"] ? y.flag(v["log"], key + ".log") : false;
+      s.lower = v["lower"] ? y.num(v["lower"], key + ".lower") : s.initial;
+      s.upper = v["upper"] ? y.num(v["upper"], key + ".upper") : s.initial;
+      if (!s.fixed && (!v["lower"] || !v["upper"])) y.fail(key, "a free parameter needs lower and upper");
+      c.parameters.push_back(s);
+    }
+    try {
+      identify::validate(c.parameters);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(c.path + ": " + e.what());
+    }
+  }
+  if (R["search"]) {
+    const YAML::Node& S = R["search"];
+    y.keys(S, "search", {"global", "local", "starts", "max_evals", "local_max_evals", "max_time_s", "xtol_rel", "ftol_abs", "seed", "threads"});
+    auto& s = c.search;
+    if (S["global"]) s.global = y.str(S["global"], "search.global");
+    if (S["local"]) s.local = y.str(S["local"], "search.local");
+    if (S["starts"]) s.starts = static_cast<int>(y.num(S["starts"], "search.starts"));
+    if (S["max_evals"]) s.max_evals = static_cast<int>(y.num(S["max_evals"], "search.max_evals"));
+    if (S["local_max_evals"]) s.local_max_evals = static_cast<int>(y.num(S["local_max_evals"], "search.local_max_evals"));
+    if (S["max_time_s"]) s.max_time_s = y.num(S["max_time_s"], "search.max_time_s");
+    if (S["xtol_rel"]) s.xtol_rel = y.num(S["xtol_rel"], "search.xtol_rel");
+    if (S["ftol_abs"]) s.ftol_abs = y.num(S["ftol_abs"], "search.ftol_abs");
+    if (S["seed"]) s.seed = static_cast<unsigned>(y.num(S["seed"], "search.seed"));
+    if (S["threads"]) s.threads = static_cast<int>(y.num(S["threads"], "search.threads"));
+    const std::set<std::string> globals{"lhs", "crs2", "mlsl", "isres", "none"}, locals{"bobyqa", "sbplx", "neldermead", "lm"};
+    if (!globals.count(s.global)) y.fail("search.global", "expected lhs, crs2, mlsl, isres or none, found '" + s.global + "'");
+    if (!locals.count(s.local)) y.fail("search.local", "expected bobyqa, sbplx, neldermead or lm, found '" + s.local + "'");
+  }
+  if (R["objective"]) {
+    y.keys(R["objective"], "objective", {"failure_penalty_deg", "grf_weight"});
+    if (R["objective"]["failure_penalty_deg"]) c.objective.failure_penalty_deg = y.num(R["objective"]["failure_penalty_deg"], "objective.failure_penalty_deg");
+    if (R["objective"]["grf_weight"]) c.objective.grf_weight = y.num(R["objective"]["grf_weight"], "objective.grf_weight");
+  }
+  if (R["report"]) {
+    y.keys(R["report"], "report", {"profile_max_free", "profile_inner_evals"});
+    if (R["report"]["profile_max_free"]) {
+      const double v = y.num(R["report"]["profile_max_free"], "report.profile_max_free");
+      if (!(v >= 0)) y.fail("report.profile_max_free", "expected a count >= 0, found " + std::to_string(v));
+      c.report.profile_max_free = static_cast<int>(v);
+    }
+    if (R["report"]["profile_inner_evals"]) {
+      const double v = y.num(R["report"]["profile_inner_evals"], "report.profile_inner_evals");
+      if (!(v >= 1)) y.fail("report.profile_inner_evals", "expected a count >= 1, found " + std::to_string(v));
+      c.report.profile_inner_evals = static_cast<int>(v);
+    }
+  }
+  if (R["diagnose"]) {
+    const YAML::Node& D = R["diagnose"];
+    y.keys(D, "diagnose", {"candidates", "min_delta_bic", "lrt_alpha", "noise_deg", "profile_points", "iterations", "heldout"});
+    auto& d = c.diagnose;
+    if (D["candidates"]) {
+      for (std::size_t i = 0; i < D["candidates"].size(); ++i) {
+        const std::string n = y.str(D["candidates"][i], "diagnose.candidates");
+        try {
+          identify::find_extension(n);
+        } catch (const std::invalid_argument& e) {
+          y.fail("diagnose.candidates", e.what());
+        }
+        d.candidates.push_back(n);
+      }
+    }
+    if (D["min_delta_bic"]) d.min_delta_bic = y.num(D["min_delta_bic"], "diagnose.min_delta_bic");
+    if (D["lrt_alpha"]) d.lrt_alpha = y.num(D["lrt_alpha"], "diagnose.lrt_alpha");
+    if (D["noise_deg"]) d.noise_deg = y.num(D["noise_deg"], "diagnose.noise_deg");
+    if (D["profile_points"]) d.profile_points = static_cast<int>(y.num(D["profile_points"], "diagnose.profile_points"));
+    if (D["iterations"]) d.refit.local_max_evals = static_cast<int>(y.num(D["iterations"], "diagnose.iterations"));
+    if (D["heldout"])
+      for (std::size_t i = 0; i < D["heldout"].size(); ++i)
+        c.diagnose_heldout.push_back(static_cast<int>(y.num(D["heldout"][i], "diagnose.heldout")));
+    if (!(d.lrt_alpha > 0 && d.lrt_alpha < 1)) y.fail("diagnose.lrt_alpha", "expected a number in (0, 1)");
+    if (d.profile_points < 3) y.fail("diagnose.profile_points", "expected at least 3");
+  }
+  if (R["synthetic"]) {
+    const YAML::Node& Y = R["synthetic"];
+    y.keys(Y, "synthetic", {"base", "pattern", "truth", "noise_deg", "seed"});
+    if (Y["base"]) {
+      c.synthetic_base = y.str(Y["base"], "synthetic.base");
+      if (c.synthetic_base != "pattern" && c.synthetic_base != "trial")
+        y.fail("synthetic.base", "expected pattern (gaitid's gait pattern) or trial (the config's trial), found '" +
+                          c.synthetic_base + "'");
+      if (c.synthetic_base == "trial" && Y["pattern"])
+        y.fail("synthetic.pattern", "base: trial takes the kinematics from the trial section, not a pattern");
+      if (c.synthetic_base == "trial" && !R["trial"])
+        y.fail("synthetic.base", "base: trial needs a trial section");
+    }
+    if (Y["pattern"]) {
+      const YAML::Node& P = Y["pattern"];
+      y.keys(P, "synthetic.pattern", {"period", "stance_fraction", "belt_speed", "mass", "height", "rate", "peak_moment_per_kg", "load_fraction", "consistent", "swing_clearance"});
+      auto& p = c.pattern;
+      auto get = [&](const char* f, double& v) { if (P[f]) v = y.num(P[f], std::string("synthetic.pattern.") + f); };
+      get("period", p.period); get("stance_fraction", p.stance_fraction); get("belt_speed", p.belt_speed);
+      get("mass", p.mass); get("height", p.height); get("rate", p.rate); get("peak_moment_per_kg", p.peak_moment_per_kg);
+      get("load_fraction", p.load_fraction);
+      get("swing_clearance", p.swing_clearance);
+      if (P["consistent"]) p.consistent = y.flag(P["consistent"], "synthetic.pattern.consistent");
+    }
+    if (Y["truth"]) {
+      for (const auto& kv : Y["truth"]) {
+        const std::string n = kv.first.as<std::string>();
+        const auto& known = identify::known_parameter_names();
+        if (std::find(known.begin(), known.end(), n) == known.end())
+          y.fail("synthetic.truth." + n, "unknown parameter (did you mean '" + identify::closest_name(n, known) + "'?)");
+        c.truth.emplace_back(n, y.num(kv.second, "synthetic.truth." + n));
+      }
+    }
+    if (Y["noise_deg"]) c.noise_deg = y.num(Y["noise_deg"], "synthetic.noise_deg");
+    if (Y["seed"]) c.synthetic_seed = static_cast<unsigned>(y.num(Y["seed"], "synthetic.seed"));
+  }
+  return c;
+}
+
+}  // namespace gaitid::config

@@ -1,0 +1,47 @@
+#pragma once
+// Reading gaitid's YAML configs (trial, model, parameters, search, synthetic) into identify/'s
+// structures. Every error names the file and the key, what was expected and what was found.
+#include <yaml-cpp/yaml.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "gaitid/identify/report.hpp"
+#include "gaitid/identify/diagnose.hpp"
+#include "gaitid/identify/forward_model.hpp"
+#include "gaitid/identify/objective.hpp"
+#include "gaitid/identify/parameters.hpp"
+#include "gaitid/identify/search.hpp"
+#include "gaitid/identify/synthetic.hpp"
+#include "gaitid/lab/trial_spec.hpp"
+#include "yaml_reader.hpp"
+
+namespace gaitid::config {
+
+struct Config {
+  std::string path, dir;                  ///< the file and its folder (relative paths resolve from there)
+  YAML::Node root;
+  std::vector<std::string> trial_files;   ///< resolved paths (gaitid_csv trials)
+  lab::TrialSpec trial_spec;                   ///< the trial section, parsed (any format); lab::load_trials(trial_spec) reads it
+  std::string stance_side = "r";
+  identify::ModelOptions model;
+  std::vector<identify::ParameterSpec> parameters;
+  identify::SearchOptions search;
+  identify::ObjectiveOptions objective;
+  identify::ReportOptions report{3};      ///< the report section (profile intervals up to 3 free parameters by default)
+  identify::DiagnoseOptions diagnose;     ///< the diagnose section (candidates, criterion, noise level)
+  std::vector<int> diagnose_heldout;      ///< indices of loaded trials only evaluated, never fitted
+  // synthetic trial generation (gaitid simulate)
+  std::string synthetic_base = "pattern";  ///< pattern: gaitid's gait pattern; trial: the config's (real) trial section
+  identify::GaitPatternSpec pattern;
+  std::vector<std::pair<std::string, double>> truth;
+  double noise_deg = 0.3;
+  unsigned synthetic_seed = 1;
+  std::string trial_name = "trial";
+};
+
+/// Load a config, apply `--set key=value` overrides (dotted keys), validate everything.
+Config load_config(const std::string& path, const std::vector<std::string>& overrides);
+
+}  // namespace gaitid::config
