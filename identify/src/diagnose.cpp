@@ -52,70 +52,7 @@ double pearson(const std::vector<double>& x, const std::vector<double>& y, doubl
 /// Upper tail of chi-square with one degree of freedom.
 double chi2_1_sf(double x) { return x <= 0 ? 1.0 : std::erfc(std::sqrt(0.5 * x)); }
 
-ExtensionParameter P(const char* key, const char* par, double to_model, const char* unit, double lo, double hi,
-                     bool log_scale, double probe) {
-  ExtensionParameter p;
-  p.key = key;
-  p.parameter = par;
-  p.to_model = to_model;
-  p.unit = unit;
-  p.lower = lo;
-  p.upper = hi;
-  p.log_scale = log_scale;
-  p.probe = probe;
-  return p;
-}
 }  // namespace
-
-const std::vector<Extension>& extension_catalogue() {
-  // Probe: step added to the off value (linear) or factor on it (log) for the sensitivity.
-  static const std::vector<Extension> cat = {
-      {"afo_damping", "viscous damping of the AFO", P("c", "afo.c", 1.0, "N m s/rad", 0.0, 10.0, false, 0.5), true},
-      {"afo_neutral_angle", "the AFO's rest angle differs from 0",
-       P("theta0_deg", "afo.theta0", kDeg, "deg", -15.0, 15.0, false, 1.0), true},
-      {"afo_bilinear", "different AFO stiffness in plantarflexion (k_pf) and dorsiflexion (k)",
-       P("k_pf", "afo.k_pf", 1.0, "N m/rad", 1.0, 1000.0, true, 1.5), true},
-      {"metatarsal_damping", "viscous damping of the metatarsal spring",
-       P("c", "metatarsal.c", 1.0, "N m s/rad", 0.0, 60.0, false, 2.0), false},
-      {"midfoot_contact", "a fourth contact sphere under the midfoot",
-       P("cN", "midfoot.cN", 1.0, "N/m^n", 1e3, 1e9, true, 100.0), false},
-      {"moment_delay", "a time shift between the measured moment and the kinematics (+: the moment acts later)",
-       P("delay_ms", "moment_delay", 1e-3, "ms", -50.0, 50.0, false, 5.0), false},
-      {"ground_offset", "the floor sits higher (+) or lower than assumed",
-       P("offset_mm", "ground_offset", 1e-3, "mm", -15.0, 15.0, false, 1.0), false},
-  };
-  return cat;
-}
-
-const Extension& find_extension(const std::string& name) {
-  std::vector<std::string> names;
-  for (const auto& e : extension_catalogue()) {
-    if (e.name == name) return e;
-    names.push_back(e.name);
-  }
-  throw std::invalid_argument("unknown extension '" + name + "' (did you mean '" + closest_name(name, names) + "'?)");
-}
-
-double extension_off_value(const Extension& e, const ModelOptions& base) {
-  if (e.name == "afo_bilinear") return base.afo_k_pf >= 0 ? base.afo_k_pf : base.afo_k;
-  if (e.name == "midfoot_contact") return e.parameter.lower;  // the softest sphere: carries next to nothing
-  return get_parameter(base, e.parameter.parameter) / e.parameter.to_model;
-}
-
-void enable_extension(ModelOptions& o, const Extension& e, double user_value) {
-  apply_parameter(o, e.parameter.parameter, user_value * e.parameter.to_model);
-}
-
-bool extension_enabled(const ModelOptions& o, const Extension& e) {
-  if (e.name == "afo_damping") return o.afo_c != 0.0;
-  if (e.name == "afo_neutral_angle") return o.afo_theta0 != 0.0;
-  if (e.name == "afo_bilinear") return o.afo_k_pf >= 0.0;
-  if (e.name == "metatarsal_damping") return o.metatarsal_c != 0.0;
-  if (e.name == "midfoot_contact") return o.midfoot;
-  if (e.name == "moment_delay") return o.moment_delay != 0.0;
-  if (e.name == "ground_offset") return o.ground_offset != 0.0;
-  return false;
-}
 
 ResidualStats residual_stats(const std::vector<double>& r, double noise_deg) {
   ResidualStats s;

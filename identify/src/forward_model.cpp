@@ -5,58 +5,22 @@
 #include <stdexcept>
 
 #include "gaitid/core/dynamics.hpp"
+#include "gaitid/identify/parameter_registry.hpp"
 
 namespace gaitid::identify {
 
 using core::gait::kNumCoords;
 
-namespace {
-double* field(ModelOptions& o, const std::string& name) {
-  auto contact = [&](core::ContactParams& p, const std::string& f) -> double* {
-    if (f == "cN") return &p.cN;
-    if (f == "n") return &p.n;
-    if (f == "e") return &p.e;
-    if (f == "cT") return &p.cT;
-    if (f == "nT") return &p.nT;
-    if (f == "eT") return &p.eT;
-    if (f == "mu_st") return &p.mu_st;
-    if (f == "mu_sl") return &p.mu_sl;
-    return nullptr;
-  };
-  if (name.rfind("contact.heel.", 0) == 0) return contact(o.heel, name.substr(13));
-  if (name.rfind("contact.forefoot.", 0) == 0) return contact(o.forefoot, name.substr(17));
-  if (name == "metatarsal.k") return &o.metatarsal_k;
-  if (name == "metatarsal.c") return &o.metatarsal_c;
-  if (name == "afo.k") return &o.afo_k;
-  if (name == "afo.k_pf") return &o.afo_k_pf;
-  if (name == "afo.c") return &o.afo_c;
-  if (name == "afo.theta0") return &o.afo_theta0;
-  if (name == "alpha") return &o.alpha;
-  if (name == "moment_delay") return &o.moment_delay;
-  if (name == "ground_offset") return &o.ground_offset;
-  if (name == "midfoot.cN") return &o.midfoot_cN;
-  if (name == "midfoot.radius") return &o.midfoot_radius;
-  if (name == "foot.heel.dx") return &o.foot_heel_dx;
-  if (name == "foot.metatarsal.dx") return &o.foot_metatarsal_dx;
-  if (name == "foot.toe.dlength") return &o.foot_toe_dlength;
-  if (name == "initial.ankle") return &o.initial_ankle_offset;
-  if (name == "initial.ankle_velocity") return &o.initial_ankle_velocity_offset;
-  return nullptr;
-}
-}  // namespace
-
 void apply_parameter(ModelOptions& o, const std::string& name, double value) {
-  double* f = field(o, name);
-  if (!f) throw std::invalid_argument("unknown parameter '" + name + "'");
-  *f = value;
-  if (name.rfind("afo.", 0) == 0) o.afo = true;
-  if (name.rfind("midfoot.", 0) == 0) o.midfoot = true;
+  const ParameterInfo* p = find_parameter(name);
+  if (!p) throw std::invalid_argument("unknown parameter '" + name + "'");
+  p->set(o, value);
 }
 
 double get_parameter(const ModelOptions& o, const std::string& name) {
-  double* f = field(const_cast<ModelOptions&>(o), name);
-  if (!f) throw std::invalid_argument("unknown parameter '" + name + "'");
-  return *f;
+  const ParameterInfo* p = find_parameter(name);
+  if (!p) throw std::invalid_argument("unknown parameter '" + name + "'");
+  return p->get(o);
 }
 
 StanceModel::StanceModel(const Trial& trial, ModelOptions base) : trial_(trial), base_(std::move(base)) {
@@ -160,6 +124,12 @@ void StanceModel::local_quadratic(int coordinate, double t0, double w, double& q
 ModelOptions StanceModel::options_with(const std::vector<std::string>& names, const std::vector<double>& values) const {
   ModelOptions o = base_;
   for (std::size_t i = 0; i < names.size(); ++i) apply_parameter(o, names[i], values[i]);
+  return o;
+}
+
+ModelOptions StanceModel::options_with(const ParameterBinding& parameters, const std::vector<double>& values) const {
+  ModelOptions o = base_;
+  parameters.apply(o, values);
   return o;
 }
 

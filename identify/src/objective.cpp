@@ -27,6 +27,7 @@ Objective::Objective(std::vector<std::shared_ptr<const StanceModel>> models, Par
         trial_names_[j].push_back(base);
       }
   }
+  for (const auto& names : trial_names_) trial_bindings_.emplace_back(names);
 }
 
 std::vector<double> Objective::trial_values(std::size_t j, const std::vector<double>& values) const {
@@ -37,11 +38,11 @@ std::vector<double> Objective::trial_values(std::size_t j, const std::vector<dou
 }
 
 StanceSimulation Objective::simulate_trial(std::size_t j, const std::vector<double>& values) const {
-  return models_[j]->simulate(trial_names_[j], trial_values(j, values));
+  return models_[j]->simulate(models_[j]->options_with(trial_bindings_[j], trial_values(j, values)));
 }
 
 ModelOptions Objective::trial_options(std::size_t j, const std::vector<double>& values) const {
-  return models_[j]->options_with(trial_names_[j], trial_values(j, values));
+  return models_[j]->options_with(trial_bindings_[j], trial_values(j, values));
 }
 
 Evaluation Objective::evaluate_unit(const std::vector<double>& u) const { return evaluate_values(transform_.to_values(u)); }

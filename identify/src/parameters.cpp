@@ -1,5 +1,7 @@
 #include "gaitid/identify/parameters.hpp"
 
+#include "gaitid/identify/parameter_registry.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -9,13 +11,7 @@ namespace gaitid::identify {
 const std::vector<std::string>& known_parameter_names() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> v;
-    for (const char* s : {"heel", "forefoot"})
-      for (const char* f : {"cN", "n", "e", "cT", "nT", "eT", "mu_st", "mu_sl"})
-        v.push_back(std::string("contact.") + s + "." + f);
-    for (const char* s : {"metatarsal.k", "metatarsal.c", "afo.k", "afo.k_pf", "afo.c", "afo.theta0", "alpha",
-                          "moment_delay", "ground_offset", "midfoot.cN", "midfoot.radius", "initial.ankle",
-                          "initial.ankle_velocity", "foot.heel.dx", "foot.metatarsal.dx", "foot.toe.dlength"})
-      v.emplace_back(s);
+    for (const auto& p : parameter_table()) v.push_back(p.name);
     return v;
   }();
   return names;

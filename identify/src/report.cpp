@@ -2,6 +2,8 @@
 
 #include "parallel.hpp"
 
+#include "gaitid/identify/parameter_registry.hpp"
+
 #include <algorithm>
 
 #include <nlopt.hpp>
@@ -15,20 +17,8 @@
 namespace gaitid::identify {
 
 double source_hand_tuned(const std::string& n) {
-  if (n == "contact.heel.cN" || n == "contact.heel.cT") return 6.5e5;
-  if (n == "contact.forefoot.cN" || n == "contact.forefoot.cT") return 1.0e9;
-  if (n == "contact.heel.e") return 0.4;
-  if (n == "contact.forefoot.e") return 0.2;
-  if (n == "contact.heel.eT") return 0.01;
-  if (n == "contact.forefoot.eT") return 0.1;
-  if (n == "contact.heel.n" || n == "contact.forefoot.n") return 1.5;
-  if (n == "contact.heel.mu_st") return 0.5;
-  if (n == "contact.forefoot.mu_st") return 0.9;
-  if (n == "metatarsal.k") return 22.5;
-  if (n == "afo.k") return 50.0;
-  if (n == "afo.c") return 0.0;
-  if (n == "alpha") return 0.85;
-  return -1.0;
+  const ParameterInfo* p = find_parameter(split_trial_suffix(n));
+  return p && p->has_source_value ? p->source_value : -1.0;
 }
 
 namespace {

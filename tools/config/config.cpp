@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "gaitid/identify/parameter_registry.hpp"
 #include "trial_config.hpp"
 
 namespace gaitid::config {
@@ -118,10 +119,10 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
       const identify::Extension& e = identify::find_extension(n);
       const std::string key = "extensions." + n;
       std::vector<std::string> keys{e.parameter.key};
-      if (n == "midfoot_contact") keys.push_back("radius_mm");
+      for (const auto& x : e.extra_keys) keys.push_back(x.key);
       y.keys(kv.second, key, keys);
-      if (n == "midfoot_contact" && kv.second["radius_mm"])
-        m.midfoot_radius = y.num(kv.second["radius_mm"], key + ".radius_mm") * 1e-3;
+      for (const auto& x : e.extra_keys)
+        if (kv.second[x.key]) identify::find_parameter(x.parameter)->field(m) = y.num(kv.second[x.key], key + "." + x.key) * x.to_model;
       if (!kv.second[e.parameter.key]) y.fail(key, "expected '" + e.parameter.key + "' (" + e.parameter.unit + ")");
       const double v = y.num(kv.second[e.parameter.key], key + "." + e.parameter.key);
       identify::enable_extension(m, e, v);
@@ -139,7 +140,9 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
       y.keys(v, key, {"initial", "lower", "upper", "fixed", "log"});
       s.initial = v["initial"] ? y.num(v["initial"], key + ".initial") : identify::get_parameter(m, identify::split_trial_suffix(s.name));
       s.fixed = v["fixed"] ? y.flag(v["fixed"], key + ".fixed") : false;
-      s.log_scale = v["log"] ? y.flag(v["log"], key + ".log") : false;
+      // Without `log:`, a free parameter takes the registry's transform (log for stiffnesses, linear otherwise).
+      s.log_scale = v["log"] ? y.flag(v["log"], key + ".log")
+                             : !s.fixed && identify::find_parameter(identify::split_trial_suffix(s.name))->log_default;
       s.lower = v["lower"] ? y.num(v["lower"], key + ".lower") : s.initial;
       s.upper = v["upper"] ? y.num(v["upper"], key + ".upper") : s.initial;
       if (!s.fixed && (!v["lower"] || !v["upper"])) y.fail(key, "a free parameter needs lower and upper");

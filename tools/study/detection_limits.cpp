@@ -66,7 +66,14 @@ int main(int argc, char** argv) {
   for (const auto& name : entries) {
     const Extension& ext = find_extension(name);
     double limit = -1;
-    std::vector<double> mags = magnitudes.empty() ? ladder.at(name) : magnitudes;
+    // An entry without a tuned ladder gets one from its refit range: 1, 2, 4 and 8 probes (linear), or
+    // 40 to 85 % of the way from its lower to its upper bound in log (log-scaled).
+    std::vector<double> mags = magnitudes;
+    if (mags.empty() && ladder.count(name)) mags = ladder.at(name);
+    if (mags.empty()) {
+      const ExtensionParameter& p = ext.parameter;
+      for (double f : {1.0, 2.0, 4.0, 8.0}) mags.push_back(p.log_scale ? p.lower * std::pow(p.upper / p.lower, 0.25 + 0.15 * std::log2(2 * f)) : f * p.probe);
+    }
     if (top > 0 && top < static_cast<int>(mags.size())) mags.erase(mags.begin(), mags.end() - top);
     int runs = 0, covered = 0;
     for (double mag : mags) {

@@ -12,41 +12,15 @@
 #include <vector>
 
 #include "gaitid/identify/objective.hpp"
+#include "gaitid/identify/parameter_registry.hpp"
 #include "gaitid/identify/parameters.hpp"
 #include "gaitid/identify/report.hpp"
 #include "gaitid/identify/search.hpp"
 
 namespace gaitid::identify {
 
-/// One parameter of a catalogue extension, in the unit a user writes (deg, ms, mm, N m s/rad ...).
-struct ExtensionParameter {
-  std::string key;          ///< config key under extensions.<name>, e.g. "delay_ms"
-  std::string parameter;    ///< forward-model parameter, e.g. "moment_delay"
-  double to_model = 1.0;    ///< model value = user value * to_model
-  std::string unit;         ///< the user unit
-  double lower = 0, upper = 0;  ///< bounds of the refit (user units)
-  bool log_scale = false;
-  double probe = 0.0;       ///< step for the sensitivity (score test), user units
-};
-
-/// A named model element that the baseline lacks. Every entry has one fitted parameter, so the
-/// likelihood-ratio test has one degree of freedom and Delta BIC pays ln(n) for it.
-struct Extension {
-  std::string name, description;
-  ExtensionParameter parameter;
-  bool needs_afo = false;   ///< only meaningful when the AFO is worn
-};
-
-/// afo_damping, afo_neutral_angle, afo_bilinear, metatarsal_damping, midfoot_contact, moment_delay, ground_offset.
-const std::vector<Extension>& extension_catalogue();
-/// The entry of that name; throws std::invalid_argument naming the closest valid one.
-const Extension& find_extension(const std::string& name);
-/// The user value that leaves the baseline model unchanged (the start of a warm refit).
-double extension_off_value(const Extension& e, const ModelOptions& base);
-/// Switch an extension on with a value in user units (e.g. delay_ms = 20).
-void enable_extension(ModelOptions& options, const Extension& e, double user_value);
-/// Whether an extension is already part of these options (then it is not a candidate).
-bool extension_enabled(const ModelOptions& options, const Extension& e);
+// The catalogue (Extension, extension_catalogue(), find_extension, ...) is derived from the parameter
+// table: parameter_registry.hpp.
 
 /// Randomness and size of a residual (deg) against the noise level.
 struct ResidualStats {

@@ -12,7 +12,8 @@
 
 namespace gaitid::identify {
 
-/// Everything that defines the model of one fit besides the trial. Parameter names map onto fields.
+/// Everything that defines the model of one fit besides the trial. Fit parameters map onto fields
+/// through the table of parameter_registry.hpp.
 struct ModelOptions {
   /// Free coordinates; the side letter of stance-leg names may be written as "*" (e.g. "ankle_*").
   std::vector<std::string> free_coordinates{"pelvis_tx", "pelvis_ty", "pelvis_rot", "ankle_*", "mtp_r", "mtp_l"};
@@ -27,7 +28,7 @@ struct ModelOptions {
   double alpha = 1.0;                   ///< scale of the measured ankle moment
   double moment_delay = 0.0;            ///< s: the moment applied at t is the measured one at t - delay
   double ground_offset = 0.0;           ///< m: floor height relative to the assumed one
-  bool midfoot = false;                 ///< a fourth sphere under the midfoot (extension midfoot_contact)
+  bool midfoot = false;                 ///< a fourth sphere under the midfoot (extension midfoot_contact; midfoot.* put it on)
   double midfoot_cN = 1e6;              ///< N/m^n
   double midfoot_radius = 0.015;        ///< m
   /// Offsets (m) to the stance foot's geometry taken from the trial (parameters `foot.heel.dx`,
@@ -58,7 +59,10 @@ struct ModelOptions {
   double end_trim = 0.0;
 };
 
-/// Set a named parameter in the options. Throws std::invalid_argument for an unknown name.
+class ParameterBinding;  // parameter_registry.hpp
+
+/// Set a named parameter in the options (its parameter_registry row: the field, and the switch it turns
+/// on). Throws std::invalid_argument for an unknown name.
 void apply_parameter(ModelOptions& options, const std::string& name, double value);
 /// Read a named parameter from the options (for reports: the value a fixed parameter has).
 double get_parameter(const ModelOptions& options, const std::string& name);
@@ -89,8 +93,10 @@ class StanceModel {
   /// Simulate with the named parameters set on a copy of the base options.
   StanceSimulation simulate(const std::vector<std::string>& names, const std::vector<double>& values) const;
   StanceSimulation simulate(const ModelOptions& options) const;
-  /// The base options with the named parameters set.
+  /// The base options with the named parameters set (each name looked up in the registry).
   ModelOptions options_with(const std::vector<std::string>& names, const std::vector<double>& values) const;
+  /// The same with the names resolved once (Objective: per trial, at construction).
+  ModelOptions options_with(const ParameterBinding& parameters, const std::vector<double>& values) const;
   const std::vector<double>& output_times() const { return t_out_; }
   /// Measured stance ankle angle at the output times (rad).
   const std::vector<double>& measured_ankle() const { return measured_ankle_; }

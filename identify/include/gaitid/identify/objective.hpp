@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gaitid/identify/forward_model.hpp"
+#include "gaitid/identify/parameter_registry.hpp"
 #include "gaitid/identify/parameters.hpp"
 
 namespace gaitid::identify {
@@ -46,9 +47,11 @@ class Objective {
   ParameterTransform transform_;
   ObjectiveOptions options_;
   std::vector<std::string> names_;  ///< all parameter names, in spec order
-  /// Per trial: the indices of the specs that apply to it and their names without the trial suffix.
+  /// Per trial: the indices of the specs that apply to it and their names without the trial suffix,
+  /// resolved to the parameter table once (trial_bindings_).
   std::vector<std::vector<std::size_t>> trial_specs_;
   std::vector<std::vector<std::string>> trial_names_;
+  std::vector<ParameterBinding> trial_bindings_;
   std::vector<double> trial_values(std::size_t j, const std::vector<double>& values) const;
   mutable std::atomic<long> evals_{0}, failures_{0};
 };

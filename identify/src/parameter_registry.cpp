@@ -1,0 +1,223 @@
+#include "gaitid/identify/parameter_registry.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "gaitid/identify/parameters.hpp"
+
+namespace gaitid::identify {
+
+namespace {
+constexpr double kDeg = M_PI / 180.0;
+
+using Field = double& (*)(ModelOptions&);
+
+ParameterInfo row(const char* name, const char* acts_on, const char* unit, Field field, bool log_default = false) {
+  ParameterInfo p;
+  p.name = name;
+  p.acts_on = acts_on;
+  p.unit = unit;
+  p.field = field;
+  p.log_default = log_default;
+  return p;
+}
+ParameterInfo& source(ParameterInfo& p, double v) {
+  p.has_source_value = true;
+  p.source_value = v;
+  return p;
+}
+Extension extension(const char* name, const char* description, const char* key, double to_model, const char* unit, double lower,
+                    double upper, bool log_scale, double probe, bool needs_afo) {
+  Extension e;
+  e.name = name;
+  e.description = description;
+  e.parameter.key = key;
+  e.parameter.to_model = to_model;
+  e.parameter.unit = unit;
+  e.parameter.lower = lower;
+  e.parameter.upper = upper;
+  e.parameter.log_scale = log_scale;
+  e.parameter.probe = probe;
+  e.needs_afo = needs_afo;
+  return e;
+}
+
+/// One sphere group's contact parameters: heel ("heel sphere") or forefoot ("metatarsal and toe spheres",
+/// which share theirs as in the source). The source's hand tuning: heel c_N = c_T 6.5e5, e 0.4, e_T 0.01,
+/// mu_st 0.5; forefoot c_N = c_T 1e9, e 0.2, e_T 0.1, mu_st 0.9; n 1.5 for both.
+void contact_rows(std::vector<ParameterInfo>& t, bool heel) {
+  const std::string prefix = heel ? "contact.heel." : "contact.forefoot.", where = heel ? "heel sphere: " : "metatarsal and toe spheres: ";
+  auto add = [&](const char* f, const char* what, const char* unit, Field hf, Field ff, bool log, double src_heel, double src_fore) {
+    ParameterInfo p = row("", "", unit, heel ? hf : ff, log);
+    p.name = prefix + f;
+    p.acts_on = where + what;
+    const double src = heel ? src_heel : src_fore;
+    if (!std::isnan(src)) source(p, src);
+    t.push_back(p);
+  };
+  const double none = std::nan("");
+  add("cN", "normal stiffness c_N", "N/m^n", [](ModelOptions& o) -> double& { return o.heel.cN; },
+      [](ModelOptions& o) -> double& { return o.forefoot.cN; }, true, 6.5e5, 1.0e9);
+  add("n", "normal force exponent", "1", [](ModelOptions& o) -> double& { return o.heel.n; },
+      [](ModelOptions& o) -> double& { return o.forefoot.n; }, false, 1.5, 1.5);
+  add("e", "normal restitution", "1", [](ModelOptions& o) -> double& { return o.heel.e; },
+      [](ModelOptions& o) -> double& { return o.forefoot.e; }, false, 0.4, 0.2);
+  add("cT", "tangential stiffness c_T", "N/m^nT", [](ModelOptions& o) -> double& { return o.heel.cT; },
+      [](ModelOptions& o) -> double& { return o.forefoot.cT; }, true, 6.5e5, 1.0e9);
+  add("nT", "tangential force exponent", "1", [](ModelOptions& o) -> double& { return o.heel.nT; },
+      [](ModelOptions& o) -> double& { return o.forefoot.nT; }, false, none, none);
+  add("eT", "tangential restitution", "1", [](ModelOptions& o) -> double& { return o.heel.eT; },
+      [](ModelOptions& o) -> double& { return o.forefoot.eT; }, false, 0.01, 0.1);
+  add("mu_st", "static friction coefficient", "1", [](ModelOptions& o) -> double& { return o.heel.mu_st; },
+      [](ModelOptions& o) -> double& { return o.forefoot.mu_st; }, false, 0.5, 0.9);
+  add("mu_sl", "sliding friction coefficient", "1", [](ModelOptions& o) -> double& { return o.heel.mu_sl; },
+      [](ModelOptions& o) -> double& { return o.forefoot.mu_sl; }, false, none, none);
+}
+
+std::vector<ParameterInfo> make_table() {
+  std::vector<ParameterInfo> t;
+  contact_rows(t, true);
+  contact_rows(t, false);
+
+  // The AFO on the stance ankle (every afo.* parameter puts it on).
+  ParameterInfo p = row("afo.k", "AFO spring on the stance ankle: stiffness (dorsiflexion side when bilinear)", "N m/rad",
+                        [](ModelOptions& o) -> double& { return o.afo_k; }, true);
+  p.switches_on = &ModelOptions::afo;
+  t.push_back(source(p, 50.0));
+  p = row("afo.c", "AFO: viscous damping", "N m s/rad", [](ModelOptions& o) -> double& { return o.afo_c; });
+  p.switches_on = &ModelOptions::afo;
+  p.extension = extension("afo_damping", "viscous damping of the AFO", "c", 1.0, "N m s/rad", 0.0, 10.0, false, 0.5, true);
+  t.push_back(source(p, 0.0));
+  p = row("afo.theta0", "AFO: rest angle of the spring (+ dorsiflexion)", "rad", [](ModelOptions& o) -> double& { return o.afo_theta0; });
+  p.switches_on = &ModelOptions::afo;
+  p.extension = extension("afo_neutral_angle", "the AFO's rest angle differs from 0", "theta0_deg", kDeg, "deg", -15.0, 15.0, false,
+                          1.0, true);
+  t.push_back(p);
+  p = row("afo.k_pf", "AFO: stiffness in plantarflexion (< 0: afo.k on both sides)", "N m/rad",
+          [](ModelOptions& o) -> double& { return o.afo_k_pf; }, true);
+  p.switches_on = &ModelOptions::afo;
+  p.extension = extension("afo_bilinear", "different AFO stiffness in plantarflexion (k_pf) and dorsiflexion (k)", "k_pf", 1.0,
+                          "N m/rad", 1.0, 1000.0, true, 1.5, true);
+  p.extension.off_value = [](const Extension&, const ModelOptions& o) { return o.afo_k_pf >= 0 ? o.afo_k_pf : o.afo_k; };
+  p.extension.enabled = [](const ModelOptions& o) { return o.afo_k_pf >= 0.0; };
+  t.push_back(p);
+
+  // Metatarsal joint spring of both feet.
+  p = row("metatarsal.k", "metatarsal joint spring of both feet: stiffness", "N m/rad",
+          [](ModelOptions& o) -> double& { return o.metatarsal_k; }, true);
+  t.push_back(source(p, 22.5));
+  p = row("metatarsal.c", "metatarsal joint spring: viscous damping", "N m s/rad", [](ModelOptions& o) -> double& { return o.metatarsal_c; });
+  p.extension = extension("metatarsal_damping", "viscous damping of the metatarsal spring", "c", 1.0, "N m s/rad", 0.0, 60.0, false,
+                          2.0, false);
+  t.push_back(p);
+
+  // A fourth sphere under the stance midfoot (every midfoot.* parameter puts it on).
+  p = row("midfoot.cN", "midfoot sphere (halfway between heel and metatarsal): normal stiffness", "N/m^n",
+          [](ModelOptions& o) -> double& { return o.midfoot_cN; }, true);
+  p.switches_on = &ModelOptions::midfoot;
+  p.extension = extension("midfoot_contact", "a fourth contact sphere under the midfoot", "cN", 1.0, "N/m^n", 1e3, 1e9, true, 100.0,
+                          false);
+  p.extension.extra_keys = {{"radius_mm", "midfoot.radius", 1e-3, "mm"}};
+  p.extension.off_value = [](const Extension& e, const ModelOptions&) { return e.parameter.lower; };  // the softest sphere: carries next to nothing
+  p.extension.enabled = [](const ModelOptions& o) { return o.midfoot; };
+  t.push_back(p);
+  p = row("midfoot.radius", "midfoot sphere: radius", "m", [](ModelOptions& o) -> double& { return o.midfoot_radius; });
+  p.switches_on = &ModelOptions::midfoot;
+  t.push_back(p);
+
+  // Inputs and environment.
+  p = row("moment_delay", "time shift of the measured ankle moment (+: it acts later)", "s",
+          [](ModelOptions& o) -> double& { return o.moment_delay; });
+  p.extension = extension("moment_delay", "a time shift between the measured moment and the kinematics (+: the moment acts later)",
+                          "delay_ms", 1e-3, "ms", -50.0, 50.0, false, 5.0, false);
+  t.push_back(p);
+  p = row("ground_offset", "floor height relative to the assumed one (+: higher)", "m", [](ModelOptions& o) -> double& { return o.ground_offset; });
+  p.extension = extension("ground_offset", "the floor sits higher (+) or lower than assumed", "offset_mm", 1e-3, "mm", -15.0, 15.0, false,
+                          1.0, false);
+  t.push_back(p);
+  p = row("alpha", "scale of the measured ankle moment", "1", [](ModelOptions& o) -> double& { return o.alpha; });
+  t.push_back(source(p, 0.85));
+
+  // Nuisance parameters: the stance ankle's heel-strike state and the stance foot's geometry.
+  t.push_back(row("initial.ankle", "stance ankle's initial angle: offset from the measured", "rad",
+                  [](ModelOptions& o) -> double& { return o.initial_ankle_offset; }));
+  t.push_back(row("initial.ankle_velocity", "stance ankle's initial angular velocity: offset from the measured", "rad/s",
+                  [](ModelOptions& o) -> double& { return o.initial_ankle_velocity_offset; }));
+  t.push_back(row("foot.heel.dx", "stance foot: heel sphere moved along the sole (+ forward)", "m",
+                  [](ModelOptions& o) -> double& { return o.foot_heel_dx; }));
+  t.push_back(row("foot.metatarsal.dx", "stance foot: metatarsal sphere and joint moved along the sole (+ forward)", "m",
+                  [](ModelOptions& o) -> double& { return o.foot_metatarsal_dx; }));
+  t.push_back(row("foot.toe.dlength", "stance foot: toe length change (+ longer)", "m",
+                  [](ModelOptions& o) -> double& { return o.foot_toe_dlength; }));
+
+  for (auto& r : t)
+    if (r.is_extension()) r.extension.parameter.parameter = r.name;
+  return t;
+}
+}  // namespace
+
+void ParameterInfo::set(ModelOptions& o, double value) const {
+  field(o) = value;
+  if (switches_on) o.*switches_on = true;
+}
+
+double ParameterInfo::get(const ModelOptions& o) const { return field(const_cast<ModelOptions&>(o)); }
+
+const std::vector<ParameterInfo>& parameter_table() {
+  static const std::vector<ParameterInfo> table = make_table();
+  return table;
+}
+
+const ParameterInfo* find_parameter(const std::string& name) {
+  for (const auto& p : parameter_table())
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+ParameterBinding::ParameterBinding(const std::vector<std::string>& names) {
+  rows_.reserve(names.size());
+  for (const auto& n : names) {
+    const ParameterInfo* p = find_parameter(n);
+    if (!p) throw std::invalid_argument("unknown parameter '" + n + "'");
+    rows_.push_back(p);
+  }
+}
+
+void ParameterBinding::apply(ModelOptions& o, const std::vector<double>& values) const {
+  for (std::size_t i = 0; i < rows_.size(); ++i) rows_[i]->set(o, values[i]);
+}
+
+const std::vector<Extension>& extension_catalogue() {
+  static const std::vector<Extension> cat = [] {
+    std::vector<Extension> v;
+    for (const auto& p : parameter_table())
+      if (p.is_extension()) v.push_back(p.extension);
+    return v;
+  }();
+  return cat;
+}
+
+const Extension& find_extension(const std::string& name) {
+  std::vector<std::string> names;
+  for (const auto& e : extension_catalogue()) {
+    if (e.name == name) return e;
+    names.push_back(e.name);
+  }
+  throw std::invalid_argument("unknown extension '" + name + "' (did you mean '" + closest_name(name, names) + "'?)");
+}
+
+double extension_off_value(const Extension& e, const ModelOptions& base) {
+  if (e.off_value) return e.off_value(e, base);
+  return get_parameter(base, e.parameter.parameter) / e.parameter.to_model;
+}
+
+void enable_extension(ModelOptions& o, const Extension& e, double user_value) {
+  apply_parameter(o, e.parameter.parameter, user_value * e.parameter.to_model);
+}
+
+bool extension_enabled(const ModelOptions& o, const Extension& e) {
+  if (e.enabled) return e.enabled(o);
+  return get_parameter(o, e.parameter.parameter) != 0.0;
+}
+
+}  // namespace gaitid::identify
