@@ -1,7 +1,7 @@
 # Diagnosis of the synthetic orthosis trial: baseline fit of (afo.k, alpha), residual analysis, every
 # catalogue extension refitted along its profile, verdict by Delta BIC (> 10) and a likelihood-ratio
 # test. The trial is SYNTHETIC (gaitid's gait pattern; see datasets/README.md). To hide an effect:
-#   gaitid simulate configs/diagnose_orthosis.yaml --out T.csv --set extensions.moment_delay.delay_ms=20
+#   gaitid simulate configs/diagnose_orthosis.yaml --out T.csv --set model.moment_delay=0.02
 #   gaitid diagnose configs/diagnose_orthosis.yaml --set trial.file=T.csv --out DIR
 trial:
   name: synthetic_orthosis

@@ -666,6 +666,12 @@ std::string diagnosis_text(const Diagnosis& d) {
     o << b;
   }
   o << "\nVerdict: " << d.verdict.cause << "\n  " << d.verdict.statement << "\n";
+  if (d.verdict.cause != "none") {
+    const Extension& e = find_extension(d.verdict.cause);
+    const ParameterInfo* p = find_parameter(e.parameter.parameter);
+    o << "  in a config's model section: " << e.parameter.parameter << ": " << fmt(d.verdict.value * e.parameter.to_model, 6) << " ("
+      << (p ? p->unit : std::string()) << ")\n";
+  }
   if (d.verdict.heldout_before_deg >= 0)
     o << "  held-out RMSE " << fmt(d.verdict.heldout_before_deg) << " -> " << fmt(d.verdict.heldout_after_deg) << " deg\n";
   o << "\nEvaluations " << d.evaluations << ", wall time " << fmt(d.wall_s, 2) << " s\n";

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # gaitid diagnose end to end: a moment delay hidden in a trial by `gaitid simulate --set
-# extensions...` is named by `gaitid diagnose` from the plain trial file, with its interval covering
+# model.moment_delay=...` is named by `gaitid diagnose` from the plain trial file, with its interval covering
 # the truth; diagnosis.yaml has the documented keys; bad input gives a named error and no output.
 set -u
 G="$1"; SRC="$2"; W=$(mktemp -d); trap 'rm -rf "$W"' EXIT
@@ -9,7 +9,7 @@ ok() { pass=$((pass+1)); }
 bad() { echo "FAIL $*"; fail=$((fail+1)); }
 cp "$SRC/configs/diagnose_orthosis.yaml" "$W/d.yaml"
 sed -i "s#../datasets/synthetic_orthosis.csv#$W/trial.csv#" "$W/d.yaml"
-"$G" simulate "$W/d.yaml" --out "$W/trial.csv" --seed 4 --set extensions.moment_delay.delay_ms=25 >/dev/null 2>&1 || bad simulate
+"$G" simulate "$W/d.yaml" --out "$W/trial.csv" --seed 4 --set model.moment_delay=0.025 >/dev/null 2>&1 || bad simulate
 grep -q "SYNTHETIC" "$W/trial.csv" && ok || bad "trial not labelled synthetic"
 # Two candidates keep this check short; the full catalogue runs in test_diagnose.
 "$G" diagnose "$W/d.yaml" --out "$W/diag" --quiet --threads 2 --set 'diagnose.candidates=[moment_delay, afo_damping]' >/dev/null 2>&1 || bad "diagnose rc"
@@ -22,6 +22,13 @@ awk -v lo="${ci% *}" -v hi="${ci#* }" 'BEGIN{exit !(lo<=25 && 25<=hi)}' && ok ||
 for f in diagnosis.txt residual.svg profile_moment_delay.svg; do [ -s "$W/diag/$f" ] && ok || bad "missing $f"; done
 out=$("$G" diagnose "$W/d.yaml" --out "$W/bad" --set 'diagnose.candidates=[moment_dealy]' 2>&1); rc=$?
 [ $rc -ne 0 ] && grep -q "did you mean 'moment_delay'" <<<"$out" && ok || bad "unknown candidate: $out"
+# The deprecated spelling (extensions.<entry>.<key>, display units) still works for this release and says
+# what to write instead; it gives the same trial as model.moment_delay.
+out=$("$G" simulate "$W/d.yaml" --out "$W/trial_old.csv" --seed 4 --set extensions.moment_delay.delay_ms=25 2>&1) \
+  && grep -q "extensions.moment_delay.delay_ms is deprecated.*write model.moment_delay: 0.025 (s)" <<<"$out" \
+  && cmp -s <(grep -v generated_by "$W/trial.csv") <(grep -v generated_by "$W/trial_old.csv") && ok || bad "deprecated extensions spelling: $out"
+out=$("$G" simulate "$W/d.yaml" --out "$W/t2.csv" --set model.moment_delay=0.02 --set extensions.moment_delay.delay_ms=20 2>&1); rc=$?
+[ $rc -ne 0 ] && grep -q "keep model.moment_delay" <<<"$out" && ok || bad "both spellings at once: $out"
 out=$("$G" simulate "$W/d.yaml" --out "$W/t2.csv" --set extensions.afo_dampin.c=1 2>&1); rc=$?
 [ $rc -ne 0 ] && grep -q "afo_damping" <<<"$out" && ok || bad "unknown extension: $out"
 [ ! -e "$W/bad/diagnosis.yaml" ] && [ ! -e "$W/t2.csv" ] && ok || bad "a failed run left output"

@@ -17,7 +17,7 @@ add_executable(test_io
 )
 # test_mat5 builds compressed MAT-files with zlib's compress().
 find_package(ZLIB REQUIRED)
-target_link_libraries(test_io PRIVATE gaitid_io GTest::gtest_main ZLIB::ZLIB)
+target_link_libraries(test_io PRIVATE gaitid_io gaitid_test_support GTest::gtest_main ZLIB::ZLIB)
 gtest_discover_tests(test_io DISCOVERY_TIMEOUT 60)
 
 # libFuzzer target: only with -DGAITID_BUILD_FUZZ=ON and clang.

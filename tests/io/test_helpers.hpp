@@ -1,5 +1,6 @@
 #pragma once
-// Shared helpers for the gaitid_io tests: data location, temp dirs, a tiny C3D writer.
+// Helpers for the gaitid_io tests: a tiny C3D writer and EXPECT_READ_ERROR (the data location and
+// temporary folders: tests/support/gaitid/test).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,49 +16,12 @@
 
 #include "gaitid/io/c3d.hpp"
 #include "gaitid/io/data_dir.hpp"
-
-/// Declares `var` as the path of a shared data file. Missing data: FAIL when CI=true, else skip.
-#define GAITID_REQUIRE_DATA(var, rel)                                                         \
-  const std::string var = ::gaitid::io::data_path(rel);                                      \
-  if (!std::filesystem::exists(var)) {                                                       \
-    if (::gaitid::io::running_in_ci()) {                                                     \
-      FAIL() << "CI=true but the shared data file is missing: " << var                        \
-             << " (set GAITID_DATA_DIR)";                                                    \
-    } else {                                                                                 \
-      GTEST_SKIP() << "shared data not found: " << var << " (set GAITID_DATA_DIR)";          \
-    }                                                                                        \
-  }
+#include "gaitid/test/data.hpp"
+#include "gaitid/test/temp_dir.hpp"
 
 namespace gaitid::io::test {
 
-class TempDir {
- public:
-  TempDir() {
-    static int counter = 0;
-    path_ = std::filesystem::temp_directory_path() /
-            ("gaitid_io_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream o(file(name), std::ios::binary);
-    o << text;
-    return file(name);
-  }
-  std::string write(const std::string& name, const std::vector<std::uint8_t>& bytes) const {
-    std::ofstream o(file(name), std::ios::binary);
-    o.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    return file(name);
-  }
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
+using ::gaitid::test::TempDir;
 
 /// Expects `stmt` to throw gaitid::io::ReadError whose message contains every string in `parts`.
 #define EXPECT_READ_ERROR(stmt, ...)                                                         \

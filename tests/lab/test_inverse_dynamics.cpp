@@ -15,21 +15,12 @@
 #include "gaitid/lab/inverse_dynamics.hpp"
 #include "gaitid/lab/markers.hpp"
 #include "gaitid/io/data_dir.hpp"
+#include "gaitid/test/data.hpp"
 #include "gaitid/lab/lab_compare.hpp"
 
 using namespace gaitid;
 using namespace gaitid::identify;
 using namespace gaitid::lab;
-
-#define GAITID_REQUIRE_DATA_DIR(var, rel)                                                          \
-  const std::string var = ::gaitid::io::data_path(rel);                                           \
-  if (!std::filesystem::exists(var)) {                                                            \
-    if (::gaitid::io::running_in_ci()) {                                                          \
-      FAIL() << "CI=true but the shared data folder is missing: " << var << " (set GAITID_DATA_DIR)"; \
-    } else {                                                                                      \
-      GTEST_SKIP() << "shared data not found: " << var << " (set GAITID_DATA_DIR)";               \
-    }                                                                                             \
-  }
 
 namespace {
 

@@ -16,6 +16,7 @@
 #include "gaitid/lab/markers.hpp"
 #include "gaitid/lab/smoothing.hpp"
 #include "gaitid/io/data_dir.hpp"
+#include "gaitid/test/data.hpp"
 #include "gaitid/io/gatk2d.hpp"
 #include "gaitid/lab/lab_compare.hpp"
 
@@ -23,16 +24,6 @@ using namespace gaitid;
 using namespace gaitid::identify;
 using namespace gaitid::lab;
 using Eigen::Vector2d;
-
-#define GAITID_REQUIRE_DATA_DIR(var, rel)                                                          \
-  const std::string var = ::gaitid::io::data_path(rel);                                           \
-  if (!std::filesystem::exists(var)) {                                                            \
-    if (::gaitid::io::running_in_ci()) {                                                          \
-      FAIL() << "CI=true but the shared data folder is missing: " << var << " (set GAITID_DATA_DIR)"; \
-    } else {                                                                                      \
-      GTEST_SKIP() << "shared data not found: " << var << " (set GAITID_DATA_DIR)";               \
-    }                                                                                             \
-  }
 
 namespace {
 

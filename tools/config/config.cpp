@@ -3,33 +3,18 @@
 #include <algorithm>
 
 #include <filesystem>
+#include <iostream>
 #include <set>
 #include <sstream>
 
 #include "gaitid/identify/parameter_registry.hpp"
+#include "model_config.hpp"
 #include "trial_config.hpp"
 
 namespace gaitid::config {
 
 namespace fs = std::filesystem;
 
-namespace {
-void read_contact(const YamlReader& y, const YAML::Node& n, const std::string& key, core::ContactParams& p) {
-  y.keys(n, key, {"cN", "n", "e", "cT", "nT", "eT", "mu_st", "mu_sl", "v_impact_min", "vT_ref_min"});
-  auto get = [&](const char* f, double& v) { if (n[f]) v = y.num(n[f], key + "." + f); };
-  get("cN", p.cN); get("n", p.n); get("e", p.e); get("cT", p.cT); get("nT", p.nT); get("eT", p.eT);
-  get("mu_st", p.mu_st); get("mu_sl", p.mu_sl); get("v_impact_min", p.v_impact_min); get("vT_ref_min", p.vT_ref_min);
-}
-
-core::ContactLaw read_law(const YamlReader& y, const std::string& s) {
-  if (s == "source") return core::ContactLaw::Source;
-  if (s == "hunt_crossley") return core::ContactLaw::HuntCrossley;
-  if (s == "lankarani_nikravesh") return core::ContactLaw::LankaraniNikravesh;
-  if (s == "flores") return core::ContactLaw::Flores;
-  if (s == "restitution") return core::ContactLaw::Restitution;
-  y.fail("model.law", "expected source, hunt_crossley, lankarani_nikravesh, flores or restitution, found '" + s + "'");
-}
-}  // namespace
 
 Config load_config(const std::string& path, const std::vector<std::string>& overrides) {
   Config c;
@@ -62,72 +47,10 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     c.trial_name = c.trial_spec.name;
   }
   identify::ModelOptions& m = c.model;
-  if (R["model"]) {
-    const YAML::Node& M = R["model"];
-    y.keys(M, "model", {"free", "law", "contact", "metatarsal", "afo", "alpha", "output_dt", "integrator",
-                               "smoothing_deg", "moment_delay", "ground_offset", "midfoot", "end_trim", "initial_window"});
-    if (M["free"]) {
-      m.free_coordinates.clear();
-      for (std::size_t i = 0; i < M["free"].size(); ++i) m.free_coordinates.push_back(y.str(M["free"][i], "model.free"));
-    }
-    if (M["law"]) m.heel.law = m.forefoot.law = read_law(y, y.str(M["law"], "model.law"));
-    if (M["contact"]) {
-      y.keys(M["contact"], "model.contact", {"heel", "forefoot"});
-      if (M["contact"]["heel"]) read_contact(y, M["contact"]["heel"], "model.contact.heel", m.heel);
-      if (M["contact"]["forefoot"]) read_contact(y, M["contact"]["forefoot"], "model.contact.forefoot", m.forefoot);
-    }
-    if (M["metatarsal"]) {
-      y.keys(M["metatarsal"], "model.metatarsal", {"k", "c"});
-      if (M["metatarsal"]["k"]) m.metatarsal_k = y.num(M["metatarsal"]["k"], "model.metatarsal.k");
-      if (M["metatarsal"]["c"]) m.metatarsal_c = y.num(M["metatarsal"]["c"], "model.metatarsal.c");
-    }
-    if (M["afo"]) {
-      const YAML::Node& A = M["afo"];
-      y.keys(A, "model.afo", {"worn", "k", "k_pf", "c", "theta0"});
-      if (A["worn"]) m.afo = y.flag(A["worn"], "model.afo.worn");
-      if (A["k"]) m.afo_k = y.num(A["k"], "model.afo.k");
-      if (A["k_pf"]) m.afo_k_pf = y.num(A["k_pf"], "model.afo.k_pf");
-      if (A["c"]) m.afo_c = y.num(A["c"], "model.afo.c");
-      if (A["theta0"]) m.afo_theta0 = y.num(A["theta0"], "model.afo.theta0");
-    }
-    if (M["alpha"]) m.alpha = y.num(M["alpha"], "model.alpha");
-    if (M["output_dt"]) m.output_dt = y.num(M["output_dt"], "model.output_dt");
-    if (M["smoothing_deg"]) m.smoothing_deg = y.num(M["smoothing_deg"], "model.smoothing_deg");
-    if (M["end_trim"]) m.end_trim = y.num(M["end_trim"], "model.end_trim");
-    if (M["initial_window"]) m.initial_window = y.num(M["initial_window"], "model.initial_window");
-    if (M["moment_delay"]) m.moment_delay = y.num(M["moment_delay"], "model.moment_delay");
-    if (M["ground_offset"]) m.ground_offset = y.num(M["ground_offset"], "model.ground_offset");
-    if (M["integrator"]) {
-      const YAML::Node& I = M["integrator"];
-      y.keys(I, "model.integrator", {"rtol", "atol", "atol_tangential", "max_steps", "max_step"});
-      if (I["rtol"]) m.integrator.rtol = y.num(I["rtol"], "model.integrator.rtol");
-      if (I["atol"]) m.integrator.atol = y.num(I["atol"], "model.integrator.atol");
-      if (I["atol_tangential"]) m.integrator.atol_tangential = y.num(I["atol_tangential"], "model.integrator.atol_tangential");
-      if (I["max_steps"]) m.integrator.max_steps = static_cast<long>(y.num(I["max_steps"], "model.integrator.max_steps"));
-      if (I["max_step"]) m.integrator.max_step = y.num(I["max_step"], "model.integrator.max_step");
-    }
-    if (!(m.output_dt > 0)) y.fail("model.output_dt", "expected > 0");
-  }
-  if (R["extensions"]) {
-    // extensions.<name>.<parameter>: switch a catalogue entry on in the model (and so in simulate's truth).
-    const YAML::Node& E = R["extensions"];
-    std::vector<std::string> names;
-    for (const auto& e : identify::extension_catalogue()) names.push_back(e.name);
-    y.keys(E, "extensions", names);
-    for (const auto& kv : E) {
-      const std::string n = kv.first.as<std::string>();
-      const identify::Extension& e = identify::find_extension(n);
-      const std::string key = "extensions." + n;
-      std::vector<std::string> keys{e.parameter.key};
-      for (const auto& x : e.extra_keys) keys.push_back(x.key);
-      y.keys(kv.second, key, keys);
-      for (const auto& x : e.extra_keys)
-        if (kv.second[x.key]) identify::find_parameter(x.parameter)->field(m) = y.num(kv.second[x.key], key + "." + x.key) * x.to_model;
-      if (!kv.second[e.parameter.key]) y.fail(key, "expected '" + e.parameter.key + "' (" + e.parameter.unit + ")");
-      const double v = y.num(kv.second[e.parameter.key], key + "." + e.parameter.key);
-      identify::enable_extension(m, e, v);
-    }
-  }
+  std::set<std::string> given;  // parameters set under model:
+  if (R["model"]) read_model(y, R["model"], m, given);
+  if (R["extensions"]) read_deprecated_extensions(y, R["extensions"], m, given, c.deprecations);
+  for (const auto& d : c.deprecations) std::cerr << "gaitid: warning: " << d << "\n";
   if (R["parameters"]) {
     const YAML::Node& P = R["parameters"];
     if (!P.IsMap()) y.fail("parameters", "expected a mapping of parameter names");

@@ -39,9 +39,13 @@ struct Config {
   double noise_deg = 0.3;
   unsigned synthetic_seed = 1;
   std::string trial_name = "trial";
+  /// Deprecated spellings read (one line each: the key and what to write instead); load_config also
+  /// prints them on stderr.
+  std::vector<std::string> deprecations;
 };
 
-/// Load a config, apply `--set key=value` overrides (dotted keys), validate everything.
+/// Load a config, apply `--set key=value` overrides (dotted keys), validate everything. Throws
+/// ConfigError naming the file and the key. The model section: model_config.hpp.
 Config load_config(const std::string& path, const std::vector<std::string>& overrides);
 
 }  // namespace gaitid::config
