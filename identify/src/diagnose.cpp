@@ -1,6 +1,6 @@
 #include "gaitid/identify/diagnose.hpp"
 
-#include "least_squares.hpp"
+#include "diagnose_detail.hpp"
 #include "parallel.hpp"
 
 #include <Eigen/Dense>
@@ -14,24 +14,9 @@
 
 namespace gaitid::identify {
 
+using namespace detail;
+
 namespace {
-constexpr double kDeg = M_PI / 180.0;
-
-double sumsq(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v) s += x * x;
-  return s;
-}
-double rms(const std::vector<double>& v) { return v.empty() ? 0.0 : std::sqrt(sumsq(v) / static_cast<double>(v.size())); }
-
-std::string fmt(double v, int prec = 4) {
-  char b[64];
-  if (!std::isfinite(v)) return v > 0 ? "inf" : (v < 0 ? "-inf" : "nan");
-  if (v != 0.0 && (std::abs(v) >= 1e5 || std::abs(v) < 1e-3)) std::snprintf(b, sizeof b, "%.*g", prec, v);
-  else std::snprintf(b, sizeof b, "%.*f", prec, v);
-  return b;
-}
-
 double pearson(const std::vector<double>& x, const std::vector<double>& y, double* slope) {
   const std::size_t n = std::min(x.size(), y.size());
   if (n < 3) return 0.0;
@@ -52,320 +37,9 @@ double pearson(const std::vector<double>& x, const std::vector<double>& y, doubl
 /// Upper tail of chi-square with one degree of freedom.
 double chi2_1_sf(double x) { return x <= 0 ? 1.0 : std::erfc(std::sqrt(0.5 * x)); }
 
-}  // namespace
-
-ResidualStats residual_stats(const std::vector<double>& r, double noise_deg) {
-  ResidualStats s;
-  s.n = static_cast<int>(r.size());
-  if (r.empty()) return s;
-  double sum = 0;
-  for (double x : r) sum += x;
-  s.bias_deg = sum / s.n;
-  s.rmse_deg = rms(r);
-  double c0 = 0, c1 = 0, dw = 0;
-  for (int i = 0; i < s.n; ++i) {
-    const double a = r[static_cast<std::size_t>(i)] - s.bias_deg;
-    c0 += a * a;
-    if (i > 0) {
-      const double b = r[static_cast<std::size_t>(i - 1)] - s.bias_deg;
-      c1 += a * b;
-      const double d = r[static_cast<std::size_t>(i)] - r[static_cast<std::size_t>(i - 1)];
-      dw += d * d;
-    }
-  }
-  s.lag1_autocorrelation = c0 > 0 ? c1 / c0 : 0.0;
-  const double ss = sumsq(r);
-  s.durbin_watson = ss > 0 ? dw / ss : 0.0;
-  // Wald-Wolfowitz runs of the sign about zero (the model should leave no bias either).
-  int n1 = 0, n2 = 0, prev = 0;
-  for (double x : r) {
-    const int sg = x > 0 ? 1 : (x < 0 ? -1 : 0);
-    if (!sg) continue;
-    (sg > 0 ? n1 : n2)++;
-    if (sg != prev) ++s.runs;
-    prev = sg;
-  }
-  const double N = n1 + n2;
-  if (n1 > 0 && n2 > 0 && N > 2) {
-    s.runs_expected = 2.0 * n1 * n2 / N + 1.0;
-    const double var = 2.0 * n1 * n2 * (2.0 * n1 * n2 - N) / (N * N * (N - 1.0));
-    s.runs_z = var > 0 ? (s.runs - s.runs_expected) / std::sqrt(var) : 0.0;
-    s.runs_p = 0.5 * std::erfc(-s.runs_z / std::sqrt(2.0));  // P(Z <= z): too few runs
-  } else {
-    s.runs_expected = 1.0;
-    s.runs_z = -std::numeric_limits<double>::infinity();
-    s.runs_p = 0.0;  // one sign throughout: a pure bias
-  }
-  if (noise_deg > 0) {
-    s.noise_deg = noise_deg;
-  } else {
-    // White noise of variance s^2 gives second differences of variance 6 s^2; a smooth residual adds little.
-    double d2 = 0;
-    int m = 0;
-    for (int i = 1; i + 1 < s.n; ++i) {
-      const double d = r[static_cast<std::size_t>(i + 1)] - 2.0 * r[static_cast<std::size_t>(i)] + r[static_cast<std::size_t>(i - 1)];
-      d2 += d * d;
-      ++m;
-    }
-    s.noise_deg = m > 0 ? std::sqrt(d2 / (6.0 * m)) : 0.0;
-    s.noise_estimated = true;
-  }
-  s.systematic = s.runs_p < 1e-3 && s.rmse_deg > 1.5 * s.noise_deg;
-  return s;
-}
-
-namespace {
 std::vector<double> residuals_at(const Objective& obj, const std::vector<double>& values) {
   return obj.evaluate_values(values).residuals;
 }
-
-/// The inner polish of the profile and of the baseline: Levenberg-Marquardt with a forward-difference
-/// Jacobian (step 1e-3). Least squares with small residuals converges in a few iterations where a
-/// derivative-free trust region needs many more evaluations. (The search's adaptive 1 % step made
-/// these warm-started polishes worse: afo_neutral_angle, hidden-effect seed 22, RSS 7.12 against
-/// 6.96 at 5 deg.)
-using detail::LmResult;
-LmResult polish_lm(const Objective& obj, std::vector<double> u, int max_iter, const std::atomic<bool>* cancel) {
-  detail::LmOptions o;
-  o.max_iterations = max_iter;
-  o.retry_step = 1e-2;
-  return detail::levenberg_marquardt(obj, std::move(u), o, {}, [cancel] { return cancel && cancel->load(); });
-}
-
-/// Refit one candidate by its profile: at each value of the extension parameter, the baseline
-/// parameters are polished locally with the extension held (warm-started from the baseline fit, or
-/// from the neighbouring profile point). A coarse grid over the bounds, then bisection rounds around
-/// the best point, then a parabola through the best three points gives the estimate and the
-/// profile-likelihood interval. The profile steps over the cliffs that contact events put in the
-/// cost (a foot that leaves the floor a sample earlier), where a single local search stalls.
-struct Refit {
-  std::shared_ptr<Objective> objective;  ///< baseline parameters + the extension, all free
-  std::vector<double> values_best;       ///< at the best profile point
-  double cost_best = 0;
-  std::vector<double> grid, profile;     ///< extension value (model units), best RMSE there, sorted
-  double value = 0, ci_lo = 0, ci_hi = 0;  ///< model units, from the profile
-  long evaluations = 0;
-  double wall_s = 0;
-};
-
-Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit, const std::vector<ParameterSpec>& base_specs,
-                      const std::vector<double>& base_values, const Extension& e, double off_user,
-                      const ObjectiveOptions& oo, const SearchOptions& so_in, int grid_points, int n_params_total,
-                      std::size_t n_residuals, const std::atomic<bool>* cancel) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const ExtensionParameter& ep = e.parameter;
-  std::vector<ParameterSpec> specs = base_specs;
-  for (std::size_t i = 0; i < specs.size(); ++i) specs[i].initial = base_values[i];
-  ParameterSpec x;
-  x.name = ep.parameter;
-  x.lower = std::min(ep.lower, off_user) * ep.to_model;
-  x.upper = std::max(ep.upper, off_user) * ep.to_model;
-  if (x.lower > x.upper) std::swap(x.lower, x.upper);
-  x.log_scale = ep.log_scale;
-  x.initial = off_user * ep.to_model;
-  specs.push_back(x);
-  Refit out;
-  out.objective = std::make_shared<Objective>(fit, ParameterTransform(specs), oo);
-  // Profile coordinate: u = value or log(value).
-  auto to_u = [&](double v) { return x.log_scale ? std::log(v) : v; };
-  auto from_u = [&](double u) { return x.log_scale ? std::exp(u) : u; };
-  /// A profile point; `tried` holds the warm starts (baseline parameters) it was polished from.
-  struct Point { double u, cost; std::vector<double> values; long evals; std::vector<std::vector<double>> tried; };
-  std::vector<Point> pts;
-  const int inner_iterations = std::max(2, so_in.local_max_evals);
-  // Evaluate the profile at u values in parallel, each warm-started from the nearest known point, or
-  // from `starts[i]` (baseline-parameter values) where given. A result at a u already in the profile
-  // replaces that point when it is lower (another warm start reached a better basin).
-  auto evaluate = [&](const std::vector<double>& us, const std::vector<std::vector<double>>& starts = {}) {
-    std::vector<Point> fresh(us.size());
-    detail::parallel_for(us.size(), so_in.threads, [&](std::size_t i) {
-      fresh[i].u = us[i];
-      fresh[i].cost = std::numeric_limits<double>::infinity();
-      if (cancel && cancel->load()) return;
-      std::vector<ParameterSpec> ps = specs;
-      const Point* near = nullptr;
-      for (const auto& p : pts)
-        if (!near || std::abs(p.u - us[i]) < std::abs(near->u - us[i])) near = &p;
-      const std::vector<double>* start = i < starts.size() ? &starts[i] : (near ? &near->values : nullptr);
-      if (start && !start->empty())
-        for (std::size_t k = 0; k + 1 < ps.size(); ++k) ps[k].initial = (*start)[k];
-      fresh[i].tried.push_back(start ? *start : std::vector<double>{});
-      ps.back().initial = ps.back().lower = ps.back().upper = from_u(us[i]);
-      ps.back().fixed = true;
-      ps.back().log_scale = false;
-      const ParameterTransform tf(ps);
-      const Objective obj(fit, tf, oo);
-      const LmResult r = polish_lm(obj, tf.initial_unit(), inner_iterations, cancel);
-      fresh[i].cost = r.cost;
-      fresh[i].values = tf.to_values(r.u);
-      fresh[i].evals = r.evaluations;
-    });
-    for (auto& f : fresh) {
-      out.evaluations += f.evals;
-      auto same = std::find_if(pts.begin(), pts.end(), [&](const Point& p) { return p.u == f.u; });
-      if (same == pts.end()) {
-        pts.push_back(std::move(f));
-      } else {
-        if (!f.tried.empty()) same->tried.push_back(f.tried.front());
-        if (f.cost < same->cost) {
-          same->cost = f.cost;
-          same->values = std::move(f.values);
-        }
-      }
-    }
-    std::sort(pts.begin(), pts.end(), [](const Point& a, const Point& b) { return a.u < b.u; });
-  };
-  const double ulo = to_u(x.lower), uhi = to_u(x.upper);
-  std::vector<double> coarse{to_u(x.initial)};
-  const int g = std::max(3, grid_points);
-  for (int i = 0; i < g; ++i) {
-    const double u = ulo + (uhi - ulo) * i / (g - 1.0);
-    if (std::abs(u - coarse.front()) > 1e-9 * std::max(1.0, std::abs(u))) coarse.push_back(u);
-  }
-  evaluate(coarse);
-  auto best_index = [&] {
-    std::size_t b = 0;
-    for (std::size_t i = 1; i < pts.size(); ++i)
-      if (pts[i].cost < pts[b].cost) b = i;
-    return b;
-  };
-  for (int round = 0; round < 5; ++round) {
-    const std::size_t b = best_index();
-    std::vector<double> us;
-    if (b > 0) us.push_back(0.5 * (pts[b - 1].u + pts[b].u));
-    if (b + 1 < pts.size()) us.push_back(0.5 * (pts[b].u + pts[b + 1].u));
-    evaluate(us);
-  }
-  const double n = static_cast<double>(n_residuals);
-  auto rss = [&](std::size_t i) { return n * pts[i].cost * pts[i].cost; };
-  // Repair the profile where it is not convex near its minimum: a point whose neighbours' chord lies
-  // within twice the interval's threshold rise (chi2(1, 0.95) s^2) of the minimum, and which lies
-  // above that chord by more than a quarter of the rise, is polished again from its lower
-  // neighbour's solution. A polish started from the baseline fit or from a neighbour in another
-  // basin (a stiffer AFO standing in for a shifted neutral angle) can stall and leave a spike, which
-  // the parabola below reads as curvature: measured on afo_neutral_angle (truth 5.45 deg, seed 33)
-  // an interval [3.36, 3.72] deg where the other seeds gave 3 to 8 deg wide ones; repaired
-  // [1.61, 5.04]. No extra evaluations where the profile is convex.
-  for (int pass = 0; pass < 3; ++pass) {
-    const double m = rss(best_index());
-    const double quarter = 0.25 * 3.841 * m / std::max(1.0, n - n_params_total);
-    std::vector<double> us;
-    std::vector<std::vector<double>> starts;
-    for (std::size_t i = 1; i + 1 < pts.size(); ++i) {
-      const double f = (pts[i].u - pts[i - 1].u) / (pts[i + 1].u - pts[i - 1].u);
-      const double chord = rss(i - 1) + f * (rss(i + 1) - rss(i - 1));
-      if (!(rss(i) > chord + quarter) || chord > m + 8.0 * quarter) continue;
-      const Point& from = pts[i - 1].cost < pts[i + 1].cost ? pts[i - 1] : pts[i + 1];
-      if (from.values.empty() || std::find(pts[i].tried.begin(), pts[i].tried.end(), from.values) != pts[i].tried.end())
-        continue;  // already polished from there
-      us.push_back(pts[i].u);
-      starts.push_back(from.values);
-    }
-    if (us.empty()) break;
-    evaluate(us, starts);
-  }
-  // Profile likelihood (RSS = n cost^2), s^2 = RSS_min / (n - p): the 95 % interval is where the
-  // profile lies below RSS_min + chi2(1, 0.95) s^2, its ends where the profile crosses that line.
-  auto threshold = [&] {
-    const double m = rss(best_index());
-    return m + 3.841 * m / std::max(1.0, n - n_params_total);
-  };
-  // Where the extension matters (the profile at its off value lies above the line), each end is
-  // refined twice: the outer point of the crossing is polished again from the inner point's
-  // solution, and a new point is put at the linear crossing, warm-started there too. Points far
-  // from the minimum are warm-started from the baseline fit or from a coarse neighbour, and their
-  // polish can stop short of the profile: measured on afo_neutral_angle (hidden-effect seed 22),
-  // RSS 6.96 at 5 deg where a multi-start fit reaches 6.83.
-  const double u_off = to_u(x.initial);
-  const auto off_it = std::find_if(pts.begin(), pts.end(), [&](const Point& p) { return p.u == u_off; });
-  const bool matters = off_it != pts.end() && n * off_it->cost * off_it->cost > threshold();
-  for (int round = 0; round < 2 && matters; ++round) {
-    const std::size_t b = best_index();
-    const double thr = threshold();
-    std::vector<double> us;
-    std::vector<std::vector<double>> starts;
-    auto refine = [&](std::size_t inner, std::size_t outer) {
-      const Point& in = pts[inner];
-      if (in.values.empty()) return;
-      if (std::find(pts[outer].tried.begin(), pts[outer].tried.end(), in.values) == pts[outer].tried.end()) {
-        us.push_back(pts[outer].u);
-        starts.push_back(in.values);
-      }
-      const double f = (thr - rss(inner)) / (rss(outer) - rss(inner));
-      const double uc = in.u + f * (pts[outer].u - in.u);
-      const double gap = std::abs(pts[outer].u - in.u);
-      if (std::abs(uc - in.u) > 0.02 * gap && std::abs(uc - pts[outer].u) > 0.02 * gap) {
-        us.push_back(uc);
-        starts.push_back(in.values);
-      }
-    };
-    for (std::size_t i = b; i-- > 0;)
-      if (rss(i) > thr) { refine(i + 1, i); break; }
-    for (std::size_t i = b + 1; i < pts.size(); ++i)
-      if (rss(i) > thr) { refine(i - 1, i); break; }
-    if (us.empty()) break;
-    evaluate(us, starts);
-  }
-  const std::size_t b = best_index();
-  const double thr = threshold();
-  double u_hat = pts[b].u;
-  {
-    // The estimate: the vertex of a least-squares parabola through the five profile points nearest
-    // the best one, which averages the numerical noise of the profile (integration tolerance, inner
-    // polish) around a flat minimum.
-    std::vector<std::size_t> idx(pts.size());
-    for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
-    std::stable_sort(idx.begin(), idx.end(), [&](std::size_t i, std::size_t j) {
-      return std::abs(pts[i].u - pts[b].u) < std::abs(pts[j].u - pts[b].u);
-    });
-    idx.resize(std::min<std::size_t>(5, idx.size()));
-    bool left = false, right = false;
-    for (std::size_t i : idx) { left |= pts[i].u < pts[b].u; right |= pts[i].u > pts[b].u; }
-    if (idx.size() >= 4 && left && right && std::isfinite(rss(b))) {
-      Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-      Eigen::Vector3d y = Eigen::Vector3d::Zero();
-      double umin = pts[b].u, umax = pts[b].u;
-      for (std::size_t i : idx) {
-        if (!std::isfinite(pts[i].cost)) continue;
-        const double du = pts[i].u - pts[b].u;
-        const Eigen::Vector3d phi(1.0, du, du * du);
-        A += phi * phi.transpose();
-        y += phi * rss(i);
-        umin = std::min(umin, pts[i].u);
-        umax = std::max(umax, pts[i].u);
-      }
-      const Eigen::Vector3d c = A.ldlt().solve(y);
-      if (c.allFinite() && c(2) > 0) u_hat = std::clamp(pts[b].u - c(1) / (2 * c(2)), umin, umax);
-    }
-  }
-  // The ends: the first crossing of the line on each side of the best point, linear between
-  // profile points; a bound where the profile never crosses it.
-  double lo = ulo, hi = uhi;
-  for (std::size_t i = b; i-- > 0;)
-    if (rss(i) > thr) {
-      const double f = (thr - rss(i + 1)) / (rss(i) - rss(i + 1));
-      lo = pts[i + 1].u + f * (pts[i].u - pts[i + 1].u);
-      break;
-    }
-  for (std::size_t i = b + 1; i < pts.size(); ++i)
-    if (rss(i) > thr) {
-      const double f = (thr - rss(i - 1)) / (rss(i) - rss(i - 1));
-      hi = pts[i - 1].u + f * (pts[i].u - pts[i - 1].u);
-      break;
-    }
-  out.value = from_u(u_hat);
-  out.ci_lo = from_u(std::min(lo, u_hat));
-  out.ci_hi = from_u(std::max(hi, u_hat));
-  out.values_best = pts[b].values;
-  out.cost_best = pts[b].cost;
-  for (const auto& p : pts) {
-    out.grid.push_back(from_u(p.u));
-    out.profile.push_back(p.cost);
-  }
-  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return out;
-}
-
 }  // namespace
 
 Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
@@ -391,11 +65,11 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   {
     // Converge the baseline fully: every candidate is compared with it, and a baseline stopped a
     // little short would hand each candidate a spurious gain.
-    const LmResult lm = polish_lm(base_obj, d.baseline_search.u_best, 10, cancel);
-    if (lm.cost < d.baseline_search.cost_final) {
-      d.baseline_search.u_best = lm.u;
-      d.baseline_search.values_best = base_obj.transform().to_values(lm.u);
-      d.baseline_search.cost_final = lm.cost;
+    const LocalResult lm = polish_lm(base_obj, d.baseline_search.u_best, 10, cancel);
+    if (lm.cost_returned < d.baseline_search.cost_final) {
+      d.baseline_search.u_best = lm.u_returned;
+      d.baseline_search.values_best = base_obj.transform().to_values(lm.u_returned);
+      d.baseline_search.cost_final = lm.cost_returned;
       d.baseline_search.termination += "; Levenberg-Marquardt polish";
     }
     d.baseline_search.evaluations += lm.evaluations;
@@ -626,56 +300,6 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   d.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   say("verdict: " + v.statement);
   return d;
-}
-
-std::string diagnosis_text(const Diagnosis& d) {
-  std::ostringstream o;
-  o << "gaitid diagnosis\n================\n\n";
-  o << "Baseline fit: RMSE " << fmt(d.baseline.cost_initial) << " -> " << fmt(d.baseline.cost_final) << " deg, "
-    << d.n_baseline_parameters << " free parameters, " << d.n_residuals << " residuals\n";
-  for (const auto& p : d.baseline.parameters)
-    o << "  " << p.name << " = " << fmt(p.value) << (p.fixed ? " (fixed)" : "") << "\n";
-  o << "\nResidual (simulated - measured ankle angle)\n";
-  const ResidualStats& r = d.residual;
-  o << "  RMSE " << fmt(r.rmse_deg) << " deg, bias " << fmt(r.bias_deg) << " deg, lag-1 autocorrelation "
-    << fmt(r.lag1_autocorrelation, 3) << ", Durbin-Watson " << fmt(r.durbin_watson, 3) << "\n";
-  o << "  runs " << r.runs << " (expected " << fmt(r.runs_expected, 1) << ", z " << fmt(r.runs_z, 2) << ", p "
-    << fmt(r.runs_p, 3) << "), noise level " << fmt(r.noise_deg) << " deg" << (r.noise_estimated ? " (estimated)" : " (given)")
-    << ": " << (r.systematic ? "SYSTEMATIC" : "consistent with noise") << "\n";
-  for (std::size_t i = 0; i < d.phases.size(); ++i)
-    for (const auto& ph : d.phases[i])
-      o << "  trial " << i << " " << ph.name << ": RMSE " << fmt(ph.rmse_deg) << " deg, bias " << fmt(ph.bias_deg) << " deg ("
-        << ph.samples << " samples)\n";
-  if (d.heldout_rmse_deg >= 0) o << "  held-out trials: RMSE " << fmt(d.heldout_rmse_deg) << " deg\n";
-  o << "\nCorrelation of the residual with physical regressors (strongest first)\n";
-  for (std::size_t i = 0; i < d.regressors.size() && i < 10; ++i)
-    o << "  " << d.regressors[i].name << ": r = " << fmt(d.regressors[i].r, 3) << " (slope " << fmt(d.regressors[i].slope, 3)
-      << " deg/" << d.regressors[i].unit << ")\n";
-  o << "\nCandidates (ranked by the residual's share along their sensitivity)\n";
-  o << "  name                 score   parameter                          RMSE (deg)  dBIC      dAIC      LRT p      held-out\n";
-  for (const auto& c : d.candidates) {
-    char b[400];
-    if (!c.note.empty()) {
-      std::snprintf(b, sizeof b, "  %-20s %s\n", c.name.c_str(), c.note.c_str());
-    } else {
-      const std::string par = c.key + " = " + fmt(c.value, 3) + " " + c.unit;
-      std::snprintf(b, sizeof b, "  %-20s %-7s %-34s %-11s %-9s %-9s %-10s %s\n", c.name.c_str(), fmt(c.score, 3).c_str(),
-                    par.c_str(), fmt(c.rmse_deg).c_str(), fmt(c.delta_bic, 2).c_str(), fmt(c.delta_aic, 2).c_str(),
-                    fmt(c.lrt_p, 3).c_str(), c.heldout_rmse_deg >= 0 ? fmt(c.heldout_rmse_deg).c_str() : "-");
-    }
-    o << b;
-  }
-  o << "\nVerdict: " << d.verdict.cause << "\n  " << d.verdict.statement << "\n";
-  if (d.verdict.cause != "none") {
-    const Extension& e = find_extension(d.verdict.cause);
-    const ParameterInfo* p = find_parameter(e.parameter.parameter);
-    o << "  in a config's model section: " << e.parameter.parameter << ": " << fmt(d.verdict.value * e.parameter.to_model, 6) << " ("
-      << (p ? p->unit : std::string()) << ")\n";
-  }
-  if (d.verdict.heldout_before_deg >= 0)
-    o << "  held-out RMSE " << fmt(d.verdict.heldout_before_deg) << " -> " << fmt(d.verdict.heldout_after_deg) << " deg\n";
-  o << "\nEvaluations " << d.evaluations << ", wall time " << fmt(d.wall_s, 2) << " s\n";
-  return o.str();
 }
 
 }  // namespace gaitid::identify

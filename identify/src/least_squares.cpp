@@ -1,21 +1,26 @@
-#include "least_squares.hpp"
+#include "gaitid/identify/optimizer.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 
-namespace gaitid::identify::detail {
+namespace gaitid::identify {
 
-LmResult levenberg_marquardt(const Objective& obj, std::vector<double> u, const LmOptions& o,
-                             const std::function<Evaluation(const std::vector<double>&)>& evaluate,
-                             const std::function<bool()>& stop) {
-  LmResult out;
+LocalResult LevenbergMarquardt::minimize(const LocalProblem& problem, const std::vector<double>& u0) const {
+  const LmSettings& o = settings_;
+  std::vector<double> u = u0;
+  LocalResult out;
   auto eval = [&](const std::vector<double>& x) {
     ++out.evaluations;
-    return evaluate ? evaluate(x) : obj.evaluate_unit(x);
+    Evaluation e = problem.evaluate(x);
+    if (e.cost < out.cost_best) {
+      out.cost_best = e.cost;
+      out.u_best = x;
+    }
+    return e;
   };
   auto halt = [&] {
-    if ((stop && stop()) || (o.max_evaluations > 0 && out.evaluations >= o.max_evaluations)) {
+    if ((problem.stop && problem.stop()) || (o.max_evaluations > 0 && out.evaluations >= o.max_evaluations)) {
       out.stopped = true;
       return true;
     }
@@ -96,9 +101,13 @@ LmResult levenberg_marquardt(const Objective& obj, std::vector<double> u, const 
     }
     if (!o.adaptive) h = o.step;
   }
-  out.u = u;
-  out.cost = cur.cost;
+  out.u_returned = u;
+  out.cost_returned = cur.cost;
+  if (out.u_best.empty()) out.u_best = u0;
+  out.termination = out.converged ? "CONVERGENCE (Levenberg-Marquardt: no step lowers the RMSE by ftol_abs)"
+                    : out.stopped ? "USER_STOP (stopped or evaluation budget)"
+                                  : "NO_CONVERGENCE (iteration budget reached)";
   return out;
 }
 
-}  // namespace gaitid::identify::detail
+}  // namespace gaitid::identify

@@ -1,12 +1,12 @@
 #include "gaitid/identify/report.hpp"
 
 #include "parallel.hpp"
+#include "profile_likelihood.hpp"
+#include "report_format.hpp"
 
 #include "gaitid/identify/parameter_registry.hpp"
 
 #include <algorithm>
-
-#include <nlopt.hpp>
 
 #include <Eigen/Dense>
 #include <cmath>
@@ -16,20 +16,14 @@
 
 namespace gaitid::identify {
 
+using detail::fmt;
+
 double source_hand_tuned(const std::string& n) {
   const ParameterInfo* p = find_parameter(split_trial_suffix(n));
   return p && p->has_source_value ? p->source_value : -1.0;
 }
 
 namespace {
-std::string fmt(double v) {
-  char b[64];
-  if (!std::isfinite(v)) return v > 0 ? "inf" : (v < 0 ? "-inf" : "nan");
-  if (v != 0.0 && (std::abs(v) >= 1e5 || std::abs(v) < 1e-3)) std::snprintf(b, sizeof b, "%.4g", v);
-  else std::snprintf(b, sizeof b, "%.4f", v);
-  return b;
-}
-
 void trapezoid_work(const std::vector<double>& t, const std::vector<double>& moment, const std::vector<double>& w,
                     double& pos, double& neg) {
   pos = neg = 0.0;
@@ -39,108 +33,6 @@ void trapezoid_work(const std::vector<double>& t, const std::vector<double>& mom
     (e > 0 ? pos : neg) += e;
   }
 }
-}  // namespace
-
-namespace {
-
-// Residual sum of squares (deg^2) at unit coordinates u, counted in `evals`.
-double rss_at(const Objective& objective, const std::vector<double>& u, long& evals) {
-  ++evals;
-  const Evaluation e = objective.evaluate_unit(u);
-  return e.cost * e.cost * static_cast<double>(e.residuals.size());
-}
-
-// Profile of free parameter k in the unit box: the least residual sum of squares over the other
-// free parameters with u_k held, re-fitted by BOBYQA from `warm` (updated to the optimum).
-double profile_rss(const Objective& objective, int k, double uk, std::vector<double>& warm, int budget, long& evals) {
-  const int p = static_cast<int>(warm.size());
-  std::vector<double> u = warm;
-  u[static_cast<std::size_t>(k)] = uk;
-  if (p == 1) return rss_at(objective, u, evals);
-  std::vector<double> x;  // the others
-  for (int j = 0; j < p; ++j)
-    if (j != k) x.push_back(u[static_cast<std::size_t>(j)]);
-  struct Ctx {
-    const Objective* objective;
-    std::vector<double>* u;
-    int k;
-    long* evals;
-  } ctx{&objective, &u, k, &evals};
-  nlopt::opt o(nlopt::LN_BOBYQA, static_cast<unsigned>(p - 1));
-  o.set_lower_bounds(std::vector<double>(static_cast<std::size_t>(p - 1), 0.0));
-  o.set_upper_bounds(std::vector<double>(static_cast<std::size_t>(p - 1), 1.0));
-  o.set_min_objective(
-      [](unsigned, const double* xx, double*, void* data) {
-        auto* c = static_cast<Ctx*>(data);
-        std::size_t i = 0;
-        for (std::size_t j = 0; j < c->u->size(); ++j)
-          if (static_cast<int>(j) != c->k) (*c->u)[j] = xx[i++];
-        return rss_at(*c->objective, *c->u, *c->evals);
-      },
-      &ctx);
-  o.set_maxeval(std::max(budget, 2 * (p - 1) + 2));
-  o.set_xtol_rel(1e-4);
-  o.set_initial_step(std::vector<double>(static_cast<std::size_t>(p - 1), 0.05));
-  double fx = 0.0;
-  try {
-    o.optimize(x, fx);
-  } catch (const std::exception&) {
-    // a forced stop or roundoff: keep the best point NLopt returned in x
-  }
-  std::size_t i = 0;
-  for (int j = 0; j < p; ++j)
-    if (j != k) u[static_cast<std::size_t>(j)] = x[i++];
-  const double best = rss_at(objective, u, evals);
-  warm = u;
-  return best;
-}
-
-// One side (+1 / -1) of parameter k's 95 % profile interval: walk out from the fit by doubling steps
-// until the profile crosses rss0 + chi2 s^2, then bisect. Returns the crossing in unit coordinates
-// (the bound where none is found); `lower_rss` gets the least profile value seen.
-double profile_side(const Objective& objective, int k, const std::vector<double>& u_best, double rss0, double threshold,
-                    double step0, int side, int budget, long& evals, double& lower_rss, bool& at_bound) {
-  std::vector<double> warm = u_best;
-  double a = u_best[static_cast<std::size_t>(k)], rss_a = rss0, step = step0;
-  at_bound = false;
-  for (int walk = 0; walk < 8; ++walk) {
-    const double b = std::clamp(a + side * step, 0.0, 1.0);
-    if (b == a) {
-      at_bound = true;
-      return a;
-    }
-    std::vector<double> w = warm;
-    const double rss_b = profile_rss(objective, k, b, w, budget, evals);
-    lower_rss = std::min(lower_rss, rss_b);
-    if (rss_b >= threshold) {
-      double lo = a, hi = b, rlo = rss_a, rhi = rss_b;
-      std::vector<double> wlo = warm;
-      for (int it = 0; it < 3; ++it) {
-        const double m = 0.5 * (lo + hi);
-        std::vector<double> wm = wlo;
-        const double rm = profile_rss(objective, k, m, wm, budget, evals);
-        lower_rss = std::min(lower_rss, rm);
-        if (rm >= threshold) {
-          hi = m;
-          rhi = rm;
-        } else {
-          lo = m;
-          rlo = rm;
-          wlo = wm;
-        }
-      }
-      const double f = rhi > rlo ? (threshold - rlo) / (rhi - rlo) : 0.5;
-      return lo + std::clamp(f, 0.0, 1.0) * (hi - lo);
-    }
-    a = b;
-    rss_a = rss_b;
-    warm = w;
-    step *= 2.0;  // at a bound, the next clamp gives b == a and returns there
-  }
-  at_bound = true;  // never crossed within the walk: as far as the walk went
-  return a;
-}
-
 }  // namespace
 
 FitReport make_report(const Objective& objective, const SearchResult& s, const ReportOptions& options) {
@@ -246,36 +138,7 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
     r.parameters.push_back(pr);
   }
   // Profile-likelihood intervals (small fits): both sides of every free parameter in parallel.
-  if (p > 0 && p <= options.profile_max_free && n > p && std::isfinite(r.s2)) {
-    const double threshold = rr + 3.8415 * r.s2;
-    struct Task { int k, side; double u = 0, lower_rss = 0; bool at_bound = false; long evals = 0; };
-    std::vector<Task> tasks;
-    for (int kk = 0; kk < p; ++kk)
-      for (int side : {-1, +1}) tasks.push_back({kk, side});
-    detail::parallel_for(tasks.size(), options.threads, [&](std::size_t i) {
-      Task& t = tasks[i];
-      const double se = std::sqrt(std::max(0.0, cov_u(t.k, t.k)));
-      const double step0 = std::clamp(std::isfinite(se) && se > 0.0 ? se : 0.05, 0.01, 0.25);
-      t.lower_rss = rr;
-      t.u = profile_side(objective, t.k, s.u_best, rr, threshold, step0, t.side, options.profile_inner_evals, t.evals,
-                         t.lower_rss, t.at_bound);
-    });
-    std::vector<int> free_to_param;
-    for (std::size_t i = 0; i < r.parameters.size(); ++i)
-      if (!r.parameters[i].fixed) free_to_param.push_back(static_cast<int>(i));
-    for (const Task& t : tasks) {
-      ParameterReport& pr = r.parameters[static_cast<std::size_t>(free_to_param[static_cast<std::size_t>(t.k)])];
-      pr.profiled = true;
-      const double v = tf.value_at(t.k, t.u);
-      if (t.side < 0) pr.profile_lo = v;
-      else pr.profile_hi = v;
-      if (t.at_bound) pr.profile_note += std::string(pr.profile_note.empty() ? "" : "; ") + (t.side < 0 ? "reaches the lower bound" : "reaches the upper bound");
-      if (t.lower_rss < rr - 1e-9 * std::max(1.0, rr))
-        pr.profile_note += std::string(pr.profile_note.empty() ? "" : "; ") + "a lower cost lies on the profile (RMSE " +
-                           fmt(std::sqrt(t.lower_rss / n)) + " deg): the search stopped short";
-      r.profile_evaluations += t.evals;
-    }
-  }
+  if (p > 0 && p <= options.profile_max_free && n > p && std::isfinite(r.s2)) detail::add_profile_intervals(objective, s, cov_u, rr, options, r);
   for (int a = 0; a < p; ++a)
     for (int b = a + 1; b < p; ++b) {
       const double d = std::sqrt(cov_u(a, a) * cov_u(b, b));
@@ -350,104 +213,6 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
     r.trials.push_back(tfit);
   }
   return r;
-}
-
-std::string brief_report(const FitReport& r) {
-  std::ostringstream o;
-  o << "gaitid fit: RMSE " << fmt(r.cost_initial) << " -> " << fmt(r.cost_final) << " deg, " << r.evaluations
-    << " evaluations (" << r.failures << " failed), " << fmt(r.wall_s) << " s, " << r.termination;
-  return o.str();
-}
-
-std::string full_report(const FitReport& r) {
-  std::ostringstream o;
-  char b[512];
-  o << "\ngaitid fitted-parameter report\n\n";
-  for (const auto& t : r.trials) {
-    o << "Trial " << t.name << (t.synthetic ? "  [SYNTHETIC]" : "") << (t.orthosis ? "  [orthosis]" : "  [barefoot]")
-      << "\n  stance window " << fmt(t.stance_start) << " - " << fmt(t.stance_end) << " s\n";
-    if (!t.provenance.empty()) o << "  provenance: " << t.provenance << "\n";
-  }
-  o << "\n                                     Given | Used\n";
-  for (const auto& [k, v] : r.settings) {
-    std::snprintf(b, sizeof b, "%-28s %18s | %s\n", k.c_str(), v.c_str(), v.c_str());
-    o << b;
-  }
-  o << "\nCost (RMSE of the stance ankle angle, deg):\n";
-  std::snprintf(b, sizeof b, "  Initial %12s\n  Final   %12s\n  Change  %12s\n", fmt(r.cost_initial).c_str(),
-                fmt(r.cost_final).c_str(), fmt(r.cost_final - r.cost_initial).c_str());
-  o << b;
-  o << "\nParameters (residuals n = " << r.n_residuals << ", free p = " << r.n_free << ", s^2 = " << fmt(r.s2)
-    << " deg^2):\n";
-  std::snprintf(b, sizeof b, "  %-24s %11s %11s %11s %11s %11s %23s %6s %11s\n", "name", "initial", "fit", "lower", "upper",
-                "std.err", "95% interval", "bound", "source");
-  o << b;
-  for (const auto& p : r.parameters) {
-    const std::string ci = p.fixed ? "(fixed)" : "[" + fmt(p.ci_lo) + ", " + fmt(p.ci_hi) + "]";
-    const std::string se = p.fixed ? "-" : (p.identifiable ? fmt(p.stderr_) : "inf");
-    std::snprintf(b, sizeof b, "  %-24s %11s %11s %11s %11s %11s %23s %6s %11s\n", p.name.c_str(), fmt(p.initial).c_str(),
-                  fmt(p.value).c_str(), fmt(p.lower).c_str(), fmt(p.upper).c_str(), se.c_str(), ci.c_str(),
-                  p.at_bound.c_str(), p.source_value >= 0 ? fmt(p.source_value).c_str() : "-");
-    o << b;
-  }
-  bool any_profile = false;
-  for (const auto& p : r.parameters) any_profile = any_profile || p.profiled;
-  if (any_profile) {
-    o << "\nProfile-likelihood 95 % intervals (each other parameter re-fitted; residual sum of squares within chi2(1, 0.95) s^2 of the fit's; "
-      << r.profile_evaluations << " simulations):\n";
-    for (const auto& p : r.parameters) {
-      if (!p.profiled) continue;
-      std::snprintf(b, sizeof b, "  %-24s %11s %23s  %s\n", p.name.c_str(), fmt(p.value).c_str(),
-                    ("[" + fmt(p.profile_lo) + ", " + fmt(p.profile_hi) + "]").c_str(), p.profile_note.c_str());
-      o << b;
-    }
-  }
-  o << "\nStrongly correlated pairs (|r| > 0.9): " << (r.correlated_pairs.empty() ? "none" : "") << "\n";
-  for (const auto& c : r.correlated_pairs) o << "  " << c << "\n";
-  o << "Not identifiable from these data (null direction of the scaled Jacobian, or a 95 % interval wider than the bounds): "
-    << (r.unidentifiable.empty() ? "none" : "") << "\n";
-  for (const auto& u : r.unidentifiable) o << "  " << u << "\n";
-  o << "Singular values:";
-  for (double s : r.singular_values) o << " " << fmt(s);
-  o << "\n";
-  if (!r.jacobian_steps.empty()) {
-    o << "Jacobian: differences over about one standard error, unit-box steps:";
-    for (double s : r.jacobian_steps) o << " " << fmt(s);
-    o << "\n";
-    std::string jumped;
-    std::size_t k = 0;
-    for (const auto& pr : r.parameters) {
-      if (pr.fixed) continue;
-      if (k < r.jacobian_jumps.size() && r.jacobian_jumps[k] != 0)
-        jumped += std::string(jumped.empty() ? "" : ", ") + pr.name + (r.jacobian_jumps[k] > 0 ? " (above)" : " (below)");
-      ++k;
-    }
-    if (!jumped.empty())
-      o << "  the cost jumps within one step of the fit (a contact event appears or vanishes); one-sided differences from the smooth side for: "
-        << jumped << "\n";
-  }
-  for (const auto& t : r.trials) {
-    o << "\nFit quality, " << t.name << ": RMSE " << fmt(t.rmse_deg) << " deg"
-      << (t.simulation_ok ? "" : "  (simulation failed: " + t.simulation_message + ")") << "\n";
-    for (const auto& ph : t.phases) {
-      std::snprintf(b, sizeof b, "  %-18s %4.0f-%3.0f %%  RMSE %8s deg  bias %8s deg  (%d samples)\n", ph.name.c_str(),
-                    100 * ph.from, 100 * ph.to, fmt(ph.rmse_deg).c_str(), fmt(ph.bias_deg).c_str(), ph.samples);
-      o << b;
-    }
-    if (t.toe_off_simulated >= 0)
-      o << "  toe off: measured " << fmt(t.toe_off_measured) << " s, simulated " << fmt(t.toe_off_simulated)
-        << " s, error " << fmt(t.toe_off_simulated - t.toe_off_measured) << " s\n";
-    else
-      o << "  toe off: measured " << fmt(t.toe_off_measured) << " s, simulated foot still loaded at the window's end\n";
-    o << "  ankle work of the muscles (alpha*M): +" << fmt(t.muscle_work_pos) << " J / " << fmt(t.muscle_work_neg)
-      << " J;  with alpha = 1 (no orthosis relief): +" << fmt(t.muscle_work_unscaled_pos) << " J / "
-      << fmt(t.muscle_work_unscaled_neg) << " J\n";
-    o << "  AFO spring: stored " << fmt(t.afo_stored) << " J, returned " << fmt(t.afo_returned) << " J\n";
-  }
-  o << "\nEvaluations " << r.evaluations << " (failed simulations " << r.failures << "), wall time " << fmt(r.wall_s)
-    << " s\n";
-  o << "Termination: " << r.termination << "\n";
-  return o.str();
 }
 
 }  // namespace gaitid::identify

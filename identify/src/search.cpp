@@ -1,6 +1,6 @@
 #include "gaitid/identify/search.hpp"
 
-#include "least_squares.hpp"
+#include "nlopt_adapter.hpp"
 #include "parallel.hpp"
 
 #include <nlopt.hpp>
@@ -16,27 +16,6 @@ namespace gaitid::identify {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-
-nlopt::algorithm local_algorithm(const std::string& name) {
-  if (name == "bobyqa") return nlopt::LN_BOBYQA;
-  if (name == "sbplx") return nlopt::LN_SBPLX;
-  if (name == "neldermead") return nlopt::LN_NELDERMEAD;
-  throw std::invalid_argument("search.local: expected bobyqa, sbplx, neldermead or lm, found '" + name + "'");
-}
-
-std::string result_name(nlopt::result r) {
-  switch (r) {
-    case nlopt::SUCCESS: return "CONVERGENCE (success)";
-    case nlopt::STOPVAL_REACHED: return "CONVERGENCE (stopval reached)";
-    case nlopt::FTOL_REACHED: return "CONVERGENCE (ftol reached)";
-    case nlopt::XTOL_REACHED: return "CONVERGENCE (xtol_rel reached)";
-    case nlopt::MAXEVAL_REACHED: return "NO_CONVERGENCE (evaluation budget reached)";
-    case nlopt::MAXTIME_REACHED: return "NO_CONVERGENCE (time budget reached)";
-    case nlopt::FORCED_STOP: return "USER_STOP (interrupted or time budget)";
-    case nlopt::ROUNDOFF_LIMITED: return "CONVERGENCE (roundoff limited)";
-    default: return "FAILURE (nlopt code " + std::to_string(static_cast<int>(r)) + ")";
-  }
-}
 
 struct Shared {
   const Objective& objective;
@@ -69,96 +48,45 @@ struct Shared {
   }
 };
 
-struct LocalContext {
-  Shared* shared;
-  int evals = 0;
-  double best = std::numeric_limits<double>::infinity();
-  std::vector<double> best_u;
-  nlopt::opt* opt = nullptr;
-};
-
-double local_objective(const std::vector<double>& u, std::vector<double>&, void* data) {
-  auto* c = static_cast<LocalContext*>(data);
-  if (c->shared->stop()) c->opt->force_stop();
-  const double cost = c->shared->objective.evaluate_unit(u).cost;
-  ++c->evals;
-  c->shared->note(cost);
-  if (cost < c->best) {
-    c->best = cost;
-    c->best_u = u;
-  }
-  return cost;
-}
-
-/// Levenberg-Marquardt polish on the residual vector (search.local: lm). Its Jacobian starts at a
-/// step of 1 % of the box and follows the accepted steps down to 0.1 %: steps that large carry it
-/// across the small jumps that contact events put into the cost, where BOBYQA's quadratic model,
-/// built from points a jump apart, stalls (measured on the diagnosis' hidden-effect trials: from 8
-/// random starts, 4 reached the minimum in about 32 evaluations each, against 1 of 4 BOBYQA
-/// polishes in 80).
-StartResult polish_lm(Shared& sh, const std::vector<double>& u0, int budget) {
-  StartResult r;
-  r.u_start = u0;
-  detail::LmOptions o;
-  o.max_iterations = std::max(1, budget);
-  o.max_evaluations = std::max(budget, static_cast<int>(u0.size()) + 2);
-  o.step = 1e-2;
-  o.min_step = 1e-3;
-  o.adaptive = true;
-  o.ftol_abs = sh.opt.ftol_abs;
-  double best = std::numeric_limits<double>::infinity();
-  std::vector<double> best_u;
-  const detail::LmResult lm = detail::levenberg_marquardt(
-      sh.objective, u0, o,
-      [&](const std::vector<double>& u) {
-        Evaluation e = sh.objective.evaluate_unit(u);
-        sh.note(e.cost);
-        if (e.cost < best) {
-          best = e.cost;
-          best_u = u;
-        }
-        return e;
-      },
-      [&] { return sh.stop(); });
-  r.evaluations = static_cast<int>(lm.evaluations);
-  r.u_best = best_u.empty() ? u0 : best_u;
-  r.cost_best = best;
-  r.termination = lm.converged ? "CONVERGENCE (Levenberg-Marquardt: no step lowers the RMSE by ftol_abs)"
-                  : ((sh.cancel && sh.cancel->load()) || sh.time_up()) ? "USER_STOP (interrupted or time budget)"
-                                                                       : "NO_CONVERGENCE (evaluation budget reached)";
-  return r;
-}
-
+/// The local polish of one start through the optimizer interface (optimizer.hpp), every evaluation
+/// counted against the search's budget and progress. search.local: lm is Levenberg-Marquardt on the
+/// residual vector: its Jacobian starts at a step of 1 % of the box and follows the accepted steps down
+/// to 0.1 %: steps that large carry it across the small jumps that contact events put into the cost,
+/// where BOBYQA's quadratic model, built from points a jump apart, stalls (measured on the diagnosis'
+/// hidden-effect trials: from 8 random starts, 4 reached the minimum in about 32 evaluations each,
+/// against 1 of 4 BOBYQA polishes in 80).
 StartResult polish(Shared& sh, const std::vector<double>& u0, int budget) {
-  if (sh.opt.local == "lm") return polish_lm(sh, u0, budget);
   const int d = static_cast<int>(u0.size());
+  LocalProblem problem;
+  problem.dimension = d;
+  problem.evaluate = [&](const std::vector<double>& u) {
+    Evaluation e = sh.objective.evaluate_unit(u);
+    sh.note(e.cost);
+    return e;
+  };
+  problem.stop = [&] { return sh.stop(); };
+  LocalSettings settings;
+  settings.nlopt.max_evaluations = budget;
+  settings.nlopt.xtol_rel = sh.opt.xtol_rel;
+  settings.nlopt.ftol_abs = sh.opt.ftol_abs;
+  settings.nlopt.initial_step = 0.1;
+  settings.lm.max_iterations = std::max(1, budget);
+  settings.lm.max_evaluations = std::max(budget, d + 2);
+  settings.lm.step = 1e-2;
+  settings.lm.min_step = 1e-3;
+  settings.lm.adaptive = true;
+  settings.lm.ftol_abs = sh.opt.ftol_abs;
+  const LocalResult lr = make_local_optimizer(sh.opt.local, settings)->minimize(problem, u0);
   StartResult r;
   r.u_start = u0;
-  LocalContext ctx;
-  ctx.shared = &sh;
-  nlopt::opt o(local_algorithm(sh.opt.local), static_cast<unsigned>(d));
-  ctx.opt = &o;
-  o.set_lower_bounds(std::vector<double>(static_cast<std::size_t>(d), 0.0));
-  o.set_upper_bounds(std::vector<double>(static_cast<std::size_t>(d), 1.0));
-  o.set_min_objective(local_objective, &ctx);
-  o.set_maxeval(std::max(budget, 2 * d + 2));
-  o.set_xtol_rel(sh.opt.xtol_rel);
-  o.set_ftol_abs(sh.opt.ftol_abs);
-  o.set_initial_step(std::vector<double>(static_cast<std::size_t>(d), 0.1));
-  std::vector<double> u = u0;
-  double f = 0.0;
-  nlopt::result res;
-  try {
-    res = o.optimize(u, f);
-  } catch (const nlopt::forced_stop&) {
-    res = nlopt::FORCED_STOP;
-  } catch (const std::exception& e) {
-    res = nlopt::FAILURE;
-  }
-  r.evaluations = ctx.evals;
-  r.u_best = ctx.best_u.empty() ? u0 : ctx.best_u;
-  r.cost_best = ctx.best;
-  r.termination = result_name(res);
+  r.evaluations = static_cast<int>(lr.evaluations);
+  r.u_best = lr.u_best;
+  r.cost_best = lr.cost_best;
+  r.termination = lr.termination;
+  if (sh.opt.local == "lm")
+    r.termination = lr.converged ? lr.termination
+                    : ((sh.cancel && sh.cancel->load()) || sh.time_up()) ? "USER_STOP (interrupted or time budget)"
+                                                                         : "NO_CONVERGENCE (evaluation budget reached)";
   return r;
 }
 }  // namespace
@@ -247,19 +175,27 @@ SearchResult run_search(const Objective& objective, const SearchOptions& opt, co
     if (opt.global == "crs2") g = nlopt::GN_CRS2_LM;
     else if (opt.global == "mlsl") g = nlopt::G_MLSL_LDS;
     else if (opt.global == "isres") g = nlopt::GN_ISRES;
-    else throw std::invalid_argument("search.global: expected lhs, crs2, mlsl, isres or none, found '" + opt.global + "'");
-    LocalContext ctx;
-    ctx.shared = &sh;
+    else throw std::invalid_argument("search.global: expected " + names_text(global_search_names()) + ", found '" + opt.global + "'");
+    LocalProblem problem;
+    problem.dimension = d;
+    problem.evaluate = [&](const std::vector<double>& u) {
+      Evaluation e = objective.evaluate_unit(u);
+      sh.note(e.cost);
+      return e;
+    };
+    problem.stop = [&] { return sh.stop(); };
+    detail::NloptCallback ctx;
+    ctx.problem = &problem;
     nlopt::opt o(g, static_cast<unsigned>(d));
     ctx.opt = &o;
     o.set_lower_bounds(std::vector<double>(static_cast<std::size_t>(d), 0.0));
     o.set_upper_bounds(std::vector<double>(static_cast<std::size_t>(d), 1.0));
-    o.set_min_objective(local_objective, &ctx);
+    o.set_min_objective(detail::NloptCallback::call, &ctx);
     o.set_maxeval(std::max(10, opt.max_evals / 2));
     o.set_population(0);
     if (g == nlopt::G_MLSL_LDS) {
       if (opt.local == "lm") throw std::invalid_argument("search.local: lm cannot be MLSL's local optimizer (use bobyqa, sbplx or neldermead with global: mlsl)");
-      nlopt::opt lo(local_algorithm(opt.local), static_cast<unsigned>(d));
+      nlopt::opt lo(detail::nlopt_local_algorithm(opt.local), static_cast<unsigned>(d));
       lo.set_xtol_rel(opt.xtol_rel);
       lo.set_maxeval(opt.local_max_evals);
       o.set_local_optimizer(lo);
@@ -273,8 +209,8 @@ SearchResult run_search(const Objective& objective, const SearchOptions& opt, co
     gr.u_start = u_init;
     gr.u_best = ctx.best_u.empty() ? u_init : ctx.best_u;
     gr.cost_best = ctx.best;
-    gr.evaluations = ctx.evals;
-    gr.termination = result_name(res);
+    gr.evaluations = static_cast<int>(ctx.evaluations);
+    gr.termination = detail::nlopt_result_text(res);
     StartResult pr = polish(sh, gr.u_best, opt.local_max_evals);
     out.starts = {gr, pr};
     const StartResult& b = pr.cost_best <= gr.cost_best ? pr : gr;

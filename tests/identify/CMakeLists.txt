@@ -1,6 +1,9 @@
-add_executable(test_identify test_identify.cpp)
-target_link_libraries(test_identify PRIVATE gaitid_identify GTest::gtest_main)
+# identify/: one test file per source (test_<source>.cpp), in one executable; the long ones apart.
+add_executable(test_identify test_parameter_registry.cpp test_parameters.cpp test_forward_model.cpp test_objective.cpp
+  test_optimizer.cpp test_search.cpp test_report.cpp test_fit.cpp test_synthetic.cpp)
+target_link_libraries(test_identify PRIVATE gaitid_identify gaitid_test_support GTest::gtest_main)
 gtest_discover_tests(test_identify DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# The diagnosis (hidden-effect and null trials: minutes).
 add_executable(test_diagnose test_diagnose.cpp)
 target_link_libraries(test_diagnose PRIVATE gaitid_identify GTest::gtest_main)
 gtest_discover_tests(test_diagnose DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
@@ -8,6 +11,3 @@ gtest_discover_tests(test_diagnose DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 add_executable(test_free_pelvis test_free_pelvis.cpp)
 target_link_libraries(test_free_pelvis PRIVATE gaitid_identify GTest::gtest_main)
 gtest_discover_tests(test_free_pelvis DISCOVERY_TIMEOUT 60)
-add_executable(test_parameter_registry test_parameter_registry.cpp)
-target_link_libraries(test_parameter_registry PRIVATE gaitid_identify GTest::gtest_main)
-gtest_discover_tests(test_parameter_registry DISCOVERY_TIMEOUT 60)

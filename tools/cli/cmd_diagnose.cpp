@@ -128,8 +128,9 @@ std::string to_yaml(const identify::Diagnosis& d, const config::Config& c) {
 }
 }  // namespace
 
-int cmd_diagnose(const config::Config& c, const std::string& out_dir, unsigned seed, bool seed_set, int threads, bool quiet,
-                 const std::atomic<bool>* cancel) {
+int cmd_diagnose(const config::Config& c, const RunOptions& o, const std::atomic<bool>* cancel) {
+  const std::string& out_dir = o.out;
+  const bool quiet = o.quiet;
   if (c.parameters.empty()) throw std::runtime_error(c.path + ": parameters: nothing to fit for the baseline");
   std::error_code ec;
   fs::create_directories(out_dir, ec);
@@ -145,9 +146,7 @@ int cmd_diagnose(const config::Config& c, const std::string& out_dir, unsigned s
       throw std::runtime_error(c.path + ": diagnose.heldout: trial index " + std::to_string(i) + " outside 0.." +
                                std::to_string(trials.size() - 1));
   if (fit.empty()) throw std::runtime_error(c.path + ": diagnose.heldout: every trial is held out, none left to fit");
-  identify::SearchOptions so = c.search;
-  if (seed_set) so.seed = seed;
-  if (threads > 0) so.threads = threads;
+  const identify::SearchOptions so = o.search(c.search);
   identify::DiagnoseOptions dopt = c.diagnose;
   dopt.refit.threads = so.threads;
   auto log = [&](const std::string& s) { if (!quiet) std::cerr << "  " << s << "\n"; };

@@ -5,9 +5,9 @@
 #include <string>
 
 #include "config.hpp"
+#include "run_options.hpp"
 
 namespace gaitid::cli {
 /// Writes DIR/diagnosis.yaml, DIR/diagnosis.txt and SVG plots atomically; prints the text.
-int cmd_diagnose(const config::Config& c, const std::string& out_dir, unsigned seed, bool seed_set, int threads, bool quiet,
-                 const std::atomic<bool>* cancel);
+int cmd_diagnose(const config::Config& c, const RunOptions& o, const std::atomic<bool>* cancel);
 }  // namespace gaitid::cli

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "gaitid/identify/optimizer.hpp"
 #include "gaitid/identify/parameter_registry.hpp"
 #include "model_config.hpp"
 #include "trial_config.hpp"
@@ -91,9 +92,12 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     if (S["ftol_abs"]) s.ftol_abs = y.num(S["ftol_abs"], "search.ftol_abs");
     if (S["seed"]) s.seed = static_cast<unsigned>(y.num(S["seed"], "search.seed"));
     if (S["threads"]) s.threads = static_cast<int>(y.num(S["threads"], "search.threads"));
-    const std::set<std::string> globals{"lhs", "crs2", "mlsl", "isres", "none"}, locals{"bobyqa", "sbplx", "neldermead", "lm"};
-    if (!globals.count(s.global)) y.fail("search.global", "expected lhs, crs2, mlsl, isres or none, found '" + s.global + "'");
-    if (!locals.count(s.local)) y.fail("search.local", "expected bobyqa, sbplx, neldermead or lm, found '" + s.local + "'");
+    const auto& globals = identify::global_search_names();
+    const auto& locals = identify::local_optimizer_names();
+    if (std::find(globals.begin(), globals.end(), s.global) == globals.end())
+      y.fail("search.global", "expected " + identify::names_text(globals) + ", found '" + s.global + "'");
+    if (std::find(locals.begin(), locals.end(), s.local) == locals.end())
+      y.fail("search.local", "expected " + identify::names_text(locals) + ", found '" + s.local + "'");
   }
   if (R["objective"]) {
     y.keys(R["objective"], "objective", {"failure_penalty_deg", "grf_weight"});
@@ -176,6 +180,17 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     if (Y["seed"]) c.synthetic_seed = static_cast<unsigned>(y.num(Y["seed"], "synthetic.seed"));
   }
   return c;
+}
+
+identify::FitSetup fit_setup(const Config& c, std::vector<identify::Trial> trials) {
+  identify::FitSetup s;
+  s.trials = std::move(trials);
+  s.model = c.model;
+  s.parameters = c.parameters;
+  s.objective = c.objective;
+  s.search = c.search;
+  s.report = c.report;
+  return s;
 }
 
 }  // namespace gaitid::config

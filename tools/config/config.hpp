@@ -9,6 +9,7 @@
 
 #include "gaitid/identify/report.hpp"
 #include "gaitid/identify/diagnose.hpp"
+#include "gaitid/identify/fit.hpp"
 #include "gaitid/identify/forward_model.hpp"
 #include "gaitid/identify/objective.hpp"
 #include "gaitid/identify/parameters.hpp"
@@ -47,5 +48,9 @@ struct Config {
 /// Load a config, apply `--set key=value` overrides (dotted keys), validate everything. Throws
 /// ConfigError naming the file and the key. The model section: model_config.hpp.
 Config load_config(const std::string& path, const std::vector<std::string>& overrides);
+
+/// The fit pipeline's input (identify/fit.hpp) from a config and its loaded trials: model,
+/// parameters, objective, search and report settings.
+identify::FitSetup fit_setup(const Config& c, std::vector<identify::Trial> trials);
 
 }  // namespace gaitid::config

@@ -32,6 +32,7 @@
 
 #include "config.hpp"
 #include "gaitid/lab/trial_formats.hpp"
+#include "gaitid/identify/fit.hpp"
 #include "gaitid/identify/report.hpp"
 #include "gaitid/identify/search.hpp"
 #include "gaitid/identify/synthetic.hpp"
@@ -246,31 +247,29 @@ int main(int argc, char** argv) {
       for (int s = 1; s <= seeds && t.failed < seeds; ++s) {
         const unsigned seed = static_cast<unsigned>(1000 * (ci + 1) + s);
         ++t.n;
-        std::vector<std::shared_ptr<const identify::StanceModel>> models;
+        identify::FitSetup setup;
         try {
-          for (std::size_t j = 0; j < start.size(); ++j) {
-            const identify::Trial trial =
-                identify::synthesize_trial(start[j], truth, noise, identify::stride_seed(seed, j), "gaitid_coverage");
-            models.push_back(std::make_shared<identify::StanceModel>(trial, base));
-          }
+          for (std::size_t j = 0; j < start.size(); ++j)
+            setup.trials.push_back(
+                identify::synthesize_trial(start[j], truth, noise, identify::stride_seed(seed, j), "gaitid_coverage"));
         } catch (const std::runtime_error& e) {
           ++t.failed;  // the truth simulation itself failed: no trial to fit
           std::fprintf(stderr, "case k=%g alpha=%g seed %u: %s\n", cs.k, cs.alpha, seed, e.what());
           continue;
         }
-        identify::Objective obj(models, identify::ParameterTransform(specs));
-        identify::SearchOptions so;
-        so.starts = starts;
-        so.max_evals = max_evals;
-        so.local_max_evals = local_max_evals;
-        so.local = local;
-        so.seed = seed;
-        so.threads = threads;
+        setup.model = base;
+        setup.parameters = specs;
+        setup.search.starts = starts;
+        setup.search.max_evals = max_evals;
+        setup.search.local_max_evals = local_max_evals;
+        setup.search.local = local;
+        setup.search.seed = seed;
+        setup.search.threads = threads;
+        setup.report = c.report;
+        setup.report.threads = threads;
+        const identify::Fit fit(std::move(setup));  // the one fit pipeline (identify/fit.hpp)
         const auto t0 = std::chrono::steady_clock::now();
-        const identify::SearchResult sr = identify::run_search(obj, so);
-        identify::ReportOptions ro = c.report;
-        ro.threads = threads;
-        const identify::FitReport rep = identify::make_report(obj, sr, ro);
+        const identify::FitReport rep = fit.run().report;
         t.wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         t.evals += rep.evaluations;
         const auto& pk = rep.parameters[0];

@@ -1,0 +1,254 @@
+// The diagnosis' refit of one candidate along its profile, and the Levenberg-Marquardt polish it
+// and the baseline use.
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "diagnose_detail.hpp"
+#include "parallel.hpp"
+
+namespace gaitid::identify::detail {
+
+/// The inner polish of the profile and of the baseline: Levenberg-Marquardt with a forward-difference
+/// Jacobian (step 1e-3). Least squares with small residuals converges in a few iterations where a
+/// derivative-free trust region needs many more evaluations. (The search's adaptive 1 % step made
+/// these warm-started polishes worse: afo_neutral_angle, hidden-effect seed 22, RSS 7.12 against
+/// 6.96 at 5 deg.)
+LocalResult polish_lm(const Objective& obj, std::vector<double> u, int max_iter, const std::atomic<bool>* cancel) {
+  LmSettings o;
+  o.max_iterations = max_iter;
+  o.retry_step = 1e-2;
+  LocalProblem problem;
+  problem.dimension = static_cast<int>(u.size());
+  problem.evaluate = [&obj](const std::vector<double>& x) { return obj.evaluate_unit(x); };
+  problem.stop = [cancel] { return cancel && cancel->load(); };
+  return LevenbergMarquardt(o).minimize(problem, u);
+}
+
+/// Refit one candidate by its profile: at each value of the extension parameter, the baseline
+/// parameters are polished locally with the extension held (warm-started from the baseline fit, or
+/// from the neighbouring profile point). A coarse grid over the bounds, then bisection rounds around
+/// the best point, then a parabola through the best three points gives the estimate and the
+/// profile-likelihood interval. The profile steps over the cliffs that contact events put in the
+/// cost (a foot that leaves the floor a sample earlier), where a single local search stalls.
+Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit, const std::vector<ParameterSpec>& base_specs,
+                      const std::vector<double>& base_values, const Extension& e, double off_user,
+                      const ObjectiveOptions& oo, const SearchOptions& so_in, int grid_points, int n_params_total,
+                      std::size_t n_residuals, const std::atomic<bool>* cancel) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const ExtensionParameter& ep = e.parameter;
+  std::vector<ParameterSpec> specs = base_specs;
+  for (std::size_t i = 0; i < specs.size(); ++i) specs[i].initial = base_values[i];
+  ParameterSpec x;
+  x.name = ep.parameter;
+  x.lower = std::min(ep.lower, off_user) * ep.to_model;
+  x.upper = std::max(ep.upper, off_user) * ep.to_model;
+  if (x.lower > x.upper) std::swap(x.lower, x.upper);
+  x.log_scale = ep.log_scale;
+  x.initial = off_user * ep.to_model;
+  specs.push_back(x);
+  Refit out;
+  out.objective = std::make_shared<Objective>(fit, ParameterTransform(specs), oo);
+  // Profile coordinate: u = value or log(value).
+  auto to_u = [&](double v) { return x.log_scale ? std::log(v) : v; };
+  auto from_u = [&](double u) { return x.log_scale ? std::exp(u) : u; };
+  /// A profile point; `tried` holds the warm starts (baseline parameters) it was polished from.
+  struct Point { double u, cost; std::vector<double> values; long evals; std::vector<std::vector<double>> tried; };
+  std::vector<Point> pts;
+  const int inner_iterations = std::max(2, so_in.local_max_evals);
+  // Evaluate the profile at u values in parallel, each warm-started from the nearest known point, or
+  // from `starts[i]` (baseline-parameter values) where given. A result at a u already in the profile
+  // replaces that point when it is lower (another warm start reached a better basin).
+  auto evaluate = [&](const std::vector<double>& us, const std::vector<std::vector<double>>& starts = {}) {
+    std::vector<Point> fresh(us.size());
+    detail::parallel_for(us.size(), so_in.threads, [&](std::size_t i) {
+      fresh[i].u = us[i];
+      fresh[i].cost = std::numeric_limits<double>::infinity();
+      if (cancel && cancel->load()) return;
+      std::vector<ParameterSpec> ps = specs;
+      const Point* near = nullptr;
+      for (const auto& p : pts)
+        if (!near || std::abs(p.u - us[i]) < std::abs(near->u - us[i])) near = &p;
+      const std::vector<double>* start = i < starts.size() ? &starts[i] : (near ? &near->values : nullptr);
+      if (start && !start->empty())
+        for (std::size_t k = 0; k + 1 < ps.size(); ++k) ps[k].initial = (*start)[k];
+      fresh[i].tried.push_back(start ? *start : std::vector<double>{});
+      ps.back().initial = ps.back().lower = ps.back().upper = from_u(us[i]);
+      ps.back().fixed = true;
+      ps.back().log_scale = false;
+      const ParameterTransform tf(ps);
+      const Objective obj(fit, tf, oo);
+      const LocalResult r = polish_lm(obj, tf.initial_unit(), inner_iterations, cancel);
+      fresh[i].cost = r.cost_returned;
+      fresh[i].values = tf.to_values(r.u_returned);
+      fresh[i].evals = r.evaluations;
+    });
+    for (auto& f : fresh) {
+      out.evaluations += f.evals;
+      auto same = std::find_if(pts.begin(), pts.end(), [&](const Point& p) { return p.u == f.u; });
+      if (same == pts.end()) {
+        pts.push_back(std::move(f));
+      } else {
+        if (!f.tried.empty()) same->tried.push_back(f.tried.front());
+        if (f.cost < same->cost) {
+          same->cost = f.cost;
+          same->values = std::move(f.values);
+        }
+      }
+    }
+    std::sort(pts.begin(), pts.end(), [](const Point& a, const Point& b) { return a.u < b.u; });
+  };
+  const double ulo = to_u(x.lower), uhi = to_u(x.upper);
+  std::vector<double> coarse{to_u(x.initial)};
+  const int g = std::max(3, grid_points);
+  for (int i = 0; i < g; ++i) {
+    const double u = ulo + (uhi - ulo) * i / (g - 1.0);
+    if (std::abs(u - coarse.front()) > 1e-9 * std::max(1.0, std::abs(u))) coarse.push_back(u);
+  }
+  evaluate(coarse);
+  auto best_index = [&] {
+    std::size_t b = 0;
+    for (std::size_t i = 1; i < pts.size(); ++i)
+      if (pts[i].cost < pts[b].cost) b = i;
+    return b;
+  };
+  for (int round = 0; round < 5; ++round) {
+    const std::size_t b = best_index();
+    std::vector<double> us;
+    if (b > 0) us.push_back(0.5 * (pts[b - 1].u + pts[b].u));
+    if (b + 1 < pts.size()) us.push_back(0.5 * (pts[b].u + pts[b + 1].u));
+    evaluate(us);
+  }
+  const double n = static_cast<double>(n_residuals);
+  auto rss = [&](std::size_t i) { return n * pts[i].cost * pts[i].cost; };
+  // Repair the profile where it is not convex near its minimum: a point whose neighbours' chord lies
+  // within twice the interval's threshold rise (chi2(1, 0.95) s^2) of the minimum, and which lies
+  // above that chord by more than a quarter of the rise, is polished again from its lower
+  // neighbour's solution. A polish started from the baseline fit or from a neighbour in another
+  // basin (a stiffer AFO standing in for a shifted neutral angle) can stall and leave a spike, which
+  // the parabola below reads as curvature: measured on afo_neutral_angle (truth 5.45 deg, seed 33)
+  // an interval [3.36, 3.72] deg where the other seeds gave 3 to 8 deg wide ones; repaired
+  // [1.61, 5.04]. No extra evaluations where the profile is convex.
+  for (int pass = 0; pass < 3; ++pass) {
+    const double m = rss(best_index());
+    const double quarter = 0.25 * 3.841 * m / std::max(1.0, n - n_params_total);
+    std::vector<double> us;
+    std::vector<std::vector<double>> starts;
+    for (std::size_t i = 1; i + 1 < pts.size(); ++i) {
+      const double f = (pts[i].u - pts[i - 1].u) / (pts[i + 1].u - pts[i - 1].u);
+      const double chord = rss(i - 1) + f * (rss(i + 1) - rss(i - 1));
+      if (!(rss(i) > chord + quarter) || chord > m + 8.0 * quarter) continue;
+      const Point& from = pts[i - 1].cost < pts[i + 1].cost ? pts[i - 1] : pts[i + 1];
+      if (from.values.empty() || std::find(pts[i].tried.begin(), pts[i].tried.end(), from.values) != pts[i].tried.end())
+        continue;  // already polished from there
+      us.push_back(pts[i].u);
+      starts.push_back(from.values);
+    }
+    if (us.empty()) break;
+    evaluate(us, starts);
+  }
+  // Profile likelihood (RSS = n cost^2), s^2 = RSS_min / (n - p): the 95 % interval is where the
+  // profile lies below RSS_min + chi2(1, 0.95) s^2, its ends where the profile crosses that line.
+  auto threshold = [&] {
+    const double m = rss(best_index());
+    return m + 3.841 * m / std::max(1.0, n - n_params_total);
+  };
+  // Where the extension matters (the profile at its off value lies above the line), each end is
+  // refined twice: the outer point of the crossing is polished again from the inner point's
+  // solution, and a new point is put at the linear crossing, warm-started there too. Points far
+  // from the minimum are warm-started from the baseline fit or from a coarse neighbour, and their
+  // polish can stop short of the profile: measured on afo_neutral_angle (hidden-effect seed 22),
+  // RSS 6.96 at 5 deg where a multi-start fit reaches 6.83.
+  const double u_off = to_u(x.initial);
+  const auto off_it = std::find_if(pts.begin(), pts.end(), [&](const Point& p) { return p.u == u_off; });
+  const bool matters = off_it != pts.end() && n * off_it->cost * off_it->cost > threshold();
+  for (int round = 0; round < 2 && matters; ++round) {
+    const std::size_t b = best_index();
+    const double thr = threshold();
+    std::vector<double> us;
+    std::vector<std::vector<double>> starts;
+    auto refine = [&](std::size_t inner, std::size_t outer) {
+      const Point& in = pts[inner];
+      if (in.values.empty()) return;
+      if (std::find(pts[outer].tried.begin(), pts[outer].tried.end(), in.values) == pts[outer].tried.end()) {
+        us.push_back(pts[outer].u);
+        starts.push_back(in.values);
+      }
+      const double f = (thr - rss(inner)) / (rss(outer) - rss(inner));
+      const double uc = in.u + f * (pts[outer].u - in.u);
+      const double gap = std::abs(pts[outer].u - in.u);
+      if (std::abs(uc - in.u) > 0.02 * gap && std::abs(uc - pts[outer].u) > 0.02 * gap) {
+        us.push_back(uc);
+        starts.push_back(in.values);
+      }
+    };
+    for (std::size_t i = b; i-- > 0;)
+      if (rss(i) > thr) { refine(i + 1, i); break; }
+    for (std::size_t i = b + 1; i < pts.size(); ++i)
+      if (rss(i) > thr) { refine(i - 1, i); break; }
+    if (us.empty()) break;
+    evaluate(us, starts);
+  }
+  const std::size_t b = best_index();
+  const double thr = threshold();
+  double u_hat = pts[b].u;
+  {
+    // The estimate: the vertex of a least-squares parabola through the five profile points nearest
+    // the best one, which averages the numerical noise of the profile (integration tolerance, inner
+    // polish) around a flat minimum.
+    std::vector<std::size_t> idx(pts.size());
+    for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+    std::stable_sort(idx.begin(), idx.end(), [&](std::size_t i, std::size_t j) {
+      return std::abs(pts[i].u - pts[b].u) < std::abs(pts[j].u - pts[b].u);
+    });
+    idx.resize(std::min<std::size_t>(5, idx.size()));
+    bool left = false, right = false;
+    for (std::size_t i : idx) { left |= pts[i].u < pts[b].u; right |= pts[i].u > pts[b].u; }
+    if (idx.size() >= 4 && left && right && std::isfinite(rss(b))) {
+      Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d y = Eigen::Vector3d::Zero();
+      double umin = pts[b].u, umax = pts[b].u;
+      for (std::size_t i : idx) {
+        if (!std::isfinite(pts[i].cost)) continue;
+        const double du = pts[i].u - pts[b].u;
+        const Eigen::Vector3d phi(1.0, du, du * du);
+        A += phi * phi.transpose();
+        y += phi * rss(i);
+        umin = std::min(umin, pts[i].u);
+        umax = std::max(umax, pts[i].u);
+      }
+      const Eigen::Vector3d c = A.ldlt().solve(y);
+      if (c.allFinite() && c(2) > 0) u_hat = std::clamp(pts[b].u - c(1) / (2 * c(2)), umin, umax);
+    }
+  }
+  // The ends: the first crossing of the line on each side of the best point, linear between
+  // profile points; a bound where the profile never crosses it.
+  double lo = ulo, hi = uhi;
+  for (std::size_t i = b; i-- > 0;)
+    if (rss(i) > thr) {
+      const double f = (thr - rss(i + 1)) / (rss(i) - rss(i + 1));
+      lo = pts[i + 1].u + f * (pts[i].u - pts[i + 1].u);
+      break;
+    }
+  for (std::size_t i = b + 1; i < pts.size(); ++i)
+    if (rss(i) > thr) {
+      const double f = (thr - rss(i - 1)) / (rss(i) - rss(i - 1));
+      hi = pts[i - 1].u + f * (pts[i].u - pts[i - 1].u);
+      break;
+    }
+  out.value = from_u(u_hat);
+  out.ci_lo = from_u(std::min(lo, u_hat));
+  out.ci_hi = from_u(std::max(hi, u_hat));
+  out.values_best = pts[b].values;
+  out.cost_best = pts[b].cost;
+  for (const auto& p : pts) {
+    out.grid.push_back(from_u(p.u));
+    out.profile.push_back(p.cost);
+  }
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace gaitid::identify::detail

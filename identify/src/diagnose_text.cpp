@@ -1,0 +1,60 @@
+// diagnosis_text: the diagnosis' numbers (Diagnosis) as text; computes nothing.
+#include <sstream>
+
+#include "diagnose_detail.hpp"
+
+namespace gaitid::identify {
+
+using detail::fmt;
+
+std::string diagnosis_text(const Diagnosis& d) {
+  std::ostringstream o;
+  o << "gaitid diagnosis\n================\n\n";
+  o << "Baseline fit: RMSE " << fmt(d.baseline.cost_initial) << " -> " << fmt(d.baseline.cost_final) << " deg, "
+    << d.n_baseline_parameters << " free parameters, " << d.n_residuals << " residuals\n";
+  for (const auto& p : d.baseline.parameters)
+    o << "  " << p.name << " = " << fmt(p.value) << (p.fixed ? " (fixed)" : "") << "\n";
+  o << "\nResidual (simulated - measured ankle angle)\n";
+  const ResidualStats& r = d.residual;
+  o << "  RMSE " << fmt(r.rmse_deg) << " deg, bias " << fmt(r.bias_deg) << " deg, lag-1 autocorrelation "
+    << fmt(r.lag1_autocorrelation, 3) << ", Durbin-Watson " << fmt(r.durbin_watson, 3) << "\n";
+  o << "  runs " << r.runs << " (expected " << fmt(r.runs_expected, 1) << ", z " << fmt(r.runs_z, 2) << ", p "
+    << fmt(r.runs_p, 3) << "), noise level " << fmt(r.noise_deg) << " deg" << (r.noise_estimated ? " (estimated)" : " (given)")
+    << ": " << (r.systematic ? "SYSTEMATIC" : "consistent with noise") << "\n";
+  for (std::size_t i = 0; i < d.phases.size(); ++i)
+    for (const auto& ph : d.phases[i])
+      o << "  trial " << i << " " << ph.name << ": RMSE " << fmt(ph.rmse_deg) << " deg, bias " << fmt(ph.bias_deg) << " deg ("
+        << ph.samples << " samples)\n";
+  if (d.heldout_rmse_deg >= 0) o << "  held-out trials: RMSE " << fmt(d.heldout_rmse_deg) << " deg\n";
+  o << "\nCorrelation of the residual with physical regressors (strongest first)\n";
+  for (std::size_t i = 0; i < d.regressors.size() && i < 10; ++i)
+    o << "  " << d.regressors[i].name << ": r = " << fmt(d.regressors[i].r, 3) << " (slope " << fmt(d.regressors[i].slope, 3)
+      << " deg/" << d.regressors[i].unit << ")\n";
+  o << "\nCandidates (ranked by the residual's share along their sensitivity)\n";
+  o << "  name                 score   parameter                          RMSE (deg)  dBIC      dAIC      LRT p      held-out\n";
+  for (const auto& c : d.candidates) {
+    char b[400];
+    if (!c.note.empty()) {
+      std::snprintf(b, sizeof b, "  %-20s %s\n", c.name.c_str(), c.note.c_str());
+    } else {
+      const std::string par = c.key + " = " + fmt(c.value, 3) + " " + c.unit;
+      std::snprintf(b, sizeof b, "  %-20s %-7s %-34s %-11s %-9s %-9s %-10s %s\n", c.name.c_str(), fmt(c.score, 3).c_str(),
+                    par.c_str(), fmt(c.rmse_deg).c_str(), fmt(c.delta_bic, 2).c_str(), fmt(c.delta_aic, 2).c_str(),
+                    fmt(c.lrt_p, 3).c_str(), c.heldout_rmse_deg >= 0 ? fmt(c.heldout_rmse_deg).c_str() : "-");
+    }
+    o << b;
+  }
+  o << "\nVerdict: " << d.verdict.cause << "\n  " << d.verdict.statement << "\n";
+  if (d.verdict.cause != "none") {
+    const Extension& e = find_extension(d.verdict.cause);
+    const ParameterInfo* p = find_parameter(e.parameter.parameter);
+    o << "  in a config's model section: " << e.parameter.parameter << ": " << fmt(d.verdict.value * e.parameter.to_model, 6) << " ("
+      << (p ? p->unit : std::string()) << ")\n";
+  }
+  if (d.verdict.heldout_before_deg >= 0)
+    o << "  held-out RMSE " << fmt(d.verdict.heldout_before_deg) << " -> " << fmt(d.verdict.heldout_after_deg) << " deg\n";
+  o << "\nEvaluations " << d.evaluations << ", wall time " << fmt(d.wall_s, 2) << " s\n";
+  return o.str();
+}
+
+}  // namespace gaitid::identify

@@ -1,0 +1,80 @@
+// The objective (identify/objective.hpp): per-trial parameters act on their trial alone, and a failed
+// simulation is a penalised point, not a crash.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gaitid/identify/objective.hpp"
+#include "gaitid/identify/report.hpp"
+#include "gaitid/identify/search.hpp"
+#include "gaitid/test/synthetic.hpp"
+
+using namespace gaitid;
+using namespace gaitid::identify;
+using gaitid::test::base_options;
+using gaitid::test::pattern_for;
+
+TEST(PerTrialParameters, ASuffixedParameterActsOnItsTrialOnly) {
+  // initial.ankle@1 offsets the heel-strike angle of trial 1 alone: its first sample (the initial
+  // state) moves by exactly the offset, trial 0 does not move at all; an index past the trials and a
+  // malformed suffix are errors that name the parameter.
+  ModelOptions o = base_options();
+  auto m0 = std::make_shared<StanceModel>(synthesize_trial(pattern_for(o), o, 0.0, 1, "test"), o);
+  auto m1 = std::make_shared<StanceModel>(synthesize_trial(pattern_for(o), o, 0.0, 2, "test"), o);
+  Objective obj({m0, m1}, ParameterTransform({{"initial.ankle@1", 0.0, -0.05, 0.05, false, false}}));
+  const Evaluation a = obj.evaluate_values({0.0}), b = obj.evaluate_values({0.02});
+  ASSERT_FALSE(a.failed || b.failed);
+  const std::size_t n0 = m0->measured_ankle().size();
+  for (std::size_t k = 0; k < n0; ++k) ASSERT_EQ(a.residuals[k], b.residuals[k]) << "trial 0, sample " << k;
+  EXPECT_NEAR(b.residuals[n0] - a.residuals[n0], 0.02 * 180.0 / M_PI, 1e-9) << "trial 1's initial state";
+  EXPECT_GT(std::abs(b.residuals[n0 + 10] - a.residuals[n0 + 10]), 1e-3);
+  auto message = [&](const std::string& name) {
+    try {
+      Objective bad({m0, m1}, ParameterTransform({{name, 0.0, -0.05, 0.05, false, false}}));
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message("initial.ankle@2").find("parameters.initial.ankle@2: trial index 2, but the fit has 2 trial(s)"), std::string::npos);
+  EXPECT_NE(message("initial.ankle@x").find("expected a trial index"), std::string::npos);
+  EXPECT_NE(message("initial.ankel@0").find("did you mean 'initial.ankle'"), std::string::npos);
+  try {
+    Objective both({m0, m1}, ParameterTransform({{"initial.ankle", 0.0, -0.05, 0.05, false, false},
+                                                 {"initial.ankle@0", 0.0, -0.05, 0.05, false, false}}));
+    ADD_FAILURE() << "a shared and a per-trial initial.ankle for trial 0 must be refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("already set by parameters.initial.ankle"), std::string::npos) << e.what();
+  }
+  // The report simulates each trial with its own parameters too.
+  SearchOptions so;
+  so.global = "none";
+  so.local = "lm";
+  so.max_evals = 30;
+  so.threads = 1;
+  Objective fit({m0, m1}, ParameterTransform({{"initial.ankle@1", 0.01, -0.05, 0.05, false, false}}));
+  const FitReport rep = make_report(fit, run_search(fit, so));
+  ASSERT_EQ(rep.trials.size(), 2u);
+  // Trial 0's residuals do not depend on initial.ankle@1: the fit must land where a fit of the shared
+  // initial.ankle to trial 1 alone lands.
+  Objective alone({m1}, ParameterTransform({{"initial.ankle", 0.01, -0.05, 0.05, false, false}}));
+  const SearchResult ra = run_search(alone, so);
+  EXPECT_NEAR(rep.parameters[0].value, ra.values_best[0], 5e-4);
+  EXPECT_LT(std::abs(rep.parameters[0].value), 0.005) << "noise-free: near the measured state";
+  EXPECT_NEAR(rep.trials[1].simulated_deg[0] - rep.trials[0].simulated_deg[0], rep.parameters[0].value * 180.0 / M_PI, 1e-9)
+      << "the report's curve of trial 1 carries its own offset; trial 0's none";
+}
+
+TEST(Objective, FailedSimulationIsARejectedPointNotACrash) {
+  ModelOptions truth = base_options();
+  Trial trial = synthesize_trial(pattern_for(truth), truth, 0.3, 7, "test");
+  ModelOptions o = base_options();
+  o.integrator.max_steps = 20;  // cannot finish: every evaluation fails
+  auto model = std::make_shared<StanceModel>(trial, o);
+  Objective obj({model}, ParameterTransform({{"contact.heel.cN", 1e6, 1e5, 1e7, false, true}}));
+  const Evaluation ev = obj.evaluate_values({1e6});
+  EXPECT_TRUE(ev.failed);
+  EXPECT_TRUE(std::isfinite(ev.cost));
+  EXPECT_GT(ev.cost, 10.0);
+  EXPECT_EQ(obj.failures(), 1);
+}

@@ -1,0 +1,106 @@
+// The optimizer interface (identify/optimizer.hpp) on problems whose minimum is known in closed form.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gaitid/identify/optimizer.hpp"
+
+using namespace gaitid::identify;
+
+namespace {
+/// f(u) = (u0 - 0.3)^2 + 2 (u1 - 0.7)^2: minimum 0 at (0.3, 0.7).
+LocalProblem quadratic(long* count = nullptr) {
+  LocalProblem p;
+  p.dimension = 2;
+  p.evaluate = [count](const std::vector<double>& u) {
+    if (count) ++*count;
+    Evaluation e;
+    e.cost = (u[0] - 0.3) * (u[0] - 0.3) + 2.0 * (u[1] - 0.7) * (u[1] - 0.7);
+    return e;
+  };
+  return p;
+}
+/// Residuals (u0 - 0.25, 3 (u1 - 0.6), u0 u1 - 0.15): zero at (0.25, 0.6); cost = their RMSE.
+LocalProblem least_squares() {
+  LocalProblem p;
+  p.dimension = 2;
+  p.evaluate = [](const std::vector<double>& u) {
+    Evaluation e;
+    e.residuals = {u[0] - 0.25, 3.0 * (u[1] - 0.6), u[0] * u[1] - 0.15};
+    double ss = 0.0;
+    for (double r : e.residuals) ss += r * r;
+    e.cost = std::sqrt(ss / 3.0);
+    return e;
+  };
+  return p;
+}
+}  // namespace
+
+TEST(Optimizer, NloptAlgorithmsFindTheQuadraticsMinimum) {
+  for (const char* name : {"bobyqa", "sbplx", "neldermead"}) {
+    NloptSettings s;
+    s.max_evaluations = 400;
+    s.xtol_rel = 1e-8;
+    long count = 0;
+    const LocalProblem p = quadratic(&count);
+    const LocalResult r = NloptLocal(name, s).minimize(p, {0.9, 0.1});
+    EXPECT_NEAR(r.u_best[0], 0.3, 1e-3) << name;
+    EXPECT_NEAR(r.u_best[1], 0.7, 1e-3) << name;
+    EXPECT_LT(r.cost_best, 1e-6) << name;
+    EXPECT_EQ(r.evaluations, count) << name << ": every evaluation is counted";
+    EXPECT_LE(r.evaluations, 400) << name;
+    EXPECT_LE(r.cost_best, p.evaluate(r.u_returned).cost) << name << ": the best point is the lowest evaluated";
+    EXPECT_TRUE(r.converged) << name << ": " << r.termination;
+    EXPECT_EQ(r.termination.rfind("CONVERGENCE", 0), 0u) << r.termination;
+  }
+}
+
+TEST(Optimizer, LevenbergMarquardtReachesTheZeroResidual) {
+  LmSettings s;
+  s.max_iterations = 50;
+  s.ftol_abs = 1e-12;
+  const LocalResult r = LevenbergMarquardt(s).minimize(least_squares(), {0.8, 0.2});
+  EXPECT_NEAR(r.u_returned[0], 0.25, 1e-4);
+  EXPECT_NEAR(r.u_returned[1], 0.6, 1e-4);
+  EXPECT_LT(r.cost_returned, 1e-5);
+  EXPECT_LE(r.cost_best, r.cost_returned);
+  EXPECT_GT(r.iterations, 0);
+  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_GT(least_squares().evaluate({0.8, 0.2}).cost, 0.5) << "the start is far from it";
+}
+
+TEST(Optimizer, StopEndsTheMinimisationAndKeepsTheBestPoint) {
+  long count = 0;
+  LocalProblem p = quadratic(&count);
+  p.stop = [&count] { return count >= 5; };
+  NloptSettings ns;
+  ns.max_evaluations = 400;
+  const LocalResult r = NloptLocal("bobyqa", ns).minimize(p, {0.9, 0.1});
+  EXPECT_LE(r.evaluations, 7) << "NLopt stops after the evaluation that saw the stop";
+  EXPECT_EQ(r.termination, "USER_STOP (interrupted or time budget)");
+  EXPECT_LE(r.cost_best, quadratic().evaluate({0.9, 0.1}).cost);
+  LocalProblem q = least_squares();
+  long lm_count = 0;
+  const auto eval = q.evaluate;
+  q.evaluate = [&](const std::vector<double>& u) { ++lm_count; return eval(u); };
+  q.stop = [&lm_count] { return lm_count >= 4; };
+  LmSettings ls;
+  ls.max_iterations = 50;
+  const LocalResult l = LevenbergMarquardt(ls).minimize(q, {0.8, 0.2});
+  EXPECT_TRUE(l.stopped);
+  EXPECT_FALSE(l.converged);
+  EXPECT_EQ(l.evaluations, 4);
+}
+
+TEST(Optimizer, NamesLiveInOnePlace) {
+  EXPECT_EQ(local_optimizer_names(), (std::vector<std::string>{"bobyqa", "sbplx", "neldermead", "lm"}));
+  EXPECT_EQ(global_search_names(), (std::vector<std::string>{"lhs", "crs2", "mlsl", "isres", "none"}));
+  EXPECT_EQ(names_text(local_optimizer_names()), "bobyqa, sbplx, neldermead or lm");
+  for (const auto& n : local_optimizer_names()) EXPECT_EQ(make_local_optimizer(n, {})->name(), n);
+  try {
+    make_local_optimizer("newton", {});
+    ADD_FAILURE() << "an unknown optimizer must be refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("expected bobyqa, sbplx, neldermead or lm, found 'newton'"), std::string::npos) << e.what();
+  }
+}

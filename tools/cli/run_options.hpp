@@ -1,0 +1,48 @@
+#pragma once
+// The options `gaitid fit` and `gaitid diagnose` both take, registered once (add_run_options), and
+// what both do with them.
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <string>
+#include <vector>
+
+#include "gaitid/identify/search.hpp"
+
+namespace gaitid::cli {
+
+struct RunOptions {
+  std::string config;                  ///< CONFIG
+  std::string out;                     ///< --out (the command's default folder)
+  unsigned seed = 1;                   ///< --seed
+  int threads = 0;                     ///< --threads (0: all cores)
+  bool quiet = false;                  ///< --quiet
+  const CLI::Option* seed_option = nullptr;
+  bool seed_given() const { return seed_option && seed_option->count() > 0; }
+  /// The config's search with --seed and --threads applied.
+  identify::SearchOptions search(identify::SearchOptions s) const {
+    if (seed_given()) s.seed = seed;
+    if (threads > 0) s.threads = threads;
+    return s;
+  }
+};
+
+/// CONFIG, --out (`out_what`: what the folder holds), --seed, --threads, --quiet (`quiet_what`) and --set.
+inline void add_run_options(CLI::App* cmd, RunOptions& o, std::vector<std::string>& overrides, const std::string& out_what,
+                            const std::string& quiet_what) {
+  cmd->add_option("CONFIG", o.config, "config file")->required();
+  cmd->add_option("--out", o.out, "output folder (" + out_what + ")");
+  o.seed_option = cmd->add_option("--seed", o.seed, "search seed");
+  cmd->add_option("--threads", o.threads, "worker threads (default: all cores)");
+  cmd->add_flag("--quiet", o.quiet, quiet_what);
+  cmd->add_option("--set", overrides, "override a config value: dotted.key=value");
+}
+
+/// Ctrl-C: stop the search, keep and write its best point (main installs the handler).
+extern std::atomic<bool> g_cancel;
+void install_sigint();
+
+/// Creates the folder and checks that a file can be written in it (before a fit spends minutes).
+void ensure_writable_dir(const std::string& dir);
+
+}  // namespace gaitid::cli
