@@ -70,23 +70,7 @@ Trial parse_lines(const std::vector<std::string>& lines, const std::string& src)
     t.units.push_back(u);
     t.columns.emplace_back();
   }
-  for (++li; li < lines.size(); ++li) {
-    if (trim(lines[li]).empty()) continue;
-    auto f = split(lines[li], ',');
-    if (f.size() != fields.size())
-      throw ReadError(src, at_line(li + 1), std::to_string(fields.size()) + " comma-separated fields",
-                      std::to_string(f.size()));
-    double tm = number_or_throw(f[0], src, li + 1, "time");
-    if (!std::isfinite(tm))
-      throw ReadError(src, at_line(li + 1), "a finite time stamp", "'" + trim(f[0]) + "'");
-    if (!t.time.empty() && !(tm > t.time.back()))
-      throw ReadError(src, at_line(li + 1),
-                      "time increasing beyond " + std::to_string(t.time.back()) + " s",
-                      std::to_string(tm) + " s (non-increasing time)");
-    t.time.push_back(tm);
-    for (std::size_t c = 1; c < f.size(); ++c)
-      t.columns[c - 1].push_back(number_or_throw(f[c], src, li + 1, t.names[c - 1]));
-  }
+  read_csv_rows(lines, li + 1, src, t);
   check_units(t);
   return tr;
 }

@@ -36,23 +36,7 @@ Table parse_raw_lines(const std::vector<std::string>& lines, const std::string& 
     t.units.push_back(moore2015_unit(names[i]));
     t.columns.emplace_back();
   }
-  for (std::size_t li = 1; li < lines.size(); ++li) {
-    if (trim(lines[li]).empty()) continue;
-    auto f = split(lines[li], ',');
-    if (f.size() != names.size())
-      throw ReadError(src, at_line(li + 1), std::to_string(names.size()) + " comma-separated fields",
-                      std::to_string(f.size()));
-    double tm = number_or_throw(f[0], src, li + 1, "time");
-    if (!std::isfinite(tm))
-      throw ReadError(src, at_line(li + 1), "a finite time stamp", "'" + trim(f[0]) + "'");
-    if (!t.time.empty() && !(tm > t.time.back()))
-      throw ReadError(src, at_line(li + 1),
-                      "time increasing beyond " + std::to_string(t.time.back()) + " s",
-                      std::to_string(tm) + " s (non-increasing time)");
-    t.time.push_back(tm);
-    for (std::size_t c = 1; c < f.size(); ++c)
-      t.columns[c - 1].push_back(number_or_throw(f[c], src, li + 1, names[c]));
-  }
+  read_csv_rows(lines, 1, src, t);
   if (t.time.size() < 2)
     throw ReadError(src, "data rows", "at least 2 rows", std::to_string(t.time.size()));
   return t;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gaitid/io/error.hpp"
+#include "gaitid/io/table.hpp"
 
 namespace gaitid::io::detail {
 
@@ -109,6 +110,27 @@ inline std::vector<std::string> split_lines(const std::string& text) {
     lines.push_back(l);
   }
   return lines;
+}
+
+/// The data rows of a comma-separated table (gaitid's CSV, Moore 2015's), lines[first] onwards: blank
+/// lines skipped, each row with as many fields as the header (t.names plus the time), time in field 0
+/// finite and increasing, every other field a number (empty: NaN). Appends to t.time and t.columns,
+/// whose names are set. Every error names the file, the line, what was expected and what was found.
+inline void read_csv_rows(const std::vector<std::string>& lines, std::size_t first, const std::string& src, Table& t) {
+  const std::size_t n_fields = t.names.size() + 1;
+  for (std::size_t li = first; li < lines.size(); ++li) {
+    if (trim(lines[li]).empty()) continue;
+    auto f = split(lines[li], ',');
+    if (f.size() != n_fields)
+      throw ReadError(src, at_line(li + 1), std::to_string(n_fields) + " comma-separated fields", std::to_string(f.size()));
+    double tm = number_or_throw(f[0], src, li + 1, "time");
+    if (!std::isfinite(tm)) throw ReadError(src, at_line(li + 1), "a finite time stamp", "'" + trim(f[0]) + "'");
+    if (!t.time.empty() && !(tm > t.time.back()))
+      throw ReadError(src, at_line(li + 1), "time increasing beyond " + std::to_string(t.time.back()) + " s",
+                      std::to_string(tm) + " s (non-increasing time)");
+    t.time.push_back(tm);
+    for (std::size_t c = 1; c < f.size(); ++c) t.columns[c - 1].push_back(number_or_throw(f[c], src, li + 1, t.names[c - 1]));
+  }
 }
 
 inline std::string lower(std::string s) {

@@ -15,11 +15,3 @@ void apply_subject(const TrialSpec& s, core::Anthropometry& a);
 void describe_subject(const core::Anthropometry& a, TrialSummary* sum);
 
 }  // namespace gaitid::lab::detail
-
-namespace gaitid::lab {
-// The formats of the table in trial_formats.cpp, one file each (format_<name>.cpp).
-TrialFormat gaitid_csv_format();
-TrialFormat opensim_format();
-TrialFormat moore2015_format();
-TrialFormat gatk2d_format();
-}  // namespace gaitid::lab

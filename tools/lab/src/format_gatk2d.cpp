@@ -10,6 +10,7 @@
 #include "lab_util.hpp"
 #include "gaitid/io/gatk2d.hpp"
 #include "gaitid/lab/column_map.hpp"
+#include "gaitid/lab/gatk2d_data.hpp"
 #include "gaitid/lab/inverse_dynamics.hpp"
 #include "gaitid/lab/markers.hpp"
 #include "gaitid/lab/stance_geometry.hpp"
@@ -47,7 +48,7 @@ void check(const SpecContext& cx, const TrialSpec& s) {
     if (!m.from_inverse_dynamics) cx.fail("trial.moments." + side, "rawdata.txt has no joint moments: expected {from: inverse_dynamics}");
 }
 
-/// GaitAnalysisToolKit's rawdata.txt: markers -> the source's joint angles (identify/markers.hpp), the
+/// GaitAnalysisToolKit's rawdata.txt: markers -> the source's joint angles (gaitid/lab/markers.hpp), the
 /// subject's segments and foot from the same markers, the right ankle moment from gaitid's planar
 /// inverse dynamics with force plate 2 (the file has no moments), stance from FP2's vertical force or
 /// from the heel and metatarsal markers.
@@ -78,16 +79,8 @@ std::vector<identify::Trial> load_gatk2d(const SpecContext& cx, TrialSpec s, Tri
     std::stringstream ss(it->second);
     for (std::string one; std::getline(ss, one, '+');) {
       if (m.points.count(one)) continue;
-      if (!raw.has(one + ".PosX") || !raw.has(one + ".PosY")) {
-        std::string have;
-        for (const auto& n : raw.names)
-          if (n.size() > 5 && n.compare(n.size() - 5, 5, ".PosX") == 0) have += (have.empty() ? "" : ", ") + n.substr(0, n.size() - 5);
-        cx.fail("trial.markers." + key, "marker '" + one + "' is not in " + path + " (the file has: " + have + ")");
-      }
-      const auto& x = raw[one + ".PosX"];
-      const auto& y = raw[one + ".PosY"];
-      auto& p = m.points[one];
-      for (std::size_t i = 0; i < x.size(); ++i) p.emplace_back(x[i], y[i] - s.floor_y);
+      if (!add_gatk2d_marker(raw, one, s.floor_y, m))
+        cx.fail("trial.markers." + key, "marker '" + one + "' is not in " + path + " (the file has: " + gatk2d_marker_names(raw) + ")");
     }
     return it->second;
   };
@@ -103,7 +96,7 @@ std::vector<identify::Trial> load_gatk2d(const SpecContext& cx, TrialSpec s, Tri
   double H = s.height;
   const double thigh_m = mean_distance(m, roles.right.hip, roles.right.knee),
                shank_m = mean_distance(m, roles.right.knee, roles.right.ankle);
-  if (!(H > 0)) H = 0.5 * (thigh_m / 0.245 + shank_m / 0.246);
+  if (!(H > 0)) H = height_from_leg(m, roles.right.hip, roles.right.knee, roles.right.ankle);
   const AnthropometryReport rep = anthropometry_from_markers(m, roles, s.mass, H);
   identify::Trial full;
   full.name = s.name;
@@ -133,13 +126,10 @@ std::vector<identify::Trial> load_gatk2d(const SpecContext& cx, TrialSpec s, Tri
   const std::string plate = s.grf.at("r").column.substr(0, s.grf.at("r").column.find('.'));
   for (const char* c : {".ForX", ".MomZ"})
     if (!raw.has(plate + c)) cx.fail("trial.grf.r", "inverse dynamics needs " + plate + c + " beside " + s.grf.at("r").column + " in " + path);
-  const auto& fx = raw[plate + ".ForX"];
-  const auto& fy = raw.columns[static_cast<std::size_t>(fy_col)];
-  const auto& mz = raw[plate + ".MomZ"];
-  std::vector<double> cop(fy.size(), kNaN);
-  // Moment about the lab origin M = x F_y - y F_x with the COP on the floor (lab y = floor_y).
-  for (std::size_t i = 0; i < fy.size(); ++i)
-    if (std::abs(fy[i]) > 1e-6) cop[i] = (mz[i] + s.floor_y * fx[i]) / fy[i];
+  const Gatk2dPlate fp = gatk2d_plate(raw, plate, s.floor_y);  // the COP on the floor (lab y = floor_y)
+  const auto& fx = fp.fx;
+  const auto& fy = fp.fy;
+  const auto& cop = fp.cop_x;
   kin.grf_x["r"] = fx, kin.grf_y["r"] = fy, kin.cop_x["r"] = cop;
   const core::Model model = core::build_gait_model(a, core::ContactParams{}, core::ContactParams{});
   InverseDynamicsOptions io_opt;  // 6 Hz, as the toolkit's own analysis of this file

@@ -14,6 +14,7 @@
 #include "gaitid/io/opensim.hpp"
 #include "gaitid/io/osim.hpp"
 #include "gaitid/io/table.hpp"
+#include "gaitid/lab/gatk2d_data.hpp"
 #include "gaitid/lab/smoothing.hpp"
 
 namespace gaitid::lab {
@@ -95,16 +96,12 @@ Gatk2dResult compare_gatk2d(const std::string& dir, const CompareOptions& opt) {
   const double mass = 67.2;  // subject 7 of the HBM paper, as the toolkit's own test uses
   SagittalMarkers m;
   m.time = raw.time;
-  for (const char* name : {"RSHO", "RGTRO", "RLEK", "RLM", "RHEE", "RMT5"}) {
-    const auto& x = raw[std::string(name) + ".PosX"];
-    const auto& y = raw[std::string(name) + ".PosY"];
-    auto& p = m.points[name];
-    for (std::size_t i = 0; i < x.size(); ++i) p.emplace_back(x[i], y[i]);
-  }
+  for (const char* name : {"RSHO", "RGTRO", "RLEK", "RLM", "RHEE", "RMT5"})
+    if (!add_gatk2d_marker(raw, name, 0.0, m)) throw io::ReadError(raw_path, "marker " + std::string(name), "columns .PosX and .PosY", "none");
   const MarkerRoles roles = MarkerRoles::gatk_2d();
   // No stature is given: estimate it from the leg (Winter's 0.245 H thigh, 0.246 H shank); it is
   // used only for the parts markers cannot give (the toes).
-  const double H = 0.5 * (mean_distance(m, "RGTRO", "RLEK") / 0.245 + mean_distance(m, "RLEK", "RLM") / 0.246);
+  const double H = height_from_leg(m, "RGTRO", "RLEK", "RLM");
   AnthropometryReport rep = anthropometry_from_markers(m, roles, mass, H);
   Gatk2dResult out;
   out.subject = rep.anthropometry;
@@ -119,12 +116,9 @@ Gatk2dResult compare_gatk2d(const std::string& dir, const CompareOptions& opt) {
   tr.subject = out.subject;
   tr.time = raw.time;
   tr.coordinates = ang.coordinates;
-  const auto& fx = raw["FP2.ForX"];
-  const auto& fy = raw["FP2.ForY"];
-  const auto& mz = raw["FP2.MomZ"];
-  std::vector<double> cop(fy.size());
-  for (std::size_t i = 0; i < fy.size(); ++i) cop[i] = std::abs(fy[i]) > 1e-6 ? mz[i] / fy[i] : kNaN;
-  tr.grf_x["r"] = fx, tr.grf_y["r"] = fy, tr.cop_x["r"] = cop;  // moment about the lab origin = COP x on y = 0
+  const Gatk2dPlate fp = gatk2d_plate(raw, "FP2", 0.0);  // the same reading as the gatk2d trial loader, floor at y = 0
+  const auto& fy = fp.fy;
+  tr.grf_x["r"] = fp.fx, tr.grf_y["r"] = fp.fy, tr.cop_x["r"] = fp.cop_x;
   for (const auto& w : io::detect_stance(raw.time, fy))
     if (w.complete()) out.stance.emplace_back(w.start, w.end);
   tr.stance_side = "r";

@@ -1,8 +1,12 @@
 #include "gaitid/lab/trial_formats.hpp"
 
-#include "format_common.hpp"
-
 namespace gaitid::lab {
+
+// The formats, one file each (format_<name>.cpp).
+TrialFormat gaitid_csv_format();
+TrialFormat opensim_format();
+TrialFormat moore2015_format();
+TrialFormat gatk2d_format();
 
 const std::vector<TrialFormat>& trial_formats() {
   // The one table of formats: a new format is a format_<name>.cpp and a row here.
