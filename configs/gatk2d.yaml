@@ -1,10 +1,10 @@
 # A planar right-leg treadmill trial from GaitAnalysisToolKit (gatk_2d/rawdata.txt: markers and
 # force plate 2 at 100 Hz, 7-10 s), read in place from $GAITID_DATA_DIR (default ../shared/datasets).
 # Nothing is copied. The file has no joint angles and no joint moments:
-#   - angles from the markers with the source's definitions (eqs. 4.1-4.6, identify/markers.hpp),
+#   - angles from the markers with the source's definitions (eqs. 4.1-4.6, tools/lab: gaitid/lab/markers.hpp),
 #     smoothed at 6 Hz (the toolkit's own cutoff);
 #   - the right ankle moment from gaitid's own planar inverse dynamics with FP2
-#     (identify/inverse_dynamics.hpp; gaitid_compare_id checks it against the toolkit's refresults.mat);
+#     (gaitid/lab/inverse_dynamics.hpp; gaitid_compare_id checks it against the toolkit's refresults.mat);
 #   - stance from FP2's vertical force (the dataset README: right stance 7.21-7.99 s and 8.41-9.18 s).
 #   gaitid inspect configs/gatk2d.yaml
 trial:

@@ -23,7 +23,7 @@ struct Trial {
   /// Measured vertical ground reaction force by side (N), optional.
   std::map<std::string, std::vector<double>> grf_y;
   /// Measured horizontal (forward, +x) ground reaction force on the foot by side (N), optional;
-  /// inverse dynamics (identify/inverse_dynamics.hpp) needs it with grf_y and cop_x.
+  /// inverse dynamics (tools/lab: gaitid/lab/inverse_dynamics.hpp) needs it with grf_y and cop_x.
   std::map<std::string, std::vector<double>> grf_x;
   /// Centre of pressure by side, in the model's world frame (m), optional. cop_x may be NaN while the
   /// foot is unloaded. cop_y absent: the COP lies on the floor (core::Model::floor_height).
