@@ -1,11 +1,9 @@
 #include "config.hpp"
 
 #include <algorithm>
-
 #include <filesystem>
 #include <iostream>
 #include <set>
-#include <sstream>
 
 #include "gaitid/identify/optimizer.hpp"
 #include "gaitid/identify/parameter_registry.hpp"
@@ -15,7 +13,6 @@
 namespace gaitid::config {
 
 namespace fs = std::filesystem;
-
 
 Config load_config(const std::string& path, const std::vector<std::string>& overrides) {
   Config c;
