@@ -10,6 +10,16 @@
 
 namespace gaitid::core {
 
+namespace {
+// x^n for x >= 0; the Hertzian n = 1.5 (every law's default) as x sqrt(x), a quarter of pow's cost.
+inline double pow_nonneg(double x, double n) {
+  if (n == 1.5) return x * std::sqrt(x);
+  if (n == 1.0) return x;
+  if (n == 2.0) return x * x;
+  return std::pow(x, n);
+}
+}  // namespace
+
 double contact_damping_factor(ContactLaw law, double e, double n) {
   switch (law) {
     case ContactLaw::Source: return n * (1.0 / e - 1.0);
@@ -81,7 +91,7 @@ void evaluate_contact(const ContactSphere& sphere, double D, const Workspace& ws
   // Before the onset event is processed (the step that crosses the surface), use the current
   // penetration rate as the impact velocity: the force is continuous through delta = 0 either way.
   const double v_imp = state.active ? state.v_impact : std::max(std::abs(out.depth_rate), p.v_impact_min);
-  const double elastic = p.cN * std::pow(out.depth, p.n);
+  const double elastic = p.cN * pow_nonneg(out.depth, p.n);
   out.FN = std::max(0.0, elastic * (1.0 + D * out.depth_rate / v_imp));
   if (!state.active) return;
   if (state.sliding) {
@@ -94,7 +104,7 @@ void evaluate_contact(const ContactSphere& sphere, double D, const Workspace& ws
   const double az = std::abs(z);
   const double sgn = z > 0.0 ? 1.0 : (z < 0.0 ? -1.0 : 0.0);
   const double vref = std::max(state.vT_ref, p.vT_ref_min);
-  out.FT_stick = -p.cT * std::pow(az, p.nT) * (sgn + 1.5 * (1.0 - p.eT) * out.zdot / vref);
+  out.FT_stick = -p.cT * pow_nonneg(az, p.nT) * (sgn + 1.5 * (1.0 - p.eT) * out.zdot / vref);
   out.FT = out.FT_stick;
 }
 

@@ -7,14 +7,6 @@
 namespace gaitid::core {
 
 namespace {
-// Spatial inertia about the world origin of a body with mass m, inertia Ic about its centre c.
-inline Mat3 spatial_inertia(double m, double Icom, const Vec2& c) {
-  Mat3 I;
-  I << Icom + m * c.squaredNorm(), -m * c.y(), m * c.x(),
-       -m * c.y(), m, 0.0,
-       m * c.x(), 0.0, m;
-  return I;
-}
 // Motion cross product m1 x m2.
 inline Vec3 crm(const Vec3& a, const Vec3& b) {
   return {0.0, -a(0) * b(2) + a(2) * b(0), a(0) * b(1) - a(1) * b(0)};
@@ -23,23 +15,42 @@ inline Vec3 crm(const Vec3& a, const Vec3& b) {
 inline Vec3 crf(const Vec3& v, const Vec3& f) {
   return {v(1) * f(2) - v(2) * f(1), -v(0) * f(2), v(0) * f(1)};
 }
-inline Mat3 body_inertia(const Model& model, const Workspace& ws, int i) {
-  const Body& b = model.bodies[static_cast<std::size_t>(i)];
-  const double th = ws.theta[static_cast<std::size_t>(i)];
-  const double c = std::cos(th), s = std::sin(th);
-  const Vec2 p = ws.p_WB[static_cast<std::size_t>(i)];
-  const Vec2 com{p.x() + c * b.com.x() - s * b.com.y(), p.y() + s * b.com.x() + c * b.com.y()};
-  return spatial_inertia(b.mass, b.inertia, com);
+// Composite inertias: each body's plus its subtree's (bodies are ordered parent before child).
+void composite_inertias(const Model& model, Workspace& ws) {
+  const int n = model.nq();
+  for (int i = 0; i < n; ++i) ws.Ic[static_cast<std::size_t>(i)] = ws.I_WB[static_cast<std::size_t>(i)];
+  for (int i = n - 1; i >= 0; --i) {
+    const int p = model.bodies[static_cast<std::size_t>(i)].parent;
+    if (p >= 0) ws.Ic[static_cast<std::size_t>(p)] += ws.Ic[static_cast<std::size_t>(i)];
+  }
+}
+// The free coordinates of `driven`, each one's nearest free ancestor: the tree of M_ff.
+void build_split(const Model& model, Workspace& ws, const std::vector<bool>& driven) {
+  const int n = model.nq();
+  bool same = static_cast<int>(ws.split_driven.size()) == n;
+  for (int i = 0; same && i < n; ++i) same = (ws.split_driven[static_cast<std::size_t>(i)] != 0) == driven[static_cast<std::size_t>(i)];
+  if (same) return;
+  ws.split_driven.assign(static_cast<std::size_t>(n), 0);
+  int nf = 0;
+  for (int i = 0; i < n; ++i) {
+    const auto si = static_cast<std::size_t>(i);
+    ws.split_driven[si] = driven[si] ? 1 : 0;
+    ws.free_pos[si] = driven[si] ? -1 : nf;
+    if (!driven[si]) ws.free_idx[static_cast<std::size_t>(nf++)] = i;
+  }
+  ws.nf = nf;
+  for (int a = 0; a < nf; ++a) {
+    int p = model.bodies[static_cast<std::size_t>(ws.free_idx[static_cast<std::size_t>(a)])].parent;
+    while (p >= 0 && driven[static_cast<std::size_t>(p)]) p = model.bodies[static_cast<std::size_t>(p)].parent;
+    ws.free_parent[static_cast<std::size_t>(a)] = p < 0 ? -1 : ws.free_pos[static_cast<std::size_t>(p)];
+  }
+  ws.mff_factored = false;
 }
 }  // namespace
 
 const Eigen::MatrixXd& mass_matrix(const Model& model, Workspace& ws) {
   const int n = model.nq();
-  for (int i = 0; i < n; ++i) ws.Ic[static_cast<std::size_t>(i)] = body_inertia(model, ws, i);
-  for (int i = n - 1; i >= 0; --i) {
-    const int p = model.bodies[static_cast<std::size_t>(i)].parent;
-    if (p >= 0) ws.Ic[static_cast<std::size_t>(p)] += ws.Ic[static_cast<std::size_t>(i)];
-  }
+  composite_inertias(model, ws);
   for (int i = 0; i < n; ++i) {
     const Vec3 F = ws.Ic[static_cast<std::size_t>(i)] * ws.S[static_cast<std::size_t>(i)];
     ws.M(i, i) = ws.S[static_cast<std::size_t>(i)].dot(F);
@@ -65,12 +76,16 @@ const Eigen::VectorXd& inverse_dynamics(const Model& model, Workspace& ws,
   for (int i = 0; i < n; ++i) {
     const auto si = static_cast<std::size_t>(i);
     const int p = model.bodies[si].parent;
-    const Vec3 Vp = p < 0 ? Vec3::Zero().eval() : ws.V[static_cast<std::size_t>(p)];
-    const Vec3 Ap = p < 0 ? a0 : ws.A[static_cast<std::size_t>(p)];
     // Sdot qd = V_parent x (S qd) = V_parent x V_i, since S x S = 0.
-    ws.A[si] = Ap + crm(Vp, ws.V[si]) + ws.S[si] * qdd(i);
-    const Mat3 I = body_inertia(model, ws, i);
-    ws.F[si] = I * ws.A[si] + crf(ws.V[si], I * ws.V[si]) - ws.f_ext[si];
+    if (p < 0) {
+      ws.A[si] = a0 + ws.S[si] * qdd(i);
+    } else {
+      const auto sp = static_cast<std::size_t>(p);
+      ws.A[si] = ws.A[sp] + crm(ws.V[sp], ws.V[si]) + ws.S[si] * qdd(i);
+    }
+    const SpatialInertia& I = ws.I_WB[si];
+    if (I.is_zero()) ws.F[si] = -ws.f_ext[si];  // massless frame (pelvis sliders)
+    else ws.F[si] = I * ws.A[si] + crf(ws.V[si], I * ws.V[si]) - ws.f_ext[si];
   }
   for (int i = n - 1; i >= 0; --i) {
     const auto si = static_cast<std::size_t>(i);
@@ -81,50 +96,64 @@ const Eigen::VectorXd& inverse_dynamics(const Model& model, Workspace& ws,
   return ws.tau;
 }
 
-bool forward_dynamics(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& tau,
-                      const std::vector<bool>& driven, const Eigen::Ref<const Eigen::VectorXd>& qdd_driven) {
-  const int n = model.nq();
-  int nf = 0;
-  for (int i = 0; i < n; ++i) {
-    if (driven[static_cast<std::size_t>(i)]) {
-      ws.qdd_tmp(i) = qdd_driven(i);
-    } else {
-      ws.qdd_tmp(i) = 0.0;
-      ws.free_idx[static_cast<std::size_t>(nf++)] = i;
+bool factor_free_mass_matrix(const Model& model, Workspace& ws, const std::vector<bool>& driven) {
+  build_split(model, ws, driven);
+  composite_inertias(model, ws);
+  ws.mff_factored = false;
+  const int nf = ws.nf;
+  Eigen::MatrixXd& H = ws.Mff;  // lower triangle: H(a, b) with b = a or b a free ancestor of a
+  for (int a = 0; a < nf; ++a) {
+    const auto i = static_cast<std::size_t>(ws.free_idx[static_cast<std::size_t>(a)]);
+    const Vec3 F = ws.Ic[i] * ws.S[i];
+    H(a, a) = ws.S[i].dot(F);
+    for (int b = ws.free_parent[static_cast<std::size_t>(a)]; b >= 0; b = ws.free_parent[static_cast<std::size_t>(b)])
+      H(a, b) = ws.S[static_cast<std::size_t>(ws.free_idx[static_cast<std::size_t>(b)])].dot(F);
+  }
+  // LTDL (Featherstone, Rigid Body Dynamics Algorithms, Table 6.3): leaves D on the diagonal and
+  // the unit lower-triangular L below it, touching only ancestor pairs.
+  for (int k = nf - 1; k >= 0; --k) {
+    const double d = H(k, k);
+    if (!(d > 0.0)) return false;
+    for (int i = ws.free_parent[static_cast<std::size_t>(k)]; i >= 0; i = ws.free_parent[static_cast<std::size_t>(i)]) {
+      const double a = H(k, i) / d;
+      for (int j = i; j >= 0; j = ws.free_parent[static_cast<std::size_t>(j)]) H(i, j) -= a * H(k, j);
+      H(k, i) = a;
     }
   }
+  ws.mff_factored = true;
+  return true;
+}
+
+void solve_free_block(const Workspace& ws, double* x) {
+  const int nf = ws.nf;
+  const Eigen::MatrixXd& H = ws.Mff;
+  for (int i = nf - 1; i >= 0; --i)  // L^T y = b
+    for (int j = ws.free_parent[static_cast<std::size_t>(i)]; j >= 0; j = ws.free_parent[static_cast<std::size_t>(j)])
+      x[j] -= H(i, j) * x[i];
+  for (int i = 0; i < nf; ++i) x[i] /= H(i, i);  // D
+  for (int i = 0; i < nf; ++i)  // L x = z
+    for (int j = ws.free_parent[static_cast<std::size_t>(i)]; j >= 0; j = ws.free_parent[static_cast<std::size_t>(j)])
+      x[i] -= H(i, j) * x[j];
+}
+
+void solve_free_accelerations(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& tau,
+                              const Eigen::Ref<const Eigen::VectorXd>& qdd_driven) {
+  const int n = model.nq(), nf = ws.nf;
+  for (int i = 0; i < n; ++i) ws.qdd_tmp(i) = ws.free_pos[static_cast<std::size_t>(i)] < 0 ? qdd_driven(i) : 0.0;
   inverse_dynamics(model, ws, ws.qdd_tmp);  // bias + driven inertia - external
-  mass_matrix(model, ws);
   for (int a = 0; a < nf; ++a) {
     const int i = ws.free_idx[static_cast<std::size_t>(a)];
     ws.rhs_f(a) = tau(i) - ws.tau(i);
-    for (int b = 0; b <= a; ++b) ws.Mff(a, b) = ws.M(i, ws.free_idx[static_cast<std::size_t>(b)]);
   }
-  // In-place Cholesky of the lower triangle, then two triangular solves.
-  for (int j = 0; j < nf; ++j) {
-    double d = ws.Mff(j, j);
-    for (int k = 0; k < j; ++k) d -= ws.Mff(j, k) * ws.Mff(j, k);
-    if (!(d > 0.0)) return false;
-    d = std::sqrt(d);
-    ws.Mff(j, j) = d;
-    for (int i = j + 1; i < nf; ++i) {
-      double s = ws.Mff(i, j);
-      for (int k = 0; k < j; ++k) s -= ws.Mff(i, k) * ws.Mff(j, k);
-      ws.Mff(i, j) = s / d;
-    }
-  }
-  for (int i = 0; i < nf; ++i) {
-    double s = ws.rhs_f(i);
-    for (int k = 0; k < i; ++k) s -= ws.Mff(i, k) * ws.rhs_f(k);
-    ws.rhs_f(i) = s / ws.Mff(i, i);
-  }
-  for (int i = nf - 1; i >= 0; --i) {
-    double s = ws.rhs_f(i);
-    for (int k = i + 1; k < nf; ++k) s -= ws.Mff(k, i) * ws.rhs_f(k);
-    ws.rhs_f(i) = s / ws.Mff(i, i);
-  }
+  solve_free_block(ws, ws.rhs_f.data());
   ws.qdd = ws.qdd_tmp;
   for (int a = 0; a < nf; ++a) ws.qdd(ws.free_idx[static_cast<std::size_t>(a)]) = ws.rhs_f(a);
+}
+
+bool forward_dynamics(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& tau,
+                      const std::vector<bool>& driven, const Eigen::Ref<const Eigen::VectorXd>& qdd_driven) {
+  if (!factor_free_mass_matrix(model, ws, driven)) return false;
+  solve_free_accelerations(model, ws, tau, qdd_driven);
   return true;
 }
 

@@ -4,45 +4,58 @@
 
 namespace gaitid::core {
 
-namespace {
-inline Vec2 rotate(double th, const Vec2& v) {
-  const double c = std::cos(th), s = std::sin(th);
-  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
-}
-}  // namespace
-
 void forward_kinematics(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q) {
   const int n = model.nq();
   for (int i = 0; i < n; ++i) {
-    const Body& b = model.bodies[static_cast<std::size_t>(i)];
-    const double th_p = b.parent < 0 ? 0.0 : ws.theta[static_cast<std::size_t>(b.parent)];
-    const Vec2 o_p = b.parent < 0 ? Vec2::Zero() : ws.p_WB[static_cast<std::size_t>(b.parent)];
-    const double c = std::cos(th_p), s = std::sin(th_p);
-    const Vec2 o{o_p.x() + c * b.p_PJ.x() - s * b.p_PJ.y(), o_p.y() + s * b.p_PJ.x() + c * b.p_PJ.y()};
-    auto& S = ws.S[static_cast<std::size_t>(i)];
+    const auto si = static_cast<std::size_t>(i);
+    const Body& b = model.bodies[si];
+    double th_p = 0.0, c_p = 1.0, s_p = 0.0;
+    Vec2 o_p = Vec2::Zero();
+    if (b.parent >= 0) {
+      const auto sp = static_cast<std::size_t>(b.parent);
+      th_p = ws.theta[sp];
+      c_p = ws.cos_theta[sp];
+      s_p = ws.sin_theta[sp];
+      o_p = ws.p_WB[sp];
+    }
+    const Vec2 o{o_p.x() + c_p * b.p_PJ.x() - s_p * b.p_PJ.y(), o_p.y() + s_p * b.p_PJ.x() + c_p * b.p_PJ.y()};
+    Vec3& S = ws.S[si];
+    double c = c_p, s = s_p;
     switch (b.joint) {
-      case JointType::Revolute:
-        ws.theta[static_cast<std::size_t>(i)] = th_p + q(i);
-        ws.p_WB[static_cast<std::size_t>(i)] = o;
+      case JointType::Revolute: {
+        const double th = th_p + q(i);
+        ws.theta[si] = th;
+        c = std::cos(th);  // the one sincos of this body
+        s = std::sin(th);
+        ws.p_WB[si] = o;
         S << 1.0, o.y(), -o.x();
         break;
+      }
       case JointType::PrismaticX:
-        ws.theta[static_cast<std::size_t>(i)] = th_p;
-        ws.p_WB[static_cast<std::size_t>(i)] = o + q(i) * Vec2(c, s);
-        S << 0.0, c, s;
+        ws.theta[si] = th_p;
+        ws.p_WB[si] = o + q(i) * Vec2(c_p, s_p);
+        S << 0.0, c_p, s_p;
         break;
       case JointType::PrismaticY:
-        ws.theta[static_cast<std::size_t>(i)] = th_p;
-        ws.p_WB[static_cast<std::size_t>(i)] = o + q(i) * Vec2(-s, c);
-        S << 0.0, -s, c;
+        ws.theta[si] = th_p;
+        ws.p_WB[si] = o + q(i) * Vec2(-s_p, c_p);
+        S << 0.0, -s_p, c_p;
         break;
     }
+    ws.cos_theta[si] = c;
+    ws.sin_theta[si] = s;
+    // Spatial inertia about the world origin, for the mass matrix and inverse dynamics of this q.
+    const Vec2& p = ws.p_WB[si];
+    const double cx = p.x() + c * b.com.x() - s * b.com.y(), cy = p.y() + s * b.com.x() + c * b.com.y();
+    SpatialInertia& I = ws.I_WB[si];
+    I.m = b.mass;
+    I.hx = b.mass * cx;
+    I.hy = b.mass * cy;
+    I.Io = b.inertia + b.mass * (cx * cx + cy * cy);
   }
 }
 
-void forward_kinematics(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
-                        const Eigen::Ref<const Eigen::VectorXd>& qd) {
-  forward_kinematics(model, ws, q);
+void body_velocities(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& qd) {
   const int n = model.nq();
   for (int i = 0; i < n; ++i) {
     const int p = model.bodies[static_cast<std::size_t>(i)].parent;
@@ -51,8 +64,16 @@ void forward_kinematics(const Model& model, Workspace& ws, const Eigen::Ref<cons
   }
 }
 
+void forward_kinematics(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+                        const Eigen::Ref<const Eigen::VectorXd>& qd) {
+  forward_kinematics(model, ws, q);
+  body_velocities(model, ws, qd);
+}
+
 Vec2 point_position(const Workspace& ws, int body, const Vec2& p_B) {
-  return ws.p_WB[static_cast<std::size_t>(body)] + rotate(ws.theta[static_cast<std::size_t>(body)], p_B);
+  const auto b = static_cast<std::size_t>(body);
+  const double c = ws.cos_theta[b], s = ws.sin_theta[b];
+  return ws.p_WB[b] + Vec2(c * p_B.x() - s * p_B.y(), s * p_B.x() + c * p_B.y());
 }
 
 Vec2 point_velocity(const Workspace& ws, int body, const Vec2& p_B) {

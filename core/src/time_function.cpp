@@ -19,12 +19,18 @@ FourierFunction::FourierFunction(double period, double a0, std::vector<double> a
 TimeSample FourierFunction::eval(double t) const {
   const double w = 2.0 * M_PI / period_;
   TimeSample s{a0_, 0.0, 0.0};
+  if (a_.empty()) return s;
+  // One sine and cosine; the higher harmonics by the angle-addition recurrence.
+  const double c1 = std::cos(w * t), s1 = std::sin(w * t);
+  double c = c1, sn = s1;
   for (std::size_t k = 0; k < a_.size(); ++k) {
     const double kw = static_cast<double>(k + 1) * w;
-    const double c = std::cos(kw * t), sn = std::sin(kw * t);
     s.x += a_[k] * c + b_[k] * sn;
     s.xd += kw * (-a_[k] * sn + b_[k] * c);
     s.xdd += -kw * kw * (a_[k] * c + b_[k] * sn);
+    const double cn = c * c1 - sn * s1;
+    sn = sn * c1 + c * s1;
+    c = cn;
   }
   return s;
 }

@@ -10,7 +10,8 @@
 
 namespace gaitid::core {
 
-/// Mass matrix M(q) into ws.M. Requires forward_kinematics(q) first.
+/// Mass matrix M(q) into ws.M (composite rigid body). Requires forward_kinematics(q) first.
+/// Writes ws.Ic and ws.M.
 const Eigen::MatrixXd& mass_matrix(const Model& model, Workspace& ws);
 
 /// tau = M qdd + C(q, qd) - J^T f_ext, with gravity, into ws.tau.
@@ -24,11 +25,31 @@ inline void add_point_force(Workspace& ws, int body, const Vec2& p_W, const Vec2
 }
 void clear_external_forces(Workspace& ws);
 
-/// Forward dynamics with the driven/free split. On entry ws holds forward_kinematics(q, qd) and
-/// ws.f_ext; `tau` are the applied generalized forces (nq); `driven` (nq) marks prescribed
-/// coordinates whose accelerations come from `qdd_driven` (nq, entries of free coordinates ignored).
-/// Writes ws.qdd (free entries solved, driven entries copied). Returns false when the free block
-/// of the mass matrix is not positive definite.
+/// Position stage of forward dynamics: the split for `driven` (nq; rebuilt only when the flags
+/// change), composite inertias, the free block M_ff of the mass matrix and its tree-sparse
+/// factorisation M_ff = L^T D L (Featherstone's LTDL on the tree that the free coordinates form
+/// among themselves, so no fill-in). Requires forward_kinematics(q). Writes ws.Ic, ws.Mff and the
+/// split fields (ws.nf, ws.free_idx, ws.free_parent, ws.free_pos). Returns false when M_ff is not
+/// positive definite.
+bool factor_free_mass_matrix(const Model& model, Workspace& ws, const std::vector<bool>& driven);
+
+/// Solve M_ff x = b in place (x: ws.nf entries, in free order) with the factors of
+/// factor_free_mass_matrix.
+void solve_free_block(const Workspace& ws, double* x);
+
+/// Velocity stage of forward dynamics: after factor_free_mass_matrix (same positions and split),
+/// body_velocities(qd) and ws.f_ext, the free accelerations from applied generalized forces `tau`
+/// (nq) with the driven ones prescribed by `qdd_driven` (nq, entries of free coordinates ignored).
+/// Writes ws.qdd (free entries solved, driven entries copied) and ws.tau (the bias of RNEA).
+void solve_free_accelerations(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& tau,
+                              const Eigen::Ref<const Eigen::VectorXd>& qdd_driven);
+
+/// Forward dynamics with the driven/free split: factor_free_mass_matrix, then
+/// solve_free_accelerations. On entry ws holds forward_kinematics(q, qd) and ws.f_ext; `tau` are the
+/// applied generalized forces (nq); `driven` (nq) marks prescribed coordinates whose accelerations
+/// come from `qdd_driven` (nq, entries of free coordinates ignored). Writes ws.qdd (free entries
+/// solved, driven entries copied). Returns false when the free block of the mass matrix is not
+/// positive definite.
 bool forward_dynamics(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& tau,
                       const std::vector<bool>& driven, const Eigen::Ref<const Eigen::VectorXd>& qdd_driven);
 

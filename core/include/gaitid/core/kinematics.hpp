@@ -8,10 +8,15 @@
 
 namespace gaitid::core {
 
-/// Body poses and motion subspaces from q (nq). Writes ws.theta, ws.p_WB, ws.S.
+/// Position stage: body poses, motion subspaces and spatial inertias from q (nq), one sine and
+/// cosine per revolute joint. Writes ws.theta, ws.cos_theta, ws.sin_theta, ws.p_WB, ws.S, ws.I_WB.
 void forward_kinematics(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q);
 
-/// Also body twists from qd (nq). Writes ws.V as well.
+/// Velocity stage: body twists from qd (nq) at the positions of the last forward_kinematics(q).
+/// Writes ws.V only, so a new qd at the same q costs no trigonometry.
+void body_velocities(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& qd);
+
+/// Both stages: forward_kinematics(q), then body_velocities(qd).
 void forward_kinematics(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                         const Eigen::Ref<const Eigen::VectorXd>& qd);
 
