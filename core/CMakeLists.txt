@@ -1,6 +1,6 @@
 add_library(gaitid_core
   src/model.cpp src/workspace.cpp src/kinematics.cpp src/dynamics.cpp src/time_function.cpp
-  src/contact.cpp src/simulate.cpp src/gait_model.cpp)
+  src/contact.cpp src/structured_newton.cpp src/fast_nvector.cpp src/simulate.cpp src/gait_model.cpp)
 target_include_directories(gaitid_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(gaitid_core PUBLIC Eigen3::Eigen
   PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared

@@ -14,6 +14,7 @@ namespace {
 // x^n for x >= 0; the Hertzian n = 1.5 (every law's default) as x sqrt(x), a quarter of pow's cost.
 inline double pow_nonneg(double x, double n) {
   if (n == 1.5) return x * std::sqrt(x);
+  if (n == 0.5) return std::sqrt(x);
   if (n == 1.0) return x;
   if (n == 2.0) return x * x;
   return std::pow(x, n);
@@ -106,6 +107,17 @@ void evaluate_contact(const ContactSphere& sphere, double D, const Workspace& ws
   const double vref = std::max(state.vT_ref, p.vT_ref_min);
   out.FT_stick = -p.cT * pow_nonneg(az, p.nT) * (sgn + 1.5 * (1.0 - p.eT) * out.zdot / vref);
   out.FT = out.FT_stick;
+}
+
+double stick_force_dz(const ContactSphere& sphere, const ContactState& state, double z, double zdot) {
+  if (!state.active || state.sliding) return 0.0;
+  const ContactParams& p = sphere.params;
+  const double az = std::abs(z);
+  const double vref = std::max(state.vT_ref, p.vT_ref_min);
+  // F = -cT |z|^nT (sgn z + k zdot / vref)  =>  dF/dz = -cT nT |z|^(nT-1) (1 + sgn z k zdot / vref).
+  if (az == 0.0) return p.nT == 1.0 ? -p.cT : 0.0;
+  const double sgn = z > 0.0 ? 1.0 : -1.0;
+  return -p.cT * p.nT * pow_nonneg(az, p.nT - 1.0) * (1.0 + sgn * 1.5 * (1.0 - p.eT) * zdot / vref);
 }
 
 double contact_elastic_energy(const ContactSphere& sphere, double depth, double z, const ContactState& state) {

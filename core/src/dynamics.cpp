@@ -17,6 +17,7 @@ inline Vec3 crf(const Vec3& v, const Vec3& f) {
 }
 // Composite inertias: each body's plus its subtree's (bodies are ordered parent before child).
 void composite_inertias(const Model& model, Workspace& ws) {
+  body_inertias(model, ws);
   const int n = model.nq();
   for (int i = 0; i < n; ++i) ws.Ic[static_cast<std::size_t>(i)] = ws.I_WB[static_cast<std::size_t>(i)];
   for (int i = n - 1; i >= 0; --i) {
@@ -71,6 +72,7 @@ void clear_external_forces(Workspace& ws) {
 
 const Eigen::VectorXd& inverse_dynamics(const Model& model, Workspace& ws,
                                         const Eigen::Ref<const Eigen::VectorXd>& qdd) {
+  body_inertias(model, ws);
   const int n = model.nq();
   const Vec3 a0(0.0, -model.gravity.x(), -model.gravity.y());
   for (int i = 0; i < n; ++i) {

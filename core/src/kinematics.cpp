@@ -23,10 +23,19 @@ void forward_kinematics(const Model& model, Workspace& ws, const Eigen::Ref<cons
     double c = c_p, s = s_p;
     switch (b.joint) {
       case JointType::Revolute: {
-        const double th = th_p + q(i);
-        ws.theta[si] = th;
-        c = std::cos(th);  // the one sincos of this body
-        s = std::sin(th);
+        const double qi = q(i);
+        ws.theta[si] = th_p + qi;
+        // The joint angle's sine and cosine, computed only when q(i) changed since the last call
+        // (a driven coordinate at the same time, or every coordinate but one in a finite-difference
+        // column), composed with the parent's rotation.
+        if (!(ws.q_trig[si] == qi)) {
+          ws.cos_q[si] = std::cos(qi);
+          ws.sin_q[si] = std::sin(qi);
+          ws.q_trig[si] = qi;
+        }
+        const double cq = ws.cos_q[si], sq = ws.sin_q[si];
+        c = c_p * cq - s_p * sq;
+        s = s_p * cq + c_p * sq;
         ws.p_WB[si] = o;
         S << 1.0, o.y(), -o.x();
         break;
@@ -44,7 +53,17 @@ void forward_kinematics(const Model& model, Workspace& ws, const Eigen::Ref<cons
     }
     ws.cos_theta[si] = c;
     ws.sin_theta[si] = s;
-    // Spatial inertia about the world origin, for the mass matrix and inverse dynamics of this q.
+  }
+  ws.inertias_current = false;  // body_inertias() computes them when dynamics asks
+}
+
+void body_inertias(const Model& model, Workspace& ws) {
+  if (ws.inertias_current) return;
+  const int n = model.nq();
+  for (int i = 0; i < n; ++i) {
+    const auto si = static_cast<std::size_t>(i);
+    const Body& b = model.bodies[si];
+    const double c = ws.cos_theta[si], s = ws.sin_theta[si];
     const Vec2& p = ws.p_WB[si];
     const double cx = p.x() + c * b.com.x() - s * b.com.y(), cy = p.y() + s * b.com.x() + c * b.com.y();
     SpatialInertia& I = ws.I_WB[si];
@@ -53,6 +72,7 @@ void forward_kinematics(const Model& model, Workspace& ws, const Eigen::Ref<cons
     I.hy = b.mass * cy;
     I.Io = b.inertia + b.mass * (cx * cx + cy * cy);
   }
+  ws.inertias_current = true;
 }
 
 void body_velocities(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& qd) {

@@ -5,12 +5,16 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <stdexcept>
 
 #include "gaitid/core/dynamics.hpp"
 #include "gaitid/core/kinematics.hpp"
+#include "gaitid/core/structured_newton.hpp"
+#include "fast_nvector.hpp"
 
 namespace gaitid::core {
 
@@ -27,6 +31,14 @@ const char* to_string(SimStatus s) {
   return "?";
 }
 
+namespace {
+int count_free(const SimulationInputs& in) {
+  int nf = 0;
+  for (const auto& d : in.driven) nf += d ? 0 : 1;
+  return nf;
+}
+}  // namespace
+
 struct OdeSystem::Impl {
   const Model& model;
   SimulationInputs inputs;
@@ -41,9 +53,22 @@ struct OdeSystem::Impl {
   bool singular = false;
   long nrhs = 0;
   long njac_rhs = 0;  ///< right-hand sides spent on finite-difference Jacobians
+  // Stage cache (MuJoCo's position / velocity split): the position stage (driven functions,
+  // kinematics, the factored free mass matrix) is reused while t and q_f are unchanged, the
+  // velocity stage while qd_f is unchanged too. Forces and accelerations are always recomputed.
+  bool time_valid = false, pos_valid = false, vel_valid = false, factor_valid = false;
+  double t_time = 0.0, t_pos = 0.0;
+  std::vector<double> moment_value;  ///< scale * f(t) of each applied moment at t_time
+  double belt = 0.0;                 ///< belt speed at t_time
+  Eigen::VectorXd y_pos, y_vel;  ///< q_f and qd_f of the cached stages (nf)
+  Eigen::VectorXd f_tmp;         ///< scratch right-hand side (n)
+  Eigen::VectorXd g_tmp;         ///< scratch generalized force (nq)
+  StructuredNewtonMatrix newton; ///< the corrector's I - gamma J, with the Jacobian rows
+  double newton_gamma = 0.0;     ///< gamma of the last linear-system setup
 
   Impl(const Model& m, const SimulationInputs& in)
-      : model(m), inputs(in), ws(m), nq(m.nq()), nc(static_cast<int>(m.contacts.size())) {
+      : model(m), inputs(in), ws(m), nq(m.nq()), nc(static_cast<int>(m.contacts.size())),
+        newton(count_free(in), static_cast<int>(m.contacts.size())) {
     if (static_cast<int>(inputs.driven.size()) != nq)
       throw std::invalid_argument("SimulationInputs.driven: expected " + std::to_string(nq) + " entries, got " +
                                   std::to_string(inputs.driven.size()));
@@ -64,17 +89,20 @@ struct OdeSystem::Impl {
     qd = inputs.qd0;
     qdd_drv = Eigen::VectorXd::Zero(nq);
     tau = Eigen::VectorXd::Zero(nq);
+    y_pos = Eigen::VectorXd::Zero(nf);
+    y_vel = Eigen::VectorXd::Zero(nf);
+    f_tmp = Eigen::VectorXd::Zero(n);
+    g_tmp = Eigen::VectorXd::Zero(nq);
+    moment_value.assign(inputs.moments.size(), 0.0);
     cstate.assign(static_cast<std::size_t>(nc), ContactState{});
     ceval.assign(static_cast<std::size_t>(nc), ContactEval{});
     for (const auto& c : m.contacts) damping.push_back(contact_damping_factor(c.params.law, c.params.e, c.params.n));
   }
 
-  // Fill q, qd from the state and the driven functions; kinematics; contact forces. No dynamics.
-  bool kinematics_and_contacts(double t, const double* y) {
-    for (int a = 0; a < nf; ++a) {
-      q(free_idx[static_cast<std::size_t>(a)]) = y[a];
-      qd(free_idx[static_cast<std::size_t>(a)]) = y[nf + a];
-    }
+  // Time stage: driven q, qd, qdd, the applied moments and the belt speed at t. The corrector's
+  // iterations, the Jacobian's columns and the root function after a step share one t.
+  void stage_time(double t) {
+    if (time_valid && t == t_time) return;
     for (int i = 0; i < nq; ++i) {
       if (!driven[static_cast<std::size_t>(i)]) continue;
       const TimeSample s = inputs.driven[static_cast<std::size_t>(i)]->eval(t);
@@ -82,11 +110,49 @@ struct OdeSystem::Impl {
       qd(i) = s.xd;
       qdd_drv(i) = s.xdd;
     }
-    for (int a = 0; a < 2 * nf; ++a)
+    for (std::size_t k = 0; k < inputs.moments.size(); ++k)
+      moment_value[k] = inputs.moments[k].scale * inputs.moments[k].f->value(t);
+    belt = inputs.belt_speed ? inputs.belt_speed->value(t) : 0.0;
+    t_time = t;
+    time_valid = true;
+  }
+
+  // Position stage at (t, q_f): the time stage, forward kinematics.
+  bool stage_positions(double t, const double* y) {
+    if (pos_valid && t == t_pos && std::equal(y, y + nf, y_pos.data())) return true;
+    pos_valid = vel_valid = factor_valid = false;
+    for (int a = 0; a < nf; ++a) {
       if (!std::isfinite(y[a])) return false;
-    forward_kinematics(model, ws, q, qd);
+      q(free_idx[static_cast<std::size_t>(a)]) = y[a];
+    }
+    stage_time(t);
+    forward_kinematics(model, ws, q);
+    std::copy(y, y + nf, y_pos.data());
+    t_pos = t;
+    pos_valid = true;
+    return true;
+  }
+
+  // Velocity stage at (t, q_f, qd_f): body twists.
+  bool stage_velocities(double t, const double* y) {
+    if (!stage_positions(t, y)) return false;
+    if (vel_valid && std::equal(y + nf, y + 2 * nf, y_vel.data())) return true;
+    vel_valid = false;
+    for (int a = 0; a < nf; ++a) {
+      if (!std::isfinite(y[nf + a])) return false;
+      qd(free_idx[static_cast<std::size_t>(a)]) = y[nf + a];
+    }
+    body_velocities(model, ws, qd);
+    std::copy(y + nf, y + 2 * nf, y_vel.data());
+    vel_valid = true;
+    return true;
+  }
+
+  // Fill q, qd from the state and the driven functions; kinematics; contact forces. No dynamics.
+  bool kinematics_and_contacts(double t, const double* y) {
+    if (!stage_velocities(t, y)) return false;
     clear_external_forces(ws);
-    const double vb = inputs.belt_speed ? inputs.belt_speed->value(t) : 0.0;
+    const double vb = belt;
     for (int c = 0; c < nc; ++c) {
       const auto sc = static_cast<std::size_t>(c);
       const ContactSphere& sp = model.contacts[sc];
@@ -102,11 +168,15 @@ struct OdeSystem::Impl {
     if (!kinematics_and_contacts(t, y)) return 1;
     tau.setZero();
     add_spring_forces(model, q, qd, tau);
-    for (const auto& mo : inputs.moments) tau(mo.coordinate) += mo.scale * mo.f->value(t);
-    if (!forward_dynamics(model, ws, tau, driven, qdd_drv)) {
-      singular = true;
-      return 1;
+    for (std::size_t k = 0; k < inputs.moments.size(); ++k) tau(inputs.moments[k].coordinate) += moment_value[k];
+    if (!factor_valid) {
+      if (!factor_free_mass_matrix(model, ws, driven)) {
+        singular = true;
+        return 1;
+      }
+      factor_valid = true;
     }
+    solve_free_accelerations(model, ws, tau, qdd_drv);
     for (int a = 0; a < nf; ++a) {
       ydot[a] = y[nf + a];
       const double acc = ws.qdd(free_idx[static_cast<std::size_t>(a)]);
@@ -114,6 +184,48 @@ struct OdeSystem::Impl {
       ydot[nf + a] = acc;
     }
     for (int c = 0; c < nc; ++c) ydot[2 * nf + c] = ceval[static_cast<std::size_t>(c)].zdot;
+    return 0;
+  }
+
+  // The Jacobian rows of `newton` at (t, y), f0 = f(t, y): the deflection columns exact (F_T is
+  // the only term that depends on z), the velocity columns by forward differences at the cached
+  // position stage (no trigonometry, no mass matrix), the position columns by forward differences
+  // of full right-hand sides. y is restored on return. Returns 0, or 1 when a right-hand side fails.
+  int jacobian_rows(double t, double* y, const double* f0) {
+    Eigen::MatrixXd& D = newton.rows();
+    D.setZero();
+    ++njac_rhs;  // the base point: positions and velocities come from the cache
+    if (rhs(t, y, f_tmp.data()) != 0) return 1;
+    for (int c = 0; c < nc; ++c) {
+      const auto sc = static_cast<std::size_t>(c);
+      const ContactSphere& sp = model.contacts[sc];
+      const double dF = stick_force_dz(sp, cstate[sc], y[2 * nf + c], ceval[sc].zdot);
+      if (dF == 0.0 || ceval[sc].depth <= 0.0) continue;
+      // d qdd_f / d z_c = M_ff^-1 J_c^T (dF, 0): the generalized force of a unit change of z.
+      const Vec3 w(-ceval[sc].point.y() * dF, dF, 0.0);
+      for (int a = 0; a < nf; ++a) g_tmp(a) = 0.0;
+      for (int k = sp.body; k >= 0; k = model.bodies[static_cast<std::size_t>(k)].parent) {
+        const int a = ws.free_pos[static_cast<std::size_t>(k)];
+        if (a >= 0) g_tmp(a) = ws.S[static_cast<std::size_t>(k)].dot(w);
+      }
+      solve_free_block(ws, g_tmp.data());
+      for (int a = 0; a < nf; ++a) D(a, 2 * nf + c) = g_tmp(a);
+    }
+    auto column = [&](int j) {
+      const double yj = y[j];
+      const double h = 1e-7 * std::max(std::abs(yj), 1e-1);
+      y[j] = yj + h;
+      ++njac_rhs;
+      const int r = rhs(t, y, f_tmp.data());
+      y[j] = yj;
+      if (r != 0) return 1;
+      for (int i = 0; i < nf + nc; ++i) D(i, j) = (f_tmp(nf + i) - f0[nf + i]) / h;
+      return 0;
+    };
+    for (int j = nf; j < 2 * nf; ++j)
+      if (column(j) != 0) return 1;
+    for (int j = 0; j < nf; ++j)
+      if (column(j) != 0) return 1;
     return 0;
   }
 
@@ -169,6 +281,14 @@ void OdeSystem::init_contacts(double t, const Eigen::Ref<const Eigen::VectorXd>&
 int OdeSystem::rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& y, Eigen::Ref<Eigen::VectorXd> ydot) {
   return impl_->rhs(t, y.data(), ydot.data());
 }
+int OdeSystem::jacobian(double t, const Eigen::Ref<const Eigen::VectorXd>& y, Eigen::Ref<Eigen::MatrixXd> J) {
+  Impl& s = *impl_;
+  Eigen::VectorXd yy = y, f0(s.n);
+  if (s.rhs(t, yy.data(), f0.data()) != 0) return 1;
+  if (s.jacobian_rows(t, yy.data(), f0.data()) != 0) return 1;
+  J = Eigen::MatrixXd::Identity(s.n, s.n) - s.newton.dense(1.0);  // dense(gamma) = I - gamma J
+  return 0;
+}
 std::vector<ContactState>& OdeSystem::contact_states() { return impl_->cstate; }
 const Eigen::VectorXd& OdeSystem::q() const { return impl_->q; }
 const Eigen::VectorXd& OdeSystem::qd() const { return impl_->qd; }
@@ -187,6 +307,7 @@ struct CvodeCallbacks {
     return 0;
   }
   // Exact kinematic rows (d q/dt = qd); forward differences for the dynamics and deflection rows.
+  // The dense fallback (IntegratorOptions::analytic_structure_jacobian = false uses CVODES' own).
   static int jac(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* ud, N_Vector tmp1, N_Vector tmp2,
                  N_Vector) {
     auto* s = static_cast<OdeSystem::Impl*>(ud);
@@ -209,6 +330,38 @@ struct CvodeCallbacks {
     }
     return 0;
   }
+  // The structured linear system (structured_newton.hpp): CVODES decides when the Jacobian is
+  // stale (jok); this only refreshes the Jacobian rows and records gamma. The SUNMatrix is a
+  // placeholder: the matrix lives in OdeSystem::Impl::newton.
+  static int linsys(realtype t, N_Vector y, N_Vector fy, SUNMatrix, booleantype jok, booleantype* jcur,
+                    realtype gamma, void* ud, N_Vector, N_Vector, N_Vector) {
+    auto* s = static_cast<OdeSystem::Impl*>(ud);
+    s->newton_gamma = gamma;
+    if (jok) {
+      *jcur = SUNFALSE;
+      return 0;
+    }
+    *jcur = SUNTRUE;
+    return s->jacobian_rows(t, N_VGetArrayPointer(y), N_VGetArrayPointer(fy)) == 0 ? 0 : 1;
+  }
+  static SUNLinearSolver_Type ls_type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+  static SUNLinearSolver_ID ls_id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+  static int ls_initialize(SUNLinearSolver) { return SUNLS_SUCCESS; }
+  static int ls_setup(SUNLinearSolver LS, SUNMatrix) {
+    auto* s = static_cast<OdeSystem::Impl*>(LS->content);
+    return s->newton.factor(s->newton_gamma) ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;
+  }
+  static int ls_solve(SUNLinearSolver LS, SUNMatrix, N_Vector x, N_Vector b, realtype) {
+    static_cast<OdeSystem::Impl*>(LS->content)->newton.solve(N_VGetArrayPointer(b), N_VGetArrayPointer(x));
+    return SUNLS_SUCCESS;
+  }
+  static int ls_free(SUNLinearSolver LS) {
+    LS->content = nullptr;
+    SUNLinSolFreeEmpty(LS);
+    return SUNLS_SUCCESS;
+  }
+  static SUNMatrix_ID mat_id(SUNMatrix) { return SUNMATRIX_CUSTOM; }
+  static void mat_destroy(SUNMatrix A) { SUNMatFreeEmpty(A); }
   static void silent(int, const char*, const char*, char* msg, void* ud) {
     *static_cast<std::string*>(ud) = msg;
   }
@@ -272,6 +425,8 @@ SimulationResult simulate(const Model& model, const SimulationInputs& inputs, co
   if (SUNContext_Create(nullptr, &h.ctx) != 0) return fail(SimStatus::StepFailure, t_out[0], "SUNContext_Create failed");
   h.y = N_VNew_Serial(n, h.ctx);
   h.atol = N_VNew_Serial(n, h.ctx);
+  if (!h.y || !h.atol) return fail(SimStatus::StepFailure, t_out[0], "N_VNew_Serial failed");
+  detail::use_fast_serial_ops(h.y);  // CVODES clones its work vectors from y
   double* y = N_VGetArrayPointer(h.y);
   double* at = N_VGetArrayPointer(h.atol);
   {
@@ -283,8 +438,8 @@ SimulationResult simulate(const Model& model, const SimulationInputs& inputs, co
   }
   s.init_contacts(t_out[0], y);
 
+  std::vector<double> ydot(static_cast<std::size_t>(n));
   auto record = [&](double t) {
-    std::vector<double> ydot(static_cast<std::size_t>(n));
     const int r = s.rhs(t, y, ydot.data());
     const auto row = static_cast<Eigen::Index>(res.t.size());
     res.t.push_back(t);
@@ -318,10 +473,27 @@ SimulationResult simulate(const Model& model, const SimulationInputs& inputs, co
   CVodeInit(h.mem, &CvodeCallbacks::rhs, t_out[0], h.y);
   CVodeSVtolerances(h.mem, opt.rtol, h.atol);
   CVodeSetUserData(h.mem, &s);
-  h.A = SUNDenseMatrix(n, n, h.ctx);
-  h.LS = SUNLinSol_Dense(h.y, h.A, h.ctx);
-  CVodeSetLinearSolver(h.mem, h.LS, h.A);
-  if (opt.analytic_structure_jacobian) CVodeSetJacFn(h.mem, &CvodeCallbacks::jac);
+  if (opt.analytic_structure_jacobian) {
+    // The nf x nf reduced Newton system instead of SUNDIALS' dense (2 nf + nc)^2 LU.
+    h.A = SUNMatNewEmpty(h.ctx);
+    h.LS = SUNLinSolNewEmpty(h.ctx);
+    if (!h.A || !h.LS) return fail(SimStatus::StepFailure, t_out[0], "could not create the linear solver");
+    h.A->ops->getid = &CvodeCallbacks::mat_id;
+    h.A->ops->destroy = &CvodeCallbacks::mat_destroy;
+    h.LS->content = &s;
+    h.LS->ops->gettype = &CvodeCallbacks::ls_type;
+    h.LS->ops->getid = &CvodeCallbacks::ls_id;
+    h.LS->ops->initialize = &CvodeCallbacks::ls_initialize;
+    h.LS->ops->setup = &CvodeCallbacks::ls_setup;
+    h.LS->ops->solve = &CvodeCallbacks::ls_solve;
+    h.LS->ops->free = &CvodeCallbacks::ls_free;
+    CVodeSetLinearSolver(h.mem, h.LS, h.A);
+    CVodeSetLinSysFn(h.mem, &CvodeCallbacks::linsys);
+  } else {
+    h.A = SUNDenseMatrix(n, n, h.ctx);
+    h.LS = SUNLinSol_Dense(h.y, h.A, h.ctx);
+    CVodeSetLinearSolver(h.mem, h.LS, h.A);
+  }
   if (nc > 0) CVodeRootInit(h.mem, 2 * nc, &CvodeCallbacks::roots);
   if (opt.max_step > 0.0) CVodeSetMaxStep(h.mem, opt.max_step);
   CVodeSetMaxNumSteps(h.mem, opt.max_steps);
@@ -409,7 +581,11 @@ SimulationResult simulate(const Model& model, const SimulationInputs& inputs, co
         else if (s.singular) st = SimStatus::SingularMassMatrix;
         else if (flag == CV_RHSFUNC_FAIL || flag == CV_REPTD_RHSFUNC_ERR || flag == CV_UNREC_RHSFUNC_ERR)
           st = SimStatus::NonFinite;
-        return fail(st, t, std::string(CVodeGetReturnFlagName(flag)) + (cv_msg.empty() ? "" : ": " + cv_msg));
+        // CVodeGetReturnFlagName returns a malloc'd string that the caller frees.
+        char* name = CVodeGetReturnFlagName(flag);
+        std::string why = name ? name : "CVODE failure";
+        std::free(name);
+        return fail(st, t, why + (cv_msg.empty() ? "" : ": " + cv_msg));
       }
       break;
     }

@@ -1,5 +1,7 @@
 #include "gaitid/core/workspace.hpp"
 
+#include <limits>
+
 namespace gaitid::core {
 
 Workspace::Workspace(const Model& model)
@@ -7,6 +9,9 @@ Workspace::Workspace(const Model& model)
       theta(static_cast<std::size_t>(nq), 0.0),
       cos_theta(static_cast<std::size_t>(nq), 1.0),
       sin_theta(static_cast<std::size_t>(nq), 0.0),
+      q_trig(static_cast<std::size_t>(nq), std::numeric_limits<double>::quiet_NaN()),
+      cos_q(static_cast<std::size_t>(nq), 1.0),
+      sin_q(static_cast<std::size_t>(nq), 0.0),
       p_WB(static_cast<std::size_t>(nq), Vec2::Zero()),
       S(static_cast<std::size_t>(nq), Vec3::Zero()),
       I_WB(static_cast<std::size_t>(nq)),

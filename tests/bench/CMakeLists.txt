@@ -11,6 +11,15 @@ if(benchmark_FOUND)
     set_source_files_properties(bench_simbody.cpp PROPERTIES COMPILE_OPTIONS -UNDEBUG)
     target_link_libraries(bench_gaitid PRIVATE gaitid_simbody_ref)
   endif()
+  # MuJoCo (Debian's libmujoco-dev, whose CMake config needs libqhull-dev): the peer benchmarks
+  # BM_MuJoCo*, built when it is installed (tools/setup.sh installs it).
+  find_package(mujoco CONFIG QUIET)
+  if(mujoco_FOUND)
+    target_sources(bench_gaitid PRIVATE bench_mujoco.cpp)
+    target_link_libraries(bench_gaitid PRIVATE mujoco::mujoco)
+  else()
+    message(STATUS "MuJoCo not found: bench_gaitid is built without the BM_MuJoCo* peers")
+  endif()
   # Whole fits (orthosis k/alpha, 8-parameter barefoot) with 1 and 2 threads; not part of ctest.
   add_executable(bench_fit bench_fit.cpp)
   target_link_libraries(bench_fit PRIVATE gaitid_identify benchmark::benchmark)

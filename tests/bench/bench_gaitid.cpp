@@ -1,5 +1,7 @@
-// Google Benchmark programs of gaitid's right-hand side and a stance simulation.
-// Run pinned to one core:  taskset -c 0 ./bench_gaitid --benchmark_repetitions=3
+// Google Benchmark programs of gaitid's right-hand side and a stance simulation, beside the peers
+// (bench_mujoco.cpp, bench_simbody.cpp) when they are installed. Run pinned to one core, the
+// engines interleaved:
+//   taskset -c 0 ./bench_gaitid --benchmark_repetitions=5 --benchmark_enable_random_interleaving=true
 #include <benchmark/benchmark.h>
 
 #include "gait_scenarios.hpp"
@@ -13,7 +15,9 @@ const core::Model& gait_model() {
   return m;
 }
 
-void run_rhs(benchmark::State& state, bool fourier, bool all_free) {
+// Alternates between two states whose free coordinates (or only velocities) differ, so that
+// neither OdeSystem's stage cache nor the per-coordinate sine cache can reuse the previous call.
+void run_rhs(benchmark::State& state, bool fourier, bool all_free, bool velocity_only = false) {
   const core::Model& model = gait_model();
   const RhsScenario s = double_support(model, fourier, all_free);
   core::OdeSystem sys(model, s.inputs);
@@ -24,8 +28,13 @@ void run_rhs(benchmark::State& state, bool fourier, bool all_free) {
     state.SkipWithError(e.what());
     return;
   }
+  const int nf = sys.n_free();
+  Eigen::VectorXd y2 = y;
+  for (int a = velocity_only ? nf : 0; a < 2 * nf; ++a) y2(a) += 1e-9;
+  bool second = false;
   for (auto _ : state) {
-    const int r = sys.rhs(s.t, y, ydot);
+    const int r = sys.rhs(s.t, second ? y2 : y, ydot);
+    second = !second;
     benchmark::DoNotOptimize(r);
     benchmark::DoNotOptimize(ydot.data());
     benchmark::ClobberMemory();
@@ -34,40 +43,76 @@ void run_rhs(benchmark::State& state, bool fourier, bool all_free) {
   state.counters["contacts"] = static_cast<double>(sys.contacts().size());
 }
 
-/// One ODE right-hand side, the source's split, 3-harmonic Fourier drivers, six spheres in contact.
+/// One ODE right-hand side from a new state, the source's split, 3-harmonic Fourier drivers, six
+/// spheres in contact.
 void BM_GaitRhs(benchmark::State& state) { run_rhs(state, true, false); }
 BENCHMARK(BM_GaitRhs);
+/// Same with only the velocities new (positions, drivers and the factored mass matrix reused).
+void BM_GaitRhsNewVelocity(benchmark::State& state) { run_rhs(state, true, false, true); }
+BENCHMARK(BM_GaitRhsNewVelocity);
 /// Same with ConstantFunction drivers: the difference is the cost of 6 Fourier evaluations.
 void BM_GaitRhsConstDrivers(benchmark::State& state) { run_rhs(state, false, false); }
 BENCHMARK(BM_GaitRhsConstDrivers);
-/// Every coordinate free (12 x 12 Cholesky), six spheres in contact.
+/// Every coordinate free (12 x 12 factorisation), six spheres in contact.
 void BM_GaitRhsAllFree(benchmark::State& state) { run_rhs(state, false, true); }
 BENCHMARK(BM_GaitRhsAllFree);
 
-/// The same work that BM_GaitRhsSimbody asks of Simbody: forward kinematics from a new q, qd,
-/// six point forces (already computed), all-free forward dynamics. No contact law, no drivers.
+/// The work that the peers' benchmarks (BM_MuJoCo*, BM_GaitRhsSimbody) do: forward kinematics from
+/// a new q, qd, six point forces (already computed), all-free forward dynamics. No contact law, no
+/// drivers.
 void BM_GaitForwardDynamicsAllFree(benchmark::State& state) {
   const core::Model& model = gait_model();
-  const RhsScenario s = double_support(model, false, true);
-  core::OdeSystem sys(model, s.inputs);
-  prepare(sys, s);
-  const Eigen::VectorXd q = sys.q(), qd = sys.qd();
-  const std::vector<core::ContactEval> ce = sys.contacts();
+  const ForwardDynamicsCase c(model);
   core::Workspace ws(model);
-  const Eigen::VectorXd tau = Eigen::VectorXd::Zero(model.nq());
   const std::vector<bool> none(static_cast<std::size_t>(model.nq()), false);
+  bool second = false;
   for (auto _ : state) {
-    core::forward_kinematics(model, ws, q, qd);
-    core::clear_external_forces(ws);
-    for (std::size_t c = 0; c < ce.size(); ++c)
-      core::add_point_force(ws, model.contacts[c].body, ce[c].point, core::Vec2(ce[c].FT, ce[c].FN));
-    const bool ok = core::forward_dynamics(model, ws, tau, none, tau);
+    core::forward_kinematics(model, ws, second ? c.q_b : c.q, second ? c.qd_b : c.qd);
+    second = !second;
+    c.apply(ws);
+    const bool ok = core::forward_dynamics(model, ws, c.tau, none, c.tau);
     benchmark::DoNotOptimize(ok);
     benchmark::DoNotOptimize(ws.qdd.data());
     benchmark::ClobberMemory();
   }
 }
 BENCHMARK(BM_GaitForwardDynamicsAllFree);
+
+/// Only qd and the forces new: the position stage (kinematics, factored mass matrix) is kept, as
+/// MuJoCo's mj_forwardSkip(mjSTAGE_POS) keeps its own.
+void BM_GaitForwardDynamicsNewVelocity(benchmark::State& state) {
+  const core::Model& model = gait_model();
+  const ForwardDynamicsCase c(model);
+  core::Workspace ws(model);
+  const std::vector<bool> none(static_cast<std::size_t>(model.nq()), false);
+  core::forward_kinematics(model, ws, c.q);
+  core::factor_free_mass_matrix(model, ws, none);
+  bool second = false;
+  for (auto _ : state) {
+    core::body_velocities(model, ws, second ? c.qd_b : c.qd);
+    second = !second;
+    c.apply(ws);
+    core::solve_free_accelerations(model, ws, c.tau, c.tau);
+    benchmark::DoNotOptimize(ws.qdd.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_GaitForwardDynamicsNewVelocity);
+
+/// The dense 12 x 12 mass matrix from a new q (kinematics + composite rigid body).
+void BM_GaitMassMatrix(benchmark::State& state) {
+  const core::Model& model = gait_model();
+  const ForwardDynamicsCase c(model);
+  core::Workspace ws(model);
+  bool second = false;
+  for (auto _ : state) {
+    core::forward_kinematics(model, ws, second ? c.q_b : c.q);
+    second = !second;
+    benchmark::DoNotOptimize(core::mass_matrix(model, ws).data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_GaitMassMatrix);
 
 void run_stance(benchmark::State& state, bool pelvis_driven) {
   const core::Model& model = gait_model();

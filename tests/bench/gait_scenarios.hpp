@@ -97,6 +97,36 @@ inline Eigen::VectorXd prepare(core::OdeSystem& sys, const RhsScenario& s) {
   return y;
 }
 
+/// The all-free double-support state of double_support(model, false, true) with its six contact
+/// forces: what the forward-dynamics benchmarks ask of gaitid and of the peers. Two states a and b
+/// (every q, or every qd, shifted by 1e-9) let a benchmark alternate so that no engine can reuse
+/// results of the previous call.
+struct ForwardDynamicsCase {
+  struct PointForce {
+    int body;
+    core::Vec2 p_W, F_W;
+  };
+  Eigen::VectorXd q, qd, q_b, qd_b;
+  std::vector<PointForce> forces;
+  Eigen::VectorXd tau;  ///< applied generalized forces (zero)
+  explicit ForwardDynamicsCase(const core::Model& model) {
+    const RhsScenario s = double_support(model, false, true);
+    core::OdeSystem sys(model, s.inputs);
+    prepare(sys, s);
+    q = sys.q();
+    qd = sys.qd();
+    q_b = q.array() + 1e-9;
+    qd_b = qd.array() + 1e-9;
+    for (std::size_t c = 0; c < sys.contacts().size(); ++c)
+      forces.push_back({model.contacts[c].body, sys.contacts()[c].point, core::Vec2(sys.contacts()[c].FT, sys.contacts()[c].FN)});
+    tau = Eigen::VectorXd::Zero(model.nq());
+  }
+  void apply(core::Workspace& ws) const {
+    core::clear_external_forces(ws);
+    for (const auto& f : forces) core::add_point_force(ws, f.body, f.p_W, f.F_W);
+  }
+};
+
 // ---------------------------------------------------------------------------------------------
 // Stance
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "gaitid/core/kinematics.hpp"
 #include "gaitid/core/simulate.hpp"
 #include "test_helpers.hpp"
 
@@ -202,4 +203,34 @@ TEST(Friction, SlidingFrictionOpposesTheSlipAfterEveryReversal) {
   }
   EXPECT_GT(sliding, 1000);
   EXPECT_EQ(pushing, 0) << "samples where friction pushed the sliding sphere along, of " << sliding;
+}
+
+TEST(Contact, StickForceDerivativeMatchesCentralDifferences) {
+  // dF_T/dz (the exact z column of the integrator's Jacobian) against central differences of
+  // evaluate_contact's F_T, for both signs of z and of the slip, and zero while sliding.
+  using namespace gaitid::core;
+  Model m = gaitid::test::sphere_on_floor(2.0, 0.02, ContactParams{});
+  Workspace ws(m);
+  const double D = contact_damping_factor(m.contacts[0].params.law, m.contacts[0].params.e, m.contacts[0].params.n);
+  for (double vx : {-0.03, 0.02})
+    for (double z : {-3e-5, 2e-5}) {
+      Eigen::VectorXd q(2), qd(2);
+      q << 0.0, 0.019;
+      qd << vx, -0.01;
+      forward_kinematics(m, ws, q, qd);
+      ContactState st;
+      st.active = true;
+      st.v_impact = 0.3;
+      st.vT_ref = 0.05;
+      ContactEval e, ep, em;
+      evaluate_contact(m.contacts[0], D, ws, 0.0, 0.0, st, z, e);
+      const double h = 1e-9;
+      evaluate_contact(m.contacts[0], D, ws, 0.0, 0.0, st, z + h, ep);
+      evaluate_contact(m.contacts[0], D, ws, 0.0, 0.0, st, z - h, em);
+      const double fd = (ep.FT - em.FT) / (2 * h), an = stick_force_dz(m.contacts[0], st, z, e.zdot);
+      EXPECT_NEAR(an, fd, 1e-6 * std::abs(fd));
+      EXPECT_NE(an, fd);
+      st.sliding = true;
+      EXPECT_EQ(stick_force_dz(m.contacts[0], st, z, e.zdot), 0.0);
+    }
 }

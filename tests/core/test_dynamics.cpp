@@ -2,6 +2,7 @@
 // kinetic energy from body velocities, the forward dynamics' own inputs, and finite differences.
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <random>
 
 #include "gaitid/core/dynamics.hpp"
@@ -159,5 +160,71 @@ TEST(DrivenSplit, FreeAccelerationsSatisfyTheFullEquations) {
     const Eigen::VectorXd residual = M * qdd + h - tau;
     for (int i = 0; i < 12; ++i)
       if (!driven[static_cast<std::size_t>(i)]) { EXPECT_NEAR(residual(i), 0.0, 1e-8); }
+  }
+}
+
+TEST(FreeBlockFactorisation, MatchesDenseLDLTOfTheFreeBlock) {
+  // The tree-sparse L^T D L of M_ff against Eigen's dense LDLT of the same block, several splits.
+  Model m = gait_model();
+  Workspace ws(m);
+  std::mt19937 rng(12);
+  std::bernoulli_distribution coin(0.5);
+  std::vector<std::vector<bool>> splits{std::vector<bool>(12, false), std::vector<bool>(12, false)};
+  for (int i : {3, 4, 5, 8, 9, 10}) splits[1][static_cast<std::size_t>(i)] = true;  // the source's split
+  for (int k = 0; k < 6; ++k) {
+    std::vector<bool> d(12);
+    for (int i = 0; i < 12; ++i) d[static_cast<std::size_t>(i)] = coin(rng);
+    d[0] = false;  // keep at least one coordinate free
+    splits.push_back(d);
+  }
+  std::normal_distribution<double> N(0.0, 1.0);
+  for (const auto& driven : splits)
+    for (int k = 0; k < 20; ++k) {
+      RandomState s = random_state(rng);
+      forward_kinematics(m, ws, s.q, s.qd);
+      const Eigen::MatrixXd M = mass_matrix(m, ws);
+      ASSERT_TRUE(factor_free_mass_matrix(m, ws, driven));
+      std::vector<int> fr;
+      for (int i = 0; i < 12; ++i)
+        if (!driven[static_cast<std::size_t>(i)]) fr.push_back(i);
+      const int nf = static_cast<int>(fr.size());
+      ASSERT_EQ(ws.nf, nf);
+      Eigen::MatrixXd Mff(nf, nf);
+      for (int a = 0; a < nf; ++a)
+        for (int b = 0; b < nf; ++b) Mff(a, b) = M(fr[static_cast<std::size_t>(a)], fr[static_cast<std::size_t>(b)]);
+      Eigen::VectorXd b(nf);
+      for (int a = 0; a < nf; ++a) b(a) = N(rng);
+      const Eigen::VectorXd ref = Mff.ldlt().solve(b);
+      Eigen::VectorXd x = b;
+      solve_free_block(ws, x.data());
+      EXPECT_LT((x - ref).norm(), 1e-9 * ref.norm());
+      EXPECT_LT((Mff * x - b).norm(), 1e-9 * b.norm());
+    }
+}
+
+TEST(ForwardKinematics, ReusedSinesEqualAFreshWorkspace) {
+  // The per-coordinate sine cache: a workspace that has seen other states (some coordinates
+  // unchanged between calls) gives exactly what a fresh one gives.
+  Model m = gait_model();
+  Workspace reused(m);
+  std::mt19937 rng(13);
+  std::bernoulli_distribution coin(0.3);
+  RandomState s = random_state(rng);
+  for (int k = 0; k < 50; ++k) {
+    RandomState n = random_state(rng);
+    for (int i = 0; i < 12; ++i)
+      if (coin(rng)) s.q(i) = n.q(i);  // change some coordinates only
+    forward_kinematics(m, reused, s.q, s.qd);
+    Workspace fresh(m);
+    forward_kinematics(m, fresh, s.q, s.qd);
+    for (int i = 0; i < 12; ++i) {
+      const auto si = static_cast<std::size_t>(i);
+      EXPECT_EQ(reused.cos_theta[si], fresh.cos_theta[si]);
+      EXPECT_EQ(reused.sin_theta[si], fresh.sin_theta[si]);
+      EXPECT_EQ(reused.p_WB[si], fresh.p_WB[si]);
+      EXPECT_EQ(reused.V[si], fresh.V[si]);
+      EXPECT_NEAR(reused.cos_theta[si], std::cos(reused.theta[si]), 1e-14);
+      EXPECT_NEAR(reused.sin_theta[si], std::sin(reused.theta[si]), 1e-14);
+    }
   }
 }

@@ -43,6 +43,11 @@ double nondimensional_restitution(double D, double n);
 void evaluate_contact(const ContactSphere& sphere, double D, const Workspace& ws, double floor_height,
                       double belt_speed, const ContactState& state, double z, ContactEval& out);
 
+/// Derivative of the sticking tangential force with respect to the deflection, dF_T/dz (N/m), at
+/// deflection z and deflection rate zdot (= the slip velocity); 0 unless the contact sticks. F_T
+/// depends on z only through this term, so it is the exact z column of the force Jacobian.
+double stick_force_dz(const ContactSphere& sphere, const ContactState& state, double z, double zdot);
+
 /// Elastic energy stored in the sphere (normal + tangential), J.
 double contact_elastic_energy(const ContactSphere& sphere, double depth, double z, const ContactState& state);
 

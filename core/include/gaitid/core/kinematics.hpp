@@ -8,9 +8,14 @@
 
 namespace gaitid::core {
 
-/// Position stage: body poses, motion subspaces and spatial inertias from q (nq), one sine and
-/// cosine per revolute joint. Writes ws.theta, ws.cos_theta, ws.sin_theta, ws.p_WB, ws.S, ws.I_WB.
+/// Position stage: body poses and motion subspaces from q (nq), at most one sine and cosine per
+/// revolute joint (none for a coordinate unchanged since the last call). Writes ws.theta,
+/// ws.cos_theta, ws.sin_theta, ws.p_WB, ws.S and marks ws.I_WB stale.
 void forward_kinematics(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q);
+
+/// Body spatial inertias about the world origin (ws.I_WB) at the positions of the last
+/// forward_kinematics, unless already current. The dynamics functions call it themselves.
+void body_inertias(const Model& model, Workspace& ws);
 
 /// Velocity stage: body twists from qd (nq) at the positions of the last forward_kinematics(q).
 /// Writes ws.V only, so a new qd at the same q costs no trigonometry.

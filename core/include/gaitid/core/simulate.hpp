@@ -1,7 +1,8 @@
 #pragma once
 /// \file simulate.hpp
-/// Forward simulation with SUNDIALS CVODES (BDF, dense direct linear solver, root finding for
-/// contact onset, release and stick/slip changes). A failure is a status, never an exception.
+/// Forward simulation with SUNDIALS CVODES (BDF; the Newton systems solved through their block
+/// structure, structured_newton.hpp; root finding for contact onset, release and stick/slip
+/// changes). A failure is a status, never an exception.
 #include <Eigen/Core>
 #include <memory>
 #include <string>
@@ -38,7 +39,10 @@ struct IntegratorOptions {
   long max_steps = 50000;         ///< total step budget over the whole simulation
   double max_step = 0.0;          ///< largest step (s); 0 = no limit
   int max_events = 5000;          ///< contact events before declaring chattering
-  bool analytic_structure_jacobian = true;  ///< own Jacobian: exact kinematic block, FD dynamics block
+  /// Own Jacobian and linear solver: exact kinematic and deflection blocks, forward differences for
+  /// the rest (velocity columns at cached positions), the reduced nf x nf Newton system. false:
+  /// CVODES' dense difference-quotient Jacobian and dense LU of the whole system.
+  bool analytic_structure_jacobian = true;
 };
 
 enum class SimStatus { Success, StepFailure, NonFinite, SingularMassMatrix, TooManySteps, TooManyEvents, BadInput };
@@ -53,7 +57,8 @@ struct ContactEvent {
 
 struct SimulationStats {
   /// rhs_evals counts CVODES' own calls; rhs_evals_jacobian the extra calls of gaitid's
-  /// finite-difference Jacobian (one per state component per Jacobian).
+  /// Jacobian (per Jacobian: one at the base point and one per free coordinate and velocity, the
+  /// velocity ones at cached positions).
   long rhs_evals_jacobian = 0;
   long steps = 0, rhs_evals = 0, jac_evals = 0, root_evals = 0, lin_setups = 0, err_test_fails = 0,
        nonlin_conv_fails = 0, reinits = 0;
@@ -95,6 +100,10 @@ class OdeSystem {
   void init_contacts(double t, const Eigen::Ref<const Eigen::VectorXd>& y);
   /// ydot = f(t, y). Returns 0, or 1 on a non-finite or singular evaluation.
   int rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& y, Eigen::Ref<Eigen::VectorXd> ydot);
+  /// The Jacobian d f / d y (size() x size()) that the integrator uses at (t, y): the kinematic block
+  /// exact (d q_f/dt = qd_f), the deflection columns exact, the position and velocity columns by
+  /// forward differences. Returns 0, or 1 when a right-hand side fails. For tests.
+  int jacobian(double t, const Eigen::Ref<const Eigen::VectorXd>& y, Eigen::Ref<Eigen::MatrixXd> J);
   std::vector<ContactState>& contact_states();
   /// Full-length q, qd, qdd of the last rhs call and its contact evaluations.
   const Eigen::VectorXd& q() const;

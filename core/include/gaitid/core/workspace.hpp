@@ -42,9 +42,12 @@ struct Workspace {
   std::vector<double> theta;      ///< body angle in the world (rad)
   std::vector<double> cos_theta;  ///< cos(theta): one sincos per revolute joint and state
   std::vector<double> sin_theta;  ///< sin(theta)
+  std::vector<double> q_trig;     ///< the q(i) whose cos/sin are cos_q/sin_q (NaN: none yet)
+  std::vector<double> cos_q, sin_q;  ///< cos, sin of each revolute coordinate, reused while q(i) is unchanged
   std::vector<Vec2> p_WB;         ///< body frame origin in the world (m)
   std::vector<Vec3> S;            ///< joint motion subspace in world coordinates about the origin
-  std::vector<SpatialInertia> I_WB;  ///< body spatial inertia about the world origin
+  std::vector<SpatialInertia> I_WB;  ///< body spatial inertia about the world origin (body_inertias())
+  bool inertias_current = false;     ///< I_WB belongs to the last forward_kinematics
   // position dependent, written by mass_matrix() / factor_free_mass_matrix()
   std::vector<SpatialInertia> Ic;    ///< composite (subtree) spatial inertia about the world origin
   Eigen::MatrixXd M;           ///< mass matrix (nq x nq), written by mass_matrix() only
