@@ -85,6 +85,8 @@ SimulationResult simulate(const Model& model, const SimulationInputs& inputs, co
 
 /// Right-hand side of the ODE as the integrator sees it, for benchmarks and tests: state layout
 /// y = [q_free, qd_free, z (one per contact)]. Build once, evaluate many times without allocation.
+/// Results of the last call's time, positions and velocities are reused while they repeat, so the
+/// Model must not change while the system lives.
 class OdeSystem {
  public:
   OdeSystem(const Model& model, const SimulationInputs& inputs);

@@ -34,6 +34,7 @@ struct SpatialInertia {
   }
 };
 
+/// A Workspace serves the Model it was built for (the cached split follows that model's parents).
 struct Workspace {
   explicit Workspace(const Model& model);
 
