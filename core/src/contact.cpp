@@ -84,6 +84,13 @@ void evaluate_contact(const ContactSphere& sphere, double D, const Workspace& ws
   const double elastic = p.cN * std::pow(out.depth, p.n);
   out.FN = std::max(0.0, elastic * (1.0 + D * out.depth_rate / v_imp));
   if (!state.active) return;
+  if (p.friction == FrictionLaw::Regularized) {
+    const double v = out.v_slip, av = std::abs(v), vr = av / p.v_t;
+    const double mu = std::min(vr, 1.0) * (p.mu_sl + 2.0 * (p.mu_st - p.mu_sl) / (1.0 + vr * vr)) + p.mu_v * av;
+    out.FT = v > 0.0 ? -mu * out.FN : (v < 0.0 ? mu * out.FN : 0.0);
+    out.FT_stick = out.FT;
+    return;
+  }
   if (state.sliding) {
     out.FT = -p.mu_sl * out.FN * state.slide_sign;
     out.FT_stick = out.FT;
@@ -102,7 +109,7 @@ double contact_elastic_energy(const ContactSphere& sphere, double depth, double 
   const ContactParams& p = sphere.params;
   double U = 0.0;
   if (depth > 0.0) U += p.cN * std::pow(depth, p.n + 1.0) / (p.n + 1.0);
-  if (state.active && !state.sliding) U += p.cT * std::pow(std::abs(z), p.nT + 1.0) / (p.nT + 1.0);
+  if (state.active && !state.sliding && p.friction == FrictionLaw::StickSlip) U += p.cT * std::pow(std::abs(z), p.nT + 1.0) / (p.nT + 1.0);
   return U;
 }
 

@@ -141,7 +141,7 @@ struct OdeSystem::Impl {
       const ContactEval& e = ceval[sc];
       const ContactState& s = cstate[sc];
       g[2 * c] = -e.depth;
-      if (!s.active) g[2 * c + 1] = 1.0;
+      if (!s.active || model.contacts[sc].params.friction == FrictionLaw::Regularized) g[2 * c + 1] = 1.0;
       else if (!s.sliding) g[2 * c + 1] = model.contacts[sc].params.mu_st * e.FN - std::abs(e.FT_stick);
       else g[2 * c + 1] = s.slide_sign * e.v_slip;
     }
@@ -250,6 +250,7 @@ SimulationResult simulate(const Model& model, const SimulationInputs& inputs, co
   res.contact_ft = res.contact_fn;
   res.contact_depth = res.contact_fn;
   res.contact_slip = res.contact_fn;
+  res.contact_px = res.contact_fn;
   res.energy.setZero(static_cast<Eigen::Index>(nt));
   res.t.reserve(nt);
 
@@ -266,6 +267,7 @@ SimulationResult simulate(const Model& model, const SimulationInputs& inputs, co
     res.contact_ft.conservativeResize(static_cast<Eigen::Index>(res.t.size()), nc);
     res.contact_depth.conservativeResize(static_cast<Eigen::Index>(res.t.size()), nc);
     res.contact_slip.conservativeResize(static_cast<Eigen::Index>(res.t.size()), nc);
+    res.contact_px.conservativeResize(static_cast<Eigen::Index>(res.t.size()), nc);
     res.energy.conservativeResize(static_cast<Eigen::Index>(res.t.size()));
     return res;
   };
@@ -298,6 +300,7 @@ SimulationResult simulate(const Model& model, const SimulationInputs& inputs, co
       res.contact_ft(row, c) = s.ceval[sc].FT;
       res.contact_depth(row, c) = s.ceval[sc].depth;
       res.contact_slip(row, c) = s.ceval[sc].v_slip;
+      res.contact_px(row, c) = s.ceval[sc].point.x();
       E += contact_elastic_energy(model.contacts[sc], s.ceval[sc].depth, y[2 * s.nf + c], s.cstate[sc]);
     }
     res.energy(row) = E;

@@ -36,9 +36,25 @@ enum class ContactLaw {
   Restitution,         ///< D solved numerically so that a free impact rebounds with exactly e
 };
 
+/// Tangential law of a contact sphere.
+enum class FrictionLaw {
+  /// The source's (eqs. 3.4-3.6): an elastic tangential deflection z with stiffness c_T |z|^n_T and
+  /// restitution e_T while |F_T| < mu_st F_N, Coulomb sliding mu_sl F_N outside the cone; stick and
+  /// slip are integrator events.
+  StickSlip,
+  /// Regularized Coulomb friction with a Stribeck peak and a viscous term, as Simbody's and OpenSim's
+  /// Hunt-Crossley force: F_T = -F_N [min(v/v_t, 1) (mu_sl + 2 (mu_st - mu_sl) / (1 + (v/v_t)^2)) + mu_v |v|] sign(v),
+  /// v the slip velocity against the floor. No tangential state and no stick/slip events: a "stuck" foot
+  /// creeps at |v| < v_t with a force proportional to the creep, which damps the body's fore-aft motion
+  /// on the foot (the elastic deflection of StickSlip oscillates undamped near z = 0, where c_T |z|^1.5
+  /// and its damping both vanish).
+  Regularized,
+};
+
 /// Material parameters of a contact sphere against the floor.
 struct ContactParams {
   ContactLaw law = ContactLaw::Source;
+  FrictionLaw friction = FrictionLaw::StickSlip;
   double cN = 6.5e5;        ///< normal stiffness (N/m^n)
   double n = 1.5;           ///< normal exponent
   double e = 0.4;           ///< normal restitution (0,1]
@@ -49,6 +65,8 @@ struct ContactParams {
   double mu_sl = 0.4;       ///< sliding friction coefficient
   double v_impact_min = 0.05;  ///< floor on |impact velocity| (m/s) so slow touch-downs stay finite
   double vT_ref_min = 0.05;    ///< floor on the tangential reference velocity (m/s)
+  double v_t = 0.01;           ///< FrictionLaw::Regularized: transition velocity (m/s), where the force peaks at mu_st F_N
+  double mu_v = 0.0;           ///< FrictionLaw::Regularized: viscous friction coefficient (s/m)
 };
 
 /// A sphere fixed to a body, touching the floor plane y = floor_height (+ its own offset).

@@ -67,6 +67,7 @@ struct SimulationResult {
   std::vector<double> t;    ///< output times reached
   Eigen::MatrixXd q, qd, qdd;            ///< (nt x nq)
   Eigen::MatrixXd contact_fn, contact_ft, contact_depth, contact_slip;  ///< (nt x nc)
+  Eigen::MatrixXd contact_px;  ///< contact point on the floor along x, world (m), (nt x nc)
   Eigen::VectorXd energy;   ///< kinetic + gravity + springs + contact elastic (J), (nt)
   std::vector<ContactEvent> events;
   SimulationStats stats;
