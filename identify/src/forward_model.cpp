@@ -1,10 +1,14 @@
 #include "gaitid/identify/forward_model.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "gaitid/core/dynamics.hpp"
+#include "gaitid/core/kinematics.hpp"
+#include "gaitid/core/workspace.hpp"
 
 namespace gaitid::identify {
 
@@ -21,6 +25,8 @@ double* field(ModelOptions& o, const std::string& name) {
     if (f == "eT") return &p.eT;
     if (f == "mu_st") return &p.mu_st;
     if (f == "mu_sl") return &p.mu_sl;
+    if (f == "v_t") return &p.v_t;
+    if (f == "mu_v") return &p.mu_v;
     return nullptr;
   };
   if (name.rfind("contact.heel.", 0) == 0) return contact(o.heel, name.substr(13));
@@ -92,6 +98,33 @@ StanceModel::StanceModel(const Trial& trial, ModelOptions base) : trial_(trial),
     core::CubicSpline grf_spline(trial_.time, grf->second);
     for (double t : t_out_) measured_grf_.push_back(grf_spline.value(t));
   }
+  auto grf_x = trial_.grf_x.find(side);
+  if (grf_x != trial_.grf_x.end()) {
+    core::CubicSpline spline(trial_.time, grf_x->second);
+    for (double t : t_out_) measured_grf_x_.push_back(spline.value(t));
+  }
+  auto cop = trial_.cop_x.find(side);
+  if (cop != trial_.cop_x.end()) {
+    // Linear between samples, NaN where either neighbour is (the unloaded foot has no COP).
+    for (double t : t_out_) {
+      const auto it = std::upper_bound(trial_.time.begin(), trial_.time.end(), t);
+      const std::size_t i = it == trial_.time.begin() ? 0 : std::min<std::size_t>(static_cast<std::size_t>(it - trial_.time.begin()) - 1, trial_.time.size() - 2);
+      const double w = (t - trial_.time[i]) / (trial_.time[i + 1] - trial_.time[i]);
+      measured_cop_x_.push_back((1 - w) * cop->second[i] + w * cop->second[i + 1]);
+    }
+  }
+  if (base_.initial_height != "measured" && base_.initial_height != "stance_contact")
+    throw std::invalid_argument("model.initial_height: expected measured or stance_contact, found '" + base_.initial_height + "'");
+  if (base_.other_foot != "contact" && base_.other_foot != "measured")
+    throw std::invalid_argument("model.other_foot: expected contact or measured, found '" + base_.other_foot + "'");
+  if (base_.other_foot == "measured") {
+    const std::string other = side == "r" ? "l" : "r";
+    if (!trial_.grf_y.count(other) || !trial_.grf_x.count(other))
+      throw std::invalid_argument("model.other_foot: measured needs the other foot's measured grf_y and grf_x (side " + other +
+                                  "), which trial '" + trial_.name + "' lacks");
+    other_fx_fn_ = std::make_shared<core::CubicSpline>(trial_.time, trial_.grf_x.at(other));
+    other_fy_fn_ = std::make_shared<core::CubicSpline>(trial_.time, trial_.grf_y.at(other));
+  }
 }
 
 core::Model StanceModel::build_model(const ModelOptions& o) const {
@@ -107,6 +140,14 @@ core::Model StanceModel::build_model(const ModelOptions& o) const {
   core::Model m = core::build_gait_model(subject, o.heel, o.forefoot, o.metatarsal_k);
   for (auto& s : m.springs) s.c = o.metatarsal_c;
   m.floor_height = o.ground_offset;
+  if (o.other_foot == "measured") {
+    const int other_foot_body = m.body(std::string("foot_") + (trial_.stance_side == "r" ? "l" : "r"));
+    const int other_toes_body = m.body(std::string("toes_") + (trial_.stance_side == "r" ? "l" : "r"));
+    std::vector<core::ContactSphere> keep;
+    for (const auto& c : m.contacts)
+      if (c.body != other_foot_body && c.body != other_toes_body) keep.push_back(c);
+    m.contacts = std::move(keep);
+  }
   const int foot = m.body(std::string("foot_") + trial_.stance_side);
   if (o.midfoot) {
     const core::FootGeometry& g = trial_.stance_side == "r" ? subject.foot_r : subject.foot_l;  // with the foot.* offsets
@@ -209,35 +250,64 @@ StanceSimulation StanceModel::simulate(const ModelOptions& o) const {
       }
     }
   }
+  if (o.initial_height == "stance_contact" && is_free[core::gait::kPelvisTy]) {
+    core::Workspace ws(model);
+    Eigen::VectorXd q = in.q0;
+    for (int i = 0; i < kNumCoords; ++i)
+      if (!is_free[static_cast<std::size_t>(i)]) q(i) = coordinate_fn_[static_cast<std::size_t>(i)]->value(t0);
+    core::forward_kinematics(model, ws, q);
+    const int foot_b = model.body("foot_" + trial_.stance_side), toes_b = model.body("toes_" + trial_.stance_side);
+    double low = std::numeric_limits<double>::infinity();
+    for (const auto& c : model.contacts)
+      if (c.body == foot_b || c.body == toes_b) low = std::min(low, core::point_position(ws, c.body, c.center).y() - c.radius);
+    if (std::isfinite(low)) in.q0(core::gait::kPelvisTy) -= low - model.floor_height;
+  }
   std::shared_ptr<const core::TimeFunction> moment = moment_fn_;
   if (o.moment_delay != 0.0) moment = std::make_shared<core::ShiftedFunction>(moment_fn_, o.moment_delay);
   in.moments.push_back({ankle_index_, moment, o.alpha});
+  if (o.other_foot == "measured" && other_fx_fn_) {
+    in.moments.push_back({core::gait::kPelvisTx, other_fx_fn_, 1.0});
+    in.moments.push_back({core::gait::kPelvisTy, other_fy_fn_, 1.0});
+  }
   in.belt_speed = belt_fn_;
   core::SimulationResult r = core::simulate(model, in, t_out_, o.integrator);
   out.status = r.status;
   out.message = r.message;
   out.t = r.t;
   out.stats = r.stats;
-  const int first_sphere = trial_.stance_side == "r" ? core::gait::kHeelR : core::gait::kHeelL;
+  // The stance foot's spheres: model order (heel, metatarsal, toe per side), or the first three once
+  // the other foot's were removed (other_foot: measured).
+  const int first_sphere = o.other_foot == "measured" ? 0 : (trial_.stance_side == "r" ? core::gait::kHeelR : core::gait::kHeelL);
   const double half = 0.5 * (t_out_.front() + t_out_.back());
   std::vector<int> spheres{first_sphere, first_sphere + 1, first_sphere + 2};
   if (o.midfoot) spheres.push_back(static_cast<int>(model.contacts.size()) - 1);
   for (int c : spheres) out.sphere_names.push_back(model.contacts[static_cast<std::size_t>(c)].name);
   out.sphere_fn.assign(spheres.size(), {});
   out.sphere_slip.assign(spheres.size(), {});
+  out.sphere_depth.assign(spheres.size(), {});
+  for (int c : spheres) out.sphere_radius.push_back(model.contacts[static_cast<std::size_t>(c)].radius);
   double last_loaded = -1.0;
   for (std::size_t k = 0; k < r.t.size(); ++k) {
     const auto row = static_cast<Eigen::Index>(k);
     out.ankle.push_back(r.q(row, ankle_index_));
     out.ankle_velocity.push_back(r.qd(row, ankle_index_));
     out.mtp.push_back(r.q(row, mtp_index_));
-    double fy = 0.0;
-    for (int c = first_sphere; c < first_sphere + 3; ++c) fy += r.contact_fn(row, c);
-    if (o.midfoot) fy += r.contact_fn(row, r.contact_fn.cols() - 1);
+    double fy = 0.0, fx = 0.0, mz = 0.0;  // mz: moment of the vertical forces about x = 0
+    for (int c : spheres) {
+      const double fn = r.contact_fn(row, c);
+      fy += fn;
+      fx += r.contact_ft(row, c);
+      mz += fn * r.contact_px(row, c);
+    }
     out.grf_y.push_back(fy);
+    out.grf_x.push_back(fx);
+    out.cop_x.push_back(fy > 20.0 ? mz / fy : std::numeric_limits<double>::quiet_NaN());
+    out.pelvis_tx.push_back(r.q(row, core::gait::kPelvisTx));
+    out.pelvis_ty.push_back(r.q(row, core::gait::kPelvisTy));
     for (std::size_t j = 0; j < spheres.size(); ++j) {
       out.sphere_fn[j].push_back(r.contact_fn(row, spheres[j]));
       out.sphere_slip[j].push_back(r.contact_slip(row, spheres[j]));
+      out.sphere_depth[j].push_back(r.contact_depth(row, spheres[j]));
     }
     out.applied_moment.push_back(o.alpha * moment->value(r.t[k]));
     // build_model appends the AFO spring last.

@@ -1,6 +1,7 @@
 #include "gaitid/identify/objective.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace gaitid::identify {
@@ -46,35 +47,96 @@ ModelOptions Objective::trial_options(std::size_t j, const std::vector<double>& 
 
 Evaluation Objective::evaluate_unit(const std::vector<double>& u) const { return evaluate_values(transform_.to_values(u)); }
 
+const char* channel_name(Channel c) {
+  switch (c) {
+    case Channel::Ankle: return "ankle";
+    case Channel::GrfY: return "grf_y";
+    case Channel::GrfX: return "grf_x";
+    default: return "?";
+  }
+}
+
+std::vector<double> channel_rmse(const Evaluation& e) {
+  const int nc = static_cast<int>(Channel::kCount);
+  std::vector<double> ss(nc, 0.0), n(nc, 0.0);
+  for (const auto& b : e.blocks)
+    for (std::size_t k = 0; k < b.count; ++k) {
+      const double d = e.residuals[b.begin + k] * b.scale;
+      ss[static_cast<std::size_t>(b.channel)] += d * d;
+      n[static_cast<std::size_t>(b.channel)] += 1.0;
+    }
+  std::vector<double> out(nc, std::numeric_limits<double>::quiet_NaN());
+  for (int c = 0; c < nc; ++c)
+    if (n[static_cast<std::size_t>(c)] > 0) out[static_cast<std::size_t>(c)] = std::sqrt(ss[static_cast<std::size_t>(c)] / n[static_cast<std::size_t>(c)]);
+  return out;
+}
+
 Evaluation Objective::evaluate_values(const std::vector<double>& values) const {
   ++evals_;
   Evaluation ev;
+  std::vector<StanceSimulation> sims;
+  sims.reserve(models_.size());
   for (std::size_t j = 0; j < models_.size(); ++j) {
-    const auto& model = models_[j];
-    StanceSimulation sim = simulate_trial(j, values);
-    const auto& meas = model->measured_ankle();
-    const std::size_t n = meas.size();
-    if (!sim.ok()) ev.failed = true;
-    for (std::size_t k = 0; k < n; ++k) {
-      double r = options_.failure_penalty_deg;
-      if (k < sim.ankle.size() && std::isfinite(sim.ankle[k])) {
-        r = (sim.ankle[k] - meas[k]) * 180.0 / M_PI;
-        if (!std::isfinite(r) || std::abs(r) > options_.failure_penalty_deg)
-          r = r >= 0 ? options_.failure_penalty_deg : -options_.failure_penalty_deg;
+    sims.push_back(simulate_trial(j, values));
+    if (!sims.back().ok()) ev.failed = true;
+  }
+  const double penalty = options_.failure_penalty_deg;
+  auto clamp = [&](double r) {
+    if (!std::isfinite(r) || std::abs(r) > penalty) return r >= 0 ? penalty : -penalty;
+    return r;
+  };
+  // Every trial's ankle block first (the angle residuals stay a prefix), then the force channels.
+  for (int c = 0; c < static_cast<int>(Channel::kCount); ++c) {
+    const Channel ch = static_cast<Channel>(c);
+    const ChannelOptions& co = options_.channel(ch);
+    if (!co.use) continue;
+    for (std::size_t j = 0; j < models_.size(); ++j) {
+      const auto& model = models_[j];
+      const StanceSimulation& sim = sims[j];
+      const std::vector<double>& meas = ch == Channel::Ankle ? model->measured_ankle()
+                                        : ch == Channel::GrfY ? model->measured_grf()
+                                                              : model->measured_grf_x();
+      if (meas.empty()) continue;  // not measured in this trial
+      const std::vector<double>& simv = ch == Channel::Ankle ? sim.ankle : ch == Channel::GrfY ? sim.grf_y : sim.grf_x;
+      ResidualBlock b;
+      b.channel = ch;
+      b.trial = j;
+      b.begin = ev.residuals.size();
+      b.count = meas.size();
+      const double unit_num = ch == Channel::Ankle ? 180.0 : 1.0, unit_den = ch == Channel::Ankle ? M_PI : 1.0;  // rad -> deg; N
+      b.scale = ch == Channel::Ankle ? co.sigma : co.sigma * model->trial().subject.mass * 9.81;
+      for (std::size_t k = 0; k < meas.size(); ++k) {
+        double r = penalty;
+        // (sim - meas) * 180 / pi as before the force channels: the same rounding, the same fits.
+        if (k < simv.size() && std::isfinite(simv[k])) r = clamp((simv[k] - meas[k]) * unit_num / unit_den / b.scale);
+        ev.residuals.push_back(r);
       }
-      ev.residuals.push_back(r);
-    }
-    if (options_.grf_weight > 0.0 && !model->measured_grf().empty()) {
-      for (std::size_t k = 0; k < n; ++k) {
-        const double s = k < sim.grf_y.size() ? sim.grf_y[k] : 0.0;
-        ev.residuals.push_back(options_.grf_weight * (s - model->measured_grf()[k]));
-      }
+      ev.blocks.push_back(b);
     }
   }
   if (ev.failed) ++failures_;
   double ss = 0.0;
   for (double r : ev.residuals) ss += r * r;
   ev.cost = ev.residuals.empty() ? 0.0 : std::sqrt(ss / static_cast<double>(ev.residuals.size()));
+  if (options_.weighting == "likelihood" && !ev.residuals.empty()) {
+    // The likelihood with an unknown variance per channel, profiled: sum_c n_c / 2 ln (RSS_c / n_c), as
+    // the geometric mean of the channels' RMSE (sigma units) weighted by their sample counts. Changing a
+    // sigma scales it by a constant, so the sigmas only steer Levenberg-Marquardt's steps, never the optimum.
+    const int nc = static_cast<int>(Channel::kCount);
+    std::vector<double> css(static_cast<std::size_t>(nc), 0.0), cn(static_cast<std::size_t>(nc), 0.0);
+    for (const auto& b : ev.blocks)
+      for (std::size_t k = 0; k < b.count; ++k) {
+        css[static_cast<std::size_t>(b.channel)] += ev.residuals[b.begin + k] * ev.residuals[b.begin + k];
+        cn[static_cast<std::size_t>(b.channel)] += 1.0;
+      }
+    double lg = 0.0, n = 0.0;
+    for (int c = 0; c < nc; ++c)
+      if (cn[static_cast<std::size_t>(c)] > 0) {
+        lg += 0.5 * cn[static_cast<std::size_t>(c)] * std::log(std::max(css[static_cast<std::size_t>(c)], 1e-300) / cn[static_cast<std::size_t>(c)]);
+        n += cn[static_cast<std::size_t>(c)];
+      }
+    ev.cost = std::exp(lg / n);
+  }
   return ev;
 }
 

@@ -10,7 +10,7 @@ const std::vector<std::string>& known_parameter_names() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> v;
     for (const char* s : {"heel", "forefoot"})
-      for (const char* f : {"cN", "n", "e", "cT", "nT", "eT", "mu_st", "mu_sl"})
+      for (const char* f : {"cN", "n", "e", "cT", "nT", "eT", "mu_st", "mu_sl", "v_t", "mu_v"})
         v.push_back(std::string("contact.") + s + "." + f);
     for (const char* s : {"metatarsal.k", "metatarsal.c", "afo.k", "afo.k_pf", "afo.c", "afo.theta0", "alpha",
                           "moment_delay", "ground_offset", "midfoot.cN", "midfoot.radius", "initial.ankle",

@@ -57,7 +57,9 @@ namespace {
 double rss_at(const Objective& objective, const std::vector<double>& u, long& evals) {
   ++evals;
   const Evaluation e = objective.evaluate_unit(u);
-  return e.cost * e.cost * static_cast<double>(e.residuals.size());
+  double rss = 0.0;
+  for (double r : e.residuals) rss += r * r;
+  return rss;
 }
 
 // Profile of free parameter k in the unit box: the least residual sum of squares over the other
@@ -151,6 +153,146 @@ double profile_side(const Objective& objective, int k, const std::vector<double>
   return a;
 }
 
+struct NeweyWest {
+  Eigen::MatrixXd S;            ///< p x p: the score's long-run covariance
+  std::vector<double> lag1;     ///< per channel (NaN: not used)
+  std::vector<int> bandwidth;   ///< per channel: lags with nonzero Bartlett weight
+};
+
+// Residual autocorrelation per channel and, when `sandwich`, the Newey-West meat S = sum over the
+// (trial, channel) blocks of sum_{|l| <= L} (1 - |l| / (L + 1)) sum_t g_t g_{t-l}^T, g_t = J_t^T r_t.
+// The bandwidth is Andrews' (1991) plug-in for Bartlett weights and AR(1) residuals,
+// L = 1.1447 (a n)^(1/3), a = 4 rho^2 / ((1 - rho)^2 (1 + rho)^2), rho the pooled lag-1 autocorrelation.
+NeweyWest newey_west(const Evaluation& e, const Eigen::MatrixXd& J, bool sandwich, bool ar1 = false) {
+  const int nc = static_cast<int>(Channel::kCount);
+  NeweyWest o;
+  o.lag1.assign(static_cast<std::size_t>(nc), std::numeric_limits<double>::quiet_NaN());
+  o.bandwidth.assign(static_cast<std::size_t>(nc), 0);
+  for (int c = 0; c < nc; ++c) {
+    double num = 0, den = 0, n = 0, blocks = 0;
+    for (const auto& b : e.blocks) {
+      if (static_cast<int>(b.channel) != c) continue;
+      for (std::size_t t = 0; t < b.count; ++t) {
+        const double x = e.residuals[b.begin + t];
+        den += x * x;
+        if (t > 0) num += x * e.residuals[b.begin + t - 1];
+      }
+      n += static_cast<double>(b.count);
+      blocks += 1;
+    }
+    if (blocks == 0 || den <= 0) continue;
+    const double rho = num / den;
+    o.lag1[static_cast<std::size_t>(c)] = rho;
+    if (sandwich && rho > 0) {
+      const double q = std::min(rho, 0.97);
+      const double a = 4 * q * q / ((1 - q) * (1 - q) * (1 + q) * (1 + q));
+      const double nb = n / blocks;
+      o.bandwidth[static_cast<std::size_t>(c)] = static_cast<int>(std::min(nb - 1, std::ceil(1.1447 * std::cbrt(a * nb))));
+    }
+  }
+  const int p = static_cast<int>(J.cols());
+  if (!sandwich || J.rows() != static_cast<Eigen::Index>(e.residuals.size()) || p == 0) return o;
+  o.S = Eigen::MatrixXd::Zero(p, p);
+  if (ar1) {
+    // Parametric: the residual of each (trial, channel) block an AR(1) series with the channel's lag-1
+    // autocorrelation (bias-corrected, Kendall 1954: rho + (1 + 3 rho) / n) and variance; S = J^T Sigma J.
+    const int nc2 = static_cast<int>(Channel::kCount);
+    std::vector<double> var(static_cast<std::size_t>(nc2), 0.0), cnt(static_cast<std::size_t>(nc2), 0.0);
+    for (const auto& b : e.blocks)
+      for (std::size_t t = 0; t < b.count; ++t) {
+        var[static_cast<std::size_t>(b.channel)] += e.residuals[b.begin + t] * e.residuals[b.begin + t];
+        cnt[static_cast<std::size_t>(b.channel)] += 1;
+      }
+    for (const auto& b : e.blocks) {
+      const auto c = static_cast<std::size_t>(b.channel);
+      const double s2c = cnt[c] > p ? var[c] / (cnt[c] - p * cnt[c] / static_cast<double>(e.residuals.size())) : var[c] / std::max(1.0, cnt[c]);
+      double rho = std::isfinite(o.lag1[c]) ? o.lag1[c] : 0.0;
+      rho = std::clamp(rho + (1 + 3 * rho) / static_cast<double>(b.count), 0.0, 0.99);
+      const Eigen::Index m = static_cast<Eigen::Index>(b.count);
+      const Eigen::MatrixXd Jb = J.middleRows(static_cast<Eigen::Index>(b.begin), m);
+      Eigen::MatrixXd R(m, m);
+      for (Eigen::Index i = 0; i < m; ++i)
+        for (Eigen::Index j = 0; j < m; ++j) R(i, j) = std::pow(rho, static_cast<double>(std::abs(i - j)));
+      o.S += s2c * Jb.transpose() * R * Jb;
+    }
+    return o;
+  }
+  for (const auto& b : e.blocks) {
+    const int L = o.bandwidth[static_cast<std::size_t>(b.channel)];
+    Eigen::MatrixXd G(static_cast<Eigen::Index>(b.count), p);
+    for (std::size_t t = 0; t < b.count; ++t)
+      G.row(static_cast<Eigen::Index>(t)) = J.row(static_cast<Eigen::Index>(b.begin + t)) * e.residuals[b.begin + t];
+    o.S += G.transpose() * G;
+    for (int l = 1; l <= L && l < static_cast<int>(b.count); ++l) {
+      const double w = 1.0 - static_cast<double>(l) / (L + 1);
+      const Eigen::Index m = static_cast<Eigen::Index>(b.count) - l;
+      const Eigen::MatrixXd X = G.bottomRows(m).transpose() * G.topRows(m);
+      o.S += w * (X + X.transpose());
+    }
+  }
+  return o;
+}
+
+GrfPeak extremum(const std::vector<double>& t, const std::vector<double>& f, double t0, double T, double from, double to, bool max) {
+  GrfPeak pk;
+  for (std::size_t i = 0; i < t.size() && i < f.size(); ++i) {
+    const double pct = (t[i] - t0) / T;
+    if (pct < from || pct > to || !std::isfinite(f[i])) continue;
+    if (!std::isfinite(pk.value_N) || (max ? f[i] > pk.value_N : f[i] < pk.value_N)) {
+      pk.value_N = f[i];
+      pk.time_pct = 100 * pct;
+    }
+  }
+  return pk;
+}
+
+GrfComparison compare_grf(const std::vector<double>& t, const std::vector<double>& sim, const std::vector<double>& meas,
+                          double bw, double t0, double T, bool vertical) {
+  GrfComparison c;
+  if (meas.empty()) return c;
+  c.measured = true;
+  const std::size_t n = std::min(sim.size(), meas.size());
+  if (n < 2) return c;
+  double ss = 0, sb = 0, ms = 0, mm = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = sim[i] - meas[i];
+    ss += d * d;
+    sb += d;
+    ms += sim[i];
+    mm += meas[i];
+  }
+  c.rmse_N = std::sqrt(ss / n);
+  c.rmse_bw = c.rmse_N / bw;
+  c.bias_N = sb / n;
+  ms /= n;
+  mm /= n;
+  double sxy = 0, sxx = 0, syy = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sxy += (sim[i] - ms) * (meas[i] - mm);
+    sxx += (sim[i] - ms) * (sim[i] - ms);
+    syy += (meas[i] - mm) * (meas[i] - mm);
+  }
+  c.r = sxx > 0 && syy > 0 ? sxy / std::sqrt(sxx * syy) : std::numeric_limits<double>::quiet_NaN();
+  if (vertical) {
+    double is = 0, im = 0;
+    for (std::size_t i = 1; i < n; ++i) {
+      const double dt = t[i] - t[i - 1];
+      is += 0.5 * (sim[i] + sim[i - 1]) * dt;
+      im += 0.5 * (meas[i] + meas[i - 1]) * dt;
+    }
+    c.impulse_ratio = im != 0 ? is / im : std::numeric_limits<double>::quiet_NaN();
+    auto peaks = [&](const std::vector<double>& f, GrfPeak& p1, GrfPeak& v, GrfPeak& p2) {
+      p1 = extremum(t, f, t0, T, 0.0, 0.5, true);
+      p2 = extremum(t, f, t0, T, 0.5, 1.0, true);
+      if (std::isfinite(p1.time_pct) && std::isfinite(p2.time_pct))
+        v = extremum(t, f, t0, T, p1.time_pct / 100, p2.time_pct / 100, false);
+    };
+    peaks(meas, c.peak1_measured, c.valley_measured, c.peak2_measured);
+    peaks(sim, c.peak1_simulated, c.valley_simulated, c.peak2_simulated);
+  }
+  return c;
+}
+
 }  // namespace
 
 FitReport make_report(const Objective& objective, const SearchResult& s, const ReportOptions& options) {
@@ -192,8 +334,10 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
   std::vector<bool> ident(static_cast<std::size_t>(p), true);
   std::vector<double> steps(static_cast<std::size_t>(p), 1e-2);
   std::vector<int> jumps;
+  Eigen::MatrixXd J_last, inv_last;
   for (int pass = 0; pass < 3 && p > 0; ++pass) {
     const Eigen::MatrixXd J = jump_aware_unit_jacobian(objective, s.u_best, best.residuals, steps, jumps);
+    J_last = J;
     r.jacobian_steps = steps;
     r.jacobian_jumps = jumps;
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinU | Eigen::ComputeThinV);
@@ -212,10 +356,64 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
       }
     }
     cov_u = r.s2 * inv;
+    inv_last = inv;
     for (int k = 0; k < p; ++k) {
       const double se = std::sqrt(std::max(0.0, cov_u(k, k)));
       steps[static_cast<std::size_t>(k)] = std::isfinite(se) && se > 0.0 ? std::clamp(se, 3e-3, 0.1) : 0.1;
     }
+  }
+  // Channels and the interval method.
+  r.weighting = objective.options().weighting;
+  bool measured = false;
+  for (const auto& m : objective.models()) measured = measured || !m->trial().synthetic;
+  r.uncertainty_method = options.uncertainty == "auto" ? (measured ? "ar1" : "white") : options.uncertainty;
+  if (r.uncertainty_method != "white" && r.uncertainty_method != "newey_west" && r.uncertainty_method != "ar1")
+    throw std::invalid_argument("report.uncertainty: expected auto, white, newey_west or ar1, found '" + options.uncertainty + "'");
+  const NeweyWest nw = newey_west(best, J_last.rows() == n ? J_last : Eigen::MatrixXd(), r.uncertainty_method != "white",
+                                  r.uncertainty_method == "ar1");
+  {
+    const std::vector<double> rm = channel_rmse(best);
+    for (int c = 0; c < static_cast<int>(Channel::kCount); ++c) {
+      const Channel ch = static_cast<Channel>(c);
+      if (!objective.options().channel(ch).use || !std::isfinite(rm[static_cast<std::size_t>(c)])) continue;
+      ChannelReport cr;
+      cr.name = channel_name(ch);
+      cr.unit = ch == Channel::Ankle ? "deg" : "N";
+      for (const auto& b : best.blocks)
+        if (b.channel == ch) {
+          cr.sigma = b.scale;
+          cr.samples += static_cast<int>(b.count);
+        }
+      cr.rmse = rm[static_cast<std::size_t>(c)];
+      if (ch == Channel::Ankle) r.ankle_rmse_deg = cr.rmse;
+      cr.lag1 = nw.lag1[static_cast<std::size_t>(c)];
+      cr.bandwidth = nw.bandwidth[static_cast<std::size_t>(c)];
+      r.channels.push_back(cr);
+    }
+  }
+  std::vector<double> inflation(static_cast<std::size_t>(p), 1.0);  // Newey-West variance over the white one
+  if (r.uncertainty_method != "white" && p > 0 && nw.S.rows() == p) {
+    const Eigen::MatrixXd cov_nw = inv_last * nw.S * inv_last;
+    for (int k = 0; k < p; ++k)
+      if (cov_u(k, k) > 0.0 && std::isfinite(cov_u(k, k))) inflation[static_cast<std::size_t>(k)] = cov_nw(k, k) / cov_u(k, k);
+    cov_u = cov_nw;
+    std::ostringstream note;
+    if (r.uncertainty_method == "ar1") {
+      note << "sandwich (J^T J)^-1 J^T Sigma J (J^T J)^-1 with each trial's and channel's residual an AR(1) series (lag-1";
+      for (const auto& c : r.channels) note << " " << c.name << " " << fmt(c.lag1);
+      note << ", bias-corrected)";
+    } else {
+      note << "Newey-West sandwich over each trial's and channel's residual series (Bartlett weights; lags";
+      for (const auto& c : r.channels) note << " " << c.name << " " << c.bandwidth << " (lag-1 " << fmt(c.lag1) << ")";
+      note << ")";
+    }
+    note << ": the residual of measured data is model error, correlated over many samples, so s^2 (J^T J)^-1 would be too narrow";
+    double lo = 1e300, hi = 0;
+    for (double f : inflation) { lo = std::min(lo, std::sqrt(f)); hi = std::max(hi, std::sqrt(f)); }
+    if (p > 0) note << "; standard errors " << fmt(lo) << "-" << fmt(hi) << " times the white-noise ones";
+    r.uncertainty_note = note.str();
+  } else {
+    r.uncertainty_note = "s^2 (J^T J)^-1: independent residuals (gaitid's synthetic trials carry white noise)";
   }
   int k = 0;
   for (std::size_t i = 0; i < specs.size(); ++i) {
@@ -231,9 +429,10 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
     pr.source_value = source_hand_tuned(sp.name);
     if (!sp.fixed) {
       const double u = s.u_best[static_cast<std::size_t>(k)];
-      const double span = std::abs(sp.upper - sp.lower);
-      if (std::abs(pr.value - sp.lower) <= 1e-3 * span) pr.at_bound = "lower";
-      if (std::abs(pr.value - sp.upper) <= 1e-3 * span) pr.at_bound = "upper";
+      // Judged where the search moves (log space for log-scaled parameters): metatarsal.k = 3.56 in
+      // [1, 3000] is 16 % of the way up, not at the lower bound.
+      if (u <= 1e-3) pr.at_bound = "lower";
+      if (u >= 1.0 - 1e-3) pr.at_bound = "upper";
       const double var = cov_u(k, k);
       // Also not identifiable in practice: a 95 % interval wider than the whole search box.
       pr.identifiable = ident[static_cast<std::size_t>(k)] && std::isfinite(var) && var > 0.0 &&
@@ -253,11 +452,15 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
       pr.stderr_ = 0.0;
       pr.ci_lo = pr.ci_hi = pr.value;
     }
+    if (pr.at_bound != "no")
+      r.warnings.push_back(pr.name + " = " + fmt(pr.value) + " is at its " + pr.at_bound + " bound: the data ask for a value outside [" +
+                           fmt(pr.lower) + ", " + fmt(pr.upper) + "], and its interval is cut there");
     r.parameters.push_back(pr);
   }
   // Profile-likelihood intervals (small fits): both sides of every free parameter in parallel.
   if (p > 0 && p <= options.profile_max_free && n > p && std::isfinite(r.s2)) {
-    const double threshold = rr + 3.8415 * r.s2;
+    // With Newey-West intervals the likelihood-ratio threshold is scaled by each parameter's variance
+    // inflation (the sandwich-adjusted profile: the statistic's chi2 calibration assumes white residuals).
     struct Task { int k, side; double u = 0, lower_rss = 0; bool at_bound = false; long evals = 0; };
     std::vector<Task> tasks;
     for (int kk = 0; kk < p; ++kk)
@@ -267,6 +470,7 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
       const double se = std::sqrt(std::max(0.0, cov_u(t.k, t.k)));
       const double step0 = std::clamp(std::isfinite(se) && se > 0.0 ? se : 0.05, 0.01, 0.25);
       t.lower_rss = rr;
+      const double threshold = rr + 3.8415 * r.s2 * inflation[static_cast<std::size_t>(t.k)];
       t.u = profile_side(objective, t.k, s.u_best, rr, threshold, step0, t.side, options.profile_inner_evals, t.evals,
                          t.lower_rss, t.at_bound);
     });
@@ -297,6 +501,45 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
         r.correlated_pairs.push_back(na + " ~ " + nb + ": r = " + fmt(c));
       }
     }
+
+  // Other minima of near-equal cost: the starts' end points, distinct from the best and from each
+  // other (more than 5 % of the box apart in some parameter), re-evaluated with this objective and
+  // kept within chi2(1, 0.95) s^2 (times the largest variance inflation) of the best sum of squares.
+  if (p > 0 && std::isfinite(r.s2)) {
+    double infl = 1.0;
+    for (double f : inflation) infl = std::max(infl, f);
+    std::vector<const StartResult*> cand;
+    for (const auto& st : s.starts)
+      if (st.u_best.size() == static_cast<std::size_t>(p) && std::isfinite(st.cost_best)) cand.push_back(&st);
+    std::stable_sort(cand.begin(), cand.end(), [](const StartResult* a, const StartResult* b) { return a->cost_best < b->cost_best; });
+    std::vector<std::vector<double>> kept{s.u_best};
+    // Distinct: more than three standard errors (and 5 % of the box) from every point kept in some
+    // parameter; closer ones are the same minimum reached to within the search's tolerance.
+    auto distinct = [&](const std::vector<double>& u) {
+      for (const auto& v : kept) {
+        bool far = false;
+        for (int i = 0; i < p; ++i) {
+          const double se = std::sqrt(std::max(0.0, cov_u(i, i)));
+          const double tol = std::max(0.05, std::isfinite(se) ? 3.0 * se : 0.05);
+          far = far || std::abs(u[static_cast<std::size_t>(i)] - v[static_cast<std::size_t>(i)]) > tol;
+        }
+        if (!far) return false;
+      }
+      return true;
+    };
+    int tried = 0;
+    for (const StartResult* st : cand) {
+      if (tried >= 8 || r.minima.size() >= 4) break;
+      if (!distinct(st->u_best)) continue;
+      ++tried;
+      const Evaluation e = objective.evaluate_unit(st->u_best);
+      double rss = 0.0;
+      for (double x : e.residuals) rss += x * x;
+      kept.push_back(st->u_best);
+      if (rss - rr > 3.8415 * r.s2 * infl || e.failed) continue;
+      r.minima.push_back({e.cost, (rss - rr) / r.s2, tf.to_values(st->u_best)});
+    }
+  }
 
   // Per-trial curves, sub-phases, toe off and energies at the best point.
   for (std::size_t ti = 0; ti < objective.models().size(); ++ti) {
@@ -357,8 +600,36 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
     trapezoid_work(tfit.t, tfit.afo_moment, tfit.ankle_velocity, ret, sto);
     tfit.afo_returned = ret;
     tfit.afo_stored = -sto;
+    // What the contact did: ground reaction force against the measured one, penetration of each sphere.
+    tfit.body_weight_N = trial.subject.mass * 9.81;
+    const std::size_t nt = sim.t.size();
+    auto head = [nt](const std::vector<double>& v) { return std::vector<double>(v.begin(), v.begin() + std::min(nt, v.size())); };
+    tfit.grf_y_simulated = head(sim.grf_y);
+    tfit.grf_x_simulated = head(sim.grf_x);
+    tfit.grf_y_measured = head(model->measured_grf());
+    tfit.grf_x_measured = head(model->measured_grf_x());
+    tfit.vertical = compare_grf(tfit.t, tfit.grf_y_simulated, tfit.grf_y_measured, tfit.body_weight_N, trial.stance_start, T, true);
+    tfit.fore_aft = compare_grf(tfit.t, tfit.grf_x_simulated, tfit.grf_x_measured, tfit.body_weight_N, trial.stance_start, T, false);
+    tfit.sphere_names = sim.sphere_names;
+    tfit.sphere_fn = sim.sphere_fn;
+    for (std::size_t c = 0; c < sim.sphere_names.size(); ++c) {
+      SphereFit sf;
+      sf.name = sim.sphere_names[c];
+      sf.radius = c < sim.sphere_radius.size() ? sim.sphere_radius[c] : 0.0;
+      for (double d : sim.sphere_depth[c]) sf.max_depth = std::max(sf.max_depth, d);
+      tfit.max_penetration_ratio = std::max(tfit.max_penetration_ratio, sf.ratio());
+      if (sf.ratio() > 1.0)
+        tfit.warnings.push_back(sf.name + " penetrates " + fmt(1e3 * sf.max_depth) + " mm, more than its radius (" + fmt(1e3 * sf.radius) +
+                                " mm): the contact does not behave like a foot on a floor");
+      tfit.spheres.push_back(sf);
+    }
+    if (tfit.vertical.measured && std::isfinite(tfit.vertical.impulse_ratio) && std::abs(tfit.vertical.impulse_ratio - 1.0) > 0.2)
+      tfit.warnings.push_back("the simulated vertical impulse is " + fmt(tfit.vertical.impulse_ratio) +
+                              " times the measured one (more than 20 % off): the contact does not carry the body as measured");
     r.trials.push_back(tfit);
   }
+  for (const auto& t : r.trials)
+    for (const auto& w : t.warnings) r.warnings.push_back(t.name + ": " + w);
   return r;
 }
 
@@ -383,12 +654,23 @@ std::string full_report(const FitReport& r) {
     std::snprintf(b, sizeof b, "%-28s %18s | %s\n", k.c_str(), v.c_str(), v.c_str());
     o << b;
   }
-  o << "\nCost (RMSE of the stance ankle angle, deg):\n";
+  const bool multi = r.channels.size() > 1;
+  if (multi) {
+    o << "\nChannels (weighting: " << r.weighting << (r.weighting == "likelihood" ? ", each sigma the channel's RMSE at the fit: maximum likelihood with unknown variances" : "")
+      << "):\n";
+    for (const auto& c : r.channels) {
+      std::snprintf(b, sizeof b, "  %-8s sigma %10s %-3s  RMSE %10s %-3s  lag-1 autocorrelation %6s  (%d samples)\n", c.name.c_str(), fmt(c.sigma).c_str(),
+                    c.unit.c_str(), fmt(c.rmse).c_str(), c.unit.c_str(), fmt(c.lag1).c_str(), c.samples);
+      o << b;
+    }
+  }
+  o << (r.weighting == "likelihood" ? "\nCost (the channels' RMSEs in sigma units, geometric mean weighted by their samples: the likelihood criterion):\n"
+        : multi ? "\nCost (root mean square of the residuals, each in units of its channel's sigma):\n" : "\nCost (RMSE of the stance ankle angle, deg):\n");
   std::snprintf(b, sizeof b, "  Initial %12s\n  Final   %12s\n  Change  %12s\n", fmt(r.cost_initial).c_str(),
                 fmt(r.cost_final).c_str(), fmt(r.cost_final - r.cost_initial).c_str());
   o << b;
   o << "\nParameters (residuals n = " << r.n_residuals << ", free p = " << r.n_free << ", s^2 = " << fmt(r.s2)
-    << " deg^2):\n";
+    << (multi ? " in sigma units" : " deg^2") << "; intervals: " << r.uncertainty_method << "):\n";
   std::snprintf(b, sizeof b, "  %-24s %11s %11s %11s %11s %11s %23s %6s %11s\n", "name", "initial", "fit", "lower", "upper",
                 "std.err", "95% interval", "bound", "source");
   o << b;
@@ -400,6 +682,7 @@ std::string full_report(const FitReport& r) {
                   p.at_bound.c_str(), p.source_value >= 0 ? fmt(p.source_value).c_str() : "-");
     o << b;
   }
+  if (!r.uncertainty_note.empty()) o << "Intervals: " << r.uncertainty_note << "\n";
   bool any_profile = false;
   for (const auto& p : r.parameters) any_profile = any_profile || p.profiled;
   if (any_profile) {
@@ -410,6 +693,15 @@ std::string full_report(const FitReport& r) {
       std::snprintf(b, sizeof b, "  %-24s %11s %23s  %s\n", p.name.c_str(), fmt(p.value).c_str(),
                     ("[" + fmt(p.profile_lo) + ", " + fmt(p.profile_hi) + "]").c_str(), p.profile_note.c_str());
       o << b;
+    }
+  }
+  if (!r.minima.empty()) {
+    o << "\nOther minima within chi2(1, 0.95) of the best (other starts; the data do not choose between them):\n";
+    for (const auto& m : r.minima) {
+      o << "  cost " << fmt(m.cost) << " (residual sum of squares +" << fmt(m.delta_rss) << " s^2):";
+      for (std::size_t i = 0; i < m.values.size() && i < r.parameters.size(); ++i)
+        if (!r.parameters[i].fixed) o << " " << r.parameters[i].name << " " << fmt(m.values[i]);
+      o << "\n";
     }
   }
   o << "\nStrongly correlated pairs (|r| > 0.9): " << (r.correlated_pairs.empty() ? "none" : "") << "\n";
@@ -453,6 +745,27 @@ std::string full_report(const FitReport& r) {
       << " J;  with alpha = 1 (no orthosis relief): +" << fmt(t.muscle_work_unscaled_pos) << " J / "
       << fmt(t.muscle_work_unscaled_neg) << " J\n";
     o << "  AFO spring: stored " << fmt(t.afo_stored) << " J, returned " << fmt(t.afo_returned) << " J\n";
+    if (t.vertical.measured) {
+      const auto& v = t.vertical;
+      auto pk = [&](const GrfPeak& a) { return fmt(a.value_N) + " N at " + fmt(a.time_pct) + " %"; };
+      o << "  vertical GRF: RMSE " << fmt(v.rmse_N) << " N (" << fmt(100 * v.rmse_bw) << " % body weight), r " << fmt(v.r)
+        << ", impulse ratio " << fmt(v.impulse_ratio) << ", bias " << fmt(v.bias_N) << " N\n";
+      o << "    first peak  measured " << pk(v.peak1_measured) << ", simulated " << pk(v.peak1_simulated) << "\n";
+      o << "    valley      measured " << pk(v.valley_measured) << ", simulated " << pk(v.valley_simulated) << "\n";
+      o << "    second peak measured " << pk(v.peak2_measured) << ", simulated " << pk(v.peak2_simulated) << "\n";
+    } else {
+      o << "  vertical GRF: not measured in this trial\n";
+    }
+    if (t.fore_aft.measured)
+      o << "  fore-aft GRF: RMSE " << fmt(t.fore_aft.rmse_N) << " N (" << fmt(100 * t.fore_aft.rmse_bw) << " % body weight), r "
+        << fmt(t.fore_aft.r) << ", bias " << fmt(t.fore_aft.bias_N) << " N\n";
+    o << "  penetration:";
+    for (const auto& sp : t.spheres) o << " " << sp.name << " " << fmt(1e3 * sp.max_depth) << " mm / r " << fmt(1e3 * sp.radius) << " mm;";
+    o << " largest " << fmt(t.max_penetration_ratio) << " of its radius\n";
+  }
+  if (!r.warnings.empty()) {
+    o << "\nWarnings:\n";
+    for (const auto& w : r.warnings) o << "  " << w << "\n";
   }
   o << "\nEvaluations " << r.evaluations << " (failed simulations " << r.failures << "), wall time " << fmt(r.wall_s)
     << " s\n";

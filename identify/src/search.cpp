@@ -291,4 +291,88 @@ SearchResult run_search(const Objective& objective, const SearchOptions& opt, co
   return out;
 }
 
+ChannelFit fit_channels(const std::vector<std::shared_ptr<const StanceModel>>& models, const ParameterTransform& transform,
+                        const ObjectiveOptions& objective, const SearchOptions& options, const std::atomic<bool>* cancel,
+                        const std::function<void(const Progress&)>& progress, int max_rounds) {
+  ChannelFit out;
+  out.options = objective;
+  const int nc = static_cast<int>(Channel::kCount);
+  auto sigmas = [&](const ObjectiveOptions& o) {
+    std::vector<double> v(static_cast<std::size_t>(nc), std::numeric_limits<double>::quiet_NaN());
+    for (int c = 0; c < nc; ++c)
+      if (o.channel(static_cast<Channel>(c)).use) v[static_cast<std::size_t>(c)] = o.channel(static_cast<Channel>(c)).sigma;
+    return v;
+  };
+  out.sigma_rounds.push_back(sigmas(out.options));
+  {
+    const Objective obj(models, transform, out.options);
+    out.search = run_search(obj, options, cancel, progress);
+  }
+  if (objective.weighting != "likelihood" || transform.n_free() == 0) {
+    out.settled = true;  // nothing to reweight (a --fixed-from evaluation keeps the sigmas it was given)
+    return out;
+  }
+  const long evals_first = out.search.evaluations, fails_first = out.search.failures;
+  long evals = evals_first, fails = fails_first;
+  double wall = out.search.wall_s;
+  const double cost_initial_unit = out.search.cost_initial;
+  for (int round = 0; round < max_rounds && !out.search.interrupted; ++round) {
+    // New sigmas: each channel's RMSE at the best point, in the channel's sigma unit (deg, body weights).
+    const Objective cur(models, transform, out.options);
+    const Evaluation e = cur.evaluate_values(out.search.values_best);
+    const std::vector<double> rmse = channel_rmse(e);
+    ObjectiveOptions next = out.options;
+    double change = 0.0;
+    for (int c = 0; c < nc; ++c) {
+      ChannelOptions& co = next.channel(static_cast<Channel>(c));
+      if (!co.use || !std::isfinite(rmse[static_cast<std::size_t>(c)])) continue;
+      double s = rmse[static_cast<std::size_t>(c)];
+      if (c != static_cast<int>(Channel::Ankle)) {
+        // Forces: RMSE in N over all trials; sigma in body weights of the first trial's subject (the
+        // trials of one fit share the subject).
+        s /= models.front()->trial().subject.mass * 9.81;
+      }
+      s = std::max(s, 1e-6 * co.sigma);
+      change = std::max(change, std::abs(s / co.sigma - 1.0));
+      co.sigma = s;
+    }
+    out.sigma_rounds.push_back(sigmas(next));
+    if (change < 0.02) {
+      out.settled = true;
+      break;
+    }
+    out.options = next;
+    // Polish from the best point with the new weights.
+    std::vector<ParameterSpec> specs = transform.specs();
+    for (std::size_t i = 0; i < specs.size(); ++i)
+      if (!specs[i].fixed) specs[i].initial = out.search.values_best[i];
+    const ParameterTransform t2(specs);
+    const Objective obj(models, t2, out.options);
+    SearchOptions so = options;
+    so.global = "none";
+    so.local = "lm";
+    so.starts = 1;
+    so.max_evals = std::max(options.local_max_evals, 2 * t2.n_free() + 4);
+    SearchResult r = run_search(obj, so, cancel, progress);
+    evals += r.evaluations;
+    fails += r.failures;
+    wall += r.wall_s;
+    r.starts.insert(r.starts.begin(), out.search.starts.begin(), out.search.starts.end());
+    out.search = std::move(r);
+  }
+  // Cost and the initial cost in the final sigmas' units, so that they compare.
+  {
+    const Objective fin(models, transform, out.options);
+    out.search.cost_initial = fin.evaluate_unit(transform.initial_unit()).cost;
+    out.search.cost_final = fin.evaluate_values(out.search.values_best).cost;
+    (void)cost_initial_unit;
+  }
+  out.search.evaluations = evals;
+  out.search.failures = fails;
+  out.search.wall_s = wall;
+  out.search.options_used = options;
+  out.search.termination += out.settled ? "; channel weights settled" : "; channel weights still changing after the last round";
+  return out;
+}
+
 }  // namespace gaitid::identify

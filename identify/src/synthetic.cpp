@@ -438,7 +438,9 @@ ModelOptions synthetic_reference_model() {
 }
 
 Trial synthesize_trial(const Trial& pattern, const ModelOptions& truth, double noise_deg, unsigned seed,
-                       const std::string& provenance) {
+                       const std::string& provenance, double noise_lag1) {
+  if (!(noise_lag1 >= 0.0 && noise_lag1 < 1.0))
+    throw std::invalid_argument("noise lag-1 autocorrelation: expected a number in [0, 1), found " + std::to_string(noise_lag1));
   ModelOptions o = truth;
   o.output_dt = pattern.time[1] - pattern.time[0];
   StanceModel fine(pattern, o);
@@ -454,11 +456,20 @@ Trial synthesize_trial(const Trial& pattern, const ModelOptions& truth, double n
   const std::string ank = "ankle_" + pattern.stance_side, mt = "mtp_" + pattern.stance_side;
   auto& A = out.coordinates[ank];
   auto& Mt = out.coordinates[mt];
+  double e = 0.0;
+  bool first = true;
+  const double innovation = std::sqrt(1.0 - noise_lag1 * noise_lag1);
   for (std::size_t i = 0; i < out.time.size(); ++i) {
     const double t = out.time[i];
     if (t < sim.t.front() - 1e-9 || t > sim.t.back() + 1e-9) continue;
     const std::size_t k = static_cast<std::size_t>(std::lround((t - sim.t.front()) / o.output_dt));
-    A[i] = sim.ankle[k] + noise(rng);
+    if (noise_lag1 == 0.0) {
+      A[i] = sim.ankle[k] + noise(rng);  // white (the draw order of every earlier trial)
+    } else {
+      e = first ? noise(rng) : noise_lag1 * e + innovation * noise(rng);
+      first = false;
+      A[i] = sim.ankle[k] + e;
+    }
     Mt[i] = sim.mtp[k];
   }
   auto& G = out.grf_y[pattern.stance_side];

@@ -15,3 +15,7 @@ gtest_discover_tests(test_lab DISCOVERY_TIMEOUT 60)
 add_executable(test_free_pelvis test_free_pelvis.cpp)
 target_link_libraries(test_free_pelvis PRIVATE gaitid_identify GTest::gtest_main)
 gtest_discover_tests(test_free_pelvis DISCOVERY_TIMEOUT 60)
+# Interval methods against the spread over seeded synthetic trials with white and AR(1) noise.
+add_executable(test_uncertainty test_uncertainty.cpp)
+target_link_libraries(test_uncertainty PRIVATE gaitid_identify GTest::gtest_main)
+gtest_discover_tests(test_uncertainty DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

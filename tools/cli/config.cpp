@@ -34,6 +34,15 @@ double num(const Config& c, const YAML::Node& n, const std::string& key) {
   }
 }
 
+bool boolean(const Config& c, const YAML::Node& n, const std::string& key) {
+  if (n.IsScalar()) {
+    const std::string v = n.Scalar();
+    if (v == "true" || v == "yes" || v == "on") return true;
+    if (v == "false" || v == "no" || v == "off") return false;
+  }
+  throw ConfigError(where(c, key) + ": expected true or false, found '" + (n.IsScalar() ? n.Scalar() : std::string("a structure")) + "'");
+}
+
 std::string str(const Config& c, const YAML::Node& n, const std::string& key) {
   if (!n.IsScalar()) throw ConfigError(where(c, key) + ": expected a string");
   return n.Scalar();
@@ -70,10 +79,17 @@ void set_dotted(YAML::Node root, const std::string& key, const std::string& valu
 }
 
 void read_contact(const Config& c, const YAML::Node& n, const std::string& key, core::ContactParams& p) {
-  check_keys(c, n, key, {"cN", "n", "e", "cT", "nT", "eT", "mu_st", "mu_sl", "v_impact_min", "vT_ref_min"});
+  check_keys(c, n, key, {"cN", "n", "e", "cT", "nT", "eT", "mu_st", "mu_sl", "v_impact_min", "vT_ref_min", "friction", "v_t", "mu_v"});
   auto get = [&](const char* f, double& v) { if (n[f]) v = num(c, n[f], key + "." + f); };
   get("cN", p.cN); get("n", p.n); get("e", p.e); get("cT", p.cT); get("nT", p.nT); get("eT", p.eT);
   get("mu_st", p.mu_st); get("mu_sl", p.mu_sl); get("v_impact_min", p.v_impact_min); get("vT_ref_min", p.vT_ref_min);
+  get("v_t", p.v_t); get("mu_v", p.mu_v);
+  if (n["friction"]) {
+    const std::string f = str(c, n["friction"], key + ".friction");
+    if (f == "stick_slip") p.friction = core::FrictionLaw::StickSlip;
+    else if (f == "regularized") p.friction = core::FrictionLaw::Regularized;
+    else throw ConfigError(where(c, key + ".friction") + ": expected stick_slip or regularized, found '" + f + "'");
+  }
 }
 
 core::ContactLaw read_law(const Config& c, const std::string& s) {
@@ -119,7 +135,7 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
   if (R["model"]) {
     const YAML::Node& M = R["model"];
     check_keys(c, M, "model", {"free", "law", "contact", "metatarsal", "afo", "alpha", "output_dt", "integrator",
-                               "smoothing_deg", "moment_delay", "ground_offset", "midfoot", "end_trim", "initial_window"});
+                               "smoothing_deg", "moment_delay", "ground_offset", "midfoot", "end_trim", "initial_window", "other_foot", "initial_height"});
     if (M["free"]) {
       m.free_coordinates.clear();
       for (std::size_t i = 0; i < M["free"].size(); ++i) m.free_coordinates.push_back(str(c, M["free"][i], "model.free"));
@@ -149,6 +165,12 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     if (M["smoothing_deg"]) m.smoothing_deg = num(c, M["smoothing_deg"], "model.smoothing_deg");
     if (M["end_trim"]) m.end_trim = num(c, M["end_trim"], "model.end_trim");
     if (M["initial_window"]) m.initial_window = num(c, M["initial_window"], "model.initial_window");
+    if (M["initial_height"]) m.initial_height = str(c, M["initial_height"], "model.initial_height");
+    if (M["other_foot"]) {
+      m.other_foot = str(c, M["other_foot"], "model.other_foot");
+      if (m.other_foot != "contact" && m.other_foot != "measured")
+        throw ConfigError(where(c, "model.other_foot") + ": expected contact or measured, found '" + m.other_foot + "'");
+    }
     if (M["moment_delay"]) m.moment_delay = num(c, M["moment_delay"], "model.moment_delay");
     if (M["ground_offset"]) m.ground_offset = num(c, M["ground_offset"], "model.ground_offset");
     if (M["integrator"]) {
@@ -225,12 +247,37 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     if (!locals.count(s.local)) throw ConfigError(where(c, "search.local") + ": expected bobyqa, sbplx, neldermead or lm, found '" + s.local + "'");
   }
   if (R["objective"]) {
-    check_keys(c, R["objective"], "objective", {"failure_penalty_deg", "grf_weight"});
-    if (R["objective"]["failure_penalty_deg"]) c.objective.failure_penalty_deg = num(c, R["objective"]["failure_penalty_deg"], "objective.failure_penalty_deg");
-    if (R["objective"]["grf_weight"]) c.objective.grf_weight = num(c, R["objective"]["grf_weight"], "objective.grf_weight");
+    const YAML::Node& O = R["objective"];
+    check_keys(c, O, "objective", {"failure_penalty_deg", "ankle", "grf_y", "grf_x", "weighting", "grf_weight"});
+    if (O["grf_weight"])
+      throw ConfigError(where(c, "objective.grf_weight") + ": replaced by objective.grf_y: {sigma_bw: S} (the vertical force's residual scale "
+                                                             "as a fraction of body weight; with weighting: likelihood only its starting value)");
+    if (O["failure_penalty_deg"]) c.objective.failure_penalty_deg = num(c, O["failure_penalty_deg"], "objective.failure_penalty_deg");
+    for (const auto& [key, unit, ch] : {std::tuple<const char*, const char*, identify::ChannelOptions*>{"ankle", "sigma_deg", &c.objective.ankle},
+                                        {"grf_y", "sigma_bw", &c.objective.grf_y}, {"grf_x", "sigma_bw", &c.objective.grf_x}}) {
+      if (!O[key]) continue;
+      const std::string k = std::string("objective.") + key;
+      check_keys(c, O[key], k, {"use", unit});
+      ch->use = true;
+      if (O[key]["use"]) ch->use = boolean(c, O[key]["use"], k + ".use");
+      if (O[key][unit]) ch->sigma = num(c, O[key][unit], k + "." + unit);
+      if (!(ch->sigma > 0.0) || !std::isfinite(ch->sigma))
+        throw ConfigError(where(c, k + "." + unit) + ": expected a number > 0, found " + std::to_string(ch->sigma));
+    }
+    if (!c.objective.ankle.use) throw ConfigError(where(c, "objective.ankle.use") + ": the stance ankle angle is always fitted");
+    if (O["weighting"]) {
+      c.objective.weighting = str(c, O["weighting"], "objective.weighting");
+      if (c.objective.weighting != "fixed" && c.objective.weighting != "likelihood")
+        throw ConfigError(where(c, "objective.weighting") + ": expected fixed or likelihood, found '" + c.objective.weighting + "'");
+    }
   }
   if (R["report"]) {
-    check_keys(c, R["report"], "report", {"profile_max_free", "profile_inner_evals"});
+    check_keys(c, R["report"], "report", {"profile_max_free", "profile_inner_evals", "uncertainty"});
+    if (R["report"]["uncertainty"]) {
+      c.report.uncertainty = str(c, R["report"]["uncertainty"], "report.uncertainty");
+      if (c.report.uncertainty != "auto" && c.report.uncertainty != "white" && c.report.uncertainty != "ar1" && c.report.uncertainty != "newey_west")
+        throw ConfigError(where(c, "report.uncertainty") + ": expected auto, white, ar1 or newey_west, found '" + c.report.uncertainty + "'");
+    }
     if (R["report"]["profile_max_free"]) {
       const double v = num(c, R["report"]["profile_max_free"], "report.profile_max_free");
       if (!(v >= 0)) throw ConfigError(where(c, "report.profile_max_free") + ": expected a count >= 0, found " + std::to_string(v));

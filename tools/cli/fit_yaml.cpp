@@ -60,7 +60,10 @@ std::string fit_to_yaml(const identify::FitReport& r, const std::string& config_
   YAML::Node root;
   root["gaitid_fit"] = 1;
   root["config"] = config_path;
-  root["rmse_deg"] = number(r.cost_final);
+  // rmse_deg: the stance ankle angle over all trials; cost: what the search minimised (the same with the
+  // ankle alone, in units of each channel's sigma with force channels).
+  root["rmse_deg"] = number(r.ankle_rmse_deg);
+  root["cost"] = number(r.cost_final);
   root["rmse_initial_deg"] = number(r.cost_initial);
   root["evaluations"] = r.evaluations;
   root["failures"] = r.failures;
@@ -72,6 +75,27 @@ std::string fit_to_yaml(const identify::FitReport& r, const std::string& config_
   root["n_free"] = r.n_free;
   root["s2_deg2"] = number(r.s2);
   for (const auto& [k, v] : r.settings) root["settings"][k] = v;
+  root["weighting"] = r.weighting;
+  for (const auto& c : r.channels) {
+    YAML::Node n;
+    n["unit"] = c.unit;
+    n["sigma"] = number(c.sigma);
+    n["rmse"] = number(c.rmse);
+    n["lag1"] = number(c.lag1);
+    n["bandwidth"] = c.bandwidth;
+    n["samples"] = c.samples;
+    root["channels"][c.name] = n;
+  }
+  root["uncertainty"]["method"] = r.uncertainty_method;
+  root["uncertainty"]["note"] = r.uncertainty_note;
+  for (const auto& w : r.warnings) root["warnings"].push_back(w);
+  for (const auto& m : r.minima) {
+    YAML::Node n;
+    n["cost"] = number(m.cost);
+    n["delta_rss_s2"] = number(m.delta_rss);
+    n["values"] = vec(m.values);
+    root["other_minima"].push_back(n);
+  }
   for (const auto& p : r.parameters) {
     YAML::Node n;
     n["value"] = number(p.value);
@@ -133,6 +157,40 @@ std::string fit_to_yaml(const identify::FitReport& r, const std::string& config_
     n["curves"]["measured_deg"] = vec(t.measured_deg);
     n["curves"]["simulated_deg"] = vec(t.simulated_deg);
     n["curves"]["moment_Nm"] = vec(t.moment);
+    n["body_weight_N"] = number(t.body_weight_N);
+    auto grf = [&](const identify::GrfComparison& g, bool vertical) {
+      YAML::Node c;
+      c["measured"] = g.measured;
+      c["rmse_N"] = number(g.rmse_N);
+      c["rmse_bw"] = number(g.rmse_bw);
+      c["r"] = number(g.r);
+      c["bias_N"] = number(g.bias_N);
+      if (vertical) {
+        c["impulse_ratio"] = number(g.impulse_ratio);
+        auto pk = [&](const identify::GrfPeak& a) { return vec({a.value_N, a.time_pct}); };
+        c["peak1_N_pct"]["measured"] = pk(g.peak1_measured);
+        c["peak1_N_pct"]["simulated"] = pk(g.peak1_simulated);
+        c["valley_N_pct"]["measured"] = pk(g.valley_measured);
+        c["valley_N_pct"]["simulated"] = pk(g.valley_simulated);
+        c["peak2_N_pct"]["measured"] = pk(g.peak2_measured);
+        c["peak2_N_pct"]["simulated"] = pk(g.peak2_simulated);
+      }
+      return c;
+    };
+    n["grf"]["vertical"] = grf(t.vertical, true);
+    n["grf"]["fore_aft"] = grf(t.fore_aft, false);
+    n["max_penetration_ratio"] = number(t.max_penetration_ratio);
+    for (const auto& sp : t.spheres) {
+      YAML::Node c;
+      c["radius_m"] = number(sp.radius);
+      c["max_depth_m"] = number(sp.max_depth);
+      n["spheres"][sp.name] = c;
+    }
+    for (const auto& w : t.warnings) n["warnings"].push_back(w);
+    if (!t.grf_y_measured.empty()) n["curves"]["grf_y_measured_N"] = vec(t.grf_y_measured);
+    n["curves"]["grf_y_simulated_N"] = vec(t.grf_y_simulated);
+    if (!t.grf_x_measured.empty()) n["curves"]["grf_x_measured_N"] = vec(t.grf_x_measured);
+    n["curves"]["grf_x_simulated_N"] = vec(t.grf_x_simulated);
     root["trials"].push_back(n);
   }
   YAML::Emitter e;
@@ -152,7 +210,8 @@ identify::FitReport fit_from_yaml(const std::string& path) {
   if (!root["gaitid_fit"]) throw std::runtime_error(path + ": not a gaitid fit.yaml (key 'gaitid_fit' missing)");
   identify::FitReport r;
   try {
-    r.cost_final = as_num(root["rmse_deg"]);
+    r.ankle_rmse_deg = as_num(root["rmse_deg"]);
+    r.cost_final = root["cost"] ? as_num(root["cost"]) : r.ankle_rmse_deg;
     r.cost_initial = as_num(root["rmse_initial_deg"]);
     r.evaluations = root["evaluations"].as<long>();
     r.failures = root["failures"].as<long>();
@@ -163,6 +222,27 @@ identify::FitReport fit_from_yaml(const std::string& path) {
     r.n_free = root["n_free"].as<int>();
     r.s2 = as_num(root["s2_deg2"]);
     for (const auto& kv : root["settings"]) r.settings.emplace_back(kv.first.as<std::string>(), kv.second.as<std::string>());
+    // Keys added with the force channels: absent from older fit files, which read as before.
+    if (root["weighting"]) r.weighting = root["weighting"].as<std::string>();
+    if (root["channels"])
+      for (const auto& kv : root["channels"]) {
+        identify::ChannelReport c;
+        c.name = kv.first.as<std::string>();
+        c.unit = kv.second["unit"].as<std::string>();
+        c.sigma = as_num(kv.second["sigma"]);
+        c.rmse = as_num(kv.second["rmse"]);
+        c.lag1 = as_num(kv.second["lag1"]);
+        c.bandwidth = kv.second["bandwidth"].as<int>();
+        c.samples = kv.second["samples"].as<int>();
+        r.channels.push_back(c);
+      }
+    if (root["uncertainty"]) {
+      r.uncertainty_method = root["uncertainty"]["method"].as<std::string>();
+      r.uncertainty_note = root["uncertainty"]["note"].as<std::string>();
+    }
+    if (root["warnings"]) for (const auto& w : root["warnings"]) r.warnings.push_back(w.as<std::string>());
+    if (root["other_minima"])
+      for (const auto& m : root["other_minima"]) r.minima.push_back({as_num(m["cost"]), as_num(m["delta_rss_s2"]), unvec(m["values"])});
     for (std::size_t i = 0; i < root["parameter_order"].size(); ++i) {
       const std::string name = root["parameter_order"][i].as<std::string>();
       const YAML::Node n = root["parameters"][name];
@@ -221,6 +301,42 @@ identify::FitReport fit_from_yaml(const std::string& path) {
       t.measured_deg = unvec(n["curves"]["measured_deg"]);
       t.simulated_deg = unvec(n["curves"]["simulated_deg"]);
       t.moment = unvec(n["curves"]["moment_Nm"]);
+      if (n["body_weight_N"]) t.body_weight_N = as_num(n["body_weight_N"]);
+      auto grf = [&](const YAML::Node& c, identify::GrfComparison& g, bool vertical) {
+        if (!c) return;
+        g.measured = c["measured"].as<bool>();
+        g.rmse_N = as_num(c["rmse_N"]);
+        g.rmse_bw = as_num(c["rmse_bw"]);
+        g.r = as_num(c["r"]);
+        g.bias_N = as_num(c["bias_N"]);
+        if (!vertical) return;
+        g.impulse_ratio = as_num(c["impulse_ratio"]);
+        auto pk = [&](const YAML::Node& a) { return identify::GrfPeak{as_num(a[0]), as_num(a[1])}; };
+        g.peak1_measured = pk(c["peak1_N_pct"]["measured"]);
+        g.peak1_simulated = pk(c["peak1_N_pct"]["simulated"]);
+        g.valley_measured = pk(c["valley_N_pct"]["measured"]);
+        g.valley_simulated = pk(c["valley_N_pct"]["simulated"]);
+        g.peak2_measured = pk(c["peak2_N_pct"]["measured"]);
+        g.peak2_simulated = pk(c["peak2_N_pct"]["simulated"]);
+      };
+      if (n["grf"]) {
+        grf(n["grf"]["vertical"], t.vertical, true);
+        grf(n["grf"]["fore_aft"], t.fore_aft, false);
+      }
+      if (n["max_penetration_ratio"]) t.max_penetration_ratio = as_num(n["max_penetration_ratio"]);
+      if (n["spheres"])
+        for (const auto& kv : n["spheres"]) {
+          identify::SphereFit sf;
+          sf.name = kv.first.as<std::string>();
+          sf.radius = as_num(kv.second["radius_m"]);
+          sf.max_depth = as_num(kv.second["max_depth_m"]);
+          t.spheres.push_back(sf);
+        }
+      if (n["warnings"]) for (const auto& w : n["warnings"]) t.warnings.push_back(w.as<std::string>());
+      t.grf_y_measured = unvec(n["curves"]["grf_y_measured_N"]);
+      t.grf_y_simulated = unvec(n["curves"]["grf_y_simulated_N"]);
+      t.grf_x_measured = unvec(n["curves"]["grf_x_measured_N"]);
+      t.grf_x_simulated = unvec(n["curves"]["grf_x_simulated_N"]);
       r.trials.push_back(t);
     }
   } catch (const YAML::Exception& e) {

@@ -162,6 +162,8 @@ void defaults_for(TrialSpec& s) {
          {"knee_l", col("knee_angle_l")},  {"ankle_l", col("ankle_angle_l")},    {"mtp_l", constant(0)}};
     s.moments = {{"r", col("ankle_angle_r_moment")}, {"l", col("ankle_angle_l_moment")}};
     s.grf = {{"r", col("ground_force_vy")}, {"l", col("1_ground_force_vy")}};
+    s.grf_x = {{"r", col("ground_force_vx")}, {"l", col("1_ground_force_vx")}};
+    s.cop_x = {{"r", col("ground_force_px")}, {"l", col("1_ground_force_px")}};
     s.markers = {{"heel_r", "R.Heel"}, {"met_r", "R.Toe.Lat+R.Toe.Med"}, {"toe_r", "R.Toe.Tip"},
                  {"heel_l", "L.Heel"}, {"met_l", "L.Toe.Lat+L.Toe.Med"}, {"toe_l", "L.Toe.Tip"}};
     s.pelvis_reference = "origin";
@@ -177,6 +179,7 @@ void defaults_for(TrialSpec& s) {
     // + = plantarflexing moment on the foot in the file; the trial's convention is + dorsiflexing.
     s.moments = {{"r", col("RightAnklePlantarFlexionMoment", -1)}, {"l", col("LeftAnklePlantarFlexionMoment", -1)}};
     s.grf = {{"r", col("RightGRF_y")}, {"l", col("LeftGRF_y")}};
+    s.grf_x = {{"r", col("RightGRF_x")}, {"l", col("LeftGRF_x")}};
     s.pelvis_reference = "com";
     s.belt_mode = "column";
   } else if (s.format == "gatk2d") {
@@ -491,6 +494,9 @@ identify::Trial crop(const identify::Trial& full, double a, double b) {
   for (auto& [k, v] : t.coordinates) v = pick(full.coordinates.at(k));
   for (auto& [k, v] : t.ankle_moment) v = pick(full.ankle_moment.at(k));
   for (auto& [k, v] : t.grf_y) v = pick(full.grf_y.at(k));
+  for (auto& [k, v] : t.grf_x) v = pick(full.grf_x.at(k));
+  for (auto& [k, v] : t.cop_x) v = pick(full.cop_x.at(k));
+  for (auto& [k, v] : t.cop_y) v = pick(full.cop_y.at(k));
   if (!full.belt_speed.empty()) t.belt_speed = pick(full.belt_speed);
   return t;
 }
@@ -844,6 +850,19 @@ std::vector<identify::Trial> load_opensim(const Ctx& cx, TrialSpec s, TrialSumma
     stance[side] = complete(io::detect_stance(grf.table.time, fy, s.events));
     full.grf_y[side] = on_time(grf.table.time, fy, full.time);
   }
+  for (const auto& [side, m] : s.grf_x) {
+    if (grf_path.empty()) break;
+    full.grf_x[side] = on_time(grf.table.time, read_series(cx, grf_src, m, "trial.grf_x." + side, Kind::Force, s.max_gap_s, G), full.time);
+  }
+  for (const auto& [side, m] : s.cop_x) {
+    if (grf_path.empty()) break;
+    // The plate's COP is 0 (or undefined) while the foot is unloaded: NaN there, as Trial documents.
+    std::vector<double> p = read_series(cx, grf_src, m, "trial.cop_x." + side, Kind::Length, s.max_gap_s, G);
+    const auto& fy = grf.table[s.grf.at(side).column];
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (!(std::abs(fy[i]) > s.events.off_threshold)) p[i] = kNaN;
+    full.cop_x[side] = on_time(grf.table.time, p, full.time);
+  }
   // Subject and segments.
   core::Anthropometry& a = full.subject;
   apply_subject(s, a);
@@ -980,6 +999,8 @@ std::vector<identify::Trial> load_moore(const Ctx& cx, TrialSpec s, TrialSummary
     full.grf_y[side] = read_series(cx, src, m, "trial.grf." + side, Kind::Force, s.max_gap_s, G);
     from_force[side] = complete(io::detect_stance(full.time, full.grf_y[side], s.events));
   }
+  for (const auto& [side, m] : s.grf_x)
+    full.grf_x[side] = read_series(cx, src, m, "trial.grf_x." + side, Kind::Force, s.max_gap_s, G);
   core::Anthropometry& a = full.subject;
   apply_subject(s, a);
   a.foot_r = a.foot_l = anthropometric_foot(a.height);
@@ -1241,7 +1262,7 @@ TrialSpec parse_trial_spec(const YAML::Node& T, const std::string& config_path, 
   s.config_dir = config_dir;
   const std::vector<std::string> top{"format", "name", "file", "files", "subject", "stance_side", "stance", "strides",
                                      "window", "pad_s", "belt_speed", "floor_y", "pelvis_reference", "pelvis_origin_to_hip",
-                                     "pelvis_height", "pelvis_tilt", "foot_flat", "columns", "moments", "grf", "markers", "foot", "events", "max_gap_s"};
+                                     "pelvis_height", "pelvis_tilt", "foot_flat", "columns", "moments", "grf", "grf_x", "cop_x", "markers", "foot", "events", "max_gap_s"};
   cx.keys(T, "trial", top);
   if (T["format"]) s.format = cx.str(T["format"], "trial.format");
   const std::vector<std::string> formats{"gaitid_csv", "opensim", "moore2015", "gatk2d"};
@@ -1253,7 +1274,7 @@ TrialSpec parse_trial_spec(const YAML::Node& T, const std::string& config_path, 
   if (s.stance_side != "r" && s.stance_side != "l") cx.fail("trial.stance_side", "expected r or l, found '" + s.stance_side + "'");
   if (s.format == "gaitid_csv") {
     for (const char* k : {"subject", "stance", "strides", "window", "pad_s", "belt_speed", "floor_y", "pelvis_reference",
-                          "pelvis_origin_to_hip", "pelvis_height", "pelvis_tilt", "foot_flat", "foot_flat", "columns", "moments", "grf", "markers", "foot", "events", "max_gap_s"})
+                          "pelvis_origin_to_hip", "pelvis_height", "pelvis_tilt", "foot_flat", "foot_flat", "columns", "moments", "grf", "grf_x", "cop_x", "markers", "foot", "events", "max_gap_s"})
       if (T[k]) cx.fail(std::string("trial.") + k, "only for lab formats (opensim, moore2015, gatk2d); a gaitid CSV trial carries its own");
     if (T["file"]) s.csv_files.push_back(expand_path(cx.str(T["file"], "trial.file"), config_dir));
     if (T["files"]) {
@@ -1339,7 +1360,8 @@ TrialSpec parse_trial_spec(const YAML::Node& T, const std::string& config_path, 
     }
   }
   for (const auto& [key, target, kind] : {std::tuple<const char*, std::map<std::string, ColumnMap>*, Kind>{"moments", &s.moments, Kind::Moment},
-                                          {"grf", &s.grf, Kind::Force}}) {
+                                          {"grf", &s.grf, Kind::Force}, {"grf_x", &s.grf_x, Kind::Force},
+                                          {"cop_x", &s.cop_x, Kind::Length}}) {
     if (!T[key]) continue;
     cx.keys(T[key], std::string("trial.") + key, {"r", "l"});
     for (const auto& kv : T[key]) {

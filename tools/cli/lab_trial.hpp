@@ -82,6 +82,8 @@ struct TrialSpec {
   std::map<std::string, ColumnMap> columns;   ///< model coordinate -> source
   std::map<std::string, ColumnMap> moments;   ///< side -> source
   std::map<std::string, ColumnMap> grf;       ///< side -> vertical force source
+  std::map<std::string, ColumnMap> grf_x;     ///< side -> fore-aft (+ forward) force source
+  std::map<std::string, ColumnMap> cop_x;     ///< side -> centre of pressure along x (m, the files' frame)
   std::map<std::string, std::string> markers; ///< heel_r, toe_r, heel_l, toe_l -> label
   std::string foot_from = "";                 ///< markers, anthropometric, explicit ("" = by format)
   std::map<std::string, double> foot_values;  ///< explicit foot geometry keys

@@ -125,6 +125,17 @@ void write_plots(const identify::FitReport& r, const std::string& dir) {
     cli::write_atomic((fs::path(dir) / ("residual" + suffix + ".svg")).string(),
                       cli::svg_plot("Residual over stance: " + t.name, "time (s)", "simulated - measured (deg)",
                                     {{"residual", "#1f77b4", t.t, res}}));
+    if (!t.grf_y_measured.empty() || !t.grf_x_measured.empty()) {
+      std::vector<cli::Series> g;
+      if (!t.grf_y_measured.empty()) g.push_back({"vertical, measured", "black", t.t, t.grf_y_measured});
+      g.push_back({"vertical, simulated", "#d62728", t.t, t.grf_y_simulated});
+      if (!t.grf_x_measured.empty()) {
+        g.push_back({"fore-aft, measured", "#555555", t.t, t.grf_x_measured});
+        g.push_back({"fore-aft, simulated", "#ff9896", t.t, t.grf_x_simulated});
+      }
+      cli::write_atomic((fs::path(dir) / ("grf" + suffix + ".svg")).string(),
+                        cli::svg_plot("Ground reaction force of the stance foot: " + t.name, "time (s)", "force (N)", g));
+    }
     cli::write_atomic((fs::path(dir) / ("moment_angle" + suffix + ".svg")).string(),
                       cli::svg_plot("Ankle moment-angle loop: " + t.name, "ankle angle (deg)", "applied moment alpha*M (N m)",
                                     {{"simulated angle", "#2ca02c", t.simulated_deg, t.moment},
@@ -166,13 +177,12 @@ int cmd_fit(const cli::Config& c, const std::string& out_dir, unsigned seed, boo
   const std::vector<identify::Trial> trials = cli::load_trials(c.trial_spec);  // any trial format (lab_trial.hpp)
   std::vector<std::shared_ptr<const identify::StanceModel>> models;
   for (const auto& t : trials) models.push_back(std::make_shared<identify::StanceModel>(t, c.model));
-  const identify::Objective obj = [&] {
-    try {
-      return identify::Objective(models, identify::ParameterTransform(c.parameters), c.objective);
-    } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(c.path + ": " + e.what());
-    }
-  }();
+  const identify::ParameterTransform transform(c.parameters);
+  try {
+    (void)identify::Objective(models, transform, c.objective);  // parameter names against the trials
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(c.path + ": " + e.what());
+  }
   ensure_writable_dir(out_dir);
   identify::SearchOptions so = c.search;
   if (seed_set) so.seed = seed;
@@ -183,7 +193,9 @@ int cmd_fit(const cli::Config& c, const std::string& out_dir, unsigned seed, boo
     std::fprintf(stderr, "\r  evaluations %6ld  best RMSE %8.4f deg  %6.1f eval/s  %6.1f s%s   ", p.evaluations, p.best_cost,
                  p.rate, p.elapsed_s, p.budget_left_s >= 0 ? (" (" + std::to_string(static_cast<int>(p.budget_left_s)) + " s left)").c_str() : "");
   };
-  identify::SearchResult sr = identify::run_search(obj, so, &g_cancel, progress);
+  const identify::ChannelFit cf = identify::fit_channels(models, transform, c.objective, so, &g_cancel, progress);
+  const identify::SearchResult& sr = cf.search;
+  const identify::Objective obj(models, transform, cf.options);
   if (!quiet) std::fprintf(stderr, "\n");
   identify::ReportOptions ro = c.report;
   ro.threads = so.threads;

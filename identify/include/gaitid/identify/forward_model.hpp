@@ -56,6 +56,20 @@ struct ModelOptions {
   /// foot carries next to nothing: a simulated foot that unloads one sample early is spun by the
   /// measured moment, which puts cliffs into the cost. 0 = up to toe off (the source).
   double end_trim = 0.0;
+  /// How the other (swing-side) foot acts on the body. "contact": its three spheres against the floor,
+  /// like the stance foot's. "measured": its spheres are removed and the trial's measured ground
+  /// reaction force of that foot (grf_x, grf_y) is applied to the pelvis translations as generalized
+  /// forces. With the pelvis translations free, the stance foot then carries what the body's
+  /// dynamics ask of it minus what the other foot was measured to carry, so that in double support the
+  /// load shares are not set by millimetres of kinematic-chain error between the two legs. The point
+  /// of application does not matter while the pelvis rotation and the other leg are driven (the
+  /// Jacobian of any point's position on the pelvis translations is the identity).
+  std::string other_foot = "contact";
+  /// Initial height of a free pelvis_ty. "measured": the trial's value at the stance start. "stance_contact":
+  /// shifted so that the stance foot's lowest sphere just touches the floor at the stance start (heel
+  /// strike is the contact onset; a measured height a few millimetres off would drop the body onto the
+  /// foot, or start it in the floor). Ignored when pelvis_ty is driven.
+  std::string initial_height = "measured";
 };
 
 /// Set a named parameter in the options. Throws std::invalid_argument for an unknown name.
@@ -70,6 +84,10 @@ struct StanceSimulation {
   std::vector<double> ankle;       ///< simulated stance ankle angle (rad)
   std::vector<double> mtp;         ///< simulated stance metatarsal angle (rad)
   std::vector<double> grf_y;       ///< vertical contact force on the stance foot (N)
+  std::vector<double> grf_x;       ///< fore-aft (+x) contact force on the stance foot (N)
+  std::vector<double> cop_x;       ///< centre of pressure of the stance foot along x (m, world); NaN where unloaded
+  std::vector<double> pelvis_ty;   ///< simulated pelvis height (m)
+  std::vector<double> pelvis_tx;   ///< simulated pelvis position along x (m)
   std::vector<double> applied_moment;  ///< alpha * measured moment at the stance ankle (N m)
   std::vector<double> afo_moment;  ///< AFO spring-damper moment (N m)
   std::vector<double> ankle_velocity;  ///< rad/s
@@ -77,6 +95,8 @@ struct StanceSimulation {
   /// and output time, the normal force (N) and the contact point's tangential velocity relative to the belt (m/s).
   std::vector<std::string> sphere_names;
   std::vector<std::vector<double>> sphere_fn, sphere_slip;
+  std::vector<std::vector<double>> sphere_depth;  ///< per sphere and output time: penetration (m), <= 0 out of contact
+  std::vector<double> sphere_radius;              ///< m
   double toe_off = -1.0;           ///< s: when the stance foot's force last fell below 20 N; -1 if never
   core::SimulationStats stats;
   bool ok() const { return status == core::SimStatus::Success; }
@@ -97,6 +117,10 @@ class StanceModel {
   const std::vector<double>& measured_moment() const { return measured_moment_; }
   /// Measured vertical force on the stance foot at the output times (N); empty when not measured.
   const std::vector<double>& measured_grf() const { return measured_grf_; }
+  /// Measured fore-aft force on the stance foot at the output times (N); empty when not measured.
+  const std::vector<double>& measured_grf_x() const { return measured_grf_x_; }
+  /// Measured centre of pressure of the stance foot along x at the output times (m); empty when not measured, NaN unloaded.
+  const std::vector<double>& measured_cop_x() const { return measured_cop_x_; }
   const ModelOptions& base() const { return base_; }
   const Trial& trial() const { return trial_; }
   /// Build the core model for a set of options (public for replay and diagnosis).
@@ -105,9 +129,10 @@ class StanceModel {
   void local_quadratic(int coordinate, double t0, double w, double& q, double& qd) const;
   Trial trial_;
   ModelOptions base_;
-  std::vector<double> t_out_, measured_ankle_, measured_moment_, measured_grf_;
+  std::vector<double> t_out_, measured_ankle_, measured_moment_, measured_grf_, measured_grf_x_, measured_cop_x_;
   std::vector<std::shared_ptr<const core::TimeFunction>> coordinate_fn_;  // per model coordinate (may be null)
   std::shared_ptr<const core::TimeFunction> moment_fn_, belt_fn_;
+  std::shared_ptr<const core::TimeFunction> other_fx_fn_, other_fy_fn_;  // the other foot's measured GRF (other_foot: measured)
   int ankle_index_ = -1, mtp_index_ = -1;
 };
 

@@ -1,7 +1,9 @@
 #pragma once
 /// \file objective.hpp
-/// Error measures over one or more trials: RMSE of the stance ankle angle (deg), with a finite
-/// penalty for simulations that fail (a rejected point, never a crash).
+/// Error measures over one or more trials: the stance ankle angle and, where the trial measured
+/// them, the stance foot's vertical and fore-aft ground reaction force, each residual divided by its
+/// channel's scale sigma, with a finite penalty for simulations that fail (a rejected point, never a
+/// crash). With the ankle alone (sigma 1 deg) the cost is the RMSE of the angle in degrees.
 #include <Eigen/Core>
 #include <atomic>
 #include <memory>
@@ -12,16 +14,52 @@
 
 namespace gaitid::identify {
 
+/// A measured series compared with the simulation at the output times.
+struct ChannelOptions {
+  bool use = false;
+  /// Scale of its residuals: deg for the ankle angle, a fraction of body weight for forces. The
+  /// residual is (simulated - measured) / sigma. With `weighting: likelihood` only the starting value.
+  double sigma = 1.0;
+};
+
+enum class Channel : int { Ankle = 0, GrfY, GrfX, kCount };
+const char* channel_name(Channel c);
+
 struct ObjectiveOptions {
-  double failure_penalty_deg = 45.0;  ///< residual of every sample a failed simulation did not reach
-  double grf_weight = 0.0;            ///< weight of vertical GRF residuals (deg per N) where measured
+  double failure_penalty_deg = 45.0;  ///< residual (in sigma units) of every sample a failed simulation did not reach
+  ChannelOptions ankle{true, 1.0};    ///< stance ankle angle, sigma in deg
+  ChannelOptions grf_y;               ///< vertical GRF of the stance foot, sigma in body weights (where the trial has it)
+  ChannelOptions grf_x;               ///< fore-aft GRF of the stance foot, sigma in body weights (where the trial has it)
+  /// How the channels are weighted. "fixed": by the sigmas given. "likelihood": maximum likelihood with
+  /// an unknown noise variance per channel (minimises sum_c n_c / 2 ln RSS_c), reached by refitting with
+  /// each sigma set to its channel's RMSE at the last fit until they settle (identify::fit_channels):
+  /// no hand weight decides how many degrees a newton is worth.
+  std::string weighting = "fixed";
+  const ChannelOptions& channel(Channel c) const { return c == Channel::Ankle ? ankle : c == Channel::GrfY ? grf_y : grf_x; }
+  ChannelOptions& channel(Channel c) { return c == Channel::Ankle ? ankle : c == Channel::GrfY ? grf_y : grf_x; }
+};
+
+/// Where one trial's samples of one channel lie in the residual vector.
+struct ResidualBlock {
+  Channel channel = Channel::Ankle;
+  std::size_t trial = 0, begin = 0, count = 0;
+  double scale = 1.0;  ///< residual * scale = simulated - measured in the channel's unit (deg, N)
 };
 
 struct Evaluation {
-  double cost = 0.0;              ///< RMSE in degrees over all trials' samples (with penalties)
+  /// Root mean square of the residuals (deg for the ankle alone), penalties included; with weighting
+  /// "likelihood" the channels' RMSEs' geometric mean weighted by their sample counts (exp of the
+  /// profiled negative log-likelihood over N), which no choice of sigma changes but by a constant factor.
+  double cost = 0.0;
   bool failed = false;            ///< at least one simulation failed
-  std::vector<double> residuals;  ///< deg, all trials concatenated
+  /// In units of each channel's sigma; every trial's ankle angle first (so the angle residuals are a
+  /// prefix, deg when its sigma is 1), then every trial's vertical, then fore-aft GRF.
+  std::vector<double> residuals;
+  std::vector<ResidualBlock> blocks;
 };
+
+/// RMSE per channel in its own unit (deg, N) over all trials' samples; NaN for a channel not used.
+std::vector<double> channel_rmse(const Evaluation& e);
 
 class Objective {
  public:
@@ -32,6 +70,7 @@ class Objective {
   /// Evaluate at full parameter values (all specs).
   Evaluation evaluate_values(const std::vector<double>& values) const;
   const ParameterTransform& transform() const { return transform_; }
+  const ObjectiveOptions& options() const { return options_; }
   const std::vector<std::shared_ptr<const StanceModel>>& models() const { return models_; }
   const std::vector<std::string>& names() const { return names_; }
   /// Trial j's simulation at full parameter values: the parameters without a trial suffix and those

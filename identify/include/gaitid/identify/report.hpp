@@ -4,6 +4,7 @@
 /// parameter with its standard error and 95 % interval from the residual Jacobian
 /// (s^2 = r^T r / (n - p)), correlations, identifiability, fit quality per stance sub-phase,
 /// toe-off timing, ankle work of the muscles and energy stored and returned by the AFO.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,29 @@ struct PhaseReport {
   int samples;
 };
 
+/// A local extremum of the vertical force: its value and when (percent of stance).
+struct GrfPeak {
+  double value_N = std::numeric_limits<double>::quiet_NaN();
+  double time_pct = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// Simulated against measured ground reaction force of the stance foot, one direction.
+struct GrfComparison {
+  bool measured = false;
+  double rmse_N = std::numeric_limits<double>::quiet_NaN(), rmse_bw = std::numeric_limits<double>::quiet_NaN();
+  double r = std::numeric_limits<double>::quiet_NaN();              ///< correlation over the window
+  double bias_N = std::numeric_limits<double>::quiet_NaN();         ///< mean of simulated - measured
+  double impulse_ratio = std::numeric_limits<double>::quiet_NaN();  ///< simulated / measured integral (vertical)
+  /// Vertical only: first peak (max of the first half), valley (min between the peaks), second peak.
+  GrfPeak peak1_measured, valley_measured, peak2_measured, peak1_simulated, valley_simulated, peak2_simulated;
+};
+
+struct SphereFit {
+  std::string name;
+  double radius = 0, max_depth = 0;  ///< m
+  double ratio() const { return radius > 0 ? max_depth / radius : 0.0; }
+};
+
 struct TrialFit {
   std::string name, provenance;
   bool synthetic = false, orthosis = false;
@@ -46,6 +70,31 @@ struct TrialFit {
   double afo_stored = 0, afo_returned = 0;              ///< J
   bool simulation_ok = true;
   std::string simulation_message;
+  double body_weight_N = 0;
+  std::vector<double> grf_y_measured, grf_y_simulated, grf_x_measured, grf_x_simulated;  ///< N; empty where not measured
+  std::vector<std::string> sphere_names;
+  std::vector<std::vector<double>> sphere_fn;  ///< per sphere and output time: normal force (N)
+  GrfComparison vertical, fore_aft;
+  std::vector<SphereFit> spheres;
+  double max_penetration_ratio = 0;            ///< largest penetration over its sphere's radius
+  std::vector<std::string> warnings;           ///< physics that does not look like a person walking
+};
+
+/// The residual of one channel at the best point.
+struct ChannelReport {
+  std::string name, unit;  ///< ankle (deg), grf_y / grf_x (N)
+  double sigma = 0;        ///< the scale its residuals were divided by (deg, N), as fitted
+  double rmse = 0;         ///< over all trials, in unit
+  double lag1 = 0;         ///< lag-1 autocorrelation of its residuals (pooled over trials)
+  int bandwidth = 0;       ///< Newey-West lags used (0 with white-noise intervals)
+  int samples = 0;
+};
+
+/// A start of the search that ended in another minimum of near-equal cost.
+struct MinimumReport {
+  double cost = 0;              ///< in the fit's cost units
+  double delta_rss = 0;         ///< residual sum of squares above the best (s^2 units: compare with chi2(1, 0.95) = 3.84)
+  std::vector<double> values;   ///< all parameters, in spec order
 };
 
 struct FitReport {
@@ -59,8 +108,20 @@ struct FitReport {
   std::vector<double> jacobian_steps;           ///< unit-box difference step per free parameter (the last pass: ~1 SE)
   std::vector<int> jacobian_jumps;              ///< per free parameter: +1 / -1 the cost jumps above / below within the step, 0 none
   int n_residuals = 0, n_free = 0;
-  double s2 = 0;                                ///< residual variance (deg^2)
-  double cost_initial = 0, cost_final = 0;      ///< RMSE (deg)
+  double s2 = 0;                                ///< residual variance (deg^2; sigma units with force channels)
+  std::string weighting = "fixed";              ///< objective.weighting
+  std::vector<ChannelReport> channels;          ///< per channel used
+  /// How the intervals were computed: "white" (s^2 (J^T J)^-1: independent residuals), "ar1" (the
+  /// sandwich (J^T J)^-1 J^T Sigma J (J^T J)^-1, Sigma of each trial's and channel's residual an AR(1)
+  /// series with that channel's lag-1 autocorrelation, Kendall's bias correction) or "newey_west" (the
+  /// same sandwich with J^T Sigma J from the scores' autocovariances, Bartlett weights, Andrews' AR(1)
+  /// bandwidth; on 69-sample stances with lag-1 0.9 it stayed 1.9x too narrow, tests/identify/test_uncertainty).
+  std::string uncertainty_method = "white";
+  std::string uncertainty_note;
+  std::vector<MinimumReport> minima;            ///< other starts' minima within chi2(1, 0.95) s^2 of the best, distinct
+  std::vector<std::string> warnings;            ///< parameters at a bound, physics warnings of every trial
+  double cost_initial = 0, cost_final = 0;      ///< RMSE (deg) with the ankle alone; else in sigma units
+  double ankle_rmse_deg = 0;                    ///< stance ankle angle RMSE over all trials (deg)
   long evaluations = 0, failures = 0;
   double wall_s = 0;
   std::string termination;
@@ -78,6 +139,10 @@ struct ReportOptions {
   int profile_max_free = 0;
   int profile_inner_evals = 30;  ///< BOBYQA budget to re-fit the other parameters at one profile value
   int threads = 0;               ///< 0: all cores
+  /// Interval method: "white", "ar1", "newey_west", or "auto": white for trials gaitid synthesised (their
+  /// noise is white by construction), ar1 for measured ones (the residual is model error, correlated over
+  /// tens of samples: lag-1 autocorrelation 0.87-0.94 on Moore 2015 and subject01).
+  std::string uncertainty = "auto";
 };
 
 /// Build the report at the search's best point (adds 12 p simulations for the Jacobian, and the

@@ -57,4 +57,23 @@ SearchResult run_search(const Objective& objective, const SearchOptions& options
                         const std::atomic<bool>* cancel = nullptr,
                         const std::function<void(const Progress&)>& progress = {});
 
+/// A fit whose channels are weighted by likelihood (ObjectiveOptions::weighting == "likelihood").
+struct ChannelFit {
+  SearchResult search;             ///< the last round's result (evaluations summed over the rounds)
+  ObjectiveOptions options;        ///< the sigmas the fit ended with (each channel's RMSE at the best point)
+  std::vector<std::vector<double>> sigma_rounds;  ///< per round, the sigma of each channel (kCount entries; NaN unused)
+  bool settled = false;            ///< the last round changed no sigma by more than 2 %
+};
+
+/// Maximum likelihood with an unknown noise variance per channel: run the search with the options'
+/// sigmas (their starting values), set each channel's sigma to its RMSE at the best point, polish
+/// (Levenberg-Marquardt from the best point) with the new sigmas, and repeat until no sigma changes
+/// by more than 2 % (at most `max_rounds` polishes). The fixed point minimises sum_c n_c / 2 ln RSS_c:
+/// its stationarity condition is the weighted least squares one with weights n_c / RSS_c. With
+/// weighting "fixed" this is run_search with the options as given.
+ChannelFit fit_channels(const std::vector<std::shared_ptr<const StanceModel>>& models, const ParameterTransform& transform,
+                        const ObjectiveOptions& objective, const SearchOptions& options,
+                        const std::atomic<bool>* cancel = nullptr,
+                        const std::function<void(const Progress&)>& progress = {}, int max_rounds = 6);
+
 }  // namespace gaitid::identify

@@ -46,10 +46,13 @@ Trial make_gait_pattern(const GaitPatternSpec& spec);
 inline unsigned stride_seed(unsigned seed, std::size_t j) { return seed + static_cast<unsigned>(100000 * j); }
 
 /// Simulate `pattern` with `truth` and replace the stance ankle angle (and metatarsal angle) inside
-/// the window by the simulated one plus Gaussian noise (deg, seeded). Throws std::runtime_error
-/// when the truth simulation fails. The result is labelled synthetic with its provenance.
+/// the window by the simulated one plus Gaussian noise (deg, seeded): white, or with `noise_lag1` in
+/// (0, 1) an AR(1) series e_i = rho e_{i-1} + sqrt(1 - rho^2) w_i of the same standard deviation (the
+/// correlated model error of a real trial's residual; lag-1 autocorrelation 0.87-0.94 on Moore 2015 and
+/// subject01). Throws std::runtime_error when the truth simulation fails. The result is labelled
+/// synthetic with its provenance.
 Trial synthesize_trial(const Trial& pattern, const ModelOptions& truth, double noise_deg, unsigned seed,
-                       const std::string& provenance);
+                       const std::string& provenance, double noise_lag1 = 0.0);
 
 /// The noise-free base of a synthetic trial built from a MEASURED (barefoot) trial (the source's
 /// recipe, thesis 4.4.2: its driven kinematics and measured ankle moment, the stance ankle and toes

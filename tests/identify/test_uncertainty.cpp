@@ -1,0 +1,107 @@
+// Intervals against the spread over seeded repeats: on residuals correlated in time (the model error of
+// a real trial), the white-noise interval s^2 (J^T J)^-1 is too narrow and the AR(1) sandwich is not.
+// The truth is known (synthetic orthosis trials), the noise a white or an AR(1) series.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "gaitid/identify/report.hpp"
+#include "gaitid/identify/search.hpp"
+#include "gaitid/identify/synthetic.hpp"
+
+using namespace gaitid;
+using namespace gaitid::identify;
+
+namespace {
+struct Fit {
+  double k;
+  double se_white, se_newey_west, se_ar1;
+  double lag1;
+};
+
+Fit fit_once(double rho, unsigned seed) {
+  ModelOptions truth = synthetic_reference_model();
+  truth.afo = true;
+  truth.afo_k = 50;
+  truth.alpha = 0.85;
+  GaitPatternSpec sp;
+  sp.load_fraction = 0.6;
+  sp.heel = truth.heel;
+  sp.forefoot = truth.forefoot;
+  const Trial trial = synthesize_trial(make_gait_pattern(sp), truth, 0.3, seed, "test: AR(1) noise", rho);
+  ModelOptions start = synthetic_reference_model();
+  start.afo = true;
+  auto model = std::make_shared<StanceModel>(trial, start);
+  const Objective obj({model}, ParameterTransform({{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}}));
+  SearchOptions so;
+  so.local = "lm";
+  so.starts = 4;
+  so.max_evals = 160;
+  so.local_max_evals = 60;
+  so.seed = seed;
+  so.threads = 2;
+  const SearchResult sr = run_search(obj, so);
+  ReportOptions w, nw, ar;
+  w.uncertainty = "white";
+  nw.uncertainty = "newey_west";
+  ar.uncertainty = "ar1";
+  const FitReport a = make_report(obj, sr, w), b = make_report(obj, sr, nw), c = make_report(obj, sr, ar);
+  EXPECT_EQ(a.uncertainty_method, "white");
+  EXPECT_EQ(c.uncertainty_method, "ar1");
+  return {a.parameters[0].value, a.parameters[0].stderr_, b.parameters[0].stderr_, c.parameters[0].stderr_, c.channels.at(0).lag1};
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return 0.5 * (v[(v.size() - 1) / 2] + v[v.size() / 2]);
+}
+}  // namespace
+
+TEST(Uncertainty, Ar1SandwichMatchesTheSpreadOnAutocorrelatedResidualsWhereWhiteIntervalsAreTooNarrow) {
+  // AR(1) noise of 0.3 deg with lag-1 autocorrelation 0.9 per 0.01 s sample (the real trials' residual:
+  // 0.87-0.94), 16 seeds. The spread of k over the seeds divided by the median reported standard error
+  // is about 1 for an honest method (the stride criterion asks 0.5-2). Measured: the spread is
+  // 6.0 N m/rad; white 3.3x too narrow, Newey-West (Bartlett, Andrews' bandwidth) still 1.9x: with 69
+  // samples and lags of 11-23 it underestimates the long-run variance; the AR(1) sandwich 1.1x.
+  std::vector<double> k, sw, snw, sar;
+  int covered_w = 0, covered_ar = 0;
+  for (unsigned seed = 401; seed < 417; ++seed) {
+    const Fit f = fit_once(0.9, seed);
+    EXPECT_GT(f.lag1, 0.5) << "seed " << seed << ": the residual of an AR(1) trial is correlated";
+    k.push_back(f.k);
+    sw.push_back(f.se_white);
+    snw.push_back(f.se_newey_west);
+    sar.push_back(f.se_ar1);
+    covered_w += std::abs(f.k - 50) <= 1.96 * f.se_white;
+    covered_ar += std::abs(f.k - 50) <= 1.96 * f.se_ar1;
+  }
+  double mean = 0, var = 0;
+  for (double x : k) mean += x / k.size();
+  for (double x : k) var += (x - mean) * (x - mean) / (k.size() - 1);
+  const double sd = std::sqrt(var);
+  const double rw = sd / median(sw), rnw = sd / median(snw), rar = sd / median(sar);
+  std::printf("k spread %.3f; spread / median SE: white %.3f, Newey-West %.3f, AR(1) %.3f; 95 %% intervals covering 50: white %d/16, AR(1) %d/16\n",
+              sd, rw, rnw, rar, covered_w, covered_ar);
+  EXPECT_GT(rw, 2.0) << "white-noise intervals on correlated residuals should be far too narrow";
+  EXPECT_GT(rar, 0.6);
+  EXPECT_LT(rar, 1.6) << "AR(1) standard errors should match the spread over seeds";
+  EXPECT_GE(covered_ar, 11);
+  EXPECT_GT(covered_ar, covered_w);
+}
+
+TEST(Uncertainty, OnWhiteNoiseTheSandwichesAgreeWithTheWhiteInterval) {
+  // With a white residual both sandwiches reduce to s^2 (J^T J)^-1 up to their own estimation noise:
+  // within a factor 1.5, and not bitwise equal (a sandwich that returned the white interval unchanged
+  // would pass a test that only compared them).
+  for (unsigned seed : {501u, 502u, 503u}) {
+    const Fit f = fit_once(0.0, seed);
+    EXPECT_LT(std::abs(f.lag1), 0.3) << "seed " << seed;
+    for (double se : {f.se_newey_west, f.se_ar1}) {
+      EXPECT_GT(se / f.se_white, 1.0 / 1.5) << "seed " << seed;
+      EXPECT_LT(se / f.se_white, 1.5) << "seed " << seed;
+      EXPECT_NE(se, f.se_white);
+    }
+  }
+}
