@@ -39,31 +39,52 @@ trial:
   grf: {r: {column: RightGRF_y}, l: {column: LeftGRF_y}}
   foot: {from: anthropometric}
 model:
-  free: [ankle_*, mtp_r, mtp_l]
+  # The contact carries the body (issue 12). With the pelvis driven, the vertical force was set by how
+  # far the measured kinematic chain pushed the spheres into the floor (RMSE 109-138 % of body weight on
+  # strides 2-4). Here the pelvis translates freely, so the stance foot carries what the body's dynamics
+  # ask of it; the left foot acts through its measured GRF (other_foot: measured), so the load shares in
+  # double support are the measured ones; the pelvis rotation, trunk, hips, knees and the left leg stay
+  # driven. Heel strike is the contact onset (initial_height: stance_contact). Friction is regularized
+  # Coulomb (Simbody's and OpenSim's law): the source's elastic stick oscillates undamped with the body's
+  # mass on it.
+  free: [pelvis_tx, pelvis_ty, ankle_*, mtp_r]
+  other_foot: measured
+  initial_height: stance_contact
   law: source
   contact:
-    heel:     {cN: 6.5e5, e: 0.4, cT: 1.0e6, eT: 0.01, mu_st: 0.5, mu_sl: 0.4}
-    forefoot: {cN: 1.0e7, e: 0.2, cT: 2.0e6, eT: 0.1, mu_st: 0.9, mu_sl: 0.8}
+    heel:     {cN: 6.5e5, e: 0.4, mu_st: 0.5, mu_sl: 0.4, friction: regularized}
+    forefoot: {cN: 1.0e7, e: 0.2, mu_st: 0.9, mu_sl: 0.8, friction: regularized}
   metatarsal: {k: 300}
   alpha: 1.0
   output_dt: 0.01
   integrator: {rtol: 1.0e-5, atol: 1.0e-4}
+# Fitted to what the lab measured: the stance ankle angle and the stance foot's vertical and fore-aft
+# GRF, each channel's noise variance unknown and estimated with the fit (maximum likelihood): no hand
+# weight says how many degrees a newton is worth. The sigmas below are only where the search starts.
+objective:
+  ankle: {sigma_deg: 1.0}
+  grf_y: {sigma_bw: 0.10}
+  grf_x: {sigma_bw: 0.05}
+  weighting: likelihood
 parameters:
   contact.heel.cN:     {initial: 1.0e6, lower: 1.0e5, upper: 1.0e8, log: true}
-  contact.forefoot.cN: {initial: 1.0e7, lower: 3.0e5, upper: 1.0e8, log: true}   # stiffer gained < 0.01 deg and made a held-out stride exhaust the step budget
+  contact.forefoot.cN: {initial: 1.0e7, lower: 3.0e4, upper: 1.0e8, log: true}
   contact.heel.e:      {initial: 0.4, lower: 0.1, upper: 0.9}
   contact.forefoot.e:  {initial: 0.3, lower: 0.1, upper: 0.9}
   metatarsal.k:        {initial: 300, lower: 1, upper: 3000, log: true}
-  ground_offset:       {initial: 0.0, lower: -0.03, upper: 0.03}
   # No foot markers: the heel and metatarsal spheres come from anthropometric ratios of the height, a few
   # cm uncertain (and the subject walks in shoes). Their positions along the sole are fitted (m, + forward).
   foot.heel.dx:        {initial: 0.0, lower: -0.03, upper: 0.03}
   foot.metatarsal.dx:  {initial: 0.0, lower: -0.04, upper: 0.06}
+  # The lab's ankle moment against the kinematics (s, + the moment acts later): issue 13 found it leads.
+  moment_delay:        {initial: 0.0, lower: -0.06, upper: 0.06}
+  # The heel-strike ankle angle from the data (one sample after a fast swing) is a nuisance.
+  initial.ankle:       {initial: 0.0, lower: -0.1, upper: 0.1}
 search:
   global: lhs
   local: lm
-  starts: 8
-  max_evals: 600
+  starts: 16
+  max_evals: 900
   local_max_evals: 120
   seed: 1
   threads: 0

@@ -41,29 +41,43 @@ trial:
   foot: {from: markers}
   events: {on_threshold: 20, off_threshold: 20}   # the dataset README's rule: loaded while > 20 N
 model:
-  # The source's split would free the pelvis; PROBE.md found it drifts off the measured path on
-  # this subject, so the pelvis is driven here and only the stance ankle and the toes are free.
-  free: [ankle_*, mtp_r, mtp_l]
+  # The contact carries the body (issue 12): the pelvis translates freely, the left foot acts through its
+  # measured GRF, heel strike is the contact onset, regularized Coulomb friction (see configs/moore2015.yaml).
+  # With the pelvis driven the vertical GRF was off by 47 % of body weight (r 0.23).
+  free: [pelvis_tx, pelvis_ty, ankle_*, mtp_r]
+  other_foot: measured
+  initial_height: stance_contact
   law: source
   contact:
-    heel:     {cN: 6.5e5, e: 0.4, cT: 1.0e6, eT: 0.01, mu_st: 0.5, mu_sl: 0.4}
-    forefoot: {cN: 1.0e7, e: 0.2, cT: 2.0e6, eT: 0.1, mu_st: 0.9, mu_sl: 0.8}
+    heel:     {cN: 6.5e5, e: 0.4, mu_st: 0.5, mu_sl: 0.4, friction: regularized}
+    forefoot: {cN: 1.0e7, e: 0.2, mu_st: 0.9, mu_sl: 0.8, friction: regularized}
   metatarsal: {k: 300}
   alpha: 1.0
   output_dt: 0.01
   integrator: {rtol: 1.0e-5, atol: 1.0e-4}
+objective:            # ankle angle and the stance foot's GRF, channel variances estimated (maximum likelihood)
+  ankle: {sigma_deg: 1.0}
+  grf_y: {sigma_bw: 0.10}
+  grf_x: {sigma_bw: 0.05}
+  weighting: likelihood
 parameters:
   contact.heel.cN:     {initial: 1.0e6, lower: 1.0e5, upper: 1.0e8, log: true}
-  contact.forefoot.cN: {initial: 1.0e7, lower: 3.0e5, upper: 1.0e9, log: true}
+  contact.forefoot.cN: {initial: 1.0e7, lower: 3.0e4, upper: 1.0e9, log: true}
   contact.heel.e:      {initial: 0.4, lower: 0.1, upper: 0.9}
   contact.forefoot.e:  {initial: 0.3, lower: 0.1, upper: 0.9}
   metatarsal.k:        {initial: 300, lower: 10, upper: 3000, log: true}
-  ground_offset:       {initial: 0.0, lower: -0.02, upper: 0.02}
+  # The heel sphere sits at the heel marker (the back of the calcaneus, 7 cm behind the ankle); the heel
+  # pad that carries the body in loading response lies forward of it: its position along the sole is fitted.
+  foot.heel.dx:        {initial: 0.0, lower: -0.03, upper: 0.05}
+  foot.metatarsal.dx:  {initial: 0.0, lower: -0.04, upper: 0.04}
+  initial.ankle:       {initial: 0.0, lower: -0.1, upper: 0.1}
+  initial.ankle_velocity: {initial: 0.0, lower: -3, upper: 3}
+
 search:
   global: lhs
   local: lm
-  starts: 8
-  max_evals: 600
+  starts: 16
+  max_evals: 900
   local_max_evals: 120
   seed: 1
   threads: 0

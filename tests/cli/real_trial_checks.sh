@@ -35,16 +35,48 @@ le "${p:-99}" 1 && le "${s:-99}" 6 && ok || bad "moore2015 replay penetration '$
 "$G" inspect "$SRC/configs/moore2015.yaml" --set trial.pelvis_height=stance_foot --out "$W/mb.yaml" > /dev/null 2>&1
 p=$(awk '/^  max_penetration_mm:/{print $2; exit}' "$W/mb.yaml")
 awk -v p="${p:-0}" 'BEGIN{exit !(p > 10)}' && ok || bad "moore2015 with stance_foot: penetration '$p' mm, expected the blend's > 10 mm (is stance_side doing anything?)"
-# Real barefoot fit (issue 4's target: <= 1.5 deg on the fitted stance): Moore strides 2-4, with the
-# anthropometric foot's heel and metatarsal positions fitted; then the fitted model on strides 5-7,
-# which the fit never saw (--fixed-from). Measured: 1.104 deg fitted, 1.286 deg held out.
+# Real barefoot fits that carry the body (issue 12): pelvis translations free, the other foot's measured
+# GRF applied, fitted to the ankle angle and the stance foot's vertical and fore-aft GRF (channel variances
+# by maximum likelihood). Per trial: fit.yaml trials[].grf.vertical.{rmse_bw, impulse_ratio}, grf.fore_aft.rmse_bw.
+grf_of() {  # fit.yaml -> one line per trial: vertical rmse_bw, impulse ratio, fore-aft rmse_bw
+  awk '/^      vertical:/{v=1; f=0} /^      fore_aft:/{f=1; v=0} v&&/rmse_bw:/{vb=$2} v&&/impulse_ratio:/{im=$2}
+       f&&/rmse_bw:/{print vb, im, $2; f=0}' "$1"
+}
+# Moore strides 2-4, measured: ankle 2.90 deg; vertical 17.8 / 18.2 / 16.2 % body weight, impulse
+# 0.94-0.95, fore-aft 23.9-24.9 %. With the pelvis driven (the earlier split) the vertical GRF was off
+# by 109-138 % of body weight; with the GRF term switched off (ankle angle alone) stride 3 reaches 24.7 %.
 "$G" fit "$SRC/configs/moore2015.yaml" --out "$W/mf" --quiet --threads 2 > /dev/null 2>&1 || bad "fit moore2015"
 r=$(awk '/^rmse_deg:/{print $2; exit}' "$W/mf/fit.yaml")
-le "${r:-99}" 1.5 && ok || bad "moore2015 strides 2-4: RMSE '$r' deg (expected <= 1.5)"
+le "${r:-99}" 3.5 && ok || bad "moore2015 strides 2-4: ankle RMSE '$r' deg (expected <= 3.5)"
+n=0; while read -r vb im fb; do
+  n=$((n+1))
+  { le "$vb" 0.21 && le "$fb" 0.30 && awk -v i="$im" 'BEGIN{exit !(i>0.9 && i<1.1)}'; } && ok \
+    || bad "moore2015 stride $n: vertical GRF $vb BW, impulse ratio $im, fore-aft $fb BW (expected <= 0.21, 0.9-1.1, <= 0.30)"
+done < <(grf_of "$W/mf/fit.yaml")
+[ "$n" = 3 ] && ok || bad "moore2015: expected GRF figures for 3 trials in fit.yaml, found $n"
+grep -q "^  method: ar1" "$W/mf/fit.yaml" && ok || bad "moore2015: intervals not from the AR(1) sandwich (uncertainty.method)"
+# The same fit with the GRF term switched off misses the vertical bound: the term, not the split alone, meets it.
+"$G" fit "$SRC/configs/moore2015.yaml" --set objective.grf_y.use=false --set objective.grf_x.use=false --out "$W/mn" --quiet --threads 2 > /dev/null 2>&1 \
+  || bad "fit moore2015 without the GRF term"
+worst=$(grf_of "$W/mn/fit.yaml" | awk 'BEGIN{m=0} {if ($1>m) m=$1} END{print m}')
+awk -v w="${worst:-0}" 'BEGIN{exit !(w > 0.21)}' && ok || bad "moore2015 without the GRF term: worst vertical GRF $worst BW, expected above the 0.21 the GRF term meets"
+# The fitted model on strides 5-7, which the fit never saw (--fixed-from): measured ankle 2.70-2.89 deg,
+# vertical 13.4-19.0 % body weight, fore-aft 19.4-22.9 %.
 "$G" fit "$SRC/configs/moore2015.yaml" --set 'trial.strides=[5, 6, 7]' --fixed-from "$W/mf/fit.yaml" --out "$W/mv" --quiet > /dev/null 2>&1 \
   || bad "evaluate moore2015 strides 5-7 with --fixed-from"
 r=$(awk '/^rmse_deg:/{print $2; exit}' "$W/mv/fit.yaml"); e=$(awk '/^evaluations:/{print $2; exit}' "$W/mv/fit.yaml")
-le "${r:-99}" 1.5 && [ "${e:-0}" = 1 ] && ok || bad "moore2015 held-out strides 5-7: RMSE '$r' deg in '$e' evaluations (expected <= 1.5 in 1)"
+le "${r:-99}" 3.5 && [ "${e:-0}" = 1 ] && ok || bad "moore2015 held-out strides 5-7: RMSE '$r' deg in '$e' evaluations (expected <= 3.5 in 1)"
+while read -r vb im fb; do
+  le "$vb" 0.22 && ok || bad "moore2015 held-out stride: vertical GRF $vb BW (expected <= 0.22)"
+done < <(grf_of "$W/mv/fit.yaml")
+# subject01's right stance: measured ankle 0.54 deg, vertical GRF 13.2 % body weight (r 0.91), impulse
+# 1.02, fore-aft 13.3 % (pelvis driven: 47 % and r 0.23).
+"$G" fit "$SRC/configs/subject01.yaml" --out "$W/sf" --quiet --threads 2 > /dev/null 2>&1 || bad "fit subject01"
+r=$(awk '/^rmse_deg:/{print $2; exit}' "$W/sf/fit.yaml")
+le "${r:-99}" 1.5 && ok || bad "subject01: ankle RMSE '$r' deg (expected <= 1.5)"
+read -r vb im fb < <(grf_of "$W/sf/fit.yaml")
+{ le "${vb:-9}" 0.16 && le "${fb:-9}" 0.16 && awk -v i="${im:-0}" 'BEGIN{exit !(i>0.95 && i<1.05)}'; } && ok \
+  || bad "subject01: vertical GRF $vb BW, impulse ratio $im, fore-aft $fb BW (expected <= 0.16, 0.95-1.05, <= 0.16)"
 # Synthetic orthosis trial from the real barefoot trial: labelled SYNTHETIC, then (k, alpha) recovered.
 "$G" simulate "$SRC/configs/orthosis_subject01.yaml" --out "$W/orth.csv" --seed 1 > "$W/sim.txt" 2>&1 || bad "simulate: $(cat "$W/sim.txt")"
 grep -q "^# provenance: SYNTHETIC (gaitid simulate from the measured trial" "$W/orth.csv" && ok || bad "synthetic trial not labelled SYNTHETIC"

@@ -7,3 +7,6 @@ target_link_libraries(gaitid_detection_limits PRIVATE gaitid_identify)
 # gaitid_lr_calibration: likelihood-ratio statistic at the truth over seeds (is the chi2 threshold calibrated?).
 add_executable(gaitid_lr_calibration lr_calibration.cpp)
 target_link_libraries(gaitid_lr_calibration PRIVATE gaitid_identify)
+# gaitid_stride_spread: a real config fitted one stride at a time; parameter spread against the reported standard errors.
+add_executable(gaitid_stride_spread stride_spread.cpp)
+target_link_libraries(gaitid_stride_spread PRIVATE gaitid_cli_lib)
