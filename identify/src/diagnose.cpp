@@ -646,6 +646,25 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
                                 d.residual.noise_estimated ? 0.0 : d.residual.noise_deg);
     if (!heldout.empty())
       c.heldout_rmse_deg = Objective(heldout, rf.objective->transform(), oo).evaluate_values(rf.values_best).cost;
+    // Sensitivity of the answer: each headline parameter with the extension included at its fitted
+    // value, against the baseline's value and interval.
+    for (const auto& bp : d.baseline.parameters) {
+      if (bp.fixed || bp.name.rfind("initial.", 0) == 0) continue;
+      const auto it = std::find_if(rep.parameters.begin(), rep.parameters.end(), [&](const ParameterReport& q) { return q.name == bp.name; });
+      if (it == rep.parameters.end()) continue;
+      ParameterShift sh;
+      sh.name = bp.name;
+      sh.baseline = bp.value;
+      sh.with_candidate = it->value;
+      const double lo = bp.profiled ? bp.profile_lo : bp.ci_lo, hi = bp.profiled ? bp.profile_hi : bp.ci_hi;
+      sh.half_width = sh.with_candidate >= sh.baseline ? hi - bp.value : bp.value - lo;
+      sh.ratio = sh.half_width > 0 && std::isfinite(sh.half_width) ? std::abs(sh.with_candidate - sh.baseline) / sh.half_width : 0.0;
+      if (sh.ratio > c.max_shift_ratio) {
+        c.max_shift_ratio = sh.ratio;
+        c.max_shift_parameter = sh.name;
+      }
+      c.shifts.push_back(sh);
+    }
     say("candidate " + c.name + ": " + c.key + " = " + fmt(c.value) + " " + c.unit + ", RMSE " + fmt(c.rmse_deg) +
         " deg, dBIC " + fmt(c.delta_bic, 2) + ", score " + fmt(c.score, 3));
     d.candidates.push_back(c);
@@ -685,6 +704,40 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
     v.systematic_left = d.residual.systematic;
     v.statement = d.residual.systematic ? "systematic residual left that no catalogue entry explains"
                                         : "none: the residual is consistent with noise and no candidate earns its parameter";
+    // Not a clean "none" when a candidate the data favour would move a headline parameter by more
+    // than its own interval: the one that moves one most.
+    // Family-wise: the likelihood-ratio level is shared among the candidates refitted (Bonferroni), so
+    // that over the whole catalogue a null trial is flagged at most lrt_alpha of the time.
+    int refitted = 0;
+    for (const auto& c : d.candidates) refitted += c.note.empty() && c.refit_ok;
+    const double alpha_each = opt.lrt_alpha / std::max(1, refitted);
+    const CandidateResult* flag = nullptr;
+    for (const auto& c : d.candidates) {
+      if (!c.note.empty() || !c.refit_ok || !(c.lrt_p < alpha_each) || !(c.max_shift_ratio > 1.0)) continue;
+      if (!flag || c.max_shift_ratio > flag->max_shift_ratio) flag = &c;
+    }
+    if (flag) {
+      const ParameterShift* sh = nullptr;
+      for (const auto& x : flag->shifts)
+        if (x.name == flag->max_shift_parameter) sh = &x;
+      v.cause = "inconclusive";
+      v.flagged = flag->name;
+      v.key = flag->key;
+      v.unit = flag->unit;
+      v.value = flag->value;
+      v.ci_lo = flag->ci_lo;
+      v.ci_hi = flag->ci_hi;
+      v.rmse_after_deg = flag->rmse_deg;
+      v.delta_bic = flag->delta_bic;
+      v.lrt_p = flag->lrt_p;
+      v.heldout_after_deg = flag->heldout_rmse_deg;
+      v.statement = "inconclusive: " + flag->name + " (" + flag->description + "), " + flag->key + " = " + fmt(flag->value, 3) + " " +
+                    flag->unit + " [" + fmt(flag->ci_lo, 3) + ", " + fmt(flag->ci_hi, 3) + "], is favoured by the data (LRT p " +
+                    fmt(flag->lrt_p, 3) + " < " + fmt(alpha_each, 4) + ", the level over " + std::to_string(refitted) + " candidates; dBIC " + fmt(flag->delta_bic, 1) + ", short of the -" + fmt(opt.min_delta_bic, 1) +
+                    " a verdict needs) and would move " + (sh ? sh->name + " from " + fmt(sh->baseline, 4) + " to " + fmt(sh->with_candidate, 4) +
+                    ", " + fmt(flag->max_shift_ratio, 3) + " times its interval" : std::string("a headline parameter")) +
+                    ": do not read the baseline's value as it stands; fit with the extension, or with more data";
+    }
   }
   d.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   say("verdict: " + v.statement);
@@ -728,7 +781,20 @@ std::string diagnosis_text(const Diagnosis& d) {
     }
     o << b;
   }
-  o << "\nVerdict: " << d.verdict.cause << "\n  " << d.verdict.statement << "\n";
+  bool any_shift = false;
+  for (const auto& c : d.candidates) any_shift = any_shift || !c.shifts.empty();
+  if (any_shift) {
+    o << "\nSensitivity of the answer: headline parameters with each candidate at its fitted value (x: times the baseline's 95 % interval)\n";
+    for (const auto& c : d.candidates) {
+      if (c.shifts.empty()) continue;
+      o << "  " << c.name << ":";
+      for (const auto& sh : c.shifts)
+        o << " " << sh.name << " " << fmt(sh.baseline, 4) << " -> " << fmt(sh.with_candidate, 4) << " (" << fmt(sh.ratio, 2) << "x)";
+      o << "\n";
+    }
+  }
+  o << "\nVerdict: " << d.verdict.cause << (d.verdict.flagged.empty() ? "" : " (" + d.verdict.flagged + ")") << "\n  "
+    << d.verdict.statement << "\n";
   if (d.verdict.heldout_before_deg >= 0)
     o << "  held-out RMSE " << fmt(d.verdict.heldout_before_deg) << " -> " << fmt(d.verdict.heldout_after_deg) << " deg\n";
   o << "\nEvaluations " << d.evaluations << ", wall time " << fmt(d.wall_s, 2) << " s\n";

@@ -4,6 +4,7 @@
 // cover the truth. Null trials (no effect) must give the verdict "none".
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -127,14 +128,36 @@ TEST(HiddenEffect, VerdictNamesEveryCatalogueEntryAndItsIntervalsCoverTheTruth) 
     const double truth = draw(h, seed);
     const Outcome o = run_case(h.extension, truth, seed);
     print(o, h.extension);
-    EXPECT_EQ(o.d.verdict.cause, h.extension) << o.d.verdict.statement;
+    // Named, or flagged: "inconclusive" naming it when it falls short of the verdict's threshold but
+    // would move k or alpha by more than their intervals (issue 13: never a clean "none").
+    const bool named = o.d.verdict.cause == h.extension || (o.d.verdict.cause == "inconclusive" && o.d.verdict.flagged == h.extension);
+    EXPECT_TRUE(named) << o.d.verdict.statement;
     EXPECT_LT(o.d.verdict.rmse_after_deg, o.d.verdict.rmse_before_deg) << h.extension;
     EXPECT_LT(o.d.verdict.rmse_after_deg, 0.38) << h.extension << ": with the effect modelled the residual falls towards the 0.3 deg noise";
-    if (o.d.verdict.cause == h.extension && o.d.verdict.ci_lo <= truth && truth <= o.d.verdict.ci_hi) ++covered;
+    if (named && o.d.verdict.ci_lo <= truth && truth <= o.d.verdict.ci_hi) ++covered;
     else missed += " " + h.extension;
   }
   std::printf("intervals covering the truth: %d of %zu; missed:%s\n", covered, hidden_cases().size(), missed.c_str());
   EXPECT_GE(covered, 5) << "missed:" << missed;
+}
+
+TEST(HiddenEffect, AfoDampingAbsorbedIntoTheStiffnessIsNamedOrFlagged) {
+  // Issue 13: hidden AFO damping c = 7 N m s/rad (truth k 50, alpha 0.85) came back as k = 114 with the
+  // verdict "none" (the candidate reached dBIC -6.2, LRT p 0.001). The damping is absorbed into a stiffer
+  // spring, so the verdict must name it or flag the baseline's k as not readable: never a clean "none".
+  for (unsigned seed : {700u, 701u, 702u}) {
+    const Outcome o = run_case("afo_damping", 7.0, seed, {"afo_damping"});
+    print(o, "afo_damping");
+    const bool named = o.d.verdict.cause == "afo_damping" || (o.d.verdict.cause == "inconclusive" && o.d.verdict.flagged == "afo_damping");
+    EXPECT_TRUE(named) << "seed " << seed << ": " << o.d.verdict.statement;
+    ASSERT_EQ(o.d.candidates.size(), 1u);
+    const auto& c = o.d.candidates.front();
+    const auto k = std::find_if(c.shifts.begin(), c.shifts.end(), [](const ParameterShift& s) { return s.name == "afo.k"; });
+    ASSERT_NE(k, c.shifts.end());
+    std::printf("seed %u: baseline k %.1f, with the damping %.1f (truth 50), %.2f times k's interval\n", seed, k->baseline,
+                k->with_candidate, k->ratio);
+    EXPECT_LT(std::abs(k->with_candidate - 50.0), std::abs(k->baseline - 50.0)) << "the damping should take k back towards its truth";
+  }
 }
 
 TEST(DiagnoseProfile, IntervalEndsLieWhereAnIndependentFitCrossesTheChiSquareLine) {

@@ -42,6 +42,7 @@ std::string to_yaml(const identify::Diagnosis& d, const Config& c) {
   y << YAML::Key << "verdict" << YAML::Value << YAML::BeginMap;
   y << YAML::Key << "cause" << YAML::Value << d.verdict.cause;
   y << YAML::Key << "statement" << YAML::Value << d.verdict.statement;
+  if (!d.verdict.flagged.empty()) y << YAML::Key << "flagged" << YAML::Value << d.verdict.flagged;
   y << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
   if (d.verdict.cause != "none") {
     y << YAML::Key << d.verdict.key << YAML::Value << YAML::BeginMap;
@@ -115,6 +116,14 @@ std::string to_yaml(const identify::Diagnosis& d, const Config& c) {
       for (const auto& p : k.parameters)
         if (!p.fixed && p.name != k.parameters.back().name) y << YAML::Key << p.name << YAML::Value << p.value;
       y << YAML::EndMap;
+      if (!k.shifts.empty()) {
+        y << YAML::Key << "shifts" << YAML::Value << YAML::BeginMap;
+        for (const auto& sh : k.shifts)
+          y << YAML::Key << sh.name << YAML::Value << YAML::BeginMap << YAML::Key << "baseline" << YAML::Value << sh.baseline << YAML::Key
+            << "with_candidate" << YAML::Value << sh.with_candidate << YAML::Key << "interval_half_width" << YAML::Value << sh.half_width
+            << YAML::Key << "ratio" << YAML::Value << sh.ratio << YAML::EndMap;
+        y << YAML::EndMap;
+      }
       y << YAML::Key << "evaluations" << YAML::Value << k.evaluations;
     }
     y << YAML::EndMap;
@@ -157,7 +166,7 @@ int cmd_diagnose(const Config& c, const std::string& out_dir, unsigned seed, boo
   // Plots: the residual before and after the verdict, and every refitted candidate's profile.
   std::vector<Series> res{{"baseline", "#1f77b4", d.t, d.residual_deg}};
   for (const auto& k : d.candidates)
-    if (k.name == d.verdict.cause && !k.residual_deg.empty())
+    if (k.name == (d.verdict.flagged.empty() ? d.verdict.cause : d.verdict.flagged) && !k.residual_deg.empty())
       res.push_back({"with " + k.name, "#d62728", d.t, k.residual_deg});
   write_atomic((fs::path(out_dir) / "residual.svg").string(),
                svg_plot("Residual over stance (simulated - measured)", "time (s)", "ankle angle residual (deg)", res));

@@ -68,6 +68,14 @@ struct RegressorCorrelation {
   double slope = 0;         ///< least-squares deg per unit
 };
 
+/// How a baseline parameter moves when a candidate is included at its fitted value.
+struct ParameterShift {
+  std::string name;
+  double baseline = 0, with_candidate = 0;  ///< model units
+  double half_width = 0;   ///< the baseline's own 95 % interval on the side of the shift (profile interval where computed)
+  double ratio = 0;        ///< |with_candidate - baseline| / half_width
+};
+
 struct CandidateResult {
   std::string name, description;
   std::string key, unit;    ///< the fitted parameter (user units)
@@ -86,10 +94,22 @@ struct CandidateResult {
   ResidualStats residual;
   std::vector<double> profile_values, profile_rmse_deg;  ///< the refit's profile (user units, deg)
   std::vector<double> residual_deg;                      ///< ankle residual at the refit (as Diagnosis::residual_deg)
+  /// The headline parameters (every free baseline parameter but the initial.* nuisance offsets) with
+  /// the candidate included at its fitted value, against the baseline and its interval.
+  std::vector<ParameterShift> shifts;
+  double max_shift_ratio = 0;
+  std::string max_shift_parameter;
 };
 
 struct Verdict {
-  std::string cause = "none";      ///< a catalogue name or "none"
+  /// A catalogue name, "none", or "inconclusive": no candidate earns its parameter by the verdict's
+  /// criterion, but one that the data favour (likelihood-ratio p below lrt_alpha shared among the
+  /// candidates refitted: Bonferroni, a family-wise level) moves a headline
+  /// parameter by more than that parameter's own 95 % interval, so the baseline's value cannot be read
+  /// as it stands (the case issue 13 measured: hidden AFO damping c = 7 fitted as k = 114 with a clean
+  /// verdict). `flagged` names that candidate; key, value, interval and RMSE after are its.
+  std::string cause = "none";
+  std::string flagged;
   std::string statement;           ///< one sentence
   std::string key, unit;
   double value = 0, ci_lo = 0, ci_hi = 0;
