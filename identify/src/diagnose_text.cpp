@@ -44,7 +44,20 @@ std::string diagnosis_text(const Diagnosis& d) {
     }
     o << b;
   }
-  o << "\nVerdict: " << d.verdict.cause << "\n  " << d.verdict.statement << "\n";
+  bool any_shift = false;
+  for (const auto& c : d.candidates) any_shift = any_shift || !c.shifts.empty();
+  if (any_shift) {
+    o << "\nSensitivity of the answer: headline parameters with each candidate at its fitted value (x: times the baseline's 95 % interval)\n";
+    for (const auto& c : d.candidates) {
+      if (c.shifts.empty()) continue;
+      o << "  " << c.name << ":";
+      for (const auto& sh : c.shifts)
+        o << " " << sh.name << " " << fmt(sh.baseline, 4) << " -> " << fmt(sh.with_candidate, 4) << " (" << fmt(sh.ratio, 2) << "x)";
+      o << "\n";
+    }
+  }
+  o << "\nVerdict: " << d.verdict.cause << (d.verdict.flagged.empty() ? "" : " (" + d.verdict.flagged + ")") << "\n  "
+    << d.verdict.statement << "\n";
   if (d.verdict.cause != "none") {
     const Extension& e = find_extension(d.verdict.cause);
     const ParameterInfo* p = find_parameter(e.parameter.parameter);

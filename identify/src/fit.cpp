@@ -9,10 +9,13 @@ Fit::Fit(FitSetup setup) : setup_(std::move(setup)) {
 
 FitOutcome Fit::run(const std::atomic<bool>* cancel, const std::function<void(const Progress&)>& progress) const {
   FitOutcome out;
-  out.search = run_search(*objective_, setup_.search, cancel, progress);
+  ChannelFit cf = fit_channels(models_, objective_->transform(), setup_.objective, setup_.search, cancel, progress);
+  out.search = std::move(cf.search);
+  out.objective = cf.options;
   ReportOptions ro = setup_.report;
   if (ro.threads <= 0) ro.threads = setup_.search.threads;
-  out.report = make_report(*objective_, out.search, ro);
+  const Objective final_objective(models_, objective_->transform(), out.objective);
+  out.report = make_report(final_objective, out.search, ro);
   return out;
 }
 

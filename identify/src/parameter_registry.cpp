@@ -72,6 +72,11 @@ void contact_rows(std::vector<ParameterInfo>& t, bool heel) {
       [](ModelOptions& o) -> double& { return o.forefoot.mu_st; }, false, 0.5, 0.9);
   add("mu_sl", "sliding friction coefficient", "1", [](ModelOptions& o) -> double& { return o.heel.mu_sl; },
       [](ModelOptions& o) -> double& { return o.forefoot.mu_sl; }, false, none, none);
+  // friction: regularized (Simbody's and OpenSim's law): where the force peaks at mu_st F_N, and the viscous term.
+  add("v_t", "regularized friction's transition velocity", "m/s", [](ModelOptions& o) -> double& { return o.heel.v_t; },
+      [](ModelOptions& o) -> double& { return o.forefoot.v_t; }, false, none, none);
+  add("mu_v", "regularized friction's viscous coefficient", "s/m", [](ModelOptions& o) -> double& { return o.heel.mu_v; },
+      [](ModelOptions& o) -> double& { return o.forefoot.mu_v; }, false, none, none);
 }
 
 std::vector<ParameterInfo> make_table() {

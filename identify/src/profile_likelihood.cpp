@@ -14,7 +14,9 @@ namespace {
 double rss_at(const Objective& objective, const std::vector<double>& u, long& evals) {
   ++evals;
   const Evaluation e = objective.evaluate_unit(u);
-  return e.cost * e.cost * static_cast<double>(e.residuals.size());
+  double rss = 0.0;  // from the residuals: with weighting "likelihood" the cost is no root mean square
+  for (double x : e.residuals) rss += x * x;
+  return rss;
 }
 
 // Profile of free parameter k in the unit box: the least residual sum of squares over the other
@@ -99,12 +101,16 @@ double profile_side(const Objective& objective, int k, const std::vector<double>
 }  // namespace
 
 void add_profile_intervals(const Objective& objective, const SearchResult& s, const Eigen::MatrixXd& cov_u, double rss0,
-                           const ReportOptions& options, FitReport& r) {
+                           const ReportOptions& options, FitReport& r, const std::vector<double>& inflation) {
   const ParameterTransform& tf = objective.transform();
   const int p = tf.n_free();
   const double rr = rss0;
   const double n = static_cast<double>(r.n_residuals);
-  const double threshold = rr + 3.8415 * r.s2;
+  // With correlated-residual intervals the likelihood-ratio threshold is scaled by each parameter's
+  // variance inflation (the sandwich-adjusted profile: chi2's calibration assumes white residuals).
+  auto threshold_of = [&](int k) {
+    return rr + 3.8415 * r.s2 * (static_cast<std::size_t>(k) < inflation.size() ? inflation[static_cast<std::size_t>(k)] : 1.0);
+  };
   struct Task { int k, side; double u = 0, lower_rss = 0; bool at_bound = false; long evals = 0; };
   std::vector<Task> tasks;
   for (int kk = 0; kk < p; ++kk)
@@ -114,7 +120,7 @@ void add_profile_intervals(const Objective& objective, const SearchResult& s, co
     const double se = std::sqrt(std::max(0.0, cov_u(t.k, t.k)));
     const double step0 = std::clamp(std::isfinite(se) && se > 0.0 ? se : 0.05, 0.01, 0.25);
     t.lower_rss = rr;
-    t.u = profile_side(objective, t.k, s.u_best, rr, threshold, step0, t.side, options.profile_inner_evals, t.evals,
+    t.u = profile_side(objective, t.k, s.u_best, rr, threshold_of(t.k), step0, t.side, options.profile_inner_evals, t.evals,
                        t.lower_rss, t.at_bound);
   });
   std::vector<int> free_to_param;
@@ -129,7 +135,7 @@ void add_profile_intervals(const Objective& objective, const SearchResult& s, co
     if (t.at_bound) pr.profile_note += std::string(pr.profile_note.empty() ? "" : "; ") + (t.side < 0 ? "reaches the lower bound" : "reaches the upper bound");
     if (t.lower_rss < rr - 1e-9 * std::max(1.0, rr))
       pr.profile_note += std::string(pr.profile_note.empty() ? "" : "; ") + "a lower cost lies on the profile (RMSE " +
-                         fmt(std::sqrt(t.lower_rss / n)) + " deg): the search stopped short";
+                         fmt(std::sqrt(t.lower_rss / n)) + (r.channels.size() > 1 ? " in sigma units" : " deg") + "): the search stopped short";
     r.profile_evaluations += t.evals;
   }
 }

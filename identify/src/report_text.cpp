@@ -31,12 +31,23 @@ std::string full_report(const FitReport& r) {
     std::snprintf(b, sizeof b, "%-28s %18s | %s\n", k.c_str(), v.c_str(), v.c_str());
     o << b;
   }
-  o << "\nCost (RMSE of the stance ankle angle, deg):\n";
+  const bool multi = r.channels.size() > 1;
+  if (multi) {
+    o << "\nChannels (weighting: " << r.weighting << (r.weighting == "likelihood" ? ", each sigma the channel's RMSE at the fit: maximum likelihood with unknown variances" : "")
+      << "):\n";
+    for (const auto& c : r.channels) {
+      std::snprintf(b, sizeof b, "  %-8s sigma %10s %-3s  RMSE %10s %-3s  lag-1 autocorrelation %6s  (%d samples)\n", c.name.c_str(), fmt(c.sigma).c_str(),
+                    c.unit.c_str(), fmt(c.rmse).c_str(), c.unit.c_str(), fmt(c.lag1).c_str(), c.samples);
+      o << b;
+    }
+  }
+  o << (r.weighting == "likelihood" ? "\nCost (the channels' RMSEs in sigma units, geometric mean weighted by their samples: the likelihood criterion):\n"
+        : multi ? "\nCost (root mean square of the residuals, each in units of its channel's sigma):\n" : "\nCost (RMSE of the stance ankle angle, deg):\n");
   std::snprintf(b, sizeof b, "  Initial %12s\n  Final   %12s\n  Change  %12s\n", fmt(r.cost_initial).c_str(),
                 fmt(r.cost_final).c_str(), fmt(r.cost_final - r.cost_initial).c_str());
   o << b;
   o << "\nParameters (residuals n = " << r.n_residuals << ", free p = " << r.n_free << ", s^2 = " << fmt(r.s2)
-    << " deg^2):\n";
+    << (multi ? " in sigma units" : " deg^2") << "; intervals: " << r.uncertainty_method << "):\n";
   std::snprintf(b, sizeof b, "  %-24s %11s %11s %11s %11s %11s %23s %6s %11s\n", "name", "initial", "fit", "lower", "upper",
                 "std.err", "95% interval", "bound", "source");
   o << b;
@@ -48,6 +59,7 @@ std::string full_report(const FitReport& r) {
                   p.at_bound.c_str(), p.source_value >= 0 ? fmt(p.source_value).c_str() : "-");
     o << b;
   }
+  if (!r.uncertainty_note.empty()) o << "Intervals: " << r.uncertainty_note << "\n";
   bool any_profile = false;
   for (const auto& p : r.parameters) any_profile = any_profile || p.profiled;
   if (any_profile) {
@@ -58,6 +70,15 @@ std::string full_report(const FitReport& r) {
       std::snprintf(b, sizeof b, "  %-24s %11s %23s  %s\n", p.name.c_str(), fmt(p.value).c_str(),
                     ("[" + fmt(p.profile_lo) + ", " + fmt(p.profile_hi) + "]").c_str(), p.profile_note.c_str());
       o << b;
+    }
+  }
+  if (!r.minima.empty()) {
+    o << "\nOther minima within chi2(1, 0.95) of the best (other starts; the data do not choose between them):\n";
+    for (const auto& m : r.minima) {
+      o << "  cost " << fmt(m.cost) << " (residual sum of squares +" << fmt(m.delta_rss) << " s^2):";
+      for (std::size_t i = 0; i < m.values.size() && i < r.parameters.size(); ++i)
+        if (!r.parameters[i].fixed) o << " " << r.parameters[i].name << " " << fmt(m.values[i]);
+      o << "\n";
     }
   }
   o << "\nStrongly correlated pairs (|r| > 0.9): " << (r.correlated_pairs.empty() ? "none" : "") << "\n";
@@ -101,6 +122,27 @@ std::string full_report(const FitReport& r) {
       << " J;  with alpha = 1 (no orthosis relief): +" << fmt(t.muscle_work_unscaled_pos) << " J / "
       << fmt(t.muscle_work_unscaled_neg) << " J\n";
     o << "  AFO spring: stored " << fmt(t.afo_stored) << " J, returned " << fmt(t.afo_returned) << " J\n";
+    if (t.vertical.measured) {
+      const auto& v = t.vertical;
+      auto pk = [&](const GrfPeak& a) { return fmt(a.value_N) + " N at " + fmt(a.time_pct) + " %"; };
+      o << "  vertical GRF: RMSE " << fmt(v.rmse_N) << " N (" << fmt(100 * v.rmse_bw) << " % body weight), r " << fmt(v.r)
+        << ", impulse ratio " << fmt(v.impulse_ratio) << ", bias " << fmt(v.bias_N) << " N\n";
+      o << "    first peak  measured " << pk(v.peak1_measured) << ", simulated " << pk(v.peak1_simulated) << "\n";
+      o << "    valley      measured " << pk(v.valley_measured) << ", simulated " << pk(v.valley_simulated) << "\n";
+      o << "    second peak measured " << pk(v.peak2_measured) << ", simulated " << pk(v.peak2_simulated) << "\n";
+    } else {
+      o << "  vertical GRF: not measured in this trial\n";
+    }
+    if (t.fore_aft.measured)
+      o << "  fore-aft GRF: RMSE " << fmt(t.fore_aft.rmse_N) << " N (" << fmt(100 * t.fore_aft.rmse_bw) << " % body weight), r "
+        << fmt(t.fore_aft.r) << ", bias " << fmt(t.fore_aft.bias_N) << " N\n";
+    o << "  penetration:";
+    for (const auto& sp : t.spheres) o << " " << sp.name << " " << fmt(1e3 * sp.max_depth) << " mm / r " << fmt(1e3 * sp.radius) << " mm;";
+    o << " largest " << fmt(t.max_penetration_ratio) << " of its radius\n";
+  }
+  if (!r.warnings.empty()) {
+    o << "\nWarnings:\n";
+    for (const auto& w : r.warnings) o << "  " << w << "\n";
   }
   o << "\nEvaluations " << r.evaluations << " (failed simulations " << r.failures << "), wall time " << fmt(r.wall_s)
     << " s\n";

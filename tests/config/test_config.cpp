@@ -41,8 +41,8 @@ parameters:
   metatarsal.k: {fixed: true}
   initial.ankle@0: {initial: 0, lower: -0.05, upper: 0.05}
 search: {global: lhs, local: lm, starts: 6, max_evals: 300, seed: 7, threads: 1}
-objective: {failure_penalty_deg: 30, grf_weight: 0.001}
-report: {profile_max_free: 2, profile_inner_evals: 12}
+objective: {failure_penalty_deg: 30, grf_y: {sigma_bw: 0.12}, grf_x: {use: false, sigma_bw: 0.04}, weighting: likelihood}
+report: {profile_max_free: 2, profile_inner_evals: 12, uncertainty: ar1}
 diagnose: {candidates: [moment_delay, afo_damping], min_delta_bic: 8, heldout: [1]}
 synthetic:
   noise_deg: 0.25
@@ -105,7 +105,14 @@ TEST(Config, EveryValueOfAHandWrittenConfigIsRead) {
   EXPECT_EQ(c.search.seed, 7u);
   EXPECT_EQ(c.search.threads, 1);
   EXPECT_EQ(c.objective.failure_penalty_deg, 30);
-  EXPECT_EQ(c.objective.grf_weight, 0.001);
+  EXPECT_TRUE(c.objective.ankle.use);
+  EXPECT_EQ(c.objective.ankle.sigma, 1.0);
+  EXPECT_TRUE(c.objective.grf_y.use);
+  EXPECT_EQ(c.objective.grf_y.sigma, 0.12);
+  EXPECT_FALSE(c.objective.grf_x.use);
+  EXPECT_EQ(c.objective.grf_x.sigma, 0.04);
+  EXPECT_EQ(c.objective.weighting, "likelihood");
+  EXPECT_EQ(c.report.uncertainty, "ar1");
   EXPECT_EQ(c.report.profile_max_free, 2);
   EXPECT_EQ(c.report.profile_inner_evals, 12);
   EXPECT_EQ(c.diagnose.candidates, (std::vector<std::string>{"moment_delay", "afo_damping"}));
@@ -156,6 +163,22 @@ TEST(Config, DeprecatedExtensionSpellingIsReadInItsDisplayUnitAndSaysWhatToWrite
                     "c.yaml: extensions.moment_delay.delay_ms: sets moment_delay", "keep model.moment_delay");
 }
 
+TEST(Config, TheBodyCarryingModelKeys) {
+  TempDir dir;
+  const Config c = load(dir, "model:\n  other_foot: measured\n  initial_height: stance_contact\n"
+                             "  contact: {heel: {friction: regularized, v_t: 0.02, mu_v: 0.1}, forefoot: {friction: stick_slip}}\n");
+  EXPECT_EQ(c.model.other_foot, "measured");
+  EXPECT_EQ(c.model.initial_height, "stance_contact");
+  EXPECT_EQ(c.model.heel.friction, gaitid::core::FrictionLaw::Regularized);
+  EXPECT_EQ(c.model.forefoot.friction, gaitid::core::FrictionLaw::StickSlip);
+  EXPECT_EQ(c.model.heel.v_t, 0.02);
+  EXPECT_EQ(c.model.heel.mu_v, 0.1);
+  const Config d = load(dir, "model: {free: [ankle_r]}\n");
+  EXPECT_EQ(d.model.other_foot, "contact") << "the default keeps the other foot's spheres";
+  EXPECT_EQ(d.model.initial_height, "measured");
+  EXPECT_EQ(d.model.heel.friction, gaitid::core::FrictionLaw::StickSlip);
+}
+
 TEST(Config, BadInputNamesFileKeyExpectedAndFound) {
   TempDir dir;
   const std::string f = dir.file("c.yaml");
@@ -178,6 +201,14 @@ TEST(Config, BadInputNamesFileKeyExpectedAndFound) {
   EXPECT_ERROR_WITH(load(dir, "diagnose: {candidates: [moment_dealy]}\n"), ConfigError, "diagnose.candidates",
                     "did you mean 'moment_delay'?");
   EXPECT_ERROR_WITH(load(dir, "synthetic: {truth: {afo.kk: 50}}\n"), ConfigError, "synthetic.truth.afo.kk: unknown parameter");
+  EXPECT_ERROR_WITH(load(dir, "model: {other_foot: measurd}\n"), ConfigError, "model.other_foot: expected contact or measured, found 'measurd'");
+  EXPECT_ERROR_WITH(load(dir, "model: {initial_height: floor}\n"), ConfigError, "model.initial_height: expected measured or stance_contact");
+  EXPECT_ERROR_WITH(load(dir, "model: {contact: {heel: {friction: coulomb}}}\n"), ConfigError,
+                    "model.contact.heel.friction: expected stick_slip or regularized, found 'coulomb'");
+  EXPECT_ERROR_WITH(load(dir, "objective: {grf_weight: 0.01}\n"), ConfigError, "objective.grf_weight: replaced by objective.grf_y");
+  EXPECT_ERROR_WITH(load(dir, "objective: {grf_y: {sigma_bw: 0}}\n"), ConfigError, "objective.grf_y.sigma_bw: expected a number > 0");
+  EXPECT_ERROR_WITH(load(dir, "objective: {weighting: ml}\n"), ConfigError, "objective.weighting: expected fixed or likelihood, found 'ml'");
+  EXPECT_ERROR_WITH(load(dir, "report: {uncertainty: bootstrap}\n"), ConfigError, "report.uncertainty: expected auto, white, ar1 or newey_west");
   EXPECT_ERROR_WITH(load(dir, "model: [1, 2\n"), ConfigError, f + ": line ", "not valid YAML");
   EXPECT_ERROR_WITH(load_config(dir.file("none.yaml"), {}), ConfigError, "none.yaml: config file does not exist");
   EXPECT_ERROR_WITH(load(dir, "search: {starts: 3}\n", {"search.starts"}), ConfigError, "--set search.starts: expected dotted.key=value");

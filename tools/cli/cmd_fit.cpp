@@ -32,6 +32,17 @@ void write_plots(const identify::FitReport& r, const std::string& dir) {
     write_atomic((fs::path(dir) / ("residual" + suffix + ".svg")).string(),
                       svg_plot("Residual over stance: " + t.name, "time (s)", "simulated - measured (deg)",
                                     {{"residual", "#1f77b4", t.t, res}}));
+    if (!t.grf_y_measured.empty() || !t.grf_x_measured.empty()) {
+      std::vector<Series> g;
+      if (!t.grf_y_measured.empty()) g.push_back({"vertical, measured", "black", t.t, t.grf_y_measured});
+      g.push_back({"vertical, simulated", "#d62728", t.t, t.grf_y_simulated});
+      if (!t.grf_x_measured.empty()) {
+        g.push_back({"fore-aft, measured", "#555555", t.t, t.grf_x_measured});
+        g.push_back({"fore-aft, simulated", "#ff9896", t.t, t.grf_x_simulated});
+      }
+      write_atomic((fs::path(dir) / ("grf" + suffix + ".svg")).string(),
+                   svg_plot("Ground reaction force of the stance foot: " + t.name, "time (s)", "force (N)", g));
+    }
     write_atomic((fs::path(dir) / ("moment_angle" + suffix + ".svg")).string(),
                       svg_plot("Ankle moment-angle loop: " + t.name, "ankle angle (deg)", "applied moment alpha*M (N m)",
                                     {{"simulated angle", "#2ca02c", t.simulated_deg, t.moment},

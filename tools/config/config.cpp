@@ -1,5 +1,7 @@
 #include "config.hpp"
 
+#include <cmath>
+#include <tuple>
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
@@ -97,12 +99,36 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
       y.fail("search.local", "expected " + identify::names_text(locals) + ", found '" + s.local + "'");
   }
   if (R["objective"]) {
-    y.keys(R["objective"], "objective", {"failure_penalty_deg", "grf_weight"});
-    if (R["objective"]["failure_penalty_deg"]) c.objective.failure_penalty_deg = y.num(R["objective"]["failure_penalty_deg"], "objective.failure_penalty_deg");
-    if (R["objective"]["grf_weight"]) c.objective.grf_weight = y.num(R["objective"]["grf_weight"], "objective.grf_weight");
+    const YAML::Node& O = R["objective"];
+    y.keys(O, "objective", {"failure_penalty_deg", "ankle", "grf_y", "grf_x", "weighting", "grf_weight"});
+    if (O["grf_weight"])
+      y.fail("objective.grf_weight", "replaced by objective.grf_y: {sigma_bw: S} (the vertical force's residual scale as a fraction of "
+                                     "body weight; with weighting: likelihood only its starting value)");
+    if (O["failure_penalty_deg"]) c.objective.failure_penalty_deg = y.num(O["failure_penalty_deg"], "objective.failure_penalty_deg");
+    for (const auto& [key, unit, ch] : {std::tuple<const char*, const char*, identify::ChannelOptions*>{"ankle", "sigma_deg", &c.objective.ankle},
+                                        {"grf_y", "sigma_bw", &c.objective.grf_y}, {"grf_x", "sigma_bw", &c.objective.grf_x}}) {
+      if (!O[key]) continue;
+      const std::string k = std::string("objective.") + key;
+      y.keys(O[key], k, {"use", unit});
+      ch->use = true;
+      if (O[key]["use"]) ch->use = y.flag(O[key]["use"], k + ".use");
+      if (O[key][unit]) ch->sigma = y.num(O[key][unit], k + "." + unit);
+      if (!(ch->sigma > 0.0) || !std::isfinite(ch->sigma)) y.fail(k + "." + unit, "expected a number > 0, found " + std::to_string(ch->sigma));
+    }
+    if (!c.objective.ankle.use) y.fail("objective.ankle.use", "the stance ankle angle is always fitted");
+    if (O["weighting"]) {
+      c.objective.weighting = y.str(O["weighting"], "objective.weighting");
+      if (c.objective.weighting != "fixed" && c.objective.weighting != "likelihood")
+        y.fail("objective.weighting", "expected fixed or likelihood, found '" + c.objective.weighting + "'");
+    }
   }
   if (R["report"]) {
-    y.keys(R["report"], "report", {"profile_max_free", "profile_inner_evals"});
+    y.keys(R["report"], "report", {"profile_max_free", "profile_inner_evals", "uncertainty"});
+    if (R["report"]["uncertainty"]) {
+      c.report.uncertainty = y.str(R["report"]["uncertainty"], "report.uncertainty");
+      if (c.report.uncertainty != "auto" && c.report.uncertainty != "white" && c.report.uncertainty != "ar1" && c.report.uncertainty != "newey_west")
+        y.fail("report.uncertainty", "expected auto, white, ar1 or newey_west, found '" + c.report.uncertainty + "'");
+    }
     if (R["report"]["profile_max_free"]) {
       const double v = y.num(R["report"]["profile_max_free"], "report.profile_max_free");
       if (!(v >= 0)) y.fail("report.profile_max_free", "expected a count >= 0, found " + std::to_string(v));

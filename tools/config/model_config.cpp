@@ -34,7 +34,8 @@ const std::vector<Option>& number_options() {
   return v;
 }
 /// Options of other types (read one by one below).
-const std::vector<std::string> kOtherOptions = {"free", "law", "afo.worn", "integrator.max_steps"};
+const std::vector<std::string> kOtherOptions = {"free", "law", "afo.worn", "integrator.max_steps", "other_foot", "initial_height",
+                                                "contact.heel.friction", "contact.forefoot.friction"};
 
 /// Every leaf key of the model section, dotted.
 const std::vector<std::string>& leaf_keys() {
@@ -99,6 +100,19 @@ void read_node(const YamlReader& y, const YAML::Node& node, const std::string& p
       m.afo = y.flag(v, key);
     } else if (k == "integrator.max_steps") {
       m.integrator.max_steps = static_cast<long>(y.num(v, key));
+    } else if (k == "other_foot") {
+      m.other_foot = y.str(v, key);
+      if (m.other_foot != "contact" && m.other_foot != "measured") y.fail(key, "expected contact or measured, found '" + m.other_foot + "'");
+    } else if (k == "initial_height") {
+      m.initial_height = y.str(v, key);
+      if (m.initial_height != "measured" && m.initial_height != "stance_contact")
+        y.fail(key, "expected measured or stance_contact, found '" + m.initial_height + "'");
+    } else if (k == "contact.heel.friction" || k == "contact.forefoot.friction") {
+      const std::string f = y.str(v, key);
+      core::ContactParams& cp = k == "contact.heel.friction" ? m.heel : m.forefoot;
+      if (f == "stick_slip") cp.friction = core::FrictionLaw::StickSlip;
+      else if (f == "regularized") cp.friction = core::FrictionLaw::Regularized;
+      else y.fail(key, "expected stick_slip or regularized, found '" + f + "'");
     } else if (!is_leaf(k)) {
       read_node(y, v, k, m, given);
     }

@@ -102,7 +102,7 @@ TrialSpec parse_trial_spec(const YAML::Node& T, const std::string& config_path, 
   s.config_dir = config_dir;
   const std::vector<std::string> top{"format", "name", "file", "files", "subject", "stance_side", "stance", "strides",
                                      "window", "pad_s", "belt_speed", "floor_y", "pelvis_reference", "pelvis_origin_to_hip",
-                                     "pelvis_height", "pelvis_tilt", "foot_flat", "columns", "moments", "grf", "markers", "foot", "events", "max_gap_s"};
+                                     "pelvis_height", "pelvis_tilt", "foot_flat", "columns", "moments", "grf", "grf_x", "cop_x", "markers", "foot", "events", "max_gap_s"};
   cx.keys(T, "trial", top);
   if (T["format"]) s.format = cx.str(T["format"], "trial.format");
   const std::vector<std::string> formats = lab::trial_format_names();
@@ -117,7 +117,7 @@ TrialSpec parse_trial_spec(const YAML::Node& T, const std::string& config_path, 
   if (s.stance_side != "r" && s.stance_side != "l") cx.fail("trial.stance_side", "expected r or l, found '" + s.stance_side + "'");
   if (s.format == "gaitid_csv") {
     for (const char* k : {"subject", "stance", "strides", "window", "pad_s", "belt_speed", "floor_y", "pelvis_reference",
-                          "pelvis_origin_to_hip", "pelvis_height", "pelvis_tilt", "foot_flat", "foot_flat", "columns", "moments", "grf", "markers", "foot", "events", "max_gap_s"})
+                          "pelvis_origin_to_hip", "pelvis_height", "pelvis_tilt", "foot_flat", "foot_flat", "columns", "moments", "grf", "grf_x", "cop_x", "markers", "foot", "events", "max_gap_s"})
       if (T[k]) cx.fail(std::string("trial.") + k, "only for lab formats (opensim, moore2015, gatk2d); a gaitid CSV trial carries its own");
     if (T["file"]) s.csv_files.push_back(expand_path(cx.str(T["file"], "trial.file"), config_dir));
     if (T["files"]) {
@@ -200,8 +200,11 @@ TrialSpec parse_trial_spec(const YAML::Node& T, const std::string& config_path, 
     }
   }
   for (const auto& [key, target, kind] : {std::tuple<const char*, std::map<std::string, ColumnMap>*, SeriesKind>{"moments", &s.moments, SeriesKind::Moment},
-                                          {"grf", &s.grf, SeriesKind::Force}}) {
+                                          {"grf", &s.grf, SeriesKind::Force}, {"grf_x", &s.grf_x, SeriesKind::Force},
+                                          {"cop_x", &s.cop_x, SeriesKind::Length}}) {
     if (!T[key]) continue;
+    if (std::string(key) == "grf_x") s.grf_x_given = true;
+    if (std::string(key) == "cop_x") s.cop_x_given = true;
     cx.keys(T[key], std::string("trial.") + key, {"r", "l"});
     for (const auto& kv : T[key]) {
       const std::string side = kv.first.as<std::string>();

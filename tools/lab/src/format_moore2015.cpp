@@ -34,6 +34,7 @@ void defaults(TrialSpec& s) {
   // + = plantarflexing moment on the foot in the file; the trial's convention is + dorsiflexing.
   s.moments = {{"r", col("RightAnklePlantarFlexionMoment", -1)}, {"l", col("LeftAnklePlantarFlexionMoment", -1)}};
   s.grf = {{"r", col("RightGRF_y")}, {"l", col("LeftGRF_y")}};
+  s.grf_x = {{"r", col("RightGRF_x")}, {"l", col("LeftGRF_x")}};
   s.pelvis_reference = "com";
   s.belt_mode = "column";
 }
@@ -68,6 +69,9 @@ std::vector<identify::Trial> load_moore(const SpecContext& cx, TrialSpec s, Tria
     full.grf_y[side] = read_series(cx, src, m, "trial.grf." + side, SeriesKind::Force, s.max_gap_s, G);
     from_force[side] = complete_windows(io::detect_stance(full.time, full.grf_y[side], s.events));
   }
+  for (const auto& [side, m] : s.grf_x)
+    if (s.grf_x_given || tab.find(m.column) >= 0)  // the default column only where the file has it
+      full.grf_x[side] = read_series(cx, src, m, "trial.grf_x." + side, SeriesKind::Force, s.max_gap_s, G);
   core::Anthropometry& a = full.subject;
   apply_subject(s, a);
   a.foot_r = a.foot_l = anthropometric_foot(a.height);

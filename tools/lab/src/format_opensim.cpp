@@ -1,6 +1,7 @@
 // Format opensim: an OpenSim trial (IK .mot, ID .sto, GRF .mot, optional .trc markers and .osim model).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <memory>
 #include <sstream>
@@ -32,6 +33,8 @@ void defaults(TrialSpec& s) {
        {"knee_l", col("knee_angle_l")},  {"ankle_l", col("ankle_angle_l")},    {"mtp_l", constant(0)}};
   s.moments = {{"r", col("ankle_angle_r_moment")}, {"l", col("ankle_angle_l_moment")}};
   s.grf = {{"r", col("ground_force_vy")}, {"l", col("1_ground_force_vy")}};
+  s.grf_x = {{"r", col("ground_force_vx")}, {"l", col("1_ground_force_vx")}};
+  s.cop_x = {{"r", col("ground_force_px")}, {"l", col("1_ground_force_px")}};
   s.markers = {{"heel_r", "R.Heel"}, {"met_r", "R.Toe.Lat+R.Toe.Med"}, {"toe_r", "R.Toe.Tip"},
                {"heel_l", "L.Heel"}, {"met_l", "L.Toe.Lat+L.Toe.Med"}, {"toe_l", "L.Toe.Tip"}};
   s.pelvis_reference = "origin";
@@ -77,6 +80,21 @@ std::vector<identify::Trial> load_opensim(const SpecContext& cx, TrialSpec s, Tr
     const auto fy = read_series(cx, grf_src, m, "trial.grf." + side, SeriesKind::Force, s.max_gap_s, G);
     stance[side] = complete_windows(io::detect_stance(grf.table.time, fy, s.events));
     full.grf_y[side] = on_time(grf.table.time, fy, full.time);
+  }
+  for (const auto& [side, m] : s.grf_x) {
+    if (grf_path.empty()) break;
+    if (!s.grf_x_given && grf.table.find(m.column) < 0) continue;  // the default column, absent from this file
+    full.grf_x[side] = on_time(grf.table.time, read_series(cx, grf_src, m, "trial.grf_x." + side, SeriesKind::Force, s.max_gap_s, G), full.time);
+  }
+  for (const auto& [side, m] : s.cop_x) {
+    if (grf_path.empty() || !s.grf.count(side)) break;
+    if (!s.cop_x_given && grf.table.find(m.column) < 0) continue;
+    // The plate's COP is 0 (or undefined) while the foot is unloaded: NaN there, as Trial documents.
+    std::vector<double> p = read_series(cx, grf_src, m, "trial.cop_x." + side, SeriesKind::Length, s.max_gap_s, G);
+    const std::vector<double> fy = read_series(cx, grf_src, s.grf.at(side), "trial.grf." + side, SeriesKind::Force, s.max_gap_s, nullptr);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (!(std::abs(fy[i]) > s.events.off_threshold)) p[i] = std::numeric_limits<double>::quiet_NaN();
+    full.cop_x[side] = on_time(grf.table.time, p, full.time);
   }
   // Subject and segments.
   core::Anthropometry& a = full.subject;

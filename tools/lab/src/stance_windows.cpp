@@ -68,6 +68,9 @@ identify::Trial crop(const identify::Trial& full, double a, double b) {
   for (auto& [k, v] : t.coordinates) v = pick(full.coordinates.at(k));
   for (auto& [k, v] : t.ankle_moment) v = pick(full.ankle_moment.at(k));
   for (auto& [k, v] : t.grf_y) v = pick(full.grf_y.at(k));
+  for (auto& [k, v] : t.grf_x) v = pick(full.grf_x.at(k));
+  for (auto& [k, v] : t.cop_x) v = pick(full.cop_x.at(k));
+  for (auto& [k, v] : t.cop_y) v = pick(full.cop_y.at(k));
   if (!full.belt_speed.empty()) t.belt_speed = pick(full.belt_speed);
   return t;
 }

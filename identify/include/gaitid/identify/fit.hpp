@@ -30,6 +30,7 @@ struct FitSetup {
 struct FitOutcome {
   SearchResult search;
   FitReport report;
+  ObjectiveOptions objective;  ///< the channel weights the fit ended with (weighting: likelihood re-estimates them)
 };
 
 /// A fit's models and objective, built and validated once; run() searches and reports.
@@ -38,8 +39,10 @@ class Fit {
   /// Builds the models and the objective. Throws std::invalid_argument naming the parameter (unknown,
   /// bad bounds, a trial index past the trials) or the trial (Trial::validate).
   explicit Fit(FitSetup setup);
-  /// The search from the parameters' initial values, then the report at its best point. `cancel` (may be
-  /// null) stops the search early, keeping its best point; `progress` (may be empty) as run_search.
+  /// The search from the parameters' initial values (with weighting "likelihood", identify::fit_channels:
+  /// rounds until each channel's sigma is its RMSE), then the report at its best point with the final
+  /// weights. `cancel` (may be null) stops the search early, keeping its best point; `progress` (may be
+  /// empty) as run_search.
   FitOutcome run(const std::atomic<bool>* cancel = nullptr, const std::function<void(const Progress&)>& progress = {}) const;
   const Objective& objective() const { return *objective_; }
   const std::vector<std::shared_ptr<const StanceModel>>& models() const { return models_; }

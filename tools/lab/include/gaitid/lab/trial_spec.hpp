@@ -87,6 +87,11 @@ struct TrialSpec {
   std::map<std::string, ColumnMap> columns;   ///< model coordinate -> source
   std::map<std::string, ColumnMap> moments;   ///< side -> source
   std::map<std::string, ColumnMap> grf;       ///< side -> vertical force source
+  std::map<std::string, ColumnMap> grf_x;     ///< side -> fore-aft (+ forward) force source
+  std::map<std::string, ColumnMap> cop_x;     ///< side -> centre of pressure along x (m, the files' frame)
+  /// grf_x / cop_x given in the config: a missing column is then an error; the format's defaults are
+  /// read only where the file has them (a lab's file without fore-aft force still loads).
+  bool grf_x_given = false, cop_x_given = false;
   std::map<std::string, std::string> markers; ///< heel_r, toe_r, heel_l, toe_l -> label
   std::string foot_from = "";                 ///< markers, anthropometric, explicit ("" = by format)
   std::map<std::string, double> foot_values;  ///< explicit foot geometry keys
