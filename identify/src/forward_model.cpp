@@ -91,6 +91,13 @@ StanceModel::StanceModel(const Trial& trial, ModelOptions base) : trial_(trial),
 
 core::Model StanceModel::build_model(const ModelOptions& o) const {
   core::Anthropometry subject = trial_.subject;
+  if (o.thigh_dlength != 0.0 || o.shank_dlength != 0.0) {
+    const double H = subject.height;
+    subject.thigh_length = (subject.thigh_length > 0 ? subject.thigh_length : 0.245 * H) + o.thigh_dlength;
+    subject.shank_length = (subject.shank_length > 0 ? subject.shank_length : 0.246 * H) + o.shank_dlength;
+    if (!(subject.thigh_length > 0.1) || !(subject.shank_length > 0.1))
+      throw std::invalid_argument("segment length offsets leave a thigh or shank shorter than 0.1 m");
+  }
   if (o.foot_heel_dx != 0.0 || o.foot_metatarsal_dx != 0.0 || o.foot_toe_dlength != 0.0) {
     core::FootGeometry& g = trial_.stance_side == "r" ? subject.foot_r : subject.foot_l;
     g.heel.x() += o.foot_heel_dx;

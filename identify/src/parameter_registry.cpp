@@ -154,6 +154,10 @@ std::vector<ParameterInfo> make_table() {
                   [](ModelOptions& o) -> double& { return o.foot_metatarsal_dx; }));
   t.push_back(row("foot.toe.dlength", "stance foot: toe length change (+ longer)", "m",
                   [](ModelOptions& o) -> double& { return o.foot_toe_dlength; }));
+  t.push_back(row("segment.thigh.dlength", "both thighs: length change from the trial's (+ longer)", "m",
+                  [](ModelOptions& o) -> double& { return o.thigh_dlength; }));
+  t.push_back(row("segment.shank.dlength", "both shanks: length change from the trial's (+ longer)", "m",
+                  [](ModelOptions& o) -> double& { return o.shank_dlength; }));
 
   for (auto& r : t)
     if (r.is_extension()) r.extension.parameter.parameter = r.name;

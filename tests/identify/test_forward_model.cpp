@@ -64,3 +64,114 @@ TEST(FootGeometry, OffsetsMoveTheStanceFootsSpheresAndJoint) {
   apply_parameter(bad, "foot.toe.dlength", -1.0);
   EXPECT_FALSE(model.simulate(bad).ok()) << "a toe length <= 0 is a rejected point";
 }
+
+namespace {
+/// A hand-made trial: every coordinate constant at a standing pose (knees straight, feet flat), no
+/// moments, the right stance window 0.1-0.6 s, the left foot's measured force constant.
+Trial standing_trial(double left_fy, double left_fx, double pelvis_height = 1.2) {
+  Trial t;
+  t.name = "standing";
+  t.synthetic = true;
+  t.subject.mass = 70.0;
+  t.subject.height = 1.75;
+  for (int i = 0; i <= 100; ++i) t.time.push_back(0.01 * i);
+  const std::size_t n = t.time.size();
+  for (const char* c : core::gait::kCoordinateNames) t.coordinates[c].assign(n, 0.0);
+  t.coordinates["pelvis_ty"].assign(n, pelvis_height);  // feet above the floor: no contact
+  t.ankle_moment["r"].assign(n, 0.0);
+  t.ankle_moment["l"].assign(n, 0.0);
+  t.grf_y["r"].assign(n, 0.0);
+  t.grf_x["r"].assign(n, 0.0);
+  t.grf_y["l"].assign(n, left_fy);
+  t.grf_x["l"].assign(n, left_fx);
+  t.stance_side = "r";
+  t.stance_start = 0.1;
+  t.stance_end = 0.6;
+  return t;
+}
+}  // namespace
+
+TEST(OtherFoot, MeasuredRemovesItsSpheresAndItsForceMovesTheBodyAsNewtonSays) {
+  // The left foot's measured force on a body whose only free coordinates are the pelvis translations
+  // (every joint held, the feet in the air): the body's acceleration is (F - M g) / M vertically and
+  // F_x / M fore-aft, so after T seconds from rest it has moved by a T^2 / 2 exactly.
+  const double M = 70.0, g = 9.81, Fy = 0.5 * M * g, Fx = 35.0;
+  // The pelvis starts 2.5 m up so that the feet (about 0.9 m below it) stay clear of the floor while the
+  // body falls at g / 2 (1.25 m at most in free fall over the 0.5 s window).
+  const double h = 2.5;
+  const Trial trial = standing_trial(Fy, Fx, h);
+  ModelOptions o;
+  o.free_coordinates = {"pelvis_tx", "pelvis_ty"};
+  o.other_foot = "measured";
+  o.integrator.rtol = 1e-10;
+  o.integrator.atol = 1e-10;
+  const StanceModel m(trial, o);
+  const core::Model built = m.build_model(o);
+  ASSERT_EQ(built.contacts.size(), 3u) << "the left foot's three spheres are gone";
+  for (const auto& c : built.contacts) EXPECT_EQ(c.name.back(), 'r') << c.name;
+  const StanceSimulation s = m.simulate(o);
+  ASSERT_TRUE(s.ok()) << s.message;
+  for (std::size_t k = 0; k < s.t.size(); ++k) {
+    const double T = s.t[k] - s.t.front();
+    EXPECT_NEAR(s.pelvis_ty[k] - h, 0.5 * (Fy - M * g) / M * T * T, 1e-6) << "t " << s.t[k];
+    EXPECT_NEAR(s.pelvis_tx[k], 0.5 * Fx / M * T * T, 1e-6) << "t " << s.t[k];
+    EXPECT_EQ(s.grf_y[k], 0.0);
+  }
+  // With the spheres kept (the default) and no contact, the measured force is not applied: free fall.
+  ModelOptions c = o;
+  c.other_foot = "contact";
+  const StanceSimulation f = StanceModel(trial, c).simulate(c);
+  ASSERT_TRUE(f.ok());
+  const double T = f.t.back() - f.t.front();
+  EXPECT_NEAR(f.pelvis_ty.back() - h, -0.5 * g * T * T, 1e-6);
+}
+
+TEST(OtherFoot, MeasuredNeedsTheOtherFootsForces) {
+  Trial trial = standing_trial(100.0, 0.0);
+  trial.grf_x.erase("l");
+  ModelOptions o;
+  o.free_coordinates = {"pelvis_tx", "pelvis_ty"};
+  o.other_foot = "measured";
+  try {
+    StanceModel m(trial, o);
+    FAIL() << "expected an error naming the missing force";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("measured grf_y and grf_x (side l)"), std::string::npos) << e.what();
+  }
+}
+
+TEST(InitialHeight, StanceContactPutsTheStanceFootsLowestSphereOnTheFloor) {
+  // The standing trial's feet are 1.2 m up; stance_contact moves the free pelvis down so that the right
+  // foot's lowest sphere just touches: its depth at the first sample is 0 (and no other sphere is deeper).
+  const Trial trial = standing_trial(0.0, 0.0);
+  ModelOptions o;
+  o.free_coordinates = {"pelvis_tx", "pelvis_ty", "ankle_r"};
+  o.other_foot = "measured";
+  o.initial_height = "stance_contact";
+  const StanceModel m(trial, o);
+  const StanceSimulation s = m.simulate(o);
+  ASSERT_FALSE(s.sphere_depth.empty());
+  double deepest = -1e9;
+  for (const auto& d : s.sphere_depth) deepest = std::max(deepest, d.front());
+  EXPECT_NEAR(deepest, 0.0, 1e-12);
+  EXPECT_LT(s.pelvis_ty.front(), 1.1) << "the body was moved down onto the foot";
+}
+
+TEST(SegmentLengths, OffsetsLengthenBothLegsByExactlyTheirValue) {
+  const Trial trial = standing_trial(0.0, 0.0);
+  ModelOptions o;
+  o.free_coordinates = {"ankle_r"};
+  const StanceModel m(trial, o);
+  const core::Model a = m.build_model(o);
+  ModelOptions p = o;
+  p.thigh_dlength = 0.02;
+  p.shank_dlength = -0.01;
+  const core::Model b = m.build_model(p);
+  for (const char* side : {"_r", "_l"}) {
+    const int shank = a.body(std::string("shank") + side), foot = a.body(std::string("foot") + side);
+    // The knee sits thigh_length below the hip, the ankle shank_length below the knee (gait_model.hpp).
+    EXPECT_NEAR(b.bodies[static_cast<std::size_t>(shank)].p_PJ.y() - a.bodies[static_cast<std::size_t>(shank)].p_PJ.y(), -0.02, 1e-15);
+    EXPECT_NEAR(b.bodies[static_cast<std::size_t>(foot)].p_PJ.y() - a.bodies[static_cast<std::size_t>(foot)].p_PJ.y(), 0.01, 1e-15);
+    EXPECT_NEAR(-a.bodies[static_cast<std::size_t>(shank)].p_PJ.y(), 0.245 * 1.75, 1e-12) << "Winter's 0.245 H without a measured length";
+  }
+}

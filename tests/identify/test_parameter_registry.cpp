@@ -54,6 +54,8 @@ const std::map<std::string, std::function<double(const ModelOptions&)>>& by_hand
       {"foot.heel.dx", [](const ModelOptions& o) { return o.foot_heel_dx; }},
       {"foot.metatarsal.dx", [](const ModelOptions& o) { return o.foot_metatarsal_dx; }},
       {"foot.toe.dlength", [](const ModelOptions& o) { return o.foot_toe_dlength; }},
+      {"segment.thigh.dlength", [](const ModelOptions& o) { return o.thigh_dlength; }},
+      {"segment.shank.dlength", [](const ModelOptions& o) { return o.shank_dlength; }},
   };
   return m;
 }

@@ -57,6 +57,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> names;
   std::vector<std::vector<double>> values, ses;
   std::string method;
+  bool profiled = false;
   std::printf("%-8s %9s %9s %9s %9s %9s %8s\n", "stride", "ankle", "Fy %BW", "Fy r", "impulse", "Fx %BW", "wall s");
   for (int j : strides) {
     std::vector<std::string> s = sets;
@@ -67,6 +68,7 @@ int main(int argc, char** argv) {
     const identify::FitOutcome out = identify::Fit(std::move(setup)).run();
     const identify::FitReport& rep = out.report;
     method = rep.uncertainty_method;
+    for (const auto& p : rep.parameters) profiled = profiled || p.profiled;
     const auto& t = rep.trials.front();
     std::printf("%-8d %9.3f %9.2f %9.3f %9.3f %9.2f %8.1f\n", j, t.rmse_deg, 100 * t.vertical.rmse_bw, t.vertical.r,
                 t.vertical.impulse_ratio, 100 * t.fore_aft.rmse_bw, rep.wall_s);
@@ -81,13 +83,16 @@ int main(int argc, char** argv) {
       }
       values[k].push_back(p.log_scale ? std::log(p.value) : p.value);
       // Standard error in the space the interval is symmetric in (log for log-scaled parameters).
-      ses[k].push_back(!p.identifiable ? std::numeric_limits<double>::infinity()
-                                       : p.log_scale ? 0.5 * (std::log(p.ci_hi) - std::log(p.ci_lo)) / 1.96 : p.stderr_);
+      // Where the report profiled it (report.profile_max_free), the profile-likelihood interval: it follows
+      // the cost across its jumps and into other minima within the threshold, where the Jacobian's cannot.
+      const double lo = p.profiled ? p.profile_lo : p.ci_lo, hi = p.profiled ? p.profile_hi : p.ci_hi;
+      ses[k].push_back(!p.identifiable && !p.profiled ? std::numeric_limits<double>::infinity()
+                       : p.log_scale ? 0.5 * (std::log(hi) - std::log(lo)) / 1.96 : 0.5 * (hi - lo) / 1.96);
       ++k;
     }
   }
-  std::printf("\nintervals: %s; spread across %zu strides against the median reported standard error (log space for log-scaled)\n",
-              method.c_str(), strides.size());
+  std::printf("\nintervals: %s%s; spread across %zu strides against the median reported standard error (log space for log-scaled)\n",
+              method.c_str(), profiled ? " (profile likelihood where profiled)" : "", strides.size());
   std::printf("%-24s %12s %12s %12s %8s\n", "parameter", "median", "spread (sd)", "median SE", "ratio");
   for (std::size_t k = 0; k < names.size(); ++k) {
     double m = 0, v = 0;

@@ -39,6 +39,12 @@ struct ModelOptions {
   double foot_heel_dx = 0.0;
   double foot_metatarsal_dx = 0.0;
   double foot_toe_dlength = 0.0;
+  /// Changes (m) to the thigh and shank lengths of both legs taken from the trial (parameters
+  /// `segment.thigh.dlength`, `segment.shank.dlength`), for trials whose segments come from ratios of
+  /// the height (Moore 2015): with the pelvis translations free, the chain from the stance foot to the
+  /// pelvis sets where the body is, and its lengths set that chain.
+  double thigh_dlength = 0.0;
+  double shank_dlength = 0.0;
   double output_dt = 0.01;              ///< s between compared samples (the source: 0.01)
   core::IntegratorOptions integrator;
   double smoothing_deg = 0.0;           ///< RMS of the smoothing spline fitted to measured angles (deg); 0 = interpolate
