@@ -208,7 +208,7 @@ TEST(Config, BadInputNamesFileKeyExpectedAndFound) {
   EXPECT_ERROR_WITH(load(dir, "objective: {grf_weight: 0.01}\n"), ConfigError, "objective.grf_weight: replaced by objective.grf_y");
   EXPECT_ERROR_WITH(load(dir, "objective: {grf_y: {sigma_bw: 0}}\n"), ConfigError, "objective.grf_y.sigma_bw: expected a number > 0");
   EXPECT_ERROR_WITH(load(dir, "objective: {weighting: ml}\n"), ConfigError, "objective.weighting: expected fixed or likelihood, found 'ml'");
-  EXPECT_ERROR_WITH(load(dir, "report: {uncertainty: bootstrap}\n"), ConfigError, "report.uncertainty: expected auto, white, ar1 or newey_west");
+  EXPECT_ERROR_WITH(load(dir, "report: {uncertainty: bootstrap}\n"), ConfigError, "report.uncertainty: expected auto, white, ar1, newey_west or stride_jackknife");
   EXPECT_ERROR_WITH(load(dir, "model: [1, 2\n"), ConfigError, f + ": line ", "not valid YAML");
   EXPECT_ERROR_WITH(load_config(dir.file("none.yaml"), {}), ConfigError, "none.yaml: config file does not exist");
   EXPECT_ERROR_WITH(load(dir, "search: {starts: 3}\n", {"search.starts"}), ConfigError, "--set search.starts: expected dotted.key=value");

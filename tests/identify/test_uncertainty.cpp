@@ -7,6 +7,7 @@
 #include <cmath>
 #include <vector>
 
+#include "gaitid/identify/fit.hpp"
 #include "gaitid/identify/report.hpp"
 #include "gaitid/identify/search.hpp"
 #include "gaitid/identify/synthetic.hpp"
@@ -15,13 +16,13 @@ using namespace gaitid;
 using namespace gaitid::identify;
 
 namespace {
-struct Fit {
+struct SeedFit {
   double k;
   double se_white, se_newey_west, se_ar1;
   double lag1;
 };
 
-Fit fit_once(double rho, unsigned seed) {
+SeedFit fit_once(double rho, unsigned seed) {
   ModelOptions truth = synthetic_reference_model();
   truth.afo = true;
   truth.afo_k = 50;
@@ -68,7 +69,7 @@ TEST(Uncertainty, Ar1SandwichMatchesTheSpreadOnAutocorrelatedResidualsWhereWhite
   std::vector<double> k, sw, snw, sar;
   int covered_w = 0, covered_ar = 0;
   for (unsigned seed = 401; seed < 417; ++seed) {
-    const Fit f = fit_once(0.9, seed);
+    const SeedFit f = fit_once(0.9, seed);
     EXPECT_GT(f.lag1, 0.3) << "seed " << seed << ": the residual of an AR(1) trial is correlated (0.49-0.91 measured)";
     k.push_back(f.k);
     sw.push_back(f.se_white);
@@ -96,7 +97,7 @@ TEST(Uncertainty, OnWhiteNoiseTheSandwichesAgreeWithTheWhiteInterval) {
   // within a factor 1.5, and not bitwise equal (a sandwich that returned the white interval unchanged
   // would pass a test that only compared them).
   for (unsigned seed : {501u, 502u, 503u}) {
-    const Fit f = fit_once(0.0, seed);
+    const SeedFit f = fit_once(0.0, seed);
     EXPECT_LT(std::abs(f.lag1), 0.3) << "seed " << seed;
     for (double se : {f.se_newey_west, f.se_ar1}) {
       EXPECT_GT(se / f.se_white, 1.0 / 1.5) << "seed " << seed;
@@ -104,4 +105,51 @@ TEST(Uncertainty, OnWhiteNoiseTheSandwichesAgreeWithTheWhiteInterval) {
       EXPECT_NE(se, f.se_white);
     }
   }
+}
+
+TEST(Uncertainty, StrideJackknifeSeesTheScatterBetweenStridesThatNoWithinStrideIntervalSees) {
+  // Four synthetic strides whose orthosis differs from stride to stride (truth k 35, 45, 55, 65 N m/rad:
+  // the "model error" of a shared parameter that is not the same in every stride), each with white
+  // noise of 0.1 deg. The fitted shared k is about their mean, whose standard error over strides is
+  // sd / sqrt(4) = 12.91 / 2 = 6.45 (analytic); the within-stride (white) interval sees only the noise
+  // and is several times narrower. The leave-one-stride-out jackknife must find the between-stride one.
+  const double truths[] = {35.0, 45.0, 55.0, 65.0};
+  FitSetup setup;
+  for (int j = 0; j < 4; ++j) {
+    ModelOptions truth = synthetic_reference_model();
+    truth.afo = true;
+    truth.afo_k = truths[j];
+    truth.alpha = 0.85;
+    GaitPatternSpec sp;
+    sp.load_fraction = 0.6;
+    sp.heel = truth.heel;
+    sp.forefoot = truth.forefoot;
+    setup.trials.push_back(synthesize_trial(make_gait_pattern(sp), truth, 0.1, 900u + static_cast<unsigned>(j), "test: k per stride"));
+  }
+  setup.model = synthetic_reference_model();
+  setup.model.afo = true;
+  setup.parameters = {{"afo.k", 20, 1, 300, false, false}, {"alpha", 1.0, 0.4, 1.2, false, false}};
+  setup.search.local = "lm";
+  setup.search.starts = 4;
+  setup.search.max_evals = 160;
+  setup.search.local_max_evals = 60;
+  setup.search.threads = 2;
+  FitSetup white = setup;
+  white.report.uncertainty = "white";
+  setup.report.uncertainty = "stride_jackknife";
+  const FitOutcome a = identify::Fit(white).run(), b = identify::Fit(setup).run();
+  ASSERT_EQ(b.report.uncertainty_method, "stride_jackknife");
+  const ParameterReport &kw = a.report.parameters[0], &kj = b.report.parameters[0];
+  EXPECT_EQ(kw.value, kj.value) << "the same fit: only the interval differs";
+  EXPECT_NEAR(kj.value, 50.0, 6.0) << "about the strides' mean";
+  std::printf("k %.3f; SE white %.3f, stride jackknife %.3f (between-stride analytic 6.45)\n", kj.value, kw.stderr_, kj.stderr_);
+  EXPECT_GT(kj.stderr_, 0.6 * 6.45);
+  EXPECT_LT(kj.stderr_, 1.6 * 6.45);
+  EXPECT_GT(kj.stderr_, 3.0 * kw.stderr_) << "the within-stride interval sees only the noise";
+  // The interval uses Student's t with 3 degrees of freedom (3.182), not 1.96.
+  EXPECT_NEAR((kj.ci_hi - kj.ci_lo) / (2.0 * kj.stderr_), 3.182, 1e-3);
+  // Fewer than three strides is an error before anything runs.
+  FitSetup two = setup;
+  two.trials.resize(2);
+  EXPECT_THROW(identify::Fit{two}, std::invalid_argument);
 }

@@ -126,8 +126,9 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     y.keys(R["report"], "report", {"profile_max_free", "profile_inner_evals", "uncertainty"});
     if (R["report"]["uncertainty"]) {
       c.report.uncertainty = y.str(R["report"]["uncertainty"], "report.uncertainty");
-      if (c.report.uncertainty != "auto" && c.report.uncertainty != "white" && c.report.uncertainty != "ar1" && c.report.uncertainty != "newey_west")
-        y.fail("report.uncertainty", "expected auto, white, ar1 or newey_west, found '" + c.report.uncertainty + "'");
+      if (c.report.uncertainty != "auto" && c.report.uncertainty != "white" && c.report.uncertainty != "ar1" && c.report.uncertainty != "newey_west" &&
+          c.report.uncertainty != "stride_jackknife")
+        y.fail("report.uncertainty", "expected auto, white, ar1, newey_west or stride_jackknife, found '" + c.report.uncertainty + "'");
     }
     if (R["report"]["profile_max_free"]) {
       const double v = y.num(R["report"]["profile_max_free"], "report.profile_max_free");
