@@ -78,6 +78,14 @@ parameters:
   foot.metatarsal.dx:  {initial: 0.0, lower: -0.04, upper: 0.06}
   # The lab's ankle moment against the kinematics (s, + the moment acts later): issue 13 found it leads.
   moment_delay:        {initial: 0.0, lower: -0.06, upper: 0.06}
+  # Moore gives no pelvis tilt: its hip angles are against a pelvis held at the constant tilt of trial.pelvis_tilt,
+  # so every thigh is off by the tilt's change over stance, and with the foot flat on the belt each degree of
+  # leg error is about 100 N of fore-aft force. A smooth tilt correction over the stance window (rad: offset,
+  # sin(pi s) and sin(2 pi s) terms), shared by the strides: fitted 2.97 -> 1.65 deg, held-out strides 5-7
+  # 2.74-3.12 -> 2.03-2.64 deg, vertical GRF 11.8-15.7 -> 10.3-12.4 % BW (issue 12).
+  kinematics.pelvis_rot.c0: {initial: 0.0, lower: -0.1, upper: 0.1}
+  kinematics.pelvis_rot.c1: {initial: 0.0, lower: -0.1, upper: 0.1}
+  kinematics.pelvis_rot.c2: {initial: 0.0, lower: -0.1, upper: 0.1}
   # The heel-strike ankle angle from the data (one sample after a fast swing) is a nuisance.
   initial.ankle:       {initial: 0.0, lower: -0.1, upper: 0.1}
 search:

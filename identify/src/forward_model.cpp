@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -167,6 +168,32 @@ void StanceModel::local_quadratic(int coordinate, double t0, double w, double& q
   qd = c(1);
 }
 
+namespace {
+/// A driven coordinate plus c0 + c1 sin(pi s) + c2 sin(2 pi s), s = (t - a) / (b - a) clamped to [0, 1]
+/// (ModelOptions::kinematic_correction), with its exact first and second derivatives.
+class SineCorrected final : public core::TimeFunction {
+ public:
+  SineCorrected(std::shared_ptr<const core::TimeFunction> f, const std::array<double, 3>& c, double a, double b)
+      : f_(std::move(f)), c_(c), a_(a), w_(b > a ? b - a : 1.0) {}
+  core::TimeSample eval(double t) const override {
+    core::TimeSample s = f_->eval(t);
+    s.x += c_[0];
+    const double u = (t - a_) / w_;
+    if (u <= 0.0 || u >= 1.0) return s;
+    const double k1 = M_PI / w_, k2 = 2.0 * M_PI / w_;
+    const double s1 = std::sin(M_PI * u), s2 = std::sin(2.0 * M_PI * u);
+    s.x += c_[1] * s1 + c_[2] * s2;
+    s.xd += c_[1] * k1 * std::cos(M_PI * u) + c_[2] * k2 * std::cos(2.0 * M_PI * u);
+    s.xdd -= c_[1] * k1 * k1 * s1 + c_[2] * k2 * k2 * s2;
+    return s;
+  }
+ private:
+  std::shared_ptr<const core::TimeFunction> f_;
+  std::array<double, 3> c_;
+  double a_, w_;
+};
+}  // namespace
+
 ModelOptions StanceModel::options_with(const std::vector<std::string>& names, const std::vector<double>& values) const {
   ModelOptions o = base_;
   for (std::size_t i = 0; i < names.size(); ++i) apply_parameter(o, names[i], values[i]);
@@ -213,7 +240,12 @@ StanceSimulation StanceModel::simulate(const ModelOptions& o) const {
                       "' is driven but the trial does not measure it";
         return out;
       }
-      in.driven[static_cast<std::size_t>(i)] = f;
+      const auto& c = o.kinematic_correction[static_cast<std::size_t>(i)];
+      if (c[0] != 0.0 || c[1] != 0.0 || c[2] != 0.0)
+        in.driven[static_cast<std::size_t>(i)] =
+            std::make_shared<SineCorrected>(f, c, t_out_.front(), t_out_.back());
+      else
+        in.driven[static_cast<std::size_t>(i)] = f;
     } else if (f) {
       const core::TimeSample s = f->eval(t0);
       in.q0(i) = s.x;
@@ -229,7 +261,7 @@ StanceSimulation StanceModel::simulate(const ModelOptions& o) const {
     core::Workspace ws(model);
     Eigen::VectorXd q = in.q0;
     for (int i = 0; i < kNumCoords; ++i)
-      if (!is_free[static_cast<std::size_t>(i)]) q(i) = coordinate_fn_[static_cast<std::size_t>(i)]->value(t0);
+      if (!is_free[static_cast<std::size_t>(i)]) q(i) = in.driven[static_cast<std::size_t>(i)]->value(t0);
     core::forward_kinematics(model, ws, q);
     const int foot_b = model.body("foot_" + trial_.stance_side), toes_b = model.body("toes_" + trial_.stance_side);
     double low = std::numeric_limits<double>::infinity();

@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "gaitid/identify/parameters.hpp"
+#include "gaitid/core/gait_model.hpp"
 
 namespace gaitid::identify {
 
@@ -40,6 +42,23 @@ Extension extension(const char* name, const char* description, const char* key, 
   e.parameter.probe = probe;
   e.needs_afo = needs_afo;
   return e;
+}
+
+template <int C, int T>
+double& kinematic_field(ModelOptions& o) {
+  return o.kinematic_correction[C][T];
+}
+template <int C>
+void kinematic_rows(std::vector<ParameterInfo>& t) {
+  static const char* const what[3] = {": constant offset over the window", ": + sin(pi s) bump over the window (s 0 to 1)",
+                                      ": + sin(2 pi s) wave over the window (s 0 to 1)"};
+  const Field fields[3] = {&kinematic_field<C, 0>, &kinematic_field<C, 1>, &kinematic_field<C, 2>};
+  for (int k = 0; k < 3; ++k) {
+    ParameterInfo p = row("", "", "rad", fields[k]);
+    p.name = std::string("kinematics.") + core::gait::kCoordinateNames[C] + ".c" + std::to_string(k);
+    p.acts_on = std::string("driven ") + core::gait::kCoordinateNames[C] + what[k];
+    t.push_back(p);
+  }
 }
 
 /// One sphere group's contact parameters: heel ("heel sphere") or forefoot ("metatarsal and toe spheres",
@@ -158,6 +177,15 @@ std::vector<ParameterInfo> make_table() {
                   [](ModelOptions& o) -> double& { return o.thigh_dlength; }));
   t.push_back(row("segment.shank.dlength", "both shanks: length change from the trial's (+ longer)", "m",
                   [](ModelOptions& o) -> double& { return o.shank_dlength; }));
+
+  // Smooth corrections of driven angles (ModelOptions::kinematic_correction), for the coordinates a lab
+  // measures least well relative to the ground: the pelvis tilt, the trunk, the hips and knees.
+  kinematic_rows<core::gait::kPelvisRot>(t);
+  kinematic_rows<core::gait::kLumbar>(t);
+  kinematic_rows<core::gait::kHipR>(t);
+  kinematic_rows<core::gait::kKneeR>(t);
+  kinematic_rows<core::gait::kHipL>(t);
+  kinematic_rows<core::gait::kKneeL>(t);
 
   for (auto& r : t)
     if (r.is_extension()) r.extension.parameter.parameter = r.name;

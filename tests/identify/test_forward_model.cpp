@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "gaitid/core/kinematics.hpp"
+#include "gaitid/core/workspace.hpp"
 #include "gaitid/identify/forward_model.hpp"
 #include "gaitid/test/synthetic.hpp"
 
@@ -174,4 +176,52 @@ TEST(SegmentLengths, OffsetsLengthenBothLegsByExactlyTheirValue) {
     EXPECT_NEAR(b.bodies[static_cast<std::size_t>(foot)].p_PJ.y() - a.bodies[static_cast<std::size_t>(foot)].p_PJ.y(), 0.01, 1e-15);
     EXPECT_NEAR(-a.bodies[static_cast<std::size_t>(shank)].p_PJ.y(), 0.245 * 1.75, 1e-12) << "Winter's 0.245 H without a measured length";
   }
+}
+
+TEST(KinematicCorrection, ADrivenKneeBentInTheAirMovesThePelvisButNotTheCentreOfMass) {
+  // A body in the air (pelvis translations free, every force but gravity absent) whose right knee is
+  // driven at 0 plus the correction c0 + c1 sin(pi s) + c2 sin(2 pi s) over the window (s from 0 to 1):
+  // the whole-body centre of mass falls freely (its horizontal position linear in time, its height's
+  // second difference -g dt^2) while the pelvis moves to keep it so. The corrected knee angle is
+  // rebuilt here from the formula, not from gaitid.
+  const double h = 2.5, g = 9.81;
+  const Trial trial = standing_trial(0.0, 0.0, h);
+  ModelOptions o;
+  o.free_coordinates = {"pelvis_tx", "pelvis_ty"};
+  o.other_foot = "measured";
+  o.integrator.rtol = 1e-10;
+  o.integrator.atol = 1e-10;
+  const double c0 = 0.1, c1 = 0.6, c2 = -0.3;
+  using namespace core::gait;
+  o.kinematic_correction[kKneeR] = {c0, c1, c2};
+  const StanceModel m(trial, o);
+  const core::Model model = m.build_model(o);
+  const StanceSimulation s = m.simulate(o);
+  ASSERT_TRUE(s.ok()) << s.message;
+  ASSERT_GT(s.t.size(), 10u);
+  const double a = s.t.front(), w = s.t.back() - s.t.front(), dt = s.t[1] - s.t[0];
+  core::Workspace ws(model);
+  std::vector<core::Vec2> com;
+  double pelvis_dd = 0.0;
+  for (std::size_t k = 0; k < s.t.size(); ++k) {
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(kNumCoords);
+    q(kPelvisTx) = s.pelvis_tx[k];
+    q(kPelvisTy) = s.pelvis_ty[k];
+    const double u = (s.t[k] - a) / w;
+    q(kKneeR) = c0 + c1 * std::sin(M_PI * u) + c2 * std::sin(2.0 * M_PI * u);
+    core::forward_kinematics(model, ws, q);
+    com.push_back(core::center_of_mass(model, ws));
+  }
+  for (std::size_t k = 1; k + 1 < com.size(); ++k) {
+    EXPECT_NEAR(com[k + 1].x() - 2.0 * com[k].x() + com[k - 1].x(), 0.0, 1e-7) << "t " << s.t[k];
+    EXPECT_NEAR(com[k + 1].y() - 2.0 * com[k].y() + com[k - 1].y(), -g * dt * dt, 1e-7) << "t " << s.t[k];
+    pelvis_dd = std::max(pelvis_dd, std::abs(s.pelvis_tx[k + 1] - 2.0 * s.pelvis_tx[k] + s.pelvis_tx[k - 1]));
+  }
+  EXPECT_GT(pelvis_dd, 1e-5) << "the pelvis moves to keep the centre of mass on its path";
+  // The registry names the corrections.
+  ModelOptions p;
+  apply_parameter(p, "kinematics.knee_r.c1", 0.25);
+  apply_parameter(p, "kinematics.pelvis_rot.c0", -0.05);
+  EXPECT_EQ(p.kinematic_correction[kKneeR][1], 0.25);
+  EXPECT_EQ(p.kinematic_correction[kPelvisRot][0], -0.05);
 }

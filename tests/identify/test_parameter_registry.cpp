@@ -56,6 +56,25 @@ const std::map<std::string, std::function<double(const ModelOptions&)>>& by_hand
       {"foot.toe.dlength", [](const ModelOptions& o) { return o.foot_toe_dlength; }},
       {"segment.thigh.dlength", [](const ModelOptions& o) { return o.thigh_dlength; }},
       {"segment.shank.dlength", [](const ModelOptions& o) { return o.shank_dlength; }},
+      // core::gait coordinate indices: pelvis_rot 2, lumbar 3, hip_r 4, knee_r 5, hip_l 8, knee_l 9.
+      {"kinematics.pelvis_rot.c0", [](const ModelOptions& o) { return o.kinematic_correction[2][0]; }},
+      {"kinematics.pelvis_rot.c1", [](const ModelOptions& o) { return o.kinematic_correction[2][1]; }},
+      {"kinematics.pelvis_rot.c2", [](const ModelOptions& o) { return o.kinematic_correction[2][2]; }},
+      {"kinematics.lumbar.c0", [](const ModelOptions& o) { return o.kinematic_correction[3][0]; }},
+      {"kinematics.lumbar.c1", [](const ModelOptions& o) { return o.kinematic_correction[3][1]; }},
+      {"kinematics.lumbar.c2", [](const ModelOptions& o) { return o.kinematic_correction[3][2]; }},
+      {"kinematics.hip_r.c0", [](const ModelOptions& o) { return o.kinematic_correction[4][0]; }},
+      {"kinematics.hip_r.c1", [](const ModelOptions& o) { return o.kinematic_correction[4][1]; }},
+      {"kinematics.hip_r.c2", [](const ModelOptions& o) { return o.kinematic_correction[4][2]; }},
+      {"kinematics.knee_r.c0", [](const ModelOptions& o) { return o.kinematic_correction[5][0]; }},
+      {"kinematics.knee_r.c1", [](const ModelOptions& o) { return o.kinematic_correction[5][1]; }},
+      {"kinematics.knee_r.c2", [](const ModelOptions& o) { return o.kinematic_correction[5][2]; }},
+      {"kinematics.hip_l.c0", [](const ModelOptions& o) { return o.kinematic_correction[8][0]; }},
+      {"kinematics.hip_l.c1", [](const ModelOptions& o) { return o.kinematic_correction[8][1]; }},
+      {"kinematics.hip_l.c2", [](const ModelOptions& o) { return o.kinematic_correction[8][2]; }},
+      {"kinematics.knee_l.c0", [](const ModelOptions& o) { return o.kinematic_correction[9][0]; }},
+      {"kinematics.knee_l.c1", [](const ModelOptions& o) { return o.kinematic_correction[9][1]; }},
+      {"kinematics.knee_l.c2", [](const ModelOptions& o) { return o.kinematic_correction[9][2]; }},
   };
   return m;
 }

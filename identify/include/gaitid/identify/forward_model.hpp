@@ -1,4 +1,5 @@
 #pragma once
+#include <array>
 /// \file forward_model.hpp
 /// The stance simulation of a trial as a function of named parameters: the source's split by
 /// default (pelvis, stance ankle and both metatarsal joints free; the rest driven by the measured
@@ -45,6 +46,13 @@ struct ModelOptions {
   /// pelvis sets where the body is, and its lengths set that chain.
   double thigh_dlength = 0.0;
   double shank_dlength = 0.0;
+  /// Smooth corrections (rad) to driven coordinates over the simulated window, per coordinate index
+  /// (core::gait): q(t) + c0 + c1 sin(pi s) + c2 sin(2 pi s), s = (t - t_first) / (t_last - t_first) of the
+  /// compared samples (parameters `kinematics.<coordinate>.c0|c1|c2`). For trials whose driven angles miss
+  /// a segment's motion (Moore 2015 gives no pelvis tilt: the hips' angles are against a pelvis held at a
+  /// constant tilt), as the NMSM Pipeline's ground-contact personalisation adjusts the kinematics. Both
+  /// sine terms vanish at the window's ends, so the heel-strike state changes only by c0.
+  std::array<std::array<double, 3>, 12> kinematic_correction{};
   double output_dt = 0.01;              ///< s between compared samples (the source: 0.01)
   core::IntegratorOptions integrator;
   double smoothing_deg = 0.0;           ///< RMS of the smoothing spline fitted to measured angles (deg); 0 = interpolate
