@@ -254,6 +254,10 @@ StanceSimulation StanceModel::simulate(const ModelOptions& o) const {
   out.sphere_slip.assign(spheres.size(), {});
   out.sphere_depth.assign(spheres.size(), {});
   for (int c : spheres) out.sphere_radius.push_back(model.contacts[static_cast<std::size_t>(c)].radius);
+  out.sphere_contact.assign(spheres.size(), {});
+  // Stick-slip's discrete state at each output time, replayed from the contact events (chronological).
+  std::vector<bool> sliding(spheres.size(), false);
+  std::size_t next_event = 0;
   double last_loaded = -1.0;
   for (std::size_t k = 0; k < r.t.size(); ++k) {
     const auto row = static_cast<Eigen::Index>(k);
@@ -272,10 +276,19 @@ StanceSimulation StanceModel::simulate(const ModelOptions& o) const {
     out.cop_x.push_back(fy > 20.0 ? mz / fy : std::numeric_limits<double>::quiet_NaN());
     out.pelvis_tx.push_back(r.q(row, core::gait::kPelvisTx));
     out.pelvis_ty.push_back(r.q(row, core::gait::kPelvisTy));
+    for (; next_event < r.events.size() && r.events[next_event].t <= r.t[k]; ++next_event) {
+      const core::ContactEvent& e = r.events[next_event];
+      for (std::size_t j = 0; j < spheres.size(); ++j)
+        if (spheres[j] == e.contact) sliding[j] = e.kind == core::ContactEventKind::StickToSlide;
+    }
     for (std::size_t j = 0; j < spheres.size(); ++j) {
       out.sphere_fn[j].push_back(r.contact_fn(row, spheres[j]));
       out.sphere_slip[j].push_back(r.contact_slip(row, spheres[j]));
       out.sphere_depth[j].push_back(r.contact_depth(row, spheres[j]));
+      const core::ContactParams& cp = model.contacts[static_cast<std::size_t>(spheres[j])].params;
+      const bool slide = cp.friction == core::FrictionLaw::Regularized ? std::abs(out.sphere_slip[j].back()) >= cp.v_t : sliding[j];
+      out.sphere_contact[j].push_back(!(out.sphere_fn[j].back() > 0.0) ? SphereContact::Free
+                                                                          : (slide ? SphereContact::Slide : SphereContact::Stick));
     }
     out.applied_moment.push_back(o.alpha * moment->value(r.t[k]));
     // build_model appends the AFO spring last.
@@ -286,6 +299,15 @@ StanceSimulation StanceModel::simulate(const ModelOptions& o) const {
     if (out.toe_off < 0.0 && r.t[k] > half && last_loaded > 0.0 && fy < 20.0) out.toe_off = r.t[k];
   }
   return out;
+}
+
+const char* to_string(SphereContact c) {
+  switch (c) {
+    case SphereContact::Free: return "free";
+    case SphereContact::Stick: return "stick";
+    case SphereContact::Slide: return "slide";
+  }
+  return "free";
 }
 
 }  // namespace gaitid::identify

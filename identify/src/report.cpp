@@ -340,6 +340,15 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
   }
   // Profile-likelihood intervals (small fits): both sides of every free parameter in parallel.
   if (p > 0 && p <= options.profile_max_free && n > p && std::isfinite(r.s2)) detail::add_profile_intervals(objective, s, cov_u, rr, options, r, inflation);
+  for (int a = 0; a < p; ++a) {
+    r.correlation_names.push_back(specs[static_cast<std::size_t>(tf.free_indices()[static_cast<std::size_t>(a)])].name);
+    std::vector<double> row;
+    for (int b = 0; b < p; ++b) {
+      const double d = std::sqrt(cov_u(a, a) * cov_u(b, b));
+      row.push_back(d > 0.0 && std::isfinite(d) ? cov_u(a, b) / d : std::numeric_limits<double>::quiet_NaN());
+    }
+    r.correlation.push_back(row);
+  }
   for (int a = 0; a < p; ++a)
     for (int b = a + 1; b < p; ++b) {
       const double d = std::sqrt(cov_u(a, a) * cov_u(b, b));
@@ -444,6 +453,7 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
     trapezoid_work(tfit.t, tfit.moment, tfit.ankle_velocity, tfit.muscle_work_pos, tfit.muscle_work_neg);
     std::vector<double> unscaled;
     const double alpha = objective.trial_options(ti, s.values_best).alpha;
+    tfit.alpha = alpha;
     for (double m : tfit.moment) unscaled.push_back(alpha != 0.0 ? m / alpha : 0.0);
     trapezoid_work(tfit.t, unscaled, tfit.ankle_velocity, tfit.muscle_work_unscaled_pos, tfit.muscle_work_unscaled_neg);
     double ret = 0, sto = 0;
@@ -462,6 +472,7 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
     tfit.fore_aft = compare_grf(tfit.t, tfit.grf_x_simulated, tfit.grf_x_measured, tfit.body_weight_N, trial.stance_start, T, false);
     tfit.sphere_names = sim.sphere_names;
     tfit.sphere_fn = sim.sphere_fn;
+    tfit.sphere_contact = sim.sphere_contact;
     for (std::size_t c = 0; c < sim.sphere_names.size(); ++c) {
       SphereFit sf;
       sf.name = sim.sphere_names[c];

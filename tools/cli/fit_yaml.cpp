@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -120,6 +121,10 @@ std::string fit_to_yaml(const identify::FitReport& r, const std::string& config_
   for (const auto& p : r.parameters) root["parameter_order"].push_back(p.name);
   for (const auto& c : r.correlated_pairs) root["correlated_pairs"].push_back(c);
   for (const auto& u : r.unidentifiable) root["unidentifiable"].push_back(u);
+  if (!r.correlation_names.empty()) {
+    for (const auto& nm : r.correlation_names) root["correlation"]["names"].push_back(nm);
+    for (const auto& row : r.correlation) root["correlation"]["matrix"].push_back(vec(row));
+  }
   root["singular_values"] = vec(r.singular_values);
   root["jacobian_steps"] = vec(r.jacobian_steps);
   root["profile_evaluations"] = r.profile_evaluations;
@@ -191,6 +196,19 @@ std::string fit_to_yaml(const identify::FitReport& r, const std::string& config_
     n["curves"]["grf_y_simulated_N"] = vec(t.grf_y_simulated);
     if (!t.grf_x_measured.empty()) n["curves"]["grf_x_measured_N"] = vec(t.grf_x_measured);
     n["curves"]["grf_x_simulated_N"] = vec(t.grf_x_simulated);
+    // What the HTML page draws besides (gaitid report --html rebuilds it from this file alone).
+    n["alpha"] = number(t.alpha);
+    n["curves"]["afo_moment_Nm"] = vec(t.afo_moment);
+    n["curves"]["ankle_velocity_rad_s"] = vec(t.ankle_velocity);
+    for (std::size_t c = 0; c < t.sphere_names.size(); ++c) {
+      if (c < t.sphere_fn.size()) n["curves"]["sphere_fn_N"][t.sphere_names[c]] = vec(t.sphere_fn[c]);
+      if (c < t.sphere_contact.size()) {
+        YAML::Node st(YAML::NodeType::Sequence);
+        for (identify::SphereContact m : t.sphere_contact[c]) st.push_back(identify::to_string(m));
+        st.SetStyle(YAML::EmitterStyle::Flow);
+        n["curves"]["contact"][t.sphere_names[c]] = st;
+      }
+    }
     root["trials"].push_back(n);
   }
   YAML::Emitter e;
@@ -198,7 +216,7 @@ std::string fit_to_yaml(const identify::FitReport& r, const std::string& config_
   return std::string(e.c_str()) + "\n";
 }
 
-identify::FitReport fit_from_yaml(const std::string& path) {
+identify::FitReport fit_from_yaml(const std::string& path, std::string* config_path) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
@@ -207,6 +225,7 @@ identify::FitReport fit_from_yaml(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(path + ": line " + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
+  if (config_path && root["config"] && root["config"].IsScalar()) *config_path = root["config"].as<std::string>();
   if (!root["gaitid_fit"]) throw std::runtime_error(path + ": not a gaitid fit.yaml (key 'gaitid_fit' missing)");
   identify::FitReport r;
   try {
@@ -270,6 +289,10 @@ identify::FitReport fit_from_yaml(const std::string& path) {
     }
     if (root["correlated_pairs"]) for (const auto& c : root["correlated_pairs"]) r.correlated_pairs.push_back(c.as<std::string>());
     if (root["unidentifiable"]) for (const auto& c : root["unidentifiable"]) r.unidentifiable.push_back(c.as<std::string>());
+    if (root["correlation"]) {
+      for (const auto& nm : root["correlation"]["names"]) r.correlation_names.push_back(nm.as<std::string>());
+      for (const auto& row : root["correlation"]["matrix"]) r.correlation.push_back(unvec(row));
+    }
     r.singular_values = unvec(root["singular_values"]);
     if (root["jacobian_steps"]) r.jacobian_steps = unvec(root["jacobian_steps"]);
     if (root["profile_evaluations"]) r.profile_evaluations = root["profile_evaluations"].as<long>();
@@ -337,6 +360,27 @@ identify::FitReport fit_from_yaml(const std::string& path) {
       t.grf_y_simulated = unvec(n["curves"]["grf_y_simulated_N"]);
       t.grf_x_measured = unvec(n["curves"]["grf_x_measured_N"]);
       t.grf_x_simulated = unvec(n["curves"]["grf_x_simulated_N"]);
+      // Keys added for the HTML page: absent from older fit files.
+      if (n["alpha"]) t.alpha = as_num(n["alpha"]);
+      t.afo_moment = unvec(n["curves"]["afo_moment_Nm"]);
+      t.ankle_velocity = unvec(n["curves"]["ankle_velocity_rad_s"]);
+      for (const auto& kv : n["curves"]["sphere_fn_N"]) {
+        t.sphere_names.push_back(kv.first.as<std::string>());
+        t.sphere_fn.push_back(unvec(kv.second));
+      }
+      for (const auto& kv : n["curves"]["contact"]) {
+        const std::string name = kv.first.as<std::string>();
+        if (std::find(t.sphere_names.begin(), t.sphere_names.end(), name) == t.sphere_names.end()) t.sphere_names.push_back(name);
+        std::vector<identify::SphereContact> st;
+        for (const auto& m : kv.second) {
+          const std::string v = m.as<std::string>();
+          if (v == "free") st.push_back(identify::SphereContact::Free);
+          else if (v == "stick") st.push_back(identify::SphereContact::Stick);
+          else if (v == "slide") st.push_back(identify::SphereContact::Slide);
+          else throw std::runtime_error(path + ": trials[].curves.contact." + name + ": expected free, stick or slide, found '" + v + "'");
+        }
+        t.sphere_contact.push_back(st);
+      }
       r.trials.push_back(t);
     }
   } catch (const YAML::Exception& e) {

@@ -6,7 +6,8 @@
 
 namespace gaitid::cli {
 std::string fit_to_yaml(const identify::FitReport& r, const std::string& config_path);
-identify::FitReport fit_from_yaml(const std::string& path);
+/// `config_path` (may be null) receives the fit file's `config:` (the config it was fitted from).
+identify::FitReport fit_from_yaml(const std::string& path, std::string* config_path = nullptr);
 /// Write text to path atomically (temporary file in the same folder, then rename).
 void write_atomic(const std::string& path, const std::string& text);
 }  // namespace gaitid::cli

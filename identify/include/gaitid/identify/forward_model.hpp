@@ -81,6 +81,15 @@ void apply_parameter(ModelOptions& options, const std::string& name, double valu
 /// Read a named parameter from the options (for reports: the value a fixed parameter has).
 double get_parameter(const ModelOptions& options, const std::string& name);
 
+/// What a contact sphere does at an output time.
+enum class SphereContact {
+  Free,   ///< off the floor (no normal force)
+  Stick,  ///< on the floor inside the friction cone: stick-slip's elastic stick, or regularized friction
+          ///< creeping below its transition velocity v_t
+  Slide,  ///< sliding: stick-slip's Coulomb branch, or regularized friction at or above v_t
+};
+const char* to_string(SphereContact c);
+
 struct StanceSimulation {
   core::SimStatus status = core::SimStatus::BadInput;
   std::string message;
@@ -101,6 +110,9 @@ struct StanceSimulation {
   std::vector<std::vector<double>> sphere_fn, sphere_slip;
   std::vector<std::vector<double>> sphere_depth;  ///< per sphere and output time: penetration (m), <= 0 out of contact
   std::vector<double> sphere_radius;              ///< m
+  /// Per sphere and output time: free, stick or slide (stick-slip: the integrator's discrete state from
+  /// its contact events; regularized: |slip velocity| against the sphere's v_t).
+  std::vector<std::vector<SphereContact>> sphere_contact;
   double toe_off = -1.0;           ///< s: when the stance foot's force last fell below 20 N; -1 if never
   core::SimulationStats stats;
   bool ok() const { return status == core::SimStatus::Success; }

@@ -74,6 +74,8 @@ struct TrialFit {
   std::vector<double> grf_y_measured, grf_y_simulated, grf_x_measured, grf_x_simulated;  ///< N; empty where not measured
   std::vector<std::string> sphere_names;
   std::vector<std::vector<double>> sphere_fn;  ///< per sphere and output time: normal force (N)
+  std::vector<std::vector<SphereContact>> sphere_contact;  ///< per sphere and output time: free, stick, slide
+  double alpha = 1.0;                          ///< the muscle-moment scale this trial was simulated with
   GrfComparison vertical, fore_aft;
   std::vector<SphereFit> spheres;
   double max_penetration_ratio = 0;            ///< largest penetration over its sphere's radius
@@ -103,6 +105,10 @@ struct FitReport {
   std::vector<std::pair<std::string, std::string>> settings;  ///< "name", "given | used"
   std::vector<std::pair<std::string, double>> strong_correlations_values;
   std::vector<std::string> correlated_pairs;    ///< "a ~ b: r = 0.97"
+  /// Correlation matrix of the free parameters' estimates (from the covariance the intervals use), in
+  /// the order of `correlation_names`; NaN where a variance is zero or not finite.
+  std::vector<std::string> correlation_names;
+  std::vector<std::vector<double>> correlation;
   std::vector<std::string> unidentifiable;  ///< null directions of the Jacobian, or 95 % interval wider than the box
   std::vector<double> singular_values;          ///< of the scaled (unit-box) Jacobian
   std::vector<double> jacobian_steps;           ///< unit-box difference step per free parameter (the last pass: ~1 SE)
