@@ -1,5 +1,5 @@
 #pragma once
-// Minimal SVG line plots (no plotting library is packaged that we want to depend on).
+// One SVG line plot per file (fit and diagnose write them beside the HTML page); drawn by plot.hpp.
 #include <string>
 #include <vector>
 
