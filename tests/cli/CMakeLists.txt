@@ -6,6 +6,8 @@ add_test(NAME cli.real_trials COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/real_tria
 set_tests_properties(cli.real_trials PROPERTIES TIMEOUT 400 SKIP_RETURN_CODE 77)
 add_test(NAME cli.diagnose COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/diagnose_checks.sh $<TARGET_FILE:gaitid> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.diagnose PROPERTIES TIMEOUT 600)
+add_test(NAME cli.html COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/html_checks.sh $<TARGET_FILE:gaitid> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.html PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77)
 # The SVG charts' ticks and labels (tools/cli/plot) against hand-computed cases.
 add_executable(test_plot test_plot.cpp)
 target_link_libraries(test_plot PRIVATE gaitid_cli_lib GTest::gtest_main)

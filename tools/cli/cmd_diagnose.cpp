@@ -11,6 +11,7 @@
 #include "fit_yaml.hpp"
 #include "gaitid/identify/diagnose.hpp"
 #include "gaitid/lab/trial_formats.hpp"
+#include "html_report.hpp"
 #include "svg.hpp"
 
 namespace gaitid::cli {
@@ -176,6 +177,7 @@ int cmd_diagnose(const config::Config& c, const RunOptions& o, const std::atomic
                  svg_plot("Profile of " + k.name + " (baseline parameters refitted at each value)", k.key + " (" + k.unit + ")",
                           "RMSE (deg)", {{k.name, "#2ca02c", k.profile_values, k.profile_rmse_deg}}));
   }
+  write_atomic((fs::path(out_dir) / "diagnosis.html").string(), diagnosis_html(d, nullptr, dopt, {o.time_axis, o.config}));
   std::cout << text;
   return cancel && cancel->load() ? 130 : 0;
 }

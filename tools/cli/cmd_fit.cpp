@@ -1,5 +1,5 @@
 // `gaitid fit CONFIG [--out DIR] [--fixed-from FIT.yaml]`: the one fit pipeline (identify/fit.hpp) on the
-// config's trials; DIR/fit.yaml, report.txt and SVG plots.
+// config's trials; DIR/fit.yaml, report.txt, report.html and SVG plots.
 #include "cmd_fit.hpp"
 
 #include <algorithm>
@@ -13,6 +13,7 @@
 #include "gaitid/identify/parameters.hpp"
 #include "gaitid/identify/report.hpp"
 #include "gaitid/lab/trial_formats.hpp"
+#include "html_report.hpp"
 #include "svg.hpp"
 
 namespace gaitid::cli {
@@ -108,6 +109,7 @@ int cmd_fit(const config::Config& c, const RunOptions& o) {
   const std::string text = identify::full_report(rep);
   write_atomic((fs::path(out_dir) / "report.txt").string(), text);
   write_plots(rep, out_dir);
+  write_atomic((fs::path(out_dir) / "report.html").string(), fit_html(rep, {o.time_axis, o.config}));
   std::cout << text;
   return outcome.search.interrupted ? 130 : 0;
 }

@@ -2,6 +2,7 @@
 // cmd_<name>.cpp (config -> tools/config, trials -> tools/lab, fits -> identify/).
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "config.hpp"
 #include "fit_yaml.hpp"
 #include "gaitid/identify/report.hpp"
+#include "html_report.hpp"
 #include "run_options.hpp"
 
 #ifndef GAITID_VERSION
@@ -56,6 +58,11 @@ int main(int argc, char** argv) {
 
   auto* rep = app.add_subcommand("report", "print the fitted-parameter report of a fit.yaml");
   rep->add_option("FIT", fit_file, "fit.yaml written by gaitid fit")->required();
+  bool rep_html = false;
+  std::string rep_out, rep_axis = "s";
+  rep->add_flag("--html", rep_html, "write the fit's HTML page (report.html beside FIT, or --out) instead of printing the text report");
+  rep->add_option("--out", rep_out, "with --html: the page to write (default: report.html in FIT's folder)");
+  rep->add_option("--time-axis", rep_axis, "with --html: s (since heel strike, default) or percent (of stance)")->check(CLI::IsMember({"s", "percent"}));
 
   auto* diag = app.add_subcommand("diagnose", "fit, analyse the residual, refit the catalogue's extensions and name the cause");
   cli::add_run_options(diag, diag_opts, overrides, "diagnosis.yaml, diagnosis.txt, SVG plots", "no progress lines on stderr");
@@ -94,7 +101,15 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*rep) {
-      std::cout << identify::full_report(cli::fit_from_yaml(fit_file));
+      std::string fitted_config;
+      const identify::FitReport r = cli::fit_from_yaml(fit_file, &fitted_config);
+      if (!rep_html) {
+        std::cout << identify::full_report(r);
+        return 0;
+      }
+      const std::string page = rep_out.empty() ? (std::filesystem::path(fit_file).parent_path() / "report.html").string() : rep_out;
+      cli::write_atomic(page, cli::fit_html(r, {rep_axis, fitted_config}));
+      std::cout << page << "\n";
       return 0;
     }
   } catch (const std::exception& e) {

@@ -17,6 +17,7 @@ struct RunOptions {
   unsigned seed = 1;                   ///< --seed
   int threads = 0;                     ///< --threads (0: all cores)
   bool quiet = false;                  ///< --quiet
+  std::string time_axis = "s";         ///< --time-axis of the HTML page's stance plots: s or percent
   const CLI::Option* seed_option = nullptr;
   bool seed_given() const { return seed_option && seed_option->count() > 0; }
   /// The config's search with --seed and --threads applied.
@@ -35,6 +36,8 @@ inline void add_run_options(CLI::App* cmd, RunOptions& o, std::vector<std::strin
   o.seed_option = cmd->add_option("--seed", o.seed, "search seed");
   cmd->add_option("--threads", o.threads, "worker threads (default: all cores)");
   cmd->add_flag("--quiet", o.quiet, quiet_what);
+  cmd->add_option("--time-axis", o.time_axis, "time axis of the HTML page's stance plots: s (since heel strike, default) or percent (of stance)")
+      ->check(CLI::IsMember({"s", "percent"}));
   cmd->add_option("--set", overrides, "override a config value: dotted.key=value");
 }
 
