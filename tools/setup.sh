@@ -4,7 +4,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 PKGS="build-essential cmake libeigen3-dev libnlopt-dev libnlopt-cxx-dev libsundials-dev libyaml-cpp-dev
       libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libsimbody-dev zlib1g-dev
-      libmujoco-dev libqhull-dev"
+      libmujoco-dev libqhull-dev
+      chromium"  # chromium: for tests only (cli.html opens report.html headless; skipped where absent)
 missing=""
 for p in $PKGS; do dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"; done
 if [ -n "$missing" ]; then

@@ -19,7 +19,18 @@ cause=$(awk '/^verdict:/{f=1} f&&/cause:/{print $2; exit}' "$Y")
 [ "$cause" = moment_delay ] && ok || bad "verdict '$cause', hidden: moment_delay"
 ci=$(awk '/delay_ms:/{f=1} f&&/ci95:/{gsub(/[\[\],]/," "); print $2, $3; exit}' "$Y")
 awk -v lo="${ci% *}" -v hi="${ci#* }" 'BEGIN{exit !(lo<=25 && 25<=hi)}' && ok || bad "interval [$ci] misses 25 ms"
-for f in diagnosis.txt residual.svg profile_moment_delay.svg; do [ -s "$W/diag/$f" ] && ok || bad "missing $f"; done
+for f in diagnosis.txt diagnosis.html residual.svg profile_moment_delay.svg; do [ -s "$W/diag/$f" ] && ok || bad "missing $f"; done
+# diagnosis.html: self-contained (no external reference), every section; in headless Chromium where installed.
+P="$W/diag/diagnosis.html"
+grep -Eio '(src|href)="[^"#][^"]*"' "$P" | grep -q . && bad "diagnosis.html has external references" || ok
+grep -Eo 'https?://[^" ]*' "$P" | grep -qv '^http://www.w3.org/2000/svg$' && bad "diagnosis.html has URLs" || ok
+grep -q "Cause: moment_delay" "$P" && grep -q "Profile of moment_delay" "$P" && grep -q "Profile of afo_damping" "$P" && ok || bad "diagnosis.html: verdict or profiles"
+CHROME=$(command -v chromium || true)
+if [ -n "$CHROME" ]; then
+  timeout 60 "$CHROME" --headless --no-sandbox --disable-gpu --no-first-run --user-data-dir="$W/profile" --host-resolver-rules="MAP * ~NOTFOUND" \
+    --dump-dom "file://$P" > "$W/dom.html" 2>/dev/null
+  for id in verdict residual candidates cand-moment_delay trials parameters correlations trial-0; do grep -q "id=\"$id\"" "$W/dom.html" && ok || bad "DOM lacks $id"; done
+fi
 out=$("$G" diagnose "$W/d.yaml" --out "$W/bad" --set 'diagnose.candidates=[moment_dealy]' 2>&1); rc=$?
 [ $rc -ne 0 ] && grep -q "did you mean 'moment_delay'" <<<"$out" && ok || bad "unknown candidate: $out"
 # The deprecated spelling (extensions.<entry>.<key>, display units) still works for this release and says

@@ -82,6 +82,11 @@ TEST(TightTicks, KeepTheDataRange) {
   EXPECT_DOUBLE_EQ(t.lo, 0);
   EXPECT_DOUBLE_EQ(t.hi, 0.68);
   expect_values(t, {0, 0.2, 0.4, 0.6});
+  // 0 .. 0.86 with 4 ticks asked: 0.215 rounds up to a step of 0.5, which leaves 0 and 0.5 inside; the
+  // next finer (8: 0.1075 -> 0.2) gives 0, 0.2, 0.4, 0.6, 0.8.
+  const Ticks f = tight_ticks(0, 0.86, 4);
+  EXPECT_NEAR(f.step, 0.2, 1e-15);
+  expect_values(f, {0, 0.2, 0.4, 0.6, 0.8});
   // An end on a multiple of the step (up to rounding) is a tick.
   expect_values(tight_ticks(0, 0.6000000000000001, 3), {0, 0.2, 0.4, 0.6});
 }
@@ -118,6 +123,10 @@ TEST(TickLabel, LargeValuesScientific) {
   EXPECT_DOUBLE_EQ(t.step, 1e5);
   EXPECT_EQ(tick_label(2e5, t), "2\xc3\x97" "10\xe2\x81\xb5");
   EXPECT_EQ(tick_label(1e5, t), "10\xe2\x81\xb5");
+  // 0 .. 1e9, step 2e8: the last tick is 10^9, not 1.0 x 10^9.
+  const Ticks g = nice_ticks(0, 1e9, 5);
+  EXPECT_EQ(tick_label(1e9, g), "10\xe2\x81\xb9");
+  EXPECT_EQ(tick_label(4e8, g), "4\xc3\x97" "10\xe2\x81\xb8");
   const Ticks l = log_ticks(1e-5, 1e-3);
   EXPECT_EQ(tick_label(1e-4, l), "10\xe2\x81\xbb\xe2\x81\xb4");
   EXPECT_EQ(tick_label(0.5, log_ticks(0.1, 10)), "0.5");

@@ -180,7 +180,29 @@ std::string candidates_section(const identify::Diagnosis& d, const identify::Dia
     p.hlines.push_back({r0, "baseline", color::kSimulated, "5 3"});
     p.hlines.push_back({bic_line, "\xce\x94" "BIC = \xe2\x88\x92" + html::num(opt.min_delta_bic, 3), color::kReference, "5 3"});
     p.hlines.push_back({lrt_line, "LRT p = " + html::num(opt.lrt_alpha, 3), color::kReference, "1 3"});
+    // Under it the same profile near the lines, where the verdict is read: from below the lowest line
+    // (or the profile's minimum) to 1.5 line-gaps above the baseline; points above that are not drawn.
+    plot::Panel z;
+    z.y = {"near the lines", p.y.unit, {}};
+    z.height = 120;
+    const double gap = std::max(r0 - std::min(bic_line, lrt_line), 1e-6 * std::max(1.0, r0));
+    const double top = r0 + 1.5 * gap;
+    plot::Line zl = l;
+    zl.legend = false;
+    bool any = false;
+    for (double& y : zl.y) {
+      if (y > top) y = kNaN;
+      else any = true;
+    }
+    z.y.include = {std::min(bic_line, lrt_line) - 0.5 * gap, top};
+    z.lines.push_back(zl);
+    for (const auto& h : p.hlines) {
+      plot::HLine hz = h;
+      hz.legend = false;
+      z.hlines.push_back(hz);
+    }
     ch.panels = {p};
+    if (any) ch.panels.push_back(z);
     if (c.note.empty() && std::isfinite(c.ci_lo) && std::isfinite(c.ci_hi)) {
       plot::Span s;
       s.x0 = c.ci_lo;
@@ -199,7 +221,7 @@ std::string candidates_section(const identify::Diagnosis& d, const identify::Dia
     }
     o << html::figure(plot::render(ch), cap) << "</div>\n";
   }
-  o << "</div>\n<p class=\"note\">Below the grey lines the candidate earns its parameter by that test (&Delta;BIC line: RMSE " << html::num(bic_line, 4)
+  o << "</div>\n<p class=\"note\">The lower panel of each profile is the upper one near the lines (points above its top left out). Below the grey lines the candidate earns its parameter by that test (&Delta;BIC line: RMSE " << html::num(bic_line, 4)
     << ", likelihood-ratio line: " << html::num(lrt_line, 4) << ", from the baseline's " << html::num(r0, 4) << " over " << d.n_residuals << " residuals).</p>\n";
   o << "</section>\n";
   return o.str();

@@ -40,7 +40,7 @@ th, td { padding: 3px 8px; border-bottom: 1px solid #ececec; text-align: left; v
 th { background: #f6f6f6; font-weight: 600; border-bottom: 1px solid #d8d8d8; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
 td.fixed, tr.fixed td { color: #888; }
-td.prov { max-width: 520px; font-size: 12px; color: #333; }
+td.prov { min-width: 340px; max-width: 460px; font-size: 11.5px; color: #333; overflow-wrap: anywhere; }
 tr.heldout td:first-child { border-left: 3px solid var(--heldout); }
 .badge { display: inline-block; padding: 0 6px; margin: 0 2px; border-radius: 3px; font-size: 11px; font-weight: 700; letter-spacing: .03em; vertical-align: 1px; }
 .b-synthetic { background: #fff1c2; color: #6b4e00; border: 1px solid #d9b84a; }
@@ -58,7 +58,7 @@ tr.heldout td:first-child { border-left: 3px solid var(--heldout); }
 figure { margin: 6px 0; break-inside: avoid; page-break-inside: avoid; }
 figure svg { width: 100%; height: auto; max-width: 640px; display: block; }
 svg.strip { width: 230px; height: auto; display: block; }
-figure.corr svg { max-width: 430px; }
+figure.corr svg { width: auto; max-width: 100%; }
 td.unit { white-space: nowrap; }
 .legend-inline span { margin-right: 14px; font-size: 12px; white-space: nowrap; }
 .sw { display: inline-block; width: 14px; height: 9px; margin-right: 4px; vertical-align: 0; border: 1px solid #999; }
@@ -374,7 +374,8 @@ std::string loop_figure(const TrialView& v) {
   const bool afo = t.orthosis && std::any_of(t.afo_moment.begin(), t.afo_moment.end(), [](double m) { return m != 0.0; });
   p.lines.push_back({"\xce\xb1\xc2\xb7M against the measured angle", color::kMeasured, t.measured_deg, t.moment, 1.2});
   p.lines.push_back({"\xce\xb1\xc2\xb7M against the simulated angle", v.color(), t.simulated_deg, t.moment});
-  std::string cap = "The measured ankle moment M scaled by \xce\xb1 = " + num(t.alpha, 4) + " (the muscles' share), against the measured and the simulated angle.";
+  std::string cap = t.alpha != 1.0 ? "The measured ankle moment M scaled by \xce\xb1 = " + num(t.alpha, 4) + " (the muscles' share), against the measured and the simulated angle."
+                                    : std::string("The measured ankle moment M (\xce\xb1 = 1), against the measured and the simulated angle.");
   if (afo) {
     std::vector<double> total, unscaled;
     for (std::size_t i = 0; i < t.moment.size() && i < t.afo_moment.size(); ++i) total.push_back(t.moment[i] + t.afo_moment[i]);
@@ -406,8 +407,8 @@ std::string power_figure(const TrialView& v, const TimeAxis& ta) {
   p.hlines.push_back({0.0, "", "#444", "", false});
   c.panels = {p};
   c.spans = ta.phases(t);
-  std::string cap = "Work over stance: muscles +" + num(t.muscle_work_pos, 3) + " / " + num(t.muscle_work_neg, 3) + " J (with \xce\xb1 = 1: +" +
-                    num(t.muscle_work_unscaled_pos, 3) + " / " + num(t.muscle_work_unscaled_neg, 3) + " J)";
+  std::string cap = "Work over stance: muscles +" + num(t.muscle_work_pos, 3) + " / " + num(t.muscle_work_neg, 3) + " J";
+  if (t.alpha != 1.0) cap += " (with \xce\xb1 = 1: +" + num(t.muscle_work_unscaled_pos, 3) + " / " + num(t.muscle_work_unscaled_neg, 3) + " J)";
   if (t.orthosis) cap += "; the AFO stores " + num(t.afo_stored, 3) + " J and returns " + num(t.afo_returned, 3) + " J";
   if (t.ankle_velocity.empty()) cap += ". This fit file has no angular velocity (written before it was recorded)";
   return figure(plot::render(c), cap + ".");
@@ -453,7 +454,10 @@ std::string energy_section(const std::vector<TrialView>& trials) {
                            t.orthosis ? t.afo_stored : kNaN, t.orthosis ? t.afo_returned : kNaN};
     for (std::size_t s = 0; s < b.series.size(); ++s) b.series[s].values.push_back(vals[s]);
   }
+  // With alpha = 1 everywhere the "alpha = 1" bars repeat the others.
+  const bool scaled = std::any_of(trials.begin(), trials.end(), [](const TrialView& v) { return v.fit->alpha != 1.0; });
   if (!afo) b.series.resize(4);
+  if (!scaled) b.series.erase(b.series.begin() + 2, b.series.begin() + 4);
   o << "</table>\n"
     << figure(plot::render(b), "Positive and negative work of the muscles' moment &alpha;&middot;M on the simulated ankle motion, the same with &alpha; = 1 (the "
                                "moment as measured), and the energy the AFO stores (dorsiflexing against it) and returns.")

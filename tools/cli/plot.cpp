@@ -39,7 +39,7 @@ std::string fixed(double v, int decimals) {
 /// Mantissa with `decimals` decimals times 10^e.
 std::string scientific(double v, int e, int decimals) {
   const double m = v / std::pow(10.0, e);
-  std::string ms = fixed(m, decimals);
+  std::string ms = strip_zeros(fixed(m, decimals));  // 1.0 x 10^9 is 10^9
   const std::string one = "1", minus_one = std::string(kMinus) + "1";
   if (ms == one) return "10" + superscript(e);
   if (ms == minus_one) return std::string(kMinus) + "10" + superscript(e);
@@ -169,6 +169,8 @@ Ticks tight_ticks(double lo, double hi, int target) {
   std::vector<double> in;
   for (double v : t.values)
     if (v >= lo - 1e-9 * t.step && v <= hi + 1e-9 * t.step) in.push_back(v);
+  // Rounding the step up can leave two ticks inside (0 and 0.5 on 0 .. 0.86): take the next finer step.
+  if (in.size() < 3 && target < 64) return tight_ticks(lo, hi, 2 * target);
   t.values = in;
   return t;
 }
@@ -252,7 +254,7 @@ std::string Axis::title() const {
 }
 
 std::string render(const Chart& c) {
-  const double W = c.width, L = 62, R = 16;
+  const double W = c.width, L = 62, R = 26;  // R: half a scientific tick label at the right end
   const double x0 = L, x1 = W - R;
   std::vector<LegendItem> legend;
   for (const auto& s : c.spans)
@@ -509,10 +511,11 @@ std::string correlation_matrix(const std::vector<std::string>& names, const std:
   double lw = 40;
   for (std::size_t i = 0; i < n; ++i) lw = std::max(lw, text_width(std::to_string(i + 1) + "  " + names[i], 11) + 10);
   const double cell = 42, top = 22, L = lw;
-  const double W = L + cell * static_cast<double>(n) + 12;
+  // Wide enough for the cells and for the colour scale with its label.
+  const double W = std::max(L + cell * static_cast<double>(n) + 12, 10 + 200 + 10 + text_width("correlation r (\xe2\x80\x93)", 10) + 8);
   const double H = top + cell * static_cast<double>(n) + 46;
   std::ostringstream o;
-  svg_open(o, std::max(W, 260.0), H, "");
+  svg_open(o, W, H, "");
   for (std::size_t j = 0; j < n; ++j)
     o << "<text x=\"" << f1(L + cell * (static_cast<double>(j) + 0.5)) << "\" y=\"" << f1(top - 6) << "\" text-anchor=\"middle\" fill=\"#555\">" << j + 1 << "</text>";
   o << "\n";
