@@ -19,7 +19,7 @@ P="$W/fit/report.html"
 # Rebuilt from fit.yaml alone: the same page.
 "$G" report "$W/fit/fit.yaml" --html --out "$W/rebuilt.html" >/dev/null 2>&1 || bad "report --html"
 cmp -s "$P" "$W/rebuilt.html" && ok || bad "report --html differs from the fit's page"
-"$G" report "$W/fit/fit.yaml" --html --time-axis percent --out "$W/percent.html" >/dev/null 2>&1 && grep -q "% of stance\|stance (heel strike 0, toe off 100) (%)" "$W/percent.html" \
+"$G" report "$W/fit/fit.yaml" --html --time-axis percent --out "$W/percent.html" >/dev/null 2>&1 && grep -q "stance from heel strike to toe off (%)" "$W/percent.html" \
   && ok || bad "--time-axis percent"
 out=$("$G" report "$W/fit/fit.yaml" --html --time-axis cycle --out "$W/x.html" 2>&1); rc=$?
 [ $rc -ne 0 ] && [ ! -e "$W/x.html" ] && ok || bad "--time-axis cycle accepted: $out"

@@ -64,3 +64,36 @@ TEST(FootGeometry, OffsetsMoveTheStanceFootsSpheresAndJoint) {
   apply_parameter(bad, "foot.toe.dlength", -1.0);
   EXPECT_FALSE(model.simulate(bad).ok()) << "a toe length <= 0 is a rejected point";
 }
+
+TEST(ContactState, FreeOffTheFloorSlideByTheFrictionLaw) {
+  // Each sphere's state at each output time: free exactly where its normal force is 0; on the floor,
+  // regularized friction slides where |slip velocity| >= v_t (its force has reached the Coulomb
+  // level there, mu_sl F_N plus the Stribeck peak's tail) and creeps ("stick") below. Stick-slip's
+  // state is the integrator's own (its contact events); both leave the foot sticking for part of stance.
+  ModelOptions truth = base_options();
+  Trial trial = synthesize_trial(pattern_for(truth), truth, 0.0, 1, "test");
+  for (bool regularized : {false, true}) {
+    ModelOptions o = base_options();
+    if (regularized) {
+      o.heel.friction = o.forefoot.friction = core::FrictionLaw::Regularized;
+      o.heel.v_t = o.forefoot.v_t = 0.01;
+    }
+    const StanceSimulation s = StanceModel(trial, o).simulate(o);
+    ASSERT_TRUE(s.ok()) << s.message;
+    ASSERT_EQ(s.sphere_contact.size(), s.sphere_names.size());
+    int on = 0, slides = 0;
+    for (std::size_t j = 0; j < s.sphere_names.size(); ++j) {
+      ASSERT_EQ(s.sphere_contact[j].size(), s.t.size());
+      for (std::size_t k = 0; k < s.t.size(); ++k) {
+        const SphereContact c = s.sphere_contact[j][k];
+        EXPECT_EQ(c == SphereContact::Free, !(s.sphere_fn[j][k] > 0.0)) << s.sphere_names[j] << " at " << s.t[k];
+        if (c == SphereContact::Free) continue;
+        ++on;
+        slides += c == SphereContact::Slide;
+        if (regularized) EXPECT_EQ(c == SphereContact::Slide, std::abs(s.sphere_slip[j][k]) >= 0.01) << s.sphere_names[j] << " at " << s.t[k];
+      }
+    }
+    EXPECT_GT(on, static_cast<int>(s.t.size())) << "the foot is on the floor over stance";
+    EXPECT_LT(slides, on) << "and does not slide all the time";
+  }
+}

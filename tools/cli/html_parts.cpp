@@ -93,7 +93,7 @@ std::string TrialView::title() const {
 }
 
 plot::Axis TimeAxis::axis() const {
-  plot::Axis a = percent ? plot::Axis{"stance (heel strike 0, toe off 100)", "%", {0.0, 100.0}} : plot::Axis{"time since heel strike", "s", {0.0}};
+  plot::Axis a = percent ? plot::Axis{"stance from heel strike to toe off", "%", {0.0, 100.0}} : plot::Axis{"time since heel strike", "s", {0.0}};
   a.tight = true;
   return a;
 }
