@@ -27,6 +27,9 @@ out=$("$G" report "$W/fit/fit.yaml" --html --time-axis cycle --out "$W/x.html" 2
 grep -Eio '(src|href)="[^"#][^"]*"' "$P" | grep -Eiv '^(src|href)="#' > "$W/refs"; [ ! -s "$W/refs" ] && ok || bad "external references: $(head -3 "$W/refs")"
 grep -Eiq '<script|<link |<img |<iframe|@import|url\(' "$P" && bad "script, link, image or import in the page" || ok
 grep -Eo 'https?://[^" ]*' "$P" | sort -u | grep -v '^http://www.w3.org/2000/svg$' > "$W/urls"; [ ! -s "$W/urls" ] && ok || bad "URLs: $(cat "$W/urls")"
+# --fixed-from: an earlier fit evaluated on the trial, which the page shows as held out (blue).
+"$G" fit "$W/o.yaml" --fixed-from "$W/fit/fit.yaml" --out "$W/held" --quiet >/dev/null 2>&1 && grep -q 'id="heldout-0"' "$W/held/report.html" \
+  && grep -q "#1f77b4" "$W/held/report.html" && ok || bad "--fixed-from page has no held-out trial"
 size=$(stat -c %s "$P"); [ "$size" -lt 1000000 ] && ok || bad "page is $size bytes"
 for id in summary trials parameters correlations trial-0 energy settings; do grep -q "id=\"$id\"" "$P" && ok || bad "no section $id"; done
 grep -q "SYNTHETIC" "$P" && ok || bad "synthetic trial not marked"

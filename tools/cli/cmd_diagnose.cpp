@@ -7,9 +7,11 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <optional>
 
 #include "fit_yaml.hpp"
 #include "gaitid/identify/diagnose.hpp"
+#include "gaitid/identify/fit.hpp"
 #include "gaitid/lab/trial_formats.hpp"
 #include "html_report.hpp"
 #include "svg.hpp"
@@ -177,7 +179,21 @@ int cmd_diagnose(const config::Config& c, const RunOptions& o, const std::atomic
                  svg_plot("Profile of " + k.name + " (baseline parameters refitted at each value)", k.key + " (" + k.unit + ")",
                           "RMSE (deg)", {{k.name, "#2ca02c", k.profile_values, k.profile_rmse_deg}}));
   }
-  write_atomic((fs::path(out_dir) / "diagnosis.html").string(), diagnosis_html(d, nullptr, dopt, {o.time_axis, o.config}));
+  // The page draws the held-out trials too: the baseline's parameters, all fixed, evaluated on them
+  // (one evaluation, as `gaitid fit --fixed-from`).
+  std::optional<identify::FitReport> held_report;
+  if (!c.diagnose_heldout.empty() && !(cancel && cancel->load())) {
+    config::Config hc = c;
+    hc.parameters.clear();
+    for (const auto& p : d.baseline.parameters) hc.parameters.push_back({p.name, p.value, p.value, p.value, true, false});
+    std::vector<identify::Trial> ht;
+    for (int i : c.diagnose_heldout) ht.push_back(trials[static_cast<std::size_t>(i)]);
+    identify::FitSetup hs = config::fit_setup(hc, std::move(ht));
+    hs.search = so;
+    held_report = identify::Fit(std::move(hs)).run(nullptr, {}).report;
+  }
+  write_atomic((fs::path(out_dir) / "diagnosis.html").string(),
+               diagnosis_html(d, held_report ? &*held_report : nullptr, dopt, {o.time_axis, o.config}));
   std::cout << text;
   return cancel && cancel->load() ? 130 : 0;
 }
