@@ -76,7 +76,12 @@ footer { margin-top: 36px; font-size: 12px; color: #666; border-top: 1px solid #
   nav { display: none; }
   h2 { break-after: avoid; page-break-after: avoid; }
   .grid { grid-template-columns: 1fr 1fr; gap: 6px 12px; }
-  table { font-size: 10px; break-inside: auto; }
+  table { font-size: 9px; break-inside: auto; }
+  th, td { padding: 2px 4px; }
+  td.prov { min-width: 0; max-width: 190px; font-size: 8.5px; }
+  svg.strip { width: 140px; }
+  td.num { white-space: normal; }
+  .small, p.note, figcaption { font-size: 8.5px; }
   tr { break-inside: avoid; }
   .trial { break-before: page; }
   a { color: inherit; text-decoration: none; }
