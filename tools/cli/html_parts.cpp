@@ -40,7 +40,8 @@ th, td { padding: 3px 8px; border-bottom: 1px solid #ececec; text-align: left; v
 th { background: #f6f6f6; font-weight: 600; border-bottom: 1px solid #d8d8d8; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
 td.fixed, tr.fixed td { color: #888; }
-td.prov { min-width: 340px; max-width: 460px; font-size: 11.5px; color: #333; overflow-wrap: anywhere; }
+td.prov { font-size: 11.5px; color: #555; overflow-wrap: anywhere; padding-top: 0; }
+tr.provrow td { border-bottom: 1px solid #ddd; }
 tr.heldout td:first-child { border-left: 3px solid var(--heldout); }
 .badge { display: inline-block; padding: 0 6px; margin: 0 2px; border-radius: 3px; font-size: 11px; font-weight: 700; letter-spacing: .03em; vertical-align: 1px; }
 .b-synthetic { background: #fff1c2; color: #6b4e00; border: 1px solid #d9b84a; }
@@ -78,7 +79,7 @@ footer { margin-top: 36px; font-size: 12px; color: #666; border-top: 1px solid #
   .grid { grid-template-columns: 1fr 1fr; gap: 6px 12px; }
   table { font-size: 9px; break-inside: auto; }
   th, td { padding: 2px 4px; }
-  td.prov { min-width: 0; max-width: 190px; font-size: 8.5px; }
+  td.prov { font-size: 8.5px; }
   svg.strip { width: 140px; }
   td.num { white-space: normal; }
   .small, p.note, figcaption { font-size: 8.5px; }
@@ -153,7 +154,7 @@ std::string trials_table(const std::vector<TrialView>& trials) {
   std::ostringstream o;
   o << "<table>\n<tr><th>#</th><th>trial</th><th>data</th><th>stance window (s)</th><th>samples</th><th>ankle RMSE (deg)</th>"
        "<th>vertical GRF RMSE (% BW)</th><th>fore-aft GRF RMSE (% BW)</th><th>vertical impulse ratio</th><th>toe off, simulated &minus; measured (s)</th>"
-       "<th>provenance</th></tr>\n";
+       "</tr>\n";
   for (const auto& v : trials) {
     const auto& t = *v.fit;
     o << "<tr" << (v.held_out ? " class=\"heldout\"" : "") << ">" << td(std::to_string(v.index)) << td("<a href=\"#" + v.id() + "\">" + escape(t.name) + "</a>");
@@ -162,7 +163,10 @@ std::string trials_table(const std::vector<TrialView>& trials) {
     o << "<td class=\"num\">" << num(t.stance_start) << " &ndash; " << num(t.stance_end) << "</td>" << td(static_cast<double>(t.t.size()), 6) << td(t.rmse_deg, 3)
       << td(t.vertical.measured ? 100.0 * t.vertical.rmse_bw : kNaN, 3) << td(t.fore_aft.measured ? 100.0 * t.fore_aft.rmse_bw : kNaN, 3)
       << td(t.vertical.measured ? t.vertical.impulse_ratio : kNaN, 3) << td(t.toe_off_simulated >= 0 ? t.toe_off_simulated - t.toe_off_measured : kNaN, 3)
-      << td(escape(t.provenance) + (t.simulation_ok ? "" : "<br><b>" + escape(t.simulation_message) + "</b>"), "prov") << "</tr>\n";
+      << "</tr>\n";
+    // Provenance on a row of its own: file paths are long and would widen the table past the page.
+    o << "<tr class=\"provrow" << (v.held_out ? " heldout" : "") << "\"><td></td><td colspan=\"9\" class=\"prov\">" << escape(t.provenance)
+      << (t.simulation_ok ? "" : "<br><b>" + escape(t.simulation_message) + "</b>") << "</td></tr>\n";
   }
   o << "</table>\n";
   return o.str();
