@@ -37,15 +37,117 @@ double pearson(const std::vector<double>& x, const std::vector<double>& y, doubl
 /// Upper tail of chi-square with one degree of freedom.
 double chi2_1_sf(double x) { return x <= 0 ? 1.0 : std::erfc(std::sqrt(0.5 * x)); }
 
-std::vector<double> residuals_at(const Objective& obj, const std::vector<double>& values) {
-  return obj.evaluate_values(values).residuals;
+/// Parameter `idx` along a candidate's profile at extension value `x` (model units): linear between
+/// the two profile points that bracket x (each point's baseline parameters were refitted there).
+double profile_value_at(const Refit& rf, double x, std::size_t idx) {
+  const auto& g = rf.grid;
+  if (g.empty() || rf.point_values.size() != g.size()) return std::numeric_limits<double>::quiet_NaN();
+  auto at = [&](std::size_t i) { return idx < rf.point_values[i].size() ? rf.point_values[i][idx] : std::numeric_limits<double>::quiet_NaN(); };
+  if (x <= g.front()) return at(0);
+  if (x >= g.back()) return at(g.size() - 1);
+  const std::size_t j = static_cast<std::size_t>(std::upper_bound(g.begin(), g.end(), x) - g.begin());
+  const double w = g[j] > g[j - 1] ? (x - g[j - 1]) / (g[j] - g[j - 1]) : 0.0;
+  return (1 - w) * at(j - 1) + w * at(j);
+}
+
+/// Family-wise bootstrap p value: the fraction of null trials whose largest statistic over the
+/// catalogue reaches `lr` (with the observed trial counted among them).
+double bootstrap_p_value(const Calibration& cal, double lr) {
+  const auto& s = cal.null_largest;
+  const auto above = static_cast<double>(s.end() - std::lower_bound(s.begin(), s.end(), lr));
+  return (1.0 + above) / (1.0 + static_cast<double>(s.size()));
+}
+
+const char* const kNone = "none: the residual is consistent with noise and no candidate earns its parameter";
+
+/// The verdict. Fixed rule (no calibration): the candidate with the lowest Delta BIC below
+/// -min_delta_bic with LRT p < lrt_alpha; flagged at lrt_alpha / candidates when it moves a headline
+/// parameter past its interval. Calibrated rule: the largest statistic above the bootstrap threshold;
+/// flagged above the flag threshold. Either way no worse on held-out trials.
+void decide_verdict(Diagnosis& d, const DiagnoseOptions& opt, bool have_heldout) {
+  Verdict& v = d.verdict;
+  const Calibration& cal = d.calibration;
+  const bool boot = cal.trials > 0;
+  v.rule = boot ? "bootstrap" : "delta_bic";
+  v.rmse_before_deg = d.residual.rmse_deg;
+  v.rmse_after_deg = d.residual.rmse_deg;
+  v.heldout_before_deg = v.heldout_after_deg = d.heldout_rmse_deg;
+  int refitted = 0;
+  for (const auto& c : d.candidates) refitted += c.note.empty() && c.refit_ok;
+  const double alpha_each = opt.lrt_alpha / std::max(1, refitted);
+  auto take = [&](const CandidateResult& c) {
+    v.key = c.key;
+    v.unit = c.unit;
+    v.value = c.value;
+    v.ci_lo = c.ci_lo;
+    v.ci_hi = c.ci_hi;
+    v.rmse_after_deg = c.rmse_deg;
+    v.delta_bic = c.delta_bic;
+    v.lrt_p = c.lrt_p;
+    v.lrt = c.lrt;
+    v.heldout_after_deg = c.heldout_rmse_deg;
+  };
+  const CandidateResult* win = nullptr;
+  for (const auto& c : d.candidates) {
+    if (!c.note.empty()) continue;
+    const bool better_held = !have_heldout || c.heldout_rmse_deg < d.heldout_rmse_deg;
+    const bool earns = boot ? c.refit_ok && c.lrt > cal.threshold && better_held
+                            : c.delta_bic < -opt.min_delta_bic && c.lrt_p < opt.lrt_alpha && better_held;
+    if (earns && (!win || c.delta_bic < win->delta_bic)) win = &c;
+  }
+  if (win) {
+    v.cause = win->name;
+    take(*win);
+    v.threshold = boot ? cal.threshold : std::log(static_cast<double>(d.n_residuals)) + opt.min_delta_bic;
+    v.systematic_left = win->residual.systematic;
+    v.statement = win->name + " (" + win->description + "): " + win->key + " = " + fmt(win->value, 3) + " " + win->unit +
+                  " [" + fmt(win->ci_lo, 3) + ", " + fmt(win->ci_hi, 3) + "], RMSE " + fmt(v.rmse_before_deg, 3) + " -> " +
+                  fmt(v.rmse_after_deg, 3) + " deg, dBIC " + fmt(v.delta_bic, 1);
+    if (boot)
+      v.statement += ", LR " + fmt(win->lrt, 2) + " > " + fmt(cal.threshold, 2) + " (bootstrap, " + fmt(100 * cal.false_alarm, 0) +
+                     " % false alarms over the catalogue)";
+    if (v.systematic_left) v.statement += "; a systematic residual remains";
+    return;
+  }
+  v.systematic_left = d.residual.systematic;
+  v.statement = d.residual.systematic ? "systematic residual left that no catalogue entry explains" : kNone;
+  // Not a clean "none" when a candidate the data favour would move a headline parameter by more
+  // than its own interval: the one that moves one most. Family-wise: with the fixed rule the
+  // likelihood-ratio level is shared among the candidates refitted (Bonferroni); with the calibrated
+  // rule the flag threshold is the bootstrap's.
+  const CandidateResult* flag = nullptr;
+  for (const auto& c : d.candidates) {
+    if (!c.note.empty() || !c.refit_ok || !(c.max_shift_ratio > 1.0)) continue;
+    if (boot ? !(c.lrt > cal.flag_threshold) : !(c.lrt_p < alpha_each)) continue;
+    if (!flag || c.max_shift_ratio > flag->max_shift_ratio) flag = &c;
+  }
+  if (!flag) return;
+  const ParameterShift* sh = nullptr;
+  for (const auto& x : flag->shifts)
+    if (x.name == flag->max_shift_parameter) sh = &x;
+  v.cause = "inconclusive";
+  v.flagged = flag->name;
+  take(*flag);
+  v.threshold = boot ? cal.flag_threshold : -2.0 * std::log(alpha_each);
+  const std::string favoured =
+      boot ? "LR " + fmt(flag->lrt, 2) + " > " + fmt(cal.flag_threshold, 2) + ", the bootstrap's flag threshold; dBIC " + fmt(flag->delta_bic, 1) +
+                 ", LR short of the " + fmt(cal.threshold, 2) + " a verdict needs"
+           : "LRT p " + fmt(flag->lrt_p, 3) + " < " + fmt(alpha_each, 4) + ", the level over " + std::to_string(refitted) +
+                 " candidates; dBIC " + fmt(flag->delta_bic, 1) + ", short of the -" + fmt(opt.min_delta_bic, 1) + " a verdict needs";
+  v.statement = "inconclusive: " + flag->name + " (" + flag->description + "), " + flag->key + " = " + fmt(flag->value, 3) + " " +
+                flag->unit + " [" + fmt(flag->ci_lo, 3) + ", " + fmt(flag->ci_hi, 3) + "], is favoured by the data (" + favoured +
+                ") and would move " +
+                (sh ? sh->name + " from " + fmt(sh->baseline, 4) + " to " + fmt(sh->with_candidate, 4) + ", " + fmt(flag->max_shift_ratio, 3) +
+                          " times its interval"
+                    : std::string("a headline parameter")) +
+                ": do not read the baseline's value as it stands; fit with the extension, or with more data";
 }
 }  // namespace
 
 Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
                    const std::vector<std::shared_ptr<const StanceModel>>& heldout,
                    const std::vector<ParameterSpec>& baseline, const SearchOptions& baseline_search,
-                   const ObjectiveOptions& oo, const DiagnoseOptions& opt, const std::atomic<bool>* cancel,
+                   const ObjectiveOptions& oo_in, const DiagnoseOptions& opt, const std::atomic<bool>* cancel,
                    const std::function<void(const std::string&)>& log) {
   if (fit.empty()) throw std::invalid_argument("diagnose: no trial to fit");
   const auto t0 = std::chrono::steady_clock::now();
@@ -60,6 +162,7 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
                                   "trials and candidate refits share every parameter");
   }
   // 1. Baseline fit.
+  const ObjectiveOptions& oo = oo_in;
   const Objective base_obj(fit, ParameterTransform(baseline), oo);
   d.baseline_search = run_search(base_obj, baseline_search, cancel);
   {
@@ -79,6 +182,8 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   const std::vector<double>& vbest = d.baseline_search.values_best;
   std::vector<std::string> names;
   for (const auto& s : baseline) names.push_back(s.name);
+  d.baseline_specs = baseline;
+  for (std::size_t i = 0; i < baseline.size(); ++i) d.baseline_specs[i].initial = vbest[i];
   say("baseline fit: RMSE " + fmt(d.baseline_search.cost_initial) + " -> " + fmt(d.baseline_search.cost_final) + " deg, " +
       std::to_string(d.baseline_search.evaluations) + " evaluations");
 
@@ -149,9 +254,11 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
     for (const auto& n : opt.candidates) cands.push_back(&find_extension(n));
   }
   // The residual of the full evaluation (matches Objective: includes GRF terms when weighted).
-  const std::vector<double> r0 = residuals_at(base_obj, vbest);
+  const Evaluation e0 = base_obj.evaluate_values(vbest);
+  const std::vector<double>& r0 = e0.residuals;
   const Eigen::Map<const Eigen::VectorXd> r0v(r0.data(), static_cast<Eigen::Index>(r0.size()));
   const Eigen::MatrixXd J = unit_jacobian(base_obj, d.baseline_search.u_best, r0);
+  d.evaluations += 2L * J.cols();
   Eigen::MatrixXd Q;  // orthonormal basis of the baseline Jacobian's columns
   if (J.cols() > 0) {
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinU);
@@ -163,6 +270,18 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   const double n = static_cast<double>(r0.size());
   const double rss0 = sumsq(r0);
   const double sigma2 = std::pow(std::max(d.residual.noise_deg, 1e-6), 2);
+  // Headline parameters: every free baseline parameter but the initial.* offsets, with their intervals.
+  std::vector<Headline> headline;
+  {
+    const auto& fi = base_obj.transform().free_indices();
+    for (std::size_t k = 0; k < fi.size(); ++k) {
+      const ParameterReport& bp = d.baseline.parameters[static_cast<std::size_t>(fi[k])];
+      if (bp.name.rfind("initial.", 0) == 0) continue;
+      const double lo = bp.profiled ? bp.profile_lo : bp.ci_lo, hi = bp.profiled ? bp.profile_hi : bp.ci_hi;
+      headline.push_back({static_cast<int>(k), bp.value - lo, hi - bp.value});
+    }
+  }
+  std::vector<BootstrapCandidate> boot;
   for (const Extension* e : cands) {
     CandidateResult c;
     c.name = e->name;
@@ -189,8 +308,6 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
     // baseline parameters can already absorb.
     const double off = extension_off_value(*e, best_opts);
     const double probe = e->parameter.log_scale ? off * e->parameter.probe : off + e->parameter.probe;
-    std::vector<std::string> pn = names;
-    pn.push_back(e->parameter.parameter);
     std::vector<ParameterSpec> ps = baseline;
     ParameterSpec xs;
     xs.name = e->parameter.parameter;
@@ -200,6 +317,7 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
     std::vector<double> pv = vbest;
     pv.push_back(xs.initial);
     const std::vector<double> r1 = Objective(fit, ParameterTransform(ps), oo).evaluate_values(pv).residuals;
+    ++d.evaluations;
     Eigen::VectorXd s(static_cast<Eigen::Index>(r0.size()));
     for (Eigen::Index i = 0; i < s.size(); ++i) s(i) = r1[static_cast<std::size_t>(i)] - r0[static_cast<std::size_t>(i)];
     if (Q.cols() > 0) s -= Q * (Q.transpose() * s);
@@ -239,6 +357,8 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
     c.rmse_deg = std::sqrt(c.rss / n);
     c.refit_ok = !ev.failed;
     c.residual_deg.assign(ev.residuals.begin(), ev.residuals.begin() + std::min<std::ptrdiff_t>(ev.residuals.size(), d.n_residuals));
+    // The likelihood-ratio statistic 2 Delta ln L, the noise variance profiled out (what the bootstrap
+    // computes on its null trials: lr_statistic).
     const double dll = n * std::log(std::max(c.rss, 1e-300) / std::max(rss0, 1e-300));
     c.delta_bic = dll + std::log(n);
     c.delta_aic = dll + 2.0;
@@ -252,24 +372,30 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
     c.stderr_ = (c.ci_hi - c.ci_lo) / (2 * 1.96);
     const ParameterReport& xp = rep.parameters.back();
     c.at_bound = xp.at_bound;
-    c.residual = residual_stats(std::vector<double>(ev.residuals.begin(), ev.residuals.begin() +
-                                                    std::min<std::ptrdiff_t>(ev.residuals.size(), d.n_residuals)),
-                                d.residual.noise_estimated ? 0.0 : d.residual.noise_deg);
+    c.residual = residual_stats(c.residual_deg, d.residual.noise_estimated ? 0.0 : d.residual.noise_deg);
     if (!heldout.empty())
       c.heldout_rmse_deg = Objective(heldout, rf.objective->transform(), oo).evaluate_values(rf.values_best).cost;
     // Sensitivity of the answer: each headline parameter with the extension included at its fitted
-    // value, against the baseline's value and interval.
+    // value and at its interval's ends, against the baseline's value and interval.
     for (const auto& bp : d.baseline.parameters) {
       if (bp.fixed || bp.name.rfind("initial.", 0) == 0) continue;
       const auto it = std::find_if(rep.parameters.begin(), rep.parameters.end(), [&](const ParameterReport& q) { return q.name == bp.name; });
       if (it == rep.parameters.end()) continue;
+      const std::size_t idx = static_cast<std::size_t>(it - rep.parameters.begin());
       ParameterShift sh;
       sh.name = bp.name;
       sh.baseline = bp.value;
       sh.with_candidate = it->value;
       const double lo = bp.profiled ? bp.profile_lo : bp.ci_lo, hi = bp.profiled ? bp.profile_hi : bp.ci_hi;
+      auto ratio_of = [&](double v) {
+        const double hw = v >= sh.baseline ? hi - bp.value : bp.value - lo;
+        return hw > 0 && std::isfinite(hw) ? std::abs(v - sh.baseline) / hw : 0.0;
+      };
       sh.half_width = sh.with_candidate >= sh.baseline ? hi - bp.value : bp.value - lo;
-      sh.ratio = sh.half_width > 0 && std::isfinite(sh.half_width) ? std::abs(sh.with_candidate - sh.baseline) / sh.half_width : 0.0;
+      sh.ratio = ratio_of(sh.with_candidate);
+      sh.at_ci_lo = profile_value_at(rf, std::min(rf.ci_lo, rf.ci_hi), idx);
+      sh.at_ci_hi = profile_value_at(rf, std::max(rf.ci_lo, rf.ci_hi), idx);
+      sh.ratio_ends = std::max(ratio_of(sh.at_ci_lo), ratio_of(sh.at_ci_hi));
       if (sh.ratio > c.max_shift_ratio) {
         c.max_shift_ratio = sh.ratio;
         c.max_shift_parameter = sh.name;
@@ -277,81 +403,42 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
       c.shifts.push_back(sh);
     }
     say("candidate " + c.name + ": " + c.key + " = " + fmt(c.value) + " " + c.unit + ", RMSE " + fmt(c.rmse_deg) +
-        " deg, dBIC " + fmt(c.delta_bic, 2) + ", score " + fmt(c.score, 3));
+        " deg, LR " + fmt(c.lrt, 2) + ", dBIC " + fmt(c.delta_bic, 2) + ", score " + fmt(c.score, 3));
+    if (c.refit_ok) {
+      BootstrapCandidate bc;
+      bc.name = c.name;
+      bc.parameter = e->parameter.parameter;
+      bc.grid = rf.grid;
+      bc.profile_cost = rf.profile;
+      bc.point_values = rf.point_values;
+      bc.lower = rf.lower;
+      bc.upper = rf.upper;
+      bc.log_scale = rf.log_scale;
+      boot.push_back(std::move(bc));
+    }
     d.candidates.push_back(c);
   }
   std::stable_sort(d.candidates.begin(), d.candidates.end(),
                    [](const CandidateResult& a, const CandidateResult& b) { return a.score > b.score; });
 
-  // 4. Verdict: the candidate with the lowest Delta BIC, if it earns its parameter.
-  Verdict& v = d.verdict;
-  v.rmse_before_deg = d.residual.rmse_deg;
-  v.rmse_after_deg = d.residual.rmse_deg;
-  v.heldout_before_deg = v.heldout_after_deg = d.heldout_rmse_deg;
-  const CandidateResult* win = nullptr;
-  for (const auto& c : d.candidates) {
-    if (!c.note.empty()) continue;
-    const bool earns = c.delta_bic < -opt.min_delta_bic && c.lrt_p < opt.lrt_alpha &&
-                       (heldout.empty() || c.heldout_rmse_deg < d.heldout_rmse_deg);
-    if (earns && (!win || c.delta_bic < win->delta_bic)) win = &c;
+  // 4. The threshold, calibrated for this trial by null trials simulated from the baseline fit.
+  if (opt.bootstrap_trials > 0 && !boot.empty() && !(cancel && cancel->load())) {
+    d.calibration = calibrate_by_bootstrap(fit, baseline, d.baseline_search.u_best, e0, J, oo, boot, headline, opt, cancel);
+    d.evaluations += d.calibration.evaluations;
+    say("bootstrap: " + std::to_string(d.calibration.trials) + " null trials, largest statistic over the catalogue: 95 % " +
+        fmt(d.calibration.threshold_named_only, 2) + "; threshold " + fmt(d.calibration.threshold, 2) + " (named), " +
+        fmt(d.calibration.flag_threshold, 2) + " (flagged when it moves a headline parameter past its interval), " +
+        fmt(d.calibration.wall_s, 1) + " s");
   }
-  if (win) {
-    v.cause = win->name;
-    v.key = win->key;
-    v.unit = win->unit;
-    v.value = win->value;
-    v.ci_lo = win->ci_lo;
-    v.ci_hi = win->ci_hi;
-    v.rmse_after_deg = win->rmse_deg;
-    v.delta_bic = win->delta_bic;
-    v.lrt_p = win->lrt_p;
-    v.heldout_after_deg = win->heldout_rmse_deg;
-    v.systematic_left = win->residual.systematic;
-    v.statement = win->name + " (" + win->description + "): " + win->key + " = " + fmt(win->value, 3) + " " + win->unit +
-                  " [" + fmt(win->ci_lo, 3) + ", " + fmt(win->ci_hi, 3) + "], RMSE " + fmt(v.rmse_before_deg, 3) + " -> " +
-                  fmt(v.rmse_after_deg, 3) + " deg, dBIC " + fmt(v.delta_bic, 1);
-    if (v.systematic_left) v.statement += "; a systematic residual remains";
-  } else {
-    v.systematic_left = d.residual.systematic;
-    v.statement = d.residual.systematic ? "systematic residual left that no catalogue entry explains"
-                                        : "none: the residual is consistent with noise and no candidate earns its parameter";
-    // Not a clean "none" when a candidate the data favour would move a headline parameter by more
-    // than its own interval: the one that moves one most.
-    // Family-wise: the likelihood-ratio level is shared among the candidates refitted (Bonferroni), so
-    // that over the whole catalogue a null trial is flagged at most lrt_alpha of the time.
-    int refitted = 0;
-    for (const auto& c : d.candidates) refitted += c.note.empty() && c.refit_ok;
-    const double alpha_each = opt.lrt_alpha / std::max(1, refitted);
-    const CandidateResult* flag = nullptr;
-    for (const auto& c : d.candidates) {
-      if (!c.note.empty() || !c.refit_ok || !(c.lrt_p < alpha_each) || !(c.max_shift_ratio > 1.0)) continue;
-      if (!flag || c.max_shift_ratio > flag->max_shift_ratio) flag = &c;
-    }
-    if (flag) {
-      const ParameterShift* sh = nullptr;
-      for (const auto& x : flag->shifts)
-        if (x.name == flag->max_shift_parameter) sh = &x;
-      v.cause = "inconclusive";
-      v.flagged = flag->name;
-      v.key = flag->key;
-      v.unit = flag->unit;
-      v.value = flag->value;
-      v.ci_lo = flag->ci_lo;
-      v.ci_hi = flag->ci_hi;
-      v.rmse_after_deg = flag->rmse_deg;
-      v.delta_bic = flag->delta_bic;
-      v.lrt_p = flag->lrt_p;
-      v.heldout_after_deg = flag->heldout_rmse_deg;
-      v.statement = "inconclusive: " + flag->name + " (" + flag->description + "), " + flag->key + " = " + fmt(flag->value, 3) + " " +
-                    flag->unit + " [" + fmt(flag->ci_lo, 3) + ", " + fmt(flag->ci_hi, 3) + "], is favoured by the data (LRT p " +
-                    fmt(flag->lrt_p, 3) + " < " + fmt(alpha_each, 4) + ", the level over " + std::to_string(refitted) + " candidates; dBIC " + fmt(flag->delta_bic, 1) + ", short of the -" + fmt(opt.min_delta_bic, 1) +
-                    " a verdict needs) and would move " + (sh ? sh->name + " from " + fmt(sh->baseline, 4) + " to " + fmt(sh->with_candidate, 4) +
-                    ", " + fmt(flag->max_shift_ratio, 3) + " times its interval" : std::string("a headline parameter")) +
-                    ": do not read the baseline's value as it stands; fit with the extension, or with more data";
-    }
+  for (auto& c : d.candidates) {
+    if (!c.note.empty() || d.calibration.trials <= 0) continue;
+    c.bootstrap_p = bootstrap_p_value(d.calibration, c.lrt);
   }
+
+  // 5. Verdict.
+  decide_verdict(d, opt, !heldout.empty());
   d.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  say("verdict: " + v.statement);
+  say("verdict: " + d.verdict.statement);
   return d;
 }
 

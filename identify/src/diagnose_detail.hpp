@@ -1,6 +1,8 @@
 #pragma once
 /// \file diagnose_detail.hpp
 /// What diagnose.cpp, diagnose_refit.cpp and diagnose_text.cpp share (internal).
+#include <Eigen/Core>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -39,7 +41,10 @@ struct Refit {
   std::vector<double> values_best;       ///< at the best profile point
   double cost_best = 0;
   std::vector<double> grid, profile;     ///< extension value (model units), best RMSE there, sorted
+  std::vector<std::vector<double>> point_values;  ///< per grid point: every parameter's value there (baseline..., extension)
   double value = 0, ci_lo = 0, ci_hi = 0;  ///< model units, from the profile
+  double lower = 0, upper = 0;           ///< the profile's range (model units)
+  bool log_scale = false;
   long evaluations = 0;
   double wall_s = 0;
 };
@@ -48,5 +53,35 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
                       const std::vector<double>& base_values, const Extension& e, double off_user,
                       const ObjectiveOptions& oo, const SearchOptions& so_in, int grid_points, int n_params_total,
                       std::size_t n_residuals, const std::atomic<bool>* cancel);
+
+/// Sum of squared residuals per channel (Channel order) and the number of residuals per channel.
+std::array<double, 3> channel_rss(const std::vector<double>& residuals, const std::vector<ResidualBlock>& blocks);
+std::array<double, 3> channel_counts(const std::vector<ResidualBlock>& blocks);
+/// The likelihood-ratio statistic 2 (ln L1 - ln L0) of a refit against the baseline, the noise variance
+/// profiled out: per channel with weighting "likelihood", one for all residuals with "fixed" (not clamped).
+double lr_statistic(const std::array<double, 3>& rss0, const std::array<double, 3>& rss1, const std::array<double, 3>& n,
+                    bool likelihood);
+
+/// What the bootstrap needs of one refitted candidate: its profile points.
+struct BootstrapCandidate {
+  std::string name, parameter;                 ///< catalogue name, model parameter
+  std::vector<double> grid, profile_cost;      ///< model units, sorted; cost there
+  std::vector<std::vector<double>> point_values;
+  double lower = 0, upper = 0;                 ///< the profile's range (model units)
+  bool log_scale = false;
+};
+/// A headline parameter: its free index in the baseline and its interval's half-widths (value units).
+struct Headline {
+  int k = 0;
+  double hw_lo = 0, hw_hi = 0;
+};
+
+/// The calibration (diagnose_bootstrap.cpp): `u0` the baseline's unit coordinates, `e0` its evaluation,
+/// `J0` its residual Jacobian there.
+Calibration calibrate_by_bootstrap(const std::vector<std::shared_ptr<const StanceModel>>& fit,
+                                   const std::vector<ParameterSpec>& baseline, const std::vector<double>& u0,
+                                   const Evaluation& e0, const Eigen::MatrixXd& J0, const ObjectiveOptions& oo,
+                                   const std::vector<BootstrapCandidate>& cands, const std::vector<Headline>& headline,
+                                   const DiagnoseOptions& opt, const std::atomic<bool>* cancel);
 
 }  // namespace gaitid::identify::detail

@@ -50,6 +50,9 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   x.initial = off_user * ep.to_model;
   specs.push_back(x);
   Refit out;
+  out.lower = x.lower;
+  out.upper = x.upper;
+  out.log_scale = x.log_scale;
   out.objective = std::make_shared<Objective>(fit, ParameterTransform(specs), oo);
   // Profile coordinate: u = value or log(value).
   auto to_u = [&](double v) { return x.log_scale ? std::log(v) : v; };
@@ -246,6 +249,7 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   for (const auto& p : pts) {
     out.grid.push_back(from_u(p.u));
     out.profile.push_back(p.cost);
+    out.point_values.push_back(p.values);
   }
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

@@ -52,14 +52,33 @@ std::string diagnosis_text(const Diagnosis& d) {
       if (c.shifts.empty()) continue;
       o << "  " << c.name << ":";
       for (const auto& sh : c.shifts)
-        o << " " << sh.name << " " << fmt(sh.baseline, 4) << " -> " << fmt(sh.with_candidate, 4) << " (" << fmt(sh.ratio, 2) << "x)";
+        o << " " << sh.name << " " << fmt(sh.baseline, 4) << " -> " << fmt(sh.with_candidate, 4) << " (" << fmt(sh.ratio, 2)
+          << "x; " << fmt(sh.at_ci_lo, 4) << " .. " << fmt(sh.at_ci_hi, 4) << " over the candidate's interval, " << fmt(sh.ratio_ends, 2) << "x)";
       o << "\n";
     }
   }
+  const Calibration& cal = d.calibration;
+  if (cal.trials > 0) {
+    o << "\nThreshold calibrated by simulation: " << cal.trials << " null trials from the baseline fit (seed " << cal.seed
+      << "), noise";
+    for (std::size_t i = 0; i < cal.channels.size(); ++i)
+      o << " " << cal.channels[i] << " " << fmt(cal.noise_sigma[i]) << " (lag-1 " << fmt(cal.noise_lag1[i], 3) << ")";
+    o << "\n  largest likelihood-ratio statistic over " << cal.candidates.size() << " candidates: 50/90/95/99 % quantiles";
+    for (double q : cal.quantiles) o << " " << fmt(q, 2);
+    o << "\n  threshold " << fmt(cal.threshold, 2) << " (named), " << fmt(cal.flag_threshold, 2)
+      << " (flagged when it moves a headline parameter past its interval); stated false-alarm rate " << fmt(100 * cal.false_alarm, 1)
+      << " % over the catalogue, " << fmt(100 * cal.null_alarm_rate, 1) << " % on the null trials; " << cal.evaluations
+      << " simulations, " << fmt(cal.wall_s, 2) << " s\n";
+    o << "  bootstrap p (family-wise):";
+    for (const auto& c : d.candidates)
+      if (c.bootstrap_p >= 0) o << " " << c.name << " " << fmt(c.bootstrap_p, 3);
+    o << "\n";
+  }
   o << "\nVerdict: " << d.verdict.cause << (d.verdict.flagged.empty() ? "" : " (" + d.verdict.flagged + ")") << "\n  "
     << d.verdict.statement << "\n";
-  if (d.verdict.cause != "none") {
-    const Extension& e = find_extension(d.verdict.cause);
+  const std::string named = d.verdict.flagged.empty() ? d.verdict.cause : d.verdict.flagged;
+  if (d.verdict.cause != "none" && !d.verdict.key.empty()) {
+    const Extension& e = find_extension(named);
     const ParameterInfo* p = find_parameter(e.parameter.parameter);
     o << "  in a config's model section: " << e.parameter.parameter << ": " << fmt(d.verdict.value * e.parameter.to_model, 6) << " ("
       << (p ? p->unit : std::string()) << ")\n";

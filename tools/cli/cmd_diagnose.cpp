@@ -62,7 +62,38 @@ std::string to_yaml(const identify::Diagnosis& d, const config::Config& c) {
     y << YAML::Key << "heldout_rmse_after_deg" << YAML::Value << d.verdict.heldout_after_deg;
   }
   y << YAML::Key << "systematic_residual_left" << YAML::Value << d.verdict.systematic_left;
+  if (d.calibration.trials > 0) {
+    y << YAML::Key << "rule" << YAML::Value << d.verdict.rule;
+    y << YAML::Key << "lr" << YAML::Value << d.verdict.lrt;
+    y << YAML::Key << "threshold" << YAML::Value << d.verdict.threshold;
+  }
   y << YAML::EndMap;
+  if (d.calibration.trials > 0) {
+    const identify::Calibration& k = d.calibration;
+    y << YAML::Key << "calibration" << YAML::Value << YAML::BeginMap;
+    y << YAML::Key << "method" << YAML::Value << "parametric bootstrap";
+    y << YAML::Key << "trials" << YAML::Value << k.trials;
+    y << YAML::Key << "seed" << YAML::Value << k.seed;
+    y << YAML::Key << "false_alarm" << YAML::Value << k.false_alarm;
+    y << YAML::Key << "threshold" << YAML::Value << k.threshold;
+    y << YAML::Key << "flag_threshold" << YAML::Value << finite_or(k.flag_threshold, -1);
+    y << YAML::Key << "threshold_named_only" << YAML::Value << k.threshold_named_only;
+    y << YAML::Key << "level" << YAML::Value << k.level;
+    y << YAML::Key << "null_alarm_rate" << YAML::Value << k.null_alarm_rate;
+    y << YAML::Key << "null_shift_rate" << YAML::Value << k.null_shift_rate;
+    y << YAML::Key << "quantiles_50_90_95_99" << YAML::Value << YAML::Flow << k.quantiles;
+    y << YAML::Key << "noise" << YAML::Value << YAML::BeginMap;
+    for (std::size_t i = 0; i < k.channels.size(); ++i)
+      y << YAML::Key << k.channels[i] << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "sigma" << YAML::Value
+        << k.noise_sigma[i] << YAML::Key << "lag1" << YAML::Value << k.noise_lag1[i] << YAML::EndMap;
+    y << YAML::EndMap;
+    y << YAML::Key << "largest_count" << YAML::Value << YAML::BeginMap;
+    for (std::size_t i = 0; i < k.candidates.size(); ++i) y << YAML::Key << k.candidates[i] << YAML::Value << k.largest_count[i];
+    y << YAML::EndMap;
+    y << YAML::Key << "evaluations" << YAML::Value << k.evaluations;
+    y << YAML::Key << "wall_s" << YAML::Value << k.wall_s;
+    y << YAML::EndMap;
+  }
 
   y << YAML::Key << "baseline" << YAML::Value << YAML::BeginMap;
   y << YAML::Key << "rmse_initial_deg" << YAML::Value << d.baseline.cost_initial;
@@ -109,6 +140,10 @@ std::string to_yaml(const identify::Diagnosis& d, const config::Config& c) {
       y << YAML::Key << "delta_bic" << YAML::Value << k.delta_bic;
       y << YAML::Key << "delta_aic" << YAML::Value << k.delta_aic;
       y << YAML::Key << "lrt_p" << YAML::Value << k.lrt_p;
+      if (k.bootstrap_p >= 0) {
+        y << YAML::Key << "lr" << YAML::Value << k.lrt;
+        y << YAML::Key << "bootstrap_p" << YAML::Value << k.bootstrap_p;
+      }
       if (k.heldout_rmse_deg >= 0) y << YAML::Key << "heldout_rmse_deg" << YAML::Value << k.heldout_rmse_deg;
       y << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
       y << YAML::Key << k.key << YAML::Value << YAML::BeginMap << YAML::Key << "value" << YAML::Value << k.value

@@ -142,7 +142,8 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
   }
   if (R["diagnose"]) {
     const YAML::Node& D = R["diagnose"];
-    y.keys(D, "diagnose", {"candidates", "min_delta_bic", "lrt_alpha", "noise_deg", "profile_points", "iterations", "heldout"});
+    y.keys(D, "diagnose", {"candidates", "min_delta_bic", "lrt_alpha", "noise_deg", "profile_points", "iterations", "heldout",
+                                   "threshold", "bootstrap", "rounds"});
     auto& d = c.diagnose;
     if (D["candidates"]) {
       for (std::size_t i = 0; i < D["candidates"].size(); ++i) {
@@ -163,6 +164,24 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     if (D["heldout"])
       for (std::size_t i = 0; i < D["heldout"].size(); ++i)
         c.diagnose_heldout.push_back(static_cast<int>(y.num(D["heldout"][i], "diagnose.heldout")));
+    // The verdict's threshold: bic (the fixed Delta BIC rule) or bootstrap (calibrated by null trials
+    // simulated from the baseline fit; diagnose.bootstrap.{trials, seed, false_alarm}).
+    std::string rule = "bic";
+    if (D["threshold"]) rule = y.str(D["threshold"], "diagnose.threshold");
+    if (rule != "bic" && rule != "bootstrap") y.fail("diagnose.threshold", "expected bic or bootstrap, found '" + rule + "'");
+    if (D["bootstrap"]) {
+      const YAML::Node& B = D["bootstrap"];
+      y.keys(B, "diagnose.bootstrap", {"trials", "seed", "false_alarm"});
+      if (B["trials"]) d.bootstrap_trials = static_cast<int>(y.num(B["trials"], "diagnose.bootstrap.trials"));
+      if (B["seed"]) d.bootstrap_seed = static_cast<unsigned>(y.num(B["seed"], "diagnose.bootstrap.seed"));
+      if (B["false_alarm"]) d.false_alarm = y.num(B["false_alarm"], "diagnose.bootstrap.false_alarm");
+      if (!(d.false_alarm > 0 && d.false_alarm < 1)) y.fail("diagnose.bootstrap.false_alarm", "expected a number in (0, 1)");
+      if (rule == "bootstrap" && d.bootstrap_trials < 20) y.fail("diagnose.bootstrap.trials", "expected at least 20");
+    }
+    if (rule == "bootstrap" && d.bootstrap_trials <= 0) d.bootstrap_trials = 400;
+    if (rule == "bic") d.bootstrap_trials = 0;
+    if (D["rounds"]) d.max_rounds = static_cast<int>(y.num(D["rounds"], "diagnose.rounds"));
+    if (d.max_rounds < 1) y.fail("diagnose.rounds", "expected at least 1");
     if (!(d.lrt_alpha > 0 && d.lrt_alpha < 1)) y.fail("diagnose.lrt_alpha", "expected a number in (0, 1)");
     if (d.profile_points < 3) y.fail("diagnose.profile_points", "expected at least 3");
   }

@@ -42,12 +42,52 @@ struct RegressorCorrelation {
   double slope = 0;         ///< least-squares deg per unit
 };
 
-/// How a baseline parameter moves when a candidate is included at its fitted value.
+/// How a baseline parameter moves when a candidate is included at its fitted value, and at the ends of
+/// the candidate's own 95 % interval.
 struct ParameterShift {
   std::string name;
   double baseline = 0, with_candidate = 0;  ///< model units
   double half_width = 0;   ///< the baseline's own 95 % interval on the side of the shift (profile interval where computed)
   double ratio = 0;        ///< |with_candidate - baseline| / half_width
+  /// The parameter's value with the candidate held at its interval's lower and upper end (interpolated
+  /// between the profile points that bracket the end; each point's baseline parameters were refitted
+  /// there), and the larger of the two shifts against the interval on its side.
+  double at_ci_lo = 0, at_ci_hi = 0;
+  double ratio_ends = 0;
+};
+
+/// The verdict's threshold calibrated by a parametric bootstrap (diagnose_bootstrap.cpp): null trials
+/// simulated from the baseline fit (its simulation plus noise of the residual's level and lag-1
+/// autocorrelation, per channel: an AR(1) series per trial and channel), each refitted by the baseline
+/// and by every candidate along its profile points (Gauss-Newton from each point's own refit, with the
+/// residual's Jacobian there, and the candidate's parameter free within the point's cell), and the
+/// largest likelihood-ratio statistic over the catalogue taken per null trial. Its (1 - false_alarm)
+/// quantile is the statistic a candidate must exceed: over the whole catalogue a trial without any of
+/// the effects is named at that rate.
+struct Calibration {
+  int trials = 0;              ///< bootstrap null trials; 0 = not run (the fixed Delta BIC rule decides)
+  unsigned seed = 0;
+  double false_alarm = 0.05;   ///< stated family-wise rate of a verdict other than none on a null trial
+  /// Likelihood-ratio statistic a candidate must exceed to be named: the quantile of the null trials'
+  /// largest statistic over the catalogue.
+  double threshold = 0;
+  /// ... and to be flagged ('inconclusive') when it would move a headline parameter by more than its
+  /// interval: the same quantile of the largest statistic among the candidates that move one that far in
+  /// the null trials. Both quantiles are taken at one level, the largest at which the null trials alarm
+  /// (named or flagged) no more often than false_alarm.
+  double flag_threshold = 0;
+  double level = 0;            ///< that level
+  double threshold_named_only = 0;  ///< the (1 - false_alarm) quantile itself (no flag tier)
+  double null_alarm_rate = 0;  ///< fraction of the null trials the two thresholds alarm on (<= false_alarm)
+  double null_shift_rate = 0;  ///< fraction of the null trials in which some candidate moves a headline parameter past its interval
+  std::vector<double> quantiles;           ///< largest statistic's 50, 90, 95 and 99 % quantiles
+  std::vector<std::string> channels;       ///< the noise model, per channel: name,
+  std::vector<double> noise_sigma, noise_lag1;  ///< level (deg; body weights for forces) and lag-1 autocorrelation
+  std::vector<std::string> candidates;     ///< the candidates calibrated over
+  std::vector<int> largest_count;          ///< per candidate: null trials in which its statistic was the largest
+  std::vector<double> null_largest;        ///< the null trials' largest statistic, sorted (for p values)
+  long evaluations = 0;        ///< simulations for the linearisations (the null trials themselves need none)
+  double wall_s = 0;
 };
 
 struct CandidateResult {
@@ -61,7 +101,9 @@ struct CandidateResult {
   std::string at_bound = "no";
   std::vector<ParameterReport> parameters;  ///< all refit parameters (model units)
   double rmse_deg = 0, rss = 0;
-  double delta_bic = 0, delta_aic = 0, lrt = 0, lrt_p = 1;
+  double delta_bic = 0, delta_aic = 0, lrt = 0, lrt_p = 1;  ///< lrt: the likelihood-ratio statistic (2 Delta ln L)
+  /// Bootstrap p value of its statistic against the null trials' largest over the catalogue (family-wise); -1 not run.
+  double bootstrap_p = -1;
   double heldout_rmse_deg = -1;   ///< < 0 when no held-out trials
   long evaluations = 0;
   double wall_s = 0;
@@ -88,6 +130,8 @@ struct Verdict {
   std::string key, unit;
   double value = 0, ci_lo = 0, ci_hi = 0;
   double rmse_before_deg = 0, rmse_after_deg = 0, delta_bic = 0, lrt_p = 1;
+  double lrt = 0, threshold = 0;   ///< its likelihood-ratio statistic and the one it had to exceed
+  std::string rule;                ///< "bootstrap" (calibrated) or "delta_bic" (fixed)
   double heldout_before_deg = -1, heldout_after_deg = -1;
   bool systematic_left = false;    ///< the residual after the verdict is still systematic
 };
@@ -97,9 +141,18 @@ struct DiagnoseOptions {
   /// threads; local_max_evals = Levenberg-Marquardt iterations per profile point
   SearchOptions refit = [] { SearchOptions s; s.local_max_evals = 8; return s; }();
   int profile_points = 7;               ///< coarse grid of the extension parameter over its bounds (plus its off value)
-  double min_delta_bic = 10.0;          ///< a candidate must lower BIC by more than this (Kass-Raftery "very strong")
-  double lrt_alpha = 0.01;              ///< and pass the likelihood-ratio test at this level
+  /// The fixed rule (bootstrap_trials 0): a candidate must lower BIC by more than this (Kass-Raftery
+  /// "very strong") and pass the likelihood-ratio test at lrt_alpha; inconclusive at lrt_alpha shared
+  /// among the candidates (Bonferroni).
+  double min_delta_bic = 10.0;
+  double lrt_alpha = 0.01;
   double noise_deg = 0.0;               ///< known angle noise; 0 = estimate from second differences
+  /// The calibrated rule: null trials simulated from the baseline fit (Calibration); 0 = the fixed rule.
+  int bootstrap_trials = 0;
+  unsigned bootstrap_seed = 1;
+  double false_alarm = 0.05;            ///< family-wise rate of a verdict other than none on null trials
+  /// Rounds of "include the named extension and diagnose again" (diagnose_chain); 1 = one diagnosis.
+  int max_rounds = 1;
 };
 
 struct Diagnosis {
@@ -114,8 +167,18 @@ struct Diagnosis {
   double heldout_rmse_deg = -1;                  ///< baseline on held-out trials; < 0 = none
   int n_residuals = 0, n_baseline_parameters = 0;
   Verdict verdict;
+  Calibration calibration;
+  std::vector<ParameterSpec> baseline_specs;     ///< the baseline's parameters as fitted (initial = fitted value)
   double wall_s = 0;
   long evaluations = 0;
+};
+
+/// Include the named extension and diagnose again, until nothing more earns its place.
+struct DiagnosisChain {
+  std::vector<Diagnosis> rounds;                 ///< the first is the diagnosis of the given baseline
+  std::vector<std::string> included;             ///< the extension each later round added (model parameter names)
+  std::vector<ParameterSpec> extended;           ///< the last round's parameters with their fitted values as initial
+  std::string stop;                              ///< why the chain stopped
 };
 
 /// Baseline fit with `baseline` parameters (search `baseline_search`), residual analysis, candidate
@@ -128,7 +191,20 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
                    const std::atomic<bool>* cancel = nullptr,
                    const std::function<void(const std::string&)>& log = {});
 
+/// diagnose, then while the verdict names an extension (and max_rounds allows): its parameter is added
+/// to the baseline (free, within the catalogue's bounds, started at its fitted value, the other
+/// parameters at the candidate's refit) and the trials are diagnosed again. The baseline search of a
+/// later round starts from there (Levenberg-Marquardt, one start).
+DiagnosisChain diagnose_chain(const std::vector<std::shared_ptr<const StanceModel>>& fit,
+                              const std::vector<std::shared_ptr<const StanceModel>>& heldout,
+                              const std::vector<ParameterSpec>& baseline, const SearchOptions& baseline_search,
+                              const ObjectiveOptions& objective_options, const DiagnoseOptions& options,
+                              const std::atomic<bool>* cancel = nullptr,
+                              const std::function<void(const std::string&)>& log = {});
+
 /// Human-readable diagnosis (residual, regressors, candidates table, verdict).
 std::string diagnosis_text(const Diagnosis& d);
+/// The chain's rounds and gains, one line each.
+std::string chain_text(const DiagnosisChain& c);
 
 }  // namespace gaitid::identify
