@@ -1,7 +1,8 @@
 // The verdict's threshold calibrated by a parametric bootstrap (diagnose.hpp, Calibration).
 //
-// Null trials are the baseline fit's simulation plus noise with the baseline residual's level and
-// lag-1 autocorrelation (an AR(1) series per trial and channel, in each channel's sigma units). Each
+// Null trials are the baseline fit's simulation plus AR(1) noise (per trial and channel, in each
+// channel's sigma units) with the level and lag-1 autocorrelation estimated from the residual's first
+// differences. Each
 // is refitted by the baseline and by every candidate. The refits are Gauss-Newton solutions of the
 // residual linearised where the diagnosis' own refits ended: for the baseline at its fit, for a
 // candidate at every point of its profile (the extension held at the point's value, the baseline
@@ -111,27 +112,28 @@ Calibration calibrate_by_bootstrap(const std::vector<std::shared_ptr<const Stanc
   for (const auto& b : e0.blocks)
     for (std::size_t k = 0; k < b.count; ++k) ch_of[b.begin + k] = static_cast<int>(b.channel);
 
-  // The noise model: per channel the residual's level (corrected for the p fitted parameters) and its
-  // lag-1 autocorrelation within each trial's block, pooled.
+  // The noise model, per channel: an AR(1) series estimated from the residual's first differences,
+  // which a smooth misfit (an effect the baseline lacks) barely reaches, so that the null trials are
+  // not made of the very effect they should calibrate against. For AR(1) noise of level sigma and
+  // lag-1 autocorrelation rho the differences have variance 2 sigma^2 (1 - rho) and lag-1
+  // autocorrelation -(1 - rho) / 2 (white noise: -1/2).
   std::array<double, 3> sigma{0, 0, 0}, rho{0, 0, 0};
   {
-    std::array<double, 3> ss{0, 0, 0}, lag{0, 0, 0}, den{0, 0, 0};
+    std::array<double, 3> dd{0, 0, 0}, dlag{0, 0, 0}, m{0, 0, 0};
     for (const auto& b : e0.blocks) {
       const auto c = static_cast<std::size_t>(b.channel);
-      for (std::size_t k = 0; k < b.count; ++k) {
-        const double r = e0.residuals[b.begin + k];
-        ss[c] += r * r;
-        if (k + 1 < b.count) {
-          lag[c] += r * e0.residuals[b.begin + k + 1];
-          den[c] += r * r;
-        }
+      for (std::size_t k = 0; k + 1 < b.count; ++k) {
+        const double d1 = e0.residuals[b.begin + k + 1] - e0.residuals[b.begin + k];
+        dd[c] += d1 * d1;
+        m[c] += 1;
+        if (k + 2 < b.count) dlag[c] += d1 * (e0.residuals[b.begin + k + 2] - e0.residuals[b.begin + k + 1]);
       }
     }
-    const double N = static_cast<double>(n);
     for (std::size_t c = 0; c < 3; ++c) {
-      if (nc[c] <= 0) continue;
-      sigma[c] = std::sqrt(ss[c] / nc[c] * N / std::max(1.0, N - p));
-      rho[c] = den[c] > 0 ? std::clamp(lag[c] / den[c], 0.0, 0.98) : 0.0;
+      if (nc[c] <= 0 || m[c] <= 0) continue;
+      const double r1 = dd[c] > 0 ? dlag[c] / dd[c] : -0.5;
+      rho[c] = std::clamp(1.0 + 2.0 * r1, 0.0, 0.95);
+      sigma[c] = std::sqrt(dd[c] / m[c] / (2.0 * (1.0 - rho[c])));
       cal.channels.push_back(channel_name(static_cast<Channel>(c)));
       // Reported in the channel's own unit: deg, or body weights (sigma units times the channel's sigma).
       cal.noise_sigma.push_back(sigma[c] * oo.channel(static_cast<Channel>(c)).sigma);
