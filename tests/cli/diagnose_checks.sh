@@ -12,14 +12,21 @@ sed -i "s#../datasets/synthetic_orthosis.csv#$W/trial.csv#" "$W/d.yaml"
 "$G" simulate "$W/d.yaml" --out "$W/trial.csv" --seed 4 --set model.moment_delay=0.025 >/dev/null 2>&1 || bad simulate
 grep -q "SYNTHETIC" "$W/trial.csv" && ok || bad "trial not labelled synthetic"
 # Two candidates keep this check short; the full catalogue runs in test_diagnose.
-"$G" diagnose "$W/d.yaml" --out "$W/diag" --quiet --threads 2 --set 'diagnose.candidates=[moment_delay, afo_damping]' >/dev/null 2>&1 || bad "diagnose rc"
+# Two rounds: the second includes what the first named and diagnoses again (DIR/extended.yaml).
+"$G" diagnose "$W/d.yaml" --out "$W/diag" --quiet --threads 2 --set 'diagnose.candidates=[moment_delay, afo_damping]' \
+  --set diagnose.rounds=2 >/dev/null 2>&1 || bad "diagnose rc"
 Y="$W/diag/diagnosis.yaml"
 for k in "cause:" "rmse_before_deg:" "rmse_after_deg:" "delta_bic:" "candidates:" "delay_ms:"; do grep -q "$k" "$Y" && ok || bad "diagnosis.yaml lacks $k"; done
 cause=$(awk '/^verdict:/{f=1} f&&/cause:/{print $2; exit}' "$Y")
 [ "$cause" = moment_delay ] && ok || bad "verdict '$cause', hidden: moment_delay"
 ci=$(awk '/delay_ms:/{f=1} f&&/ci95:/{gsub(/[\[\],]/," "); print $2, $3; exit}' "$Y")
 awk -v lo="${ci% *}" -v hi="${ci#* }" 'BEGIN{exit !(lo<=25 && 25<=hi)}' && ok || bad "interval [$ci] misses 25 ms"
-for f in diagnosis.txt residual.svg profile_moment_delay.svg; do [ -s "$W/diag/$f" ] && ok || bad "missing $f"; done
+# extended.yaml runs as it is, from another folder, and fits the named extension near its truth (25 ms).
+grep -q "^  included: \[moment_delay\]" "$Y" && ok || bad "chain.included: $(grep -A1 '^chain:' "$Y")"
+(cd / && "$G" fit "$W/diag/extended.yaml" --out "$W/ext" --quiet >/dev/null 2>&1) || bad "gaitid fit extended.yaml"
+md=$(awk '/^  moment_delay:/{f=1} f&&/value:/{print $2; exit}' "$W/ext/fit.yaml" 2>/dev/null)
+awk -v m="${md:-nan}" 'BEGIN{exit !(m>0.019 && m<0.031)}' && ok || bad "extended fit: moment_delay '$md' s, truth 0.025"
+for f in diagnosis.txt residual.svg profile_moment_delay.svg extended.yaml; do [ -s "$W/diag/$f" ] && ok || bad "missing $f"; done
 out=$("$G" diagnose "$W/d.yaml" --out "$W/bad" --set 'diagnose.candidates=[moment_dealy]' 2>&1); rc=$?
 [ $rc -ne 0 ] && grep -q "did you mean 'moment_delay'" <<<"$out" && ok || bad "unknown candidate: $out"
 # The deprecated spelling (extensions.<entry>.<key>, display units) still works for this release and says

@@ -11,6 +11,7 @@
 #include "fit_yaml.hpp"
 #include "gaitid/identify/diagnose.hpp"
 #include "gaitid/lab/trial_formats.hpp"
+#include "gaitid/lab/trial_spec.hpp"
 #include "svg.hpp"
 
 namespace gaitid::cli {
@@ -35,7 +36,75 @@ void emit_stats(YAML::Emitter& y, const identify::ResidualStats& s) {
   y << YAML::EndMap;
 }
 
-std::string to_yaml(const identify::Diagnosis& d, const config::Config& c) {
+/// The config with the chain's extended parameters (fitted values as initial), trial paths made
+/// absolute so that it runs from any folder: `gaitid fit DIR/extended.yaml`.
+std::string extended_yaml(const identify::DiagnosisChain& ch, const config::Config& c) {
+  YAML::Node root = YAML::Clone(c.root);
+  YAML::Node T = root["trial"];
+  auto absolute = [&](const YAML::Node& n) {
+    return fs::absolute(fs::path(lab::expand_path(n.as<std::string>(), c.dir))).lexically_normal().string();
+  };
+  if (T && T.IsMap()) {
+    if (T["file"]) T["file"] = absolute(T["file"]);
+    if (T["files"] && T["files"].IsSequence())
+      for (std::size_t i = 0; i < T["files"].size(); ++i) T["files"][i] = absolute(T["files"][i]);
+    if (T["files"] && T["files"].IsMap())
+      for (auto kv : T["files"]) kv.second = absolute(kv.second);
+  }
+  YAML::Node P(YAML::NodeType::Map);
+  for (const auto& s : ch.extended) {
+    YAML::Node q(YAML::NodeType::Map);
+    q["initial"] = s.initial;
+    if (s.fixed) {
+      q["fixed"] = true;
+    } else {
+      q["lower"] = s.lower;
+      q["upper"] = s.upper;
+      q["log"] = s.log_scale;
+    }
+    P[s.name] = q;
+  }
+  root["parameters"] = P;
+  YAML::Emitter y;
+  y.SetDoublePrecision(10);
+  y << YAML::Comment("written by gaitid diagnose from " + c.path + ": the parameters extended by " +
+                     (ch.included.empty() ? std::string("nothing (no extension named)") : [&] {
+                       std::string s;
+                       for (const auto& n : ch.included) s += (s.empty() ? "" : ", ") + n;
+                       return s;
+                     }()) + "; run it with gaitid fit");
+  y << root;
+  return std::string(y.c_str()) + "\n";
+}
+
+void emit_chain(YAML::Emitter& y, const identify::DiagnosisChain& ch) {
+  y << YAML::Key << "chain" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "included" << YAML::Value << YAML::Flow << ch.included;
+  y << YAML::Key << "stop" << YAML::Value << ch.stop;
+  y << YAML::Key << "rounds" << YAML::Value << YAML::BeginSeq;
+  for (std::size_t i = 0; i < ch.rounds.size(); ++i) {
+    const identify::Diagnosis& d = ch.rounds[i];
+    y << YAML::BeginMap;
+    y << YAML::Key << "baseline_rmse_deg" << YAML::Value << d.baseline.cost_final;
+    if (d.heldout_rmse_deg >= 0) y << YAML::Key << "baseline_heldout_rmse_deg" << YAML::Value << d.heldout_rmse_deg;
+    y << YAML::Key << "verdict" << YAML::Value << d.verdict.cause;
+    y << YAML::Key << "statement" << YAML::Value << d.verdict.statement;
+    if (i < ch.included.size()) {
+      y << YAML::Key << "rmse_after_deg" << YAML::Value << d.verdict.rmse_after_deg;
+      if (d.verdict.heldout_after_deg >= 0) y << YAML::Key << "heldout_rmse_after_deg" << YAML::Value << d.verdict.heldout_after_deg;
+      y << YAML::Key << "delta_bic" << YAML::Value << d.verdict.delta_bic;
+    }
+    y << YAML::Key << "wall_s" << YAML::Value << d.wall_s;
+    y << YAML::EndMap;
+  }
+  y << YAML::EndSeq;
+  y << YAML::Key << "extended" << YAML::Value << YAML::BeginMap;
+  for (const auto& s : ch.extended) y << YAML::Key << s.name << YAML::Value << s.initial;
+  y << YAML::EndMap;
+  y << YAML::EndMap;
+}
+
+std::string to_yaml(const identify::Diagnosis& d, const config::Config& c, const identify::DiagnosisChain* ch = nullptr) {
   YAML::Emitter y;
   y.SetDoublePrecision(8);
   y << YAML::BeginMap;
@@ -167,6 +236,7 @@ std::string to_yaml(const identify::Diagnosis& d, const config::Config& c) {
   y << YAML::EndSeq;
   y << YAML::Key << "evaluations" << YAML::Value << d.evaluations;
   y << YAML::Key << "wall_s" << YAML::Value << d.wall_s;
+  if (ch) emit_chain(y, *ch);
   y << YAML::EndMap;
   return std::string(y.c_str()) + "\n";
 }
@@ -194,9 +264,13 @@ int cmd_diagnose(const config::Config& c, const RunOptions& o, const std::atomic
   identify::DiagnoseOptions dopt = c.diagnose;
   dopt.refit.threads = so.threads;
   auto log = [&](const std::string& s) { if (!quiet) std::cerr << "  " << s << "\n"; };
-  const identify::Diagnosis d = identify::diagnose(fit, held, c.parameters, so, c.objective, dopt, cancel, log);
-  write_atomic((fs::path(out_dir) / "diagnosis.yaml").string(), to_yaml(d, c));
-  const std::string text = identify::diagnosis_text(d);
+  // The first round is the diagnosis of the config's model (diagnosis.yaml, diagnosis.txt); later
+  // rounds (diagnose.rounds) include what it named and diagnose again.
+  const identify::DiagnosisChain ch = identify::diagnose_chain(fit, held, c.parameters, so, c.objective, dopt, cancel, log);
+  const identify::Diagnosis& d = ch.rounds.front();
+  write_atomic((fs::path(out_dir) / "diagnosis.yaml").string(), to_yaml(d, c, &ch));
+  write_atomic((fs::path(out_dir) / "extended.yaml").string(), extended_yaml(ch, c));
+  const std::string text = identify::diagnosis_text(d) + identify::chain_text(ch);
   write_atomic((fs::path(out_dir) / "diagnosis.txt").string(), text);
   // Plots: the residual before and after the verdict, and every refitted candidate's profile.
   std::vector<Series> res{{"baseline", "#1f77b4", d.t, d.residual_deg}};

@@ -1,0 +1,96 @@
+// diagnose_chain: include the named extension and diagnose again, until nothing more earns its place
+// (diagnose.hpp, DiagnosisChain).
+#include <algorithm>
+#include <sstream>
+
+#include "diagnose_detail.hpp"
+
+namespace gaitid::identify {
+
+using detail::fmt;
+
+namespace {
+/// A verdict that names a catalogue entry (not none, inconclusive or a residual no entry explains).
+bool names_extension(const Verdict& v) { return v.flagged.empty() && v.cause != "none" && v.cause != "inconclusive" && !v.key.empty(); }
+}  // namespace
+
+DiagnosisChain diagnose_chain(const std::vector<std::shared_ptr<const StanceModel>>& fit,
+                              const std::vector<std::shared_ptr<const StanceModel>>& heldout,
+                              const std::vector<ParameterSpec>& baseline, const SearchOptions& baseline_search,
+                              const ObjectiveOptions& objective_options, const DiagnoseOptions& options,
+                              const std::atomic<bool>* cancel, const std::function<void(const std::string&)>& log) {
+  DiagnosisChain ch;
+  std::vector<ParameterSpec> specs = baseline;
+  SearchOptions so = baseline_search;
+  for (int round = 1;; ++round) {
+    if (log && round > 1) log("round " + std::to_string(round) + ": diagnosing with " + ch.included.back() + " included");
+    ch.rounds.push_back(diagnose(fit, heldout, specs, so, objective_options, options, cancel, log));
+    const Diagnosis& d = ch.rounds.back();
+    ch.extended = d.baseline_specs;
+    if (cancel && cancel->load()) {
+      ch.stop = "interrupted";
+      break;
+    }
+    if (!names_extension(d.verdict)) {
+      ch.stop = round == 1 ? "the first diagnosis names no extension (" + d.verdict.cause + ")"
+                           : "nothing more earns its place (round " + std::to_string(round) + ": " + d.verdict.cause + ")";
+      break;
+    }
+    const auto c = std::find_if(d.candidates.begin(), d.candidates.end(), [&](const CandidateResult& k) { return k.name == d.verdict.cause; });
+    if (c == d.candidates.end() || c->parameters.size() != specs.size() + 1) {
+      ch.stop = "the named candidate's refit is missing";
+      break;
+    }
+    // The next baseline: the candidate's refit, its extension parameter free within the catalogue's bounds.
+    const ExtensionParameter& ep = find_extension(c->name).parameter;
+    std::vector<ParameterSpec> next = d.baseline_specs;
+    for (std::size_t i = 0; i < next.size(); ++i)
+      if (!next[i].fixed) next[i].initial = std::clamp(c->parameters[i].value, next[i].lower, next[i].upper);
+    ParameterSpec x;
+    x.name = ep.parameter;
+    x.lower = std::min(ep.lower, ep.upper) * ep.to_model;
+    x.upper = std::max(ep.lower, ep.upper) * ep.to_model;
+    if (x.lower > x.upper) std::swap(x.lower, x.upper);
+    x.log_scale = ep.log_scale && x.lower > 0;
+    x.initial = std::clamp(c->parameters.back().value, x.lower, x.upper);
+    next.push_back(x);
+    ch.included.push_back(c->name);
+    ch.extended = next;
+    if (round >= options.max_rounds) {
+      ch.stop = "the cap of " + std::to_string(options.max_rounds) + " round" + (options.max_rounds == 1 ? "" : "s") + " (diagnose.rounds); " +
+                c->name + " included without a further diagnosis";
+      break;
+    }
+    specs = std::move(next);
+    // A later baseline starts at the refit: a local polish, not a new global search.
+    so.global = "none";
+    so.starts = 1;
+    so.local = "lm";
+  }
+  return ch;
+}
+
+std::string chain_text(const DiagnosisChain& c) {
+  std::ostringstream o;
+  o << "\nModel extended by the diagnosis (" << c.rounds.size() << " round" << (c.rounds.size() == 1 ? "" : "s") << ")\n";
+  for (std::size_t i = 0; i < c.rounds.size(); ++i) {
+    const Diagnosis& d = c.rounds[i];
+    o << "  round " << i + 1 << ": baseline";
+    for (std::size_t j = 0; j < i && j < c.included.size(); ++j) o << " + " << c.included[j];
+    o << ": RMSE " << fmt(d.baseline.cost_final) << " deg";
+    if (d.heldout_rmse_deg >= 0) o << " (held out " << fmt(d.heldout_rmse_deg) << ")";
+    o << "; verdict " << d.verdict.cause;
+    if (i < c.included.size())
+      o << ": with " << c.included[i] << " " << fmt(d.verdict.rmse_after_deg) << " deg"
+        << (d.verdict.heldout_after_deg >= 0 ? " (held out " + fmt(d.verdict.heldout_after_deg) + ")" : std::string()) << ", dBIC "
+        << fmt(d.verdict.delta_bic, 1);
+    o << "\n";
+  }
+  o << "  stopped: " << c.stop << "\n";
+  o << "  extended model (DIR/extended.yaml):";
+  for (const auto& p : c.extended) o << " " << p.name << " = " << fmt(p.initial, 5) << (p.fixed ? " (fixed)" : "");
+  o << "\n";
+  return o.str();
+}
+
+}  // namespace gaitid::identify
