@@ -10,3 +10,6 @@ target_link_libraries(gaitid_lr_calibration PRIVATE gaitid_identify)
 # gaitid_stride_spread: a real config fitted one stride at a time; parameter spread against the reported standard errors.
 add_executable(gaitid_stride_spread stride_spread.cpp)
 target_link_libraries(gaitid_stride_spread PRIVATE gaitid_config gaitid_lab)
+# gaitid_moment_timing: gaitid's inverse-dynamics ankle moment against the lab's, cross-correlation lag per stance.
+add_executable(gaitid_moment_timing moment_timing.cpp)
+target_link_libraries(gaitid_moment_timing PRIVATE gaitid_config gaitid_lab)

@@ -72,6 +72,11 @@ std::vector<identify::Trial> load_moore(const SpecContext& cx, TrialSpec s, Tria
   for (const auto& [side, m] : s.grf_x)
     if (s.grf_x_given || tab.find(m.column) >= 0)  // the default column only where the file has it
       full.grf_x[side] = read_series(cx, src, m, "trial.grf_x." + side, SeriesKind::Force, s.max_gap_s, G);
+  // The centre of pressure only where the config names its columns (RightCOP_x, LeftCOP_x; the lab's
+  // frame, m): the fits do not use it, gaitid_moment_timing's inverse dynamics does.
+  if (s.cop_x_given)
+    for (const auto& [side, m] : s.cop_x)
+      full.cop_x[side] = read_series(cx, src, m, "trial.cop_x." + side, SeriesKind::Length, s.max_gap_s, G);
   core::Anthropometry& a = full.subject;
   apply_subject(s, a);
   a.foot_r = a.foot_l = anthropometric_foot(a.height);
