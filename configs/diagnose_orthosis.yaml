@@ -35,6 +35,9 @@ diagnose:
   lrt_alpha: 0.01
   profile_points: 7
   iterations: 8         # Levenberg-Marquardt iterations per profile point
+  # threshold: bootstrap  # calibrate the threshold by null trials simulated from the baseline fit (default: bic)
+  # bootstrap: {trials: 400, seed: 1, false_alarm: 0.05}
+  # rounds: 3             # include what the verdict names and diagnose again; DIR/extended.yaml
 synthetic:
   pattern: {period: 1.1, stance_fraction: 0.62, belt_speed: -1.1, mass: 72.6, height: 1.80, load_fraction: 0.6}
   truth:

@@ -38,6 +38,10 @@ out=$("$G" simulate "$W/d.yaml" --out "$W/t2.csv" --set model.moment_delay=0.02 
 [ $rc -ne 0 ] && grep -q "keep model.moment_delay" <<<"$out" && ok || bad "both spellings at once: $out"
 out=$("$G" simulate "$W/d.yaml" --out "$W/t2.csv" --set extensions.afo_dampin.c=1 2>&1); rc=$?
 [ $rc -ne 0 ] && grep -q "afo_damping" <<<"$out" && ok || bad "unknown extension: $out"
+out=$("$G" diagnose "$W/d.yaml" --out "$W/bad" --set diagnose.threshold=bayes 2>&1); rc=$?
+[ $rc -ne 0 ] && grep -q "diagnose.threshold.*expected bic or bootstrap" <<<"$out" && ok || bad "bad threshold rule: $out"
+out=$("$G" diagnose "$W/d.yaml" --out "$W/bad" --set diagnose.threshold=bootstrap --set diagnose.bootstrap.trials=5 2>&1); rc=$?
+[ $rc -ne 0 ] && grep -q "diagnose.bootstrap.trials.*at least 20" <<<"$out" && ok || bad "too few bootstrap trials: $out"
 [ ! -e "$W/bad/diagnosis.yaml" ] && [ ! -e "$W/t2.csv" ] && ok || bad "a failed run left output"
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

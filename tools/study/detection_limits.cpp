@@ -7,6 +7,9 @@
 // --seed0 S: the first noise seed (500); --local: the baseline search's polish (lm, as the hidden-effect test).
 // --top N: only the N largest magnitudes of each ladder (interval coverage over seeds).
 // --magnitudes x,y: this ladder (user units) instead of each entry's own (with one --entries entry).
+// --bootstrap B: the verdict by the threshold calibrated on B null trials (diagnose.threshold: bootstrap);
+//   the line also says what the fixed Delta BIC rule would have named from the same refits.
+// --null: trials without any effect (false alarms); magnitudes are ignored.
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -25,7 +28,8 @@ using namespace gaitid::study;
 int main(int argc, char** argv) {
   std::vector<std::string> entries;
   std::vector<double> magnitudes;
-  int seeds = 1, threads = 2, top = 0;
+  int seeds = 1, threads = 2, top = 0, bootstrap = 0;
+  bool null_trials = false;
   unsigned seed0 = 500;
   std::string local = "lm";
   for (int i = 1; i < argc; ++i) {
@@ -45,6 +49,10 @@ int main(int argc, char** argv) {
       local = argv[++i];
     } else if (!std::strcmp(argv[i], "--seed0") && i + 1 < argc) {
       seed0 = static_cast<unsigned>(std::atoi(argv[++i]));
+    } else if (!std::strcmp(argv[i], "--bootstrap") && i + 1 < argc) {
+      bootstrap = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--null")) {
+      null_trials = true;
     } else if (!std::strcmp(argv[i], "--top") && i + 1 < argc) {
       top = std::atoi(argv[++i]);
     } else {
@@ -59,6 +67,7 @@ int main(int argc, char** argv) {
       {"midfoot_contact", {1e6, 3e6, 1e7, 3e7}},    {"moment_delay", {5.0, 10.0, 15.0, 25.0}},
       {"ground_offset", {0.5, 1.0, 2.0, 3.0}},
   };
+  if (null_trials) entries = {extension_catalogue().front().name}, magnitudes = {0.0};
   if (entries.empty())
     for (const auto& e : extension_catalogue()) entries.push_back(e.name);
   std::printf("%-20s %10s %5s  %-20s %10s %22s %8s %s\n", "entry", "magnitude", "seed", "verdict", "fitted", "95% interval",
@@ -80,7 +89,13 @@ int main(int argc, char** argv) {
       int named = 0;
       for (int s = 0; s < seeds; ++s) {
         const unsigned seed = seed0 + static_cast<unsigned>(s);
-        const ModelOptions truth = hidden_truth(ext, mag);
+        const ModelOptions truth = null_trials ? [] {
+          ModelOptions t = hidden_base_options();
+          t.afo_k = 50;
+          t.alpha = 0.85;
+          return t;
+        }()
+                                               : hidden_truth(ext, mag);
         Trial trial;
         try {
           trial = synthesize_trial(hidden_pattern(truth), truth, 0.3, seed, "detection limit " + name);
@@ -98,9 +113,17 @@ int main(int argc, char** argv) {
         so.threads = threads;
         DiagnoseOptions d;
         d.refit.threads = threads;
+        d.bootstrap_trials = bootstrap;
+        d.bootstrap_seed = seed;
         const Diagnosis r = diagnose({model}, {}, {{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}}, so,
                                      ObjectiveOptions{}, d);
-        const bool ok = r.verdict.cause == name;
+        const bool ok = !null_trials && r.verdict.cause == name;
+        // The fixed rule's verdict from the same refits (Delta BIC below -min_delta_bic, LRT p < lrt_alpha).
+        std::string fixed = "none";
+        double best_bic = 0;
+        for (const auto& c : r.candidates)
+          if (c.note.empty() && c.delta_bic < -d.min_delta_bic && c.lrt_p < d.lrt_alpha && c.delta_bic < best_bic)
+            fixed = c.name, best_bic = c.delta_bic;
         named += ok;
         // The hidden entry's own refit, whatever the verdict: its estimate, interval and Delta BIC.
         const CandidateResult* own = nullptr;
@@ -111,8 +134,13 @@ int main(int argc, char** argv) {
         const bool covers = own && own->ci_lo <= mag && mag <= own->ci_hi;
         ++runs;
         covered += covers;
-        std::printf("%-20s %10.4g %5u  %-20s %10.4g %22s %8.1f %s\n", name.c_str(), mag, seed, r.verdict.cause.c_str(),
+        const std::string verdict = r.verdict.cause + (r.verdict.flagged.empty() ? "" : "(" + r.verdict.flagged + ")");
+        std::printf("%-20s %10.4g %5u  %-20s %10.4g %22s %8.1f %s", null_trials ? "null" : name.c_str(), mag, seed, verdict.c_str(),
                     own ? own->value : 0.0, ci, own ? own->delta_bic : 0.0, covers ? "covers" : "misses");
+        if (bootstrap > 0)
+          std::printf("  LR %.2f threshold %.2f flag %.2f; fixed rule: %s", own ? own->lrt : 0.0, r.calibration.threshold,
+                      r.calibration.flag_threshold, fixed.c_str());
+        std::printf("\n");
         std::fflush(stdout);
       }
       if (named == seeds && limit < 0) limit = mag;
