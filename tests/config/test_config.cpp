@@ -179,6 +179,24 @@ TEST(Config, TheBodyCarryingModelKeys) {
   EXPECT_EQ(d.model.heel.friction, gaitid::core::FrictionLaw::StickSlip);
 }
 
+TEST(Config, TheDiagnosisThresholdAndRoundsKeys) {
+  TempDir dir;
+  const Config c = load(dir, "diagnose: {threshold: bootstrap, bootstrap: {trials: 50, seed: 3, false_alarm: 0.1}, rounds: 2}\n");
+  EXPECT_EQ(c.diagnose.bootstrap_trials, 50);
+  EXPECT_EQ(c.diagnose.bootstrap_seed, 3u);
+  EXPECT_EQ(c.diagnose.false_alarm, 0.1);
+  EXPECT_EQ(c.diagnose.max_rounds, 2);
+  EXPECT_EQ(load(dir, "diagnose: {threshold: bootstrap}\n").diagnose.bootstrap_trials, 400) << "the documented default";
+  const Config d = load(dir, "diagnose: {bootstrap: {trials: 50}}\n");
+  EXPECT_EQ(d.diagnose.bootstrap_trials, 0) << "the fixed rule stays the default";
+  EXPECT_EQ(d.diagnose.max_rounds, 1);
+  EXPECT_ERROR_WITH(load(dir, "diagnose: {threshold: bayes}\n"), ConfigError, "diagnose.threshold: expected bic or bootstrap, found 'bayes'");
+  EXPECT_ERROR_WITH(load(dir, "diagnose: {threshold: bootstrap, bootstrap: {trials: 5}}\n"), ConfigError,
+                    "diagnose.bootstrap.trials: expected at least 20");
+  EXPECT_ERROR_WITH(load(dir, "diagnose: {bootstrap: {false_alarm: 1.5}}\n"), ConfigError, "diagnose.bootstrap.false_alarm");
+  EXPECT_ERROR_WITH(load(dir, "diagnose: {rounds: 0}\n"), ConfigError, "diagnose.rounds: expected at least 1");
+}
+
 TEST(Config, BadInputNamesFileKeyExpectedAndFound) {
   TempDir dir;
   const std::string f = dir.file("c.yaml");
