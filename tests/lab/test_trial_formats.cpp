@@ -127,10 +127,10 @@ TEST(TrialFormats, Moore2015ColumnsFollowTheirConventions) {
   std::ostringstream data;
   data << "time,COM_x,COM_y,RightHipFlexionAngle,RightKneeFlexionAngle,RightAnklePlantarFlexionAngle,LeftHipFlexionAngle,"
           "LeftKneeFlexionAngle,LeftAnklePlantarFlexionAngle,RightAnklePlantarFlexionMoment,LeftAnklePlantarFlexionMoment,"
-          "RightGRF_y,LeftGRF_y,RightBeltSpeed\n";
+          "RightGRF_y,LeftGRF_y,RightBeltSpeed,RightCOP_x\n";
   for (int i = 0; i <= 200; ++i) {
     const double t = 0.01 * i;
-    data << num(t) << ",0.1,0.95,0.2,0.3,-1.4,0,0,-1.5," << num(20 * t) << ",0,700,700,1.1\n";
+    data << num(t) << ",0.1,0.95,0.2,0.3,-1.4,0,0,-1.5," << num(20 * t) << ",0,700,700,1.1," << num(0.5 - 0.2 * t) << "\n";
   }
   d.write("d.csv", data.str());
   d.write("e.csv", "lto,rto,lhs,rhs\n0.1,0.75,0.6,0.2\n1.1,1.75,1.6,1.2\n");
@@ -159,6 +159,14 @@ TEST(TrialFormats, Moore2015ColumnsFollowTheirConventions) {
   EXPECT_EQ(t.coordinates.at("pelvis_rot")[k], 0.0);
   EXPECT_NEAR(t.ankle_moment.at("r")[k], -30.0, 1e-9);
   EXPECT_NEAR(t.belt_speed[k], -1.1, 1e-12);
+  EXPECT_TRUE(t.cop_x.empty()) << "the COP only where the config names its columns";
+  // Named: read as given (m), RightCOP_x = 0.5 - 0.2 t.
+  s.cop_x = {{"r", s.grf_x.at("r")}};
+  s.cop_x.at("r").column = "RightCOP_x";
+  s.cop_x_given = true;
+  const identify::Trial tc = load_trials(s).at(0);
+  ASSERT_EQ(tc.cop_x.count("r"), 1u);
+  EXPECT_NEAR(tc.cop_x.at("r")[k], 0.5 - 0.2 * 1.5, 1e-9);
 }
 
 TEST(TrialFormats, GaitidCsvIsReadAsWritten) {
