@@ -13,6 +13,7 @@
 #include "gaitid/identify/diagnose.hpp"
 #include "gaitid/identify/fit.hpp"
 #include "gaitid/lab/trial_formats.hpp"
+#include "gaitid/lab/trial_spec.hpp"
 #include "html_report.hpp"
 #include "svg.hpp"
 
@@ -38,7 +39,75 @@ void emit_stats(YAML::Emitter& y, const identify::ResidualStats& s) {
   y << YAML::EndMap;
 }
 
-std::string to_yaml(const identify::Diagnosis& d, const config::Config& c) {
+/// The config with the chain's extended parameters (fitted values as initial), trial paths made
+/// absolute so that it runs from any folder: `gaitid fit DIR/extended.yaml`.
+std::string extended_yaml(const identify::DiagnosisChain& ch, const config::Config& c) {
+  YAML::Node root = YAML::Clone(c.root);
+  YAML::Node T = root["trial"];
+  auto absolute = [&](const YAML::Node& n) {
+    return fs::absolute(fs::path(lab::expand_path(n.as<std::string>(), c.dir))).lexically_normal().string();
+  };
+  if (T && T.IsMap()) {
+    if (T["file"]) T["file"] = absolute(T["file"]);
+    if (T["files"] && T["files"].IsSequence())
+      for (std::size_t i = 0; i < T["files"].size(); ++i) T["files"][i] = absolute(T["files"][i]);
+    if (T["files"] && T["files"].IsMap())
+      for (auto kv : T["files"]) kv.second = absolute(kv.second);
+  }
+  YAML::Node P(YAML::NodeType::Map);
+  for (const auto& s : ch.extended) {
+    YAML::Node q(YAML::NodeType::Map);
+    q["initial"] = s.initial;
+    if (s.fixed) {
+      q["fixed"] = true;
+    } else {
+      q["lower"] = s.lower;
+      q["upper"] = s.upper;
+      q["log"] = s.log_scale;
+    }
+    P[s.name] = q;
+  }
+  root["parameters"] = P;
+  YAML::Emitter y;
+  y.SetDoublePrecision(10);
+  y << YAML::Comment("written by gaitid diagnose from " + c.path + ": the parameters extended by " +
+                     (ch.included.empty() ? std::string("nothing (no extension named)") : [&] {
+                       std::string s;
+                       for (const auto& n : ch.included) s += (s.empty() ? "" : ", ") + n;
+                       return s;
+                     }()) + "; run it with gaitid fit");
+  y << root;
+  return std::string(y.c_str()) + "\n";
+}
+
+void emit_chain(YAML::Emitter& y, const identify::DiagnosisChain& ch) {
+  y << YAML::Key << "chain" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "included" << YAML::Value << YAML::Flow << ch.included;
+  y << YAML::Key << "stop" << YAML::Value << ch.stop;
+  y << YAML::Key << "rounds" << YAML::Value << YAML::BeginSeq;
+  for (std::size_t i = 0; i < ch.rounds.size(); ++i) {
+    const identify::Diagnosis& d = ch.rounds[i];
+    y << YAML::BeginMap;
+    y << YAML::Key << "baseline_rmse_deg" << YAML::Value << d.baseline.cost_final;
+    if (d.heldout_rmse_deg >= 0) y << YAML::Key << "baseline_heldout_rmse_deg" << YAML::Value << d.heldout_rmse_deg;
+    y << YAML::Key << "verdict" << YAML::Value << d.verdict.cause;
+    y << YAML::Key << "statement" << YAML::Value << d.verdict.statement;
+    if (i < ch.included.size()) {
+      y << YAML::Key << "rmse_after_deg" << YAML::Value << d.verdict.rmse_after_deg;
+      if (d.verdict.heldout_after_deg >= 0) y << YAML::Key << "heldout_rmse_after_deg" << YAML::Value << d.verdict.heldout_after_deg;
+      y << YAML::Key << "delta_bic" << YAML::Value << d.verdict.delta_bic;
+    }
+    y << YAML::Key << "wall_s" << YAML::Value << d.wall_s;
+    y << YAML::EndMap;
+  }
+  y << YAML::EndSeq;
+  y << YAML::Key << "extended" << YAML::Value << YAML::BeginMap;
+  for (const auto& s : ch.extended) y << YAML::Key << s.name << YAML::Value << s.initial;
+  y << YAML::EndMap;
+  y << YAML::EndMap;
+}
+
+std::string to_yaml(const identify::Diagnosis& d, const config::Config& c, const identify::DiagnosisChain* ch = nullptr) {
   YAML::Emitter y;
   y.SetDoublePrecision(8);
   y << YAML::BeginMap;
@@ -65,7 +134,38 @@ std::string to_yaml(const identify::Diagnosis& d, const config::Config& c) {
     y << YAML::Key << "heldout_rmse_after_deg" << YAML::Value << d.verdict.heldout_after_deg;
   }
   y << YAML::Key << "systematic_residual_left" << YAML::Value << d.verdict.systematic_left;
+  if (d.calibration.trials > 0) {
+    y << YAML::Key << "rule" << YAML::Value << d.verdict.rule;
+    y << YAML::Key << "lr" << YAML::Value << d.verdict.lrt;
+    y << YAML::Key << "threshold" << YAML::Value << d.verdict.threshold;
+  }
   y << YAML::EndMap;
+  if (d.calibration.trials > 0) {
+    const identify::Calibration& k = d.calibration;
+    y << YAML::Key << "calibration" << YAML::Value << YAML::BeginMap;
+    y << YAML::Key << "method" << YAML::Value << "parametric bootstrap";
+    y << YAML::Key << "trials" << YAML::Value << k.trials;
+    y << YAML::Key << "seed" << YAML::Value << k.seed;
+    y << YAML::Key << "false_alarm" << YAML::Value << k.false_alarm;
+    y << YAML::Key << "threshold" << YAML::Value << k.threshold;
+    y << YAML::Key << "flag_threshold" << YAML::Value << finite_or(k.flag_threshold, -1);
+    y << YAML::Key << "threshold_named_only" << YAML::Value << k.threshold_named_only;
+    y << YAML::Key << "level" << YAML::Value << k.level;
+    y << YAML::Key << "null_alarm_rate" << YAML::Value << k.null_alarm_rate;
+    y << YAML::Key << "null_shift_rate" << YAML::Value << k.null_shift_rate;
+    y << YAML::Key << "quantiles_50_90_95_99" << YAML::Value << YAML::Flow << k.quantiles;
+    y << YAML::Key << "noise" << YAML::Value << YAML::BeginMap;
+    for (std::size_t i = 0; i < k.channels.size(); ++i)
+      y << YAML::Key << k.channels[i] << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "sigma" << YAML::Value
+        << k.noise_sigma[i] << YAML::Key << "lag1" << YAML::Value << k.noise_lag1[i] << YAML::EndMap;
+    y << YAML::EndMap;
+    y << YAML::Key << "largest_count" << YAML::Value << YAML::BeginMap;
+    for (std::size_t i = 0; i < k.candidates.size(); ++i) y << YAML::Key << k.candidates[i] << YAML::Value << k.largest_count[i];
+    y << YAML::EndMap;
+    y << YAML::Key << "evaluations" << YAML::Value << k.evaluations;
+    y << YAML::Key << "wall_s" << YAML::Value << k.wall_s;
+    y << YAML::EndMap;
+  }
 
   y << YAML::Key << "baseline" << YAML::Value << YAML::BeginMap;
   y << YAML::Key << "rmse_initial_deg" << YAML::Value << d.baseline.cost_initial;
@@ -112,6 +212,10 @@ std::string to_yaml(const identify::Diagnosis& d, const config::Config& c) {
       y << YAML::Key << "delta_bic" << YAML::Value << k.delta_bic;
       y << YAML::Key << "delta_aic" << YAML::Value << k.delta_aic;
       y << YAML::Key << "lrt_p" << YAML::Value << k.lrt_p;
+      if (k.bootstrap_p >= 0) {
+        y << YAML::Key << "lr" << YAML::Value << k.lrt;
+        y << YAML::Key << "bootstrap_p" << YAML::Value << k.bootstrap_p;
+      }
       if (k.heldout_rmse_deg >= 0) y << YAML::Key << "heldout_rmse_deg" << YAML::Value << k.heldout_rmse_deg;
       y << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
       y << YAML::Key << k.key << YAML::Value << YAML::BeginMap << YAML::Key << "value" << YAML::Value << k.value
@@ -135,6 +239,7 @@ std::string to_yaml(const identify::Diagnosis& d, const config::Config& c) {
   y << YAML::EndSeq;
   y << YAML::Key << "evaluations" << YAML::Value << d.evaluations;
   y << YAML::Key << "wall_s" << YAML::Value << d.wall_s;
+  if (ch) emit_chain(y, *ch);
   y << YAML::EndMap;
   return std::string(y.c_str()) + "\n";
 }
@@ -162,9 +267,13 @@ int cmd_diagnose(const config::Config& c, const RunOptions& o, const std::atomic
   identify::DiagnoseOptions dopt = c.diagnose;
   dopt.refit.threads = so.threads;
   auto log = [&](const std::string& s) { if (!quiet) std::cerr << "  " << s << "\n"; };
-  const identify::Diagnosis d = identify::diagnose(fit, held, c.parameters, so, c.objective, dopt, cancel, log);
-  write_atomic((fs::path(out_dir) / "diagnosis.yaml").string(), to_yaml(d, c));
-  const std::string text = identify::diagnosis_text(d);
+  // The first round is the diagnosis of the config's model (diagnosis.yaml, diagnosis.txt); later
+  // rounds (diagnose.rounds) include what it named and diagnose again.
+  const identify::DiagnosisChain ch = identify::diagnose_chain(fit, held, c.parameters, so, c.objective, dopt, cancel, log);
+  const identify::Diagnosis& d = ch.rounds.front();
+  write_atomic((fs::path(out_dir) / "diagnosis.yaml").string(), to_yaml(d, c, &ch));
+  write_atomic((fs::path(out_dir) / "extended.yaml").string(), extended_yaml(ch, c));
+  const std::string text = identify::diagnosis_text(d) + identify::chain_text(ch);
   write_atomic((fs::path(out_dir) / "diagnosis.txt").string(), text);
   // Plots: the residual before and after the verdict, and every refitted candidate's profile.
   std::vector<Series> res{{"baseline", "#1f77b4", d.t, d.residual_deg}};
