@@ -70,8 +70,18 @@ TEST(BadInput, C3DTruncatedUnreadableAndLying) {
   auto lie = good;
   lie[8] = 30000 & 0xff;
   lie[9] = 30000 >> 8;
-  EXPECT_READ_ERROR(read_c3d(tmp.write("lie.c3d", lie)), "lie.c3d", "30000 frames",
-                    "beyond the end of the file");
+  C3DOptions strict;
+  strict.strict = true;
+  EXPECT_READ_ERROR(read_c3d(tmp.write("lie.c3d", lie), strict), "lie.c3d", "30000 frames",
+                    "beyond the end of the file", "holding 4 complete frames", "strict");
+  // ... read up to its end by default (a truncated export), with a warning (the zero padding of the
+  // last 512-byte block is not read as frames)
+  const C3DFile lf = read_c3d(tmp.file("lie.c3d"));
+  EXPECT_EQ(lf.frames, 4u);
+  EXPECT_EQ(lf.declared_frames, 30000u);
+  ASSERT_EQ(lf.warnings.size(), 1u);
+  EXPECT_NE(lf.warnings[0].find("declare 30000 frames"), std::string::npos) << lf.warnings[0];
+  EXPECT_NE(lf.warnings[0].find("holds 4 complete frames"), std::string::npos) << lf.warnings[0];
   // bad parameter type
   C3DWriter w = tiny_c3d();
   w.add({"POINT", "WEIRD", 2, {}, {1}, {}});

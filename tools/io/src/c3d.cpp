@@ -250,6 +250,39 @@ void read_parameters(const Bytes& b, std::size_t start, C3DFile& f) {
   }
 }
 
+// Why four CORNERS cannot be a force plate's surface ("" when they can): exporters leave
+// uninitialised memory there for plates they did not set up (FP_Type1.c3d's plates 2-4).
+std::string corner_problem(const std::array<Eigen::Vector3d, 4>& c) {
+  for (const auto& p : c)
+    if (!p.allFinite() || p.norm() > 100.0) return "a corner lies " + (p.allFinite() ? fmt(p.norm()) + " m" : std::string("at a non-finite place")) + " from the lab origin (expected within 100 m)";
+  double lo = 1e300, hi = 0;
+  for (int k = 0; k < 4; ++k) {
+    const double e = (c[k] - c[(k + 1) % 4]).norm();
+    lo = std::min(lo, e), hi = std::max(hi, e);
+  }
+  if (lo < 0.05 || hi > 10.0) return "edges of " + fmt(lo) + " to " + fmt(hi) + " m (expected 0.05-10 m)";
+  const double d1 = (c[0] - c[2]).norm(), d2 = (c[1] - c[3]).norm();
+  if (std::fabs(d1 - d2) > 0.1 * std::max(d1, d2)) return "diagonals of " + fmt(d1) + " and " + fmt(d2) + " m (not a rectangle)";
+  return "";
+}
+
+// Length unit of an analog channel (type-1 COP channels) to metres; the point unit when unknown.
+double channel_length_to_m(const C3DFile& f, int channel) {
+  const std::string u = detail::lower(detail::trim(channel < (int)f.analog_units.size() ? f.analog_units[channel] : ""));
+  if (u == "m") return 1.0;
+  if (u == "cm") return 1e-2;
+  if (u == "mm") return 1e-3;
+  return f.point_unit_to_m;
+}
+
+// Force plates (C3D user guide, FORCE_PLATFORM group; Kistler's formulae for type 3):
+//   type 1: channels Fx Fy Fz (N), COPx COPy (plate axes, from the surface centre) and Tz (free moment);
+//   type 2: Fx Fy Fz Mx My Mz about the transducer origin, plate axes;
+//   type 3: Kistler's eight channels fx12 fx34 fy14 fy23 fz1 fz2 fz3 fz4, ORIGIN = (a, b, az0), the
+//           sensor offsets and the depth of the sensor plane, and the COP correction FPCOPPOLY;
+//   type 4: as type 2 after the 6x6 CAL_MATRIX (column-major).
+// ZERO = [first, last] (1-based frames of this file, first <= last) subtracts each channel's mean over
+// those frames (not the type-1 COP and free-moment channels, which the amplifier computed).
 void compute_plates(C3DFile& f, const C3DOptions& opt) {
   const auto* used = f.find("FORCE_PLATFORM", "USED");
   if (!used || used->values.empty()) return;
@@ -262,6 +295,8 @@ void compute_plates(C3DFile& f, const C3DOptions& opt) {
   const auto& corners = f.get("FORCE_PLATFORM", "CORNERS");
   const auto& origin = f.get("FORCE_PLATFORM", "ORIGIN");
   const auto* cal = f.find("FORCE_PLATFORM", "CAL_MATRIX");
+  const auto* poly = f.find("FORCE_PLATFORM", "FPCOPPOLY");
+  const auto* zero = f.find("FORCE_PLATFORM", "ZERO");
   const std::size_t rows = chan.dims.empty() ? 6 : static_cast<std::size_t>(chan.dims[0]);
   auto need_count = [&](const C3DParameter& p, std::size_t count) {
     if (p.values.size() < count)
@@ -274,6 +309,16 @@ void compute_plates(C3DFile& f, const C3DOptions& opt) {
   need_count(corners, 12 * n);
   need_count(origin, 3 * n);
   const std::size_t ns = f.analog_samples();
+  // Baseline frames (0-based, inclusive), or none.
+  long z0 = -1, z1 = -1;
+  if (zero && zero->values.size() >= 2) {
+    const long a = zero->unsigned_int(0), b = zero->unsigned_int(1);
+    if (a >= 1 && b >= a && f.frames > 0) {
+      z0 = a - 1;
+      z1 = std::min<long>(b - 1, static_cast<long>(f.frames) - 1);
+      if (z0 > z1) z0 = z1 = -1;
+    }
+  }
   for (long p = 0; p < n; ++p) {
     C3DForcePlate pl;
     pl.type = static_cast<int>(std::clamp<long>(to_long(type.values[p]), -1000, 1000));
@@ -281,6 +326,13 @@ void compute_plates(C3DFile& f, const C3DOptions& opt) {
       for (int j = 0; j < 3; ++j) pl.corners[k][j] = corners.values[(p * 4 + k) * 3 + j] * f.point_unit_to_m;
     for (int j = 0; j < 3; ++j) pl.origin[j] = origin.values[p * 3 + j] * f.point_unit_to_m;
     pl.centre = (pl.corners[0] + pl.corners[1] + pl.corners[2] + pl.corners[3]) / 4.0;
+    const std::string bad = corner_problem(pl.corners);
+    if (!bad.empty()) {
+      pl.centre.setConstant(std::nan(""));
+      pl.note = "implausible FORCE_PLATFORM:CORNERS: " + bad;
+      f.plates.push_back(pl);
+      continue;
+    }
     Eigen::Vector3d x = pl.corners[0] - pl.corners[1], y = pl.corners[0] - pl.corners[3];
     Eigen::Vector3d z = x.cross(y);
     if (x.norm() > 0 && z.norm() > 0) {
@@ -291,12 +343,16 @@ void compute_plates(C3DFile& f, const C3DOptions& opt) {
       pl.axes.col(1) = y;
       pl.axes.col(2) = z;
     }
-    const bool type_ok = pl.type == 2 || (pl.type == 4 && cal);
-    if (!type_ok || rows < 6) {
+    const std::size_t nch = pl.type == 3 ? 8 : 6;
+    if (pl.type < 1 || pl.type > 4) pl.note = "type " + std::to_string(pl.type) + " is not supported (types 1-4 are)";
+    else if (pl.type == 4 && !cal) pl.note = "type 4 without FORCE_PLATFORM:CAL_MATRIX";
+    else if (rows < nch) pl.note = "FORCE_PLATFORM:CHANNEL has " + std::to_string(rows) + " rows, type " + std::to_string(pl.type) + " needs " + std::to_string(nch);
+    if (!pl.note.empty()) {
       f.plates.push_back(pl);
       continue;
     }
-    for (int j = 0; j < 6; ++j) {
+    pl.channels.resize(nch);
+    for (std::size_t j = 0; j < nch; ++j) {
       const long c = to_long(chan.values[p * rows + j]) - 1;
       if (c < 0 || c >= to_long(f.analog_count()))
         throw ReadError(f.source, pname("FORCE_PLATFORM", "CHANNEL"),
@@ -305,10 +361,13 @@ void compute_plates(C3DFile& f, const C3DOptions& opt) {
                         std::to_string(c + 1));
       pl.channels[j] = static_cast<int>(c);
     }
-    // Moment unit from ANALOG:UNITS of the Mx channel (Nmm when the file says mm or nothing).
-    std::string mu = detail::lower(pl.channels[3] < (int)f.analog_units.size() ? f.analog_units[pl.channels[3]] : "");
+    // Moment unit from ANALOG:UNITS of the Mx channel (type 1: Tz; type 3 has no moment channels: its
+    // moments are forces times ORIGIN's lengths, already in N·m).
+    const int mchan = pl.type == 1 ? pl.channels[5] : pl.type == 3 ? -1 : pl.channels[3];
+    std::string mu = detail::lower(mchan >= 0 && mchan < (int)f.analog_units.size() ? f.analog_units[mchan] : "");
     mu.erase(std::remove_if(mu.begin(), mu.end(), [](char c) { return c == ' ' || c == '.' || c == '*'; }), mu.end());
-    if (mu == "nm") pl.moment_scale = 1.0;
+    if (pl.type == 3) pl.moment_scale = 1.0;
+    else if (mu == "nm") pl.moment_scale = 1.0;
     else if (mu == "nmm") pl.moment_scale = 1e-3;
     else pl.moment_scale = f.point_unit_to_m;  // unknown: assume the point length unit
     Eigen::Matrix<double, 6, 6> C = Eigen::Matrix<double, 6, 6>::Identity();
@@ -317,31 +376,74 @@ void compute_plates(C3DFile& f, const C3DOptions& opt) {
       for (int r = 0; r < 6; ++r)
         for (int c = 0; c < 6; ++c) C(r, c) = cal->values[p * 36 + c * 6 + r];
     }
+    std::array<double, 12> cp{};  // type 3: FPCOPPOLY Px1..Px6, Py1..Py6 (mm)
+    if (pl.type == 3 && poly && poly->values.size() >= static_cast<std::size_t>(12 * (p + 1)))
+      for (int k = 0; k < 12; ++k) cp[k] = poly->values[p * 12 + k];
+    // Baseline of each channel over the ZERO frames (type 1: forces only).
+    std::vector<double> base(nch, 0.0);
+    if (z0 >= 0) {
+      pl.zero_frames = {static_cast<int>(z0 + 1), static_cast<int>(z1 + 1)};
+      const std::size_t a = static_cast<std::size_t>(z0) * f.analog_per_frame, b = static_cast<std::size_t>(z1 + 1) * f.analog_per_frame;
+      for (std::size_t j = 0; j < (pl.type == 1 ? 3 : nch); ++j) {
+        double s = 0;
+        for (std::size_t i = a; i < b && i < ns; ++i) s += f.analog[pl.channels[j]][i];
+        base[j] = b > a ? s / static_cast<double>(std::min(b, ns) - a) : 0.0;
+      }
+    }
     // ORIGIN: vector between the transducer origin O and the surface centre, in plate axes.
-    // Files disagree on its direction; take the one that puts the surface above O.
+    // Files disagree on its direction; take the one that puts the surface above O. Type 3 stores the
+    // sensor offsets a, b in its x, y: O lies under the centre, az0 below the surface.
     const Eigen::Vector3d zl = pl.axes.col(2);
     Eigen::Index up_axis;
     zl.cwiseAbs().maxCoeff(&up_axis);
     const double s = zl[up_axis] >= 0 ? 1.0 : -1.0;  // plate z along (+1) or against lab up
-    Eigen::Vector3d oc = pl.origin;                  // O -> surface centre, plate axes
+    Eigen::Vector3d oc = pl.type == 3 ? Eigen::Vector3d(0, 0, pl.origin.z()) : pl.origin;  // O -> surface centre, plate axes
     if (oc.z() * s < 0) oc = -oc;
     const double h = oc.z();
+    const double a3 = pl.origin.x(), b3 = pl.origin.y();  // type 3 sensor offsets (m)
+    const double cop_unit = pl.type == 1 ? channel_length_to_m(f, pl.channels[3]) : 1.0;
     pl.force.resize(ns);
     pl.moment.resize(ns);
     pl.cop.resize(ns);
     const double nan = std::nan("");
     std::vector<double> tz(ns, nan);
     for (std::size_t i = 0; i < ns; ++i) {
-      Eigen::Matrix<double, 6, 1> raw;
-      for (int j = 0; j < 6; ++j) raw[j] = f.analog[pl.channels[j]][i];
-      raw.tail<3>() *= pl.moment_scale;
-      if (pl.type == 4) raw = C * raw;
-      const Eigen::Vector3d F = raw.head<3>(), M = raw.tail<3>();  // plate axes, about O
+      double ch[8];
+      for (std::size_t j = 0; j < nch; ++j) ch[j] = f.analog[pl.channels[j]][i] - base[j];
+      Eigen::Vector3d F, M;  // plate axes; M about O (types 2-4)
+      if (pl.type == 3) {
+        F = Eigen::Vector3d(ch[0] + ch[1], ch[2] + ch[3], ch[4] + ch[5] + ch[6] + ch[7]);
+        M = Eigen::Vector3d(b3 * (ch[4] + ch[5] - ch[6] - ch[7]), a3 * (-ch[4] + ch[5] + ch[6] - ch[7]),
+                            b3 * (-ch[0] + ch[1]) + a3 * (ch[2] - ch[3]));
+      } else if (pl.type == 1) {
+        F = Eigen::Vector3d(ch[0], ch[1], ch[2]);
+        M.setZero();
+      } else {
+        Eigen::Matrix<double, 6, 1> raw;
+        for (int j = 0; j < 6; ++j) raw[j] = ch[j];
+        raw.tail<3>() *= pl.moment_scale;
+        if (pl.type == 4) raw = C * raw;
+        F = raw.head<3>(), M = raw.tail<3>();
+      }
       Eigen::Vector3d cop_lab(nan, nan, nan);
-      if (std::fabs(F.z()) >= opt.cop_threshold) {
+      if (pl.type == 1) {
+        const double x = ch[3] * cop_unit, y = ch[4] * cop_unit;
+        if (std::fabs(F.z()) >= opt.cop_threshold && std::isfinite(x) && std::isfinite(y)) {
+          tz[i] = ch[5] * pl.moment_scale;
+          cop_lab = pl.centre + pl.axes * Eigen::Vector3d(x, y, 0.0);
+        }
+      } else if (std::fabs(F.z()) >= opt.cop_threshold) {
         // COP on the surface (z = h in plate axes from O): horizontal moments vanish there.
-        const double x = (h * F.x() - M.y()) / F.z();
-        const double y = (M.x() + h * F.y()) / F.z();
+        double x = (h * F.x() - M.y()) / F.z();
+        double y = (M.x() + h * F.y()) / F.z();
+        if (pl.type == 3) {  // Kistler's correction, in mm: x' = x - dx(x, y), y' = y - dy(x, y)
+          const double xm = x * 1e3, ym = y * 1e3;
+          const double dx = (cp[0] * std::pow(ym, 4) + cp[1] * ym * ym + cp[2]) * xm * xm * xm +
+                            (cp[3] * std::pow(ym, 4) + cp[4] * ym * ym + cp[5]) * xm;
+          const double dy = (cp[6] * std::pow(xm, 4) + cp[7] * xm * xm + cp[8]) * ym * ym * ym +
+                            (cp[9] * std::pow(xm, 4) + cp[10] * xm * xm + cp[11]) * ym;
+          x = (xm - dx) * 1e-3, y = (ym - dy) * 1e-3;
+        }
         tz[i] = M.z() - x * F.y() + y * F.x();
         const Eigen::Vector3d d(x, y, h);
         cop_lab = pl.centre + pl.axes * (d - oc);
@@ -550,11 +652,30 @@ C3DFile parse_c3d(const std::uint8_t* data, std::size_t size, const std::string&
   const std::size_t bps = f.float_data ? 4 : 2;
   const std::size_t per_frame = (npoints * 4 + analog_total) * bps;
   const std::size_t need = f.data_offset + f.frames * per_frame;
-  if (f.data_offset > size || (per_frame > 0 && f.frames > (size - std::min(size, f.data_offset)) / per_frame))
-    throw ReadError(src, "data section at " + at_byte(f.data_offset),
-                    std::to_string(f.frames) + " frames of " + std::to_string(per_frame) +
-                        " bytes, i.e. a file of at least " + std::to_string(need) + " bytes",
-                    "a file of " + std::to_string(size) + " bytes (header/parameters claim data beyond the end of the file)");
+  f.declared_frames = f.frames;
+  if (f.data_offset > size || (per_frame > 0 && f.frames > (size - std::min(size, f.data_offset)) / per_frame)) {
+    // A truncated export: the data section ends before the declared frames. Read the complete frames
+    // there are (with a warning) unless the caller is strict or not one frame is complete.
+    std::size_t found = f.data_offset > size ? 0 : (size - f.data_offset) / per_frame;
+    // The file ends in zeros up to its last 512-byte block: all-zero frames there are padding.
+    while (found > 0) {
+      const std::uint8_t* fr = data + f.data_offset + (found - 1) * per_frame;
+      if (std::any_of(fr, fr + per_frame, [](std::uint8_t c) { return c != 0; })) break;
+      --found;
+    }
+    if (opt.strict || found == 0)
+      throw ReadError(src, "data section at " + at_byte(f.data_offset),
+                      std::to_string(f.frames) + " frames of " + std::to_string(per_frame) +
+                          " bytes, i.e. a file of at least " + std::to_string(need) + " bytes",
+                      "a file of " + std::to_string(size) + " bytes holding " + std::to_string(found) +
+                          " complete frames (header/parameters claim data beyond the end of the file" +
+                          (opt.strict && found > 0 ? "; strict reading refuses a truncated file" : "") + ")");
+    f.frames = found;
+    f.warnings.push_back(src + ": truncated file: the header and POINT:FRAMES declare " + std::to_string(f.declared_frames) +
+                         " frames, the data section holds " + std::to_string(found) + " complete frames (" +
+                         std::to_string(size) + " bytes, " + std::to_string(need) + " needed); read the " +
+                         std::to_string(found) + " frames up to the end of the file");
+  }
   // analog scaling
   f.analog_labels = strings_ext(f, "ANALOG", "LABELS");
   f.analog_units = strings_ext(f, "ANALOG", "UNITS");

@@ -57,6 +57,9 @@ Moore2015Events parse_events_lines(const std::vector<std::string>& lines, const 
       throw ReadError(src, at_line(1), std::string("a column '") + want[k] + "' (lto,rto,lhs,rhs)",
                       "'" + lines[0].substr(0, 60) + "'");
   std::vector<double>* out[4] = {&ev.lto, &ev.rto, &ev.lhs, &ev.rhs};
+  std::size_t last = 0;  // the last row: NaN there is a recording that stopped mid-stride
+  for (std::size_t li = 1; li < lines.size(); ++li)
+    if (!trim(lines[li]).empty()) last = li;
   for (std::size_t li = 1; li < lines.size(); ++li) {
     if (trim(lines[li]).empty()) continue;
     auto f = split(lines[li], ',');
@@ -65,14 +68,25 @@ Moore2015Events parse_events_lines(const std::vector<std::string>& lines, const 
                       std::to_string(f.size()));
     for (int k = 0; k < 4; ++k) {
       double v = number_or_throw(f[static_cast<std::size_t>(idx[k])], src, li + 1, want[k]);
+      if (std::isnan(v) && li == last) {
+        ev.incomplete.push_back(want[k]);
+        continue;
+      }
       if (!std::isfinite(v))
-        throw ReadError(src, at_line(li + 1), std::string("a finite time for ") + want[k], "'" + f[idx[k]] + "'");
+        throw ReadError(src, at_line(li + 1), std::string("a finite time for ") + want[k] + (li == last ? "" : " (NaN is read in the last row only, where a recording stopped mid-stride)"),
+                        "'" + f[idx[k]] + "'");
       if (!out[k]->empty() && !(v > out[k]->back()))
         throw ReadError(src, at_line(li + 1),
                         std::string(want[k]) + " increasing beyond " + std::to_string(out[k]->back()),
                         std::to_string(v) + " (non-increasing time)");
       out[k]->push_back(v);
     }
+  }
+  if (!ev.incomplete.empty()) {
+    std::string cols;
+    for (const auto& c : ev.incomplete) cols += (cols.empty() ? "" : ", ") + c;
+    ev.notes.push_back(src + ": " + at_line(last + 1) + ", the last row, has NaN for " + cols +
+                       " (the recording stopped mid-stride): those events are left out and the incomplete stride skipped");
   }
   return ev;
 }

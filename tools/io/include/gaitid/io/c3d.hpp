@@ -5,8 +5,10 @@
 // LABELS2.. continuation), 3D points as float or scaled int16, analog data with per-channel
 // SCALE/OFFSET and GEN_SCALE (signed and unsigned int16 or float), processor types Intel (84),
 // DEC (85, VAX F-floats) and MIPS (86, big-endian), POINT:UNITS (converted to metres),
-// FORCE_PLATFORM types 2 and 4 (force, free moment and centre of pressure in the lab frame per
-// analog sample) and the EVENT group.
+// FORCE_PLATFORM types 1, 2, 3 (Kistler, with the FPCOPPOLY correction) and 4 (CAL_MATRIX), ZERO
+// baseline removal (force, free moment and centre of pressure in the lab frame per analog sample),
+// the EVENT group, and files whose data section ends before the frames the header promises (read up
+// to the last complete frame, with a warning; C3DOptions::strict refuses them).
 #include <Eigen/Core>
 #include <array>
 #include <cstddef>
@@ -51,13 +53,17 @@ struct C3DEvent {
 
 struct C3DForcePlate {
   int type = 0;
-  std::array<int, 6> channels{};           ///< 0-based analog channel indices (Fx Fy Fz Mx My Mz)
+  /// 0-based analog channel indices in FORCE_PLATFORM:CHANNEL order: type 1 Fx Fy Fz COPx COPy Tz,
+  /// types 2 and 4 Fx Fy Fz Mx My Mz, type 3 fx12 fx34 fy14 fy23 fz1 fz2 fz3 fz4.
+  std::vector<int> channels;
   std::array<Eigen::Vector3d, 4> corners;  ///< lab frame, metres
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< as stored in ORIGIN, metres
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< centre of the surface, lab, metres
   Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  ///< plate x,y,z axes (columns) in the lab
   double moment_scale = 1e-3;  ///< moment channel unit to N·m
-  bool supported = false;      ///< false for types other than 2 and 4 (no series then)
+  bool supported = false;      ///< false when the plate cannot be converted (note says why; no series then)
+  std::string note;            ///< why not supported: type, CAL_MATRIX, CHANNEL rows or implausible CORNERS
+  std::array<int, 2> zero_frames{0, 0};  ///< FORCE_PLATFORM:ZERO frames removed as baseline (1-based; 0 0: none)
   int up_axis = 2;             ///< lab axis along the plate normal (taken as pointing up)
   double sign = 1.0;           ///< -1 when the channels carried the action (force on the plate)
   /// Per analog sample, in the lab frame: ground reaction force acting on the subject (N),
@@ -68,6 +74,9 @@ struct C3DForcePlate {
 
 struct C3DOptions {
   double cop_threshold = 10.0;  ///< N of normal force below which the COP is NaN
+  /// Refuse (ReadError) a file whose data section ends before the frames its header and POINT:FRAMES
+  /// declare; false: read the complete frames there are and say so in C3DFile::warnings.
+  bool strict = false;
 };
 
 struct C3DFile {
@@ -75,7 +84,9 @@ struct C3DFile {
   int processor = 84;  ///< 84 Intel, 85 DEC, 86 MIPS
   // header
   int first_frame = 1, last_frame = 0;
-  std::size_t frames = 0;
+  std::size_t frames = 0;          ///< frames read
+  std::size_t declared_frames = 0; ///< frames the header / POINT:FRAMES / TRIAL promise (> frames: truncated file)
+  std::vector<std::string> warnings;  ///< what was read other than declared (a truncated data section)
   double point_rate = 0;    ///< Hz
   double point_scale = 0;   ///< header scale (negative: float data)
   bool float_data = false;
