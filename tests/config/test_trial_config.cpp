@@ -78,7 +78,7 @@ TEST(TrialConfig, Moore2015AndGatk2dDefaults) {
 TEST(TrialConfig, BadSectionsNameTheKey) {
   using gaitid::config::ConfigError;
   EXPECT_ERROR_WITH(parse("format: opensym\n"), std::runtime_error,
-                    "dir/c.yaml: trial.format: expected gaitid_csv, opensim, moore2015 or gatk2d, found 'opensym' (did you mean 'opensim'?)");
+                    "dir/c.yaml: trial.format: expected gaitid_csv, opensim, moore2015, gatk2d or c3d, found 'opensym' (did you mean 'opensim'?)");
   EXPECT_ERROR_WITH(parse("format: opensim\nfiles: {coordinate: a}\n"), std::runtime_error,
                     "trial.files.coordinate: unknown key (did you mean 'trial.files.coordinates'?)");
   EXPECT_ERROR_WITH(parse(std::string(kOpenSim) + "columns: {hip_r: {column: h, sign: 2}}\n"), std::runtime_error,

@@ -70,10 +70,11 @@ TrialSpec opensim_spec(const TempDir& d) {
 }  // namespace
 
 TEST(TrialFormats, OneTableOfFormats) {
-  EXPECT_EQ(trial_format_names(), (std::vector<std::string>{"gaitid_csv", "opensim", "moore2015", "gatk2d"}));
+  EXPECT_EQ(trial_format_names(), (std::vector<std::string>{"gaitid_csv", "opensim", "moore2015", "gatk2d", "c3d"}));
   EXPECT_EQ(find_trial_format("opensim")->roles, (std::vector<std::string>{"coordinates", "moments", "grf", "markers", "model"}));
   EXPECT_EQ(find_trial_format("moore2015")->roles, (std::vector<std::string>{"data", "events"}));
-  EXPECT_EQ(find_trial_format("c3d"), nullptr);
+  EXPECT_EQ(find_trial_format("c3d")->roles, (std::vector<std::string>{"c3d"}));
+  EXPECT_EQ(find_trial_format("vicon"), nullptr);
   for (const auto& f : trial_formats()) EXPECT_NE(f.load, nullptr) << f.name;
 }
 

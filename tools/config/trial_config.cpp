@@ -39,7 +39,7 @@ ColumnMap parse_column(const YamlReader& cx, const YAML::Node& n, const std::str
     return m;
   }
   cx.keys(n, key, {"column", "sign", "offset_deg", "offset", "unit", "constant", "from"});
-  if (n["from"] && format == "gatk2d") {
+  if (n["from"] && (format == "gatk2d" || format == "c3d")) {
     const bool moment = kind == SeriesKind::Moment;
     const std::string want = moment ? "inverse_dynamics" : "markers";
     const std::string from = cx.str(n["from"], key + ".from");
@@ -49,7 +49,7 @@ ColumnMap parse_column(const YamlReader& cx, const YAML::Node& n, const std::str
       return m;
     }
     if (from != want || kind == SeriesKind::Force || kind == SeriesKind::Speed)
-      cx.fail(key + ".from", "expected " + want + " (gatk2d: angles from the markers, the ankle moment from gaitid's inverse dynamics), found '" + from + "'");
+      cx.fail(key + ".from", "expected " + want + " (" + format + ": angles from the markers, the ankle moment from gaitid's inverse dynamics), found '" + from + "'");
     if (n.size() != 1) cx.fail(key, "from: " + from + " takes no other keys");
     (moment ? m.from_inverse_dynamics : m.from_markers) = true;
     return m;
@@ -102,9 +102,14 @@ TrialSpec parse_trial_spec(const YAML::Node& T, const std::string& config_path, 
   s.config_dir = config_dir;
   const std::vector<std::string> top{"format", "name", "file", "files", "subject", "stance_side", "stance", "strides",
                                      "window", "pad_s", "belt_speed", "floor_y", "pelvis_reference", "pelvis_origin_to_hip",
-                                     "pelvis_height", "pelvis_tilt", "foot_flat", "columns", "moments", "grf", "grf_x", "cop_x", "markers", "foot", "events", "max_gap_s"};
+                                     "pelvis_height", "pelvis_tilt", "foot_flat", "columns", "moments", "grf", "grf_x", "cop_x", "markers", "foot", "events", "max_gap_s",
+                                     "strict", "lab_frame", "plates", "standing", "smoothing_hz"};
   cx.keys(T, "trial", top);
   if (T["format"]) s.format = cx.str(T["format"], "trial.format");
+  if (T["strict"]) s.strict = cx.flag(T["strict"], "trial.strict");
+  for (const char* k : {"lab_frame", "plates", "standing"})
+    if (T[k] && s.format != "c3d") cx.fail(std::string("trial.") + k, "only for format c3d");
+  if (T["smoothing_hz"] && s.format != "c3d" && s.format != "gatk2d") cx.fail("trial.smoothing_hz", "only for formats c3d and gatk2d (angles from markers)");
   const std::vector<std::string> formats = lab::trial_format_names();
   const lab::TrialFormat* format = lab::find_trial_format(s.format);
   if (!format) {
@@ -138,8 +143,10 @@ TrialSpec parse_trial_spec(const YAML::Node& T, const std::string& config_path, 
   for (auto [k, v] : {std::pair<const char*, double*>{"mass", &s.mass}, {"height", &s.height}, {"thigh_length", &s.thigh_length},
                       {"shank_length", &s.shank_length}, {"hat_length", &s.hat_length}})
     if (T["subject"][k]) *v = cx.num(T["subject"][k], std::string("trial.subject.") + k);
-  if (!(s.mass > 0)) cx.fail("trial.subject.mass", "expected a mass > 0 kg");
-  const bool height_estimated = s.format == "gatk2d" && !T["subject"]["height"];  // from the leg markers
+  const bool mass_from_standing = s.format == "c3d" && !T["subject"]["mass"] && T["standing"];
+  if (!(s.mass > 0) && !mass_from_standing)
+    cx.fail("trial.subject.mass", "expected a mass > 0 kg" + std::string(s.format == "c3d" ? " (or trial.standing: [t0, t1], quiet standing on the plates)" : ""));
+  const bool height_estimated = (s.format == "gatk2d" || s.format == "c3d") && !T["subject"]["height"];  // from the leg markers
   if (!height_estimated && !(s.height > 0.5 && s.height < 2.6)) cx.fail("trial.subject.height", "expected a height in metres (0.5-2.6), found " + fmt(s.height));
   if (T["stance"] && T["strides"]) cx.fail("trial.stance", "give stance: N or strides: [...], not both");
   if (T["stance"]) s.strides = {static_cast<int>(cx.num(T["stance"], "trial.stance"))};
@@ -162,7 +169,39 @@ TrialSpec parse_trial_spec(const YAML::Node& T, const std::string& config_path, 
     else { s.belt_mode = "column"; s.belt_column = parse_column(cx, B, "trial.belt_speed", SeriesKind::Speed); }
     if (s.belt_mode == "column" && s.format != "moore2015") cx.fail("trial.belt_speed", "a belt-speed column exists only in moore2015 data");
   }
-  if (T["floor_y"]) s.floor_y = cx.num(T["floor_y"], "trial.floor_y");
+  if (T["floor_y"]) s.floor_y = cx.num(T["floor_y"], "trial.floor_y"), s.has_floor_y = true;
+  if (T["lab_frame"]) {
+    cx.keys(T["lab_frame"], "trial.lab_frame", {"forward", "up"});
+    const std::set<std::string> axes{"auto", "+x", "-x", "+y", "-y", "+z", "-z"};
+    for (auto [k, v] : {std::pair<const char*, std::string*>{"forward", &s.c3d_forward}, {"up", &s.c3d_up}}) {
+      if (!T["lab_frame"][k]) continue;
+      *v = cx.str(T["lab_frame"][k], std::string("trial.lab_frame.") + k);
+      if (!axes.count(*v)) cx.fail(std::string("trial.lab_frame.") + k, "expected auto, +x, -x, +y, -y, +z or -z, found '" + *v + "'");
+    }
+    if (s.c3d_forward != "auto" && s.c3d_up != "auto" && s.c3d_forward.substr(1) == s.c3d_up.substr(1))
+      cx.fail("trial.lab_frame", "forward and up lie along the same axis (" + s.c3d_forward + ", " + s.c3d_up + ")");
+  }
+  if (T["plates"] && !(T["plates"].IsScalar() && T["plates"].Scalar() == "auto")) {
+    if (!T["plates"].IsMap()) cx.fail("trial.plates", "expected auto or {r: [plate numbers], l: [...]}");
+    cx.keys(T["plates"], "trial.plates", {"r", "l"});
+    for (const auto& kv : T["plates"]) {
+      const std::string side = kv.first.as<std::string>(), key = "trial.plates." + side;
+      std::vector<int> v;
+      if (kv.second.IsSequence())
+        for (std::size_t i = 0; i < kv.second.size(); ++i) v.push_back(static_cast<int>(cx.num(kv.second[i], key)));
+      else
+        v.push_back(static_cast<int>(cx.num(kv.second, key)));
+      for (int p : v)
+        if (p < 1) cx.fail(key, "expected plate numbers from 1, found " + std::to_string(p));
+      s.c3d_plates[side] = v;
+    }
+  }
+  if (T["standing"]) {
+    s.has_standing = true;
+    s.standing = cx.pair(T["standing"], "trial.standing");
+    if (!(s.standing[1] > s.standing[0])) cx.fail("trial.standing", "expected [t0, t1] with t1 > t0 (s)");
+  }
+  if (T["smoothing_hz"]) s.smoothing_hz = cx.num(T["smoothing_hz"], "trial.smoothing_hz");
   if (T["pelvis_reference"]) {
     s.pelvis_reference = cx.str(T["pelvis_reference"], "trial.pelvis_reference");
     if (s.pelvis_reference != "origin" && s.pelvis_reference != "hip" && s.pelvis_reference != "com")
@@ -211,7 +250,12 @@ TrialSpec parse_trial_spec(const YAML::Node& T, const std::string& config_path, 
       (*target)[side] = parse_column(cx, kv.second, std::string("trial.") + key + "." + side, kind, s.format);
     }
   }
-  if (T["markers"] && s.format == "gatk2d") {
+  if (T["markers"] && s.format == "c3d") {
+    cx.keys(T["markers"], "trial.markers", {"hip_r", "knee_r", "ankle_r", "heel_r", "met_r", "toe_r", "hip_l", "knee_l", "ankle_l",
+                                            "heel_l", "met_l", "toe_l", "shoulders"});
+    s.markers.clear();
+    for (const auto& kv : T["markers"]) s.markers[kv.first.as<std::string>()] = cx.str(kv.second, "trial.markers." + kv.first.as<std::string>());
+  } else if (T["markers"] && s.format == "gatk2d") {
     cx.keys(T["markers"], "trial.markers", {"hip_r", "knee_r", "ankle_r", "heel_r", "met_r", "toe_r", "shoulders"});
     for (const auto& kv : T["markers"]) s.markers[kv.first.as<std::string>()] = cx.str(kv.second, "trial.markers." + kv.first.as<std::string>());
   } else if (T["markers"]) {

@@ -132,7 +132,8 @@ std::vector<identify::Trial> load_gatk2d(const SpecContext& cx, TrialSpec s, Tri
   const auto& cop = fp.cop_x;
   kin.grf_x["r"] = fx, kin.grf_y["r"] = fy, kin.cop_x["r"] = cop;
   const core::Model model = core::build_gait_model(a, core::ContactParams{}, core::ContactParams{});
-  InverseDynamicsOptions io_opt;  // 6 Hz, as the toolkit's own analysis of this file
+  InverseDynamicsOptions io_opt;  // 6 Hz by default, as the toolkit's own analysis of this file
+  io_opt.cutoff_hz = io_opt.grf_cutoff_hz = s.smoothing_hz;
   InverseDynamicsResult id;
   try {
     id = inverse_dynamics(model, kin, io_opt);

@@ -55,6 +55,8 @@ std::vector<identify::Trial> load_moore(const SpecContext& cx, TrialSpec s, Tria
   }
   std::vector<std::string> gaps;
   std::vector<std::string>* G = sum ? &sum->gaps : &gaps;
+  if (sum)
+    for (const auto& n : ev.notes) sum->notes.push_back(n);
   identify::Trial full;
   full.name = s.name;
   full.provenance = "measured: " + data_path + ", " + ev_path;

@@ -5,7 +5,7 @@
 /// the loader read and derived (TrialSummary, for `gaitid inspect`).
 ///
 ///   trial:
-///     format: opensim | moore2015 | gatk2d | gaitid_csv      (trial_formats.hpp: one loader per format)
+///     format: opensim | moore2015 | gatk2d | c3d | gaitid_csv      (trial_formats.hpp: one loader per format)
 ///     name: subject01
 ///     files: {coordinates: ${data}/opensim_subject01/subject01_walk_IK.mot, moments: ..., grf: ...,
 ///             markers: ..., model: ...}          # gaitid_csv: file: X or files: [X, Y]; gatk2d: {data: rawdata.txt}
@@ -30,6 +30,15 @@
 ///     foot:    {from: markers | anthropometric} or explicit {heel: [x, y], metatarsal: [x, y], toe_length, *_radius}
 ///     events:  {on_threshold: 20, off_threshold: 10} | markers | {from: markers, heel_height: 0.015, toe_height: 0.015, speed_tolerance: 0.5}
 ///     max_gap_s: 0.1
+///     strict: false                               # true: refuse a truncated C3D instead of reading it with a warning
+///   c3d only (format_c3d.cpp):
+///     files: {c3d: Qualisys.c3d}
+///     subject: {mass: 75 (or from standing), height: 1.78 (or from the leg markers)}
+///     markers: {hip_r: R_FTC, knee_r: R_FLE+R_FME, ankle_r: R_FAL+R_TAM, heel_r: R_FCC, met_r: R_FM1+R_FM5, toe_r: ..., (_l), shoulders: L_SAJ+R_SAJ}
+///     lab_frame: {forward: auto | +x | -y ..., up: auto | +z ...}   # auto: pelvis travel / heel->metatarsal; the plates' normal
+///     plates: auto | {r: [2], l: [1]}             # auto: each contact to the foot whose markers lie nearest its COP
+///     standing: [t0, t1]                          # quiet standing on the plates: body mass from the vertical force
+///     smoothing_hz: 6                             # marker angles and GRF for inverse dynamics
 ///
 /// `${data}` expands to gaitid::io::data_dir(); relative paths resolve from the config's folder.
 /// Every column, sign and offset is explicit (each format has documented defaults); a wrong or missing
@@ -99,6 +108,16 @@ struct TrialSpec {
   std::string events_from = "force";          ///< force (vertical GRF) or markers (heel and toe marker kinematics)
   io::MarkerStanceOptions marker_events;      ///< events_from == markers (belt_speed NaN = estimated)
   double max_gap_s = 0.1;
+  /// Refuse files as published that are otherwise read with a warning (a truncated C3D data section).
+  bool strict = false;
+  // ---- format c3d ----
+  std::string c3d_forward = "auto";         ///< progression: auto (pelvis travel, else heel -> metatarsal) or +x, -x, +y, -y, +z, -z
+  std::string c3d_up = "auto";              ///< vertical: auto (the plates' normal) or an axis as above
+  bool has_floor_y = false;                 ///< floor_y given (c3d: else the plates' surface height)
+  std::map<std::string, std::vector<int>> c3d_plates;  ///< side -> plate numbers (1-based); empty: by COP against the foot markers
+  bool has_standing = false;
+  std::array<double, 2> standing{0, 0};     ///< quiet standing on the plates (s): body weight from the vertical force
+  double smoothing_hz = 6.0;                ///< c3d, gatk2d: cutoff of the marker angles and GRF for inverse dynamics (<= 0: interpolating)
 };
 
 /// What was read and derived, for `gaitid inspect`.
@@ -111,6 +130,7 @@ struct TrialSummary {
   std::string stance_source;                  ///< "vertical force > 20 N", "event file", ...
   std::vector<std::string> gaps;              ///< filled gaps, one line each
   std::vector<std::string> notes;
+  std::vector<std::string> warnings;          ///< read, but not as declared or not as configured (printed on stderr by load_trials without a summary)
 };
 
 /// Where a spec came from, so that every error names the config file and the dotted key:
