@@ -54,7 +54,7 @@ struct Inspection {
   std::string stance_source;
   std::map<std::string, Windows> stance;  // right, left, or a plate/column name
   std::vector<std::pair<std::string, double>> events;  // label, time
-  std::vector<std::string> gaps, notes;
+  std::vector<std::string> gaps, notes, warnings;
   struct TrialLine {
     std::string name, side;
     double t0, t1, start, end;
@@ -85,6 +85,7 @@ void print(const Inspection& in, std::ostream& o) {
   o << "missing-data gaps filled: " << (in.gaps.empty() ? "none" : std::to_string(in.gaps.size())) << "\n";
   for (const auto& g : in.gaps) o << "  " << g << "\n";
   for (const auto& n : in.notes) o << "note: " << n << "\n";
+  for (const auto& w : in.warnings) o << "warning: " << w << "\n";
   for (const auto& t : in.trials) {
     o << "trial " << t.name << ": " << f3(t.t0) << "-" << f3(t.t1) << " s, " << side_word(t.side) << " stance "
       << f3(t.start) << "-" << f3(t.end) << " s\n";
@@ -133,6 +134,11 @@ std::string to_yaml(const Inspection& in) {
   if (!in.notes.empty()) {
     e << YAML::Key << "notes" << YAML::Value << YAML::BeginSeq;
     for (const auto& n : in.notes) e << n;
+    e << YAML::EndSeq;
+  }
+  if (!in.warnings.empty()) {
+    e << YAML::Key << "warnings" << YAML::Value << YAML::BeginSeq;
+    for (const auto& w : in.warnings) e << w;
     e << YAML::EndSeq;
   }
   if (!in.trials.empty()) {
@@ -222,8 +228,70 @@ std::string heel_side(const std::string& label) {
   return "";
 }
 
-void inspect_c3d(Inspection& in, const std::string& path) {
-  const io::C3DFile f = io::read_c3d(path);
+std::string csv_name(std::string s) {
+  for (auto& c : s)
+    if (c == ',' || c == '"' || c == '\n' || c == '\r') c = '_';
+  return s;
+}
+std::string csv_num(double v) {
+  if (!std::isfinite(v)) return "";
+  char b[48];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  return b;
+}
+
+/// `--export DIR`: the file's markers (DIR/markers.csv, frame times) and its plates' forces (DIR/plates.csv,
+/// analog times), lab frame, SI; empty fields where a marker is invalid or a plate unloaded (COP, Tz).
+void export_c3d(const io::C3DFile& f, const std::string& dir, Inspection& in) {
+  fs::create_directories(dir);
+  std::ostringstream m;
+  m << "time";
+  for (const auto& l : f.point_labels) m << "," << csv_name(l) << "_x," << csv_name(l) << "_y," << csv_name(l) << "_z";
+  m << "\n";
+  for (std::size_t k = 0; k < f.frames; ++k) {
+    m << csv_num(f.frame_time(k));
+    for (std::size_t i = 0; i < f.point_count(); ++i) {
+      const Eigen::Vector3d p = f.point(k, i);
+      m << "," << csv_num(p.x()) << "," << csv_num(p.y()) << "," << csv_num(p.z());
+    }
+    m << "\n";
+  }
+  write_atomic((fs::path(dir) / "markers.csv").string(), m.str());
+  std::ostringstream p;
+  p << "time";
+  std::vector<std::size_t> plates;
+  for (std::size_t i = 0; i < f.plates.size(); ++i) {
+    if (!f.plates[i].supported) continue;
+    plates.push_back(i);
+    const std::string n = "plate" + std::to_string(i + 1) + "_";
+    p << "," << n << "Fx," << n << "Fy," << n << "Fz," << n << "COPx," << n << "COPy," << n << "COPz," << n << "Tz";
+  }
+  p << "\n";
+  const std::size_t ns = plates.empty() ? 0 : f.analog_samples();
+  for (std::size_t k = 0; k < ns; ++k) {
+    p << csv_num(f.analog_time(k));
+    for (std::size_t i : plates) {
+      const auto& pl = f.plates[i];
+      const Eigen::Vector3d F = pl.force[k], c = pl.cop[k];
+      const double tz = pl.moment[k](pl.up_axis);  // the free moment lies along the plate normal
+      p << "," << csv_num(F.x()) << "," << csv_num(F.y()) << "," << csv_num(F.z()) << "," << csv_num(c.x()) << "," << csv_num(c.y())
+        << "," << csv_num(c.z()) << "," << csv_num(tz);
+    }
+    p << "\n";
+  }
+  write_atomic((fs::path(dir) / "plates.csv").string(), p.str());
+  in.notes.push_back("exported " + std::to_string(f.frames) + " frames of " + std::to_string(f.point_count()) + " markers to " +
+                     (fs::path(dir) / "markers.csv").string() + " and " + std::to_string(ns) + " samples of " +
+                     std::to_string(plates.size()) + " plates to " + (fs::path(dir) / "plates.csv").string() +
+                     " (lab frame, m, N, N.m; Tz about the up direction, + counter-clockwise seen from above)");
+}
+
+void inspect_c3d(Inspection& in, const std::string& path, const InspectOptions& opt) {
+  io::C3DOptions copt;
+  copt.strict = opt.strict;
+  const io::C3DFile f = io::read_c3d(path, copt);
+  for (const auto& w : f.warnings) in.warnings.push_back(w);
+  if (!opt.export_dir.empty()) export_c3d(f, opt.export_dir, in);
   in.kind = "C3D file";
   in.files = {{"c3d", path}};
   in.facts.push_back({"markers", std::to_string(f.point_count()) + " at " + f1(f.point_rate) + " Hz, " +
@@ -240,9 +308,18 @@ void inspect_c3d(Inspection& in, const std::string& path) {
   for (std::size_t p = 0; p < f.plates.size(); ++p) {
     const auto& pl = f.plates[p];
     const std::string pname = "plate" + std::to_string(p + 1);
-    in.facts.push_back({pname, "type " + std::to_string(pl.type) + (pl.supported ? "" : " (unsupported)") + ", centre (" +
-                                   f3(pl.centre.x()) + ", " + f3(pl.centre.y()) + ", " + f3(pl.centre.z()) + ") m"});
-    if (!pl.supported || pl.force.empty()) continue;
+    if (pl.centre.allFinite())
+      in.facts.push_back({pname, "type " + std::to_string(pl.type) + (pl.supported ? "" : " (unsupported)") + ", centre (" +
+                                     f3(pl.centre.x()) + ", " + f3(pl.centre.y()) + ", " + f3(pl.centre.z()) + ") m"});
+    else
+      in.facts.push_back({pname, "type " + std::to_string(pl.type) + " (unsupported), no centre"});
+    if (!pl.supported) {
+      in.warnings.push_back(pname + ": " + pl.note + "; stance detection skipped this plate (it cannot be converted to lab-frame forces)");
+      continue;
+    }
+    if (pl.force.empty()) continue;
+    if (pl.zero_frames[0] > 0)
+      in.facts.back().second += ", baseline (FORCE_PLATFORM:ZERO) frames " + std::to_string(pl.zero_frames[0]) + "-" + std::to_string(pl.zero_frames[1]) + " removed";
     std::vector<double> t(pl.force.size()), fz(pl.force.size());
     double peak = 0;
     for (std::size_t k = 0; k < pl.force.size(); ++k) {
@@ -284,10 +361,11 @@ void storage_stance(Inspection& in, const io::Table& t, const std::vector<std::p
   }
 }
 
-void inspect_file(Inspection& in, const std::string& path) {
+void inspect_file(Inspection& in, const std::string& path, const InspectOptions& opt) {
   if (!fs::exists(path)) throw std::runtime_error(path + ": file does not exist");
   const std::string ext = lower(fs::path(path).extension().string());
-  if (ext == ".c3d") return inspect_c3d(in, path);
+  if (ext == ".c3d") return inspect_c3d(in, path, opt);
+  if (!opt.export_dir.empty()) throw std::runtime_error(path + ": --export writes the tables of a .c3d file only");
   if (ext == ".trc") {
     io::TrcData d = io::read_trc(path);
     in.kind = "OpenSim marker file";
@@ -344,12 +422,19 @@ void inspect_file(Inspection& in, const std::string& path) {
 }
 }  // namespace
 
-int cmd_inspect(const std::string& target, const std::string& out, const std::vector<std::string>& overrides) {
+int cmd_inspect(const std::string& target, const std::string& out, const std::vector<std::string>& overrides,
+                const InspectOptions& opt) {
   Inspection in;
   in.target = target;
   const std::string ext = lower(fs::path(target).extension().string());
-  if (ext == ".yaml" || ext == ".yml") inspect_config(in, target, overrides);
-  else inspect_file(in, target);
+  if (ext == ".yaml" || ext == ".yml") {
+    if (!opt.export_dir.empty()) throw std::runtime_error(target + ": --export writes the tables of a .c3d file: give the .c3d file");
+    std::vector<std::string> ov = overrides;
+    if (opt.strict) ov.push_back("trial.strict=true");
+    inspect_config(in, target, ov);
+  } else {
+    inspect_file(in, target, opt);
+  }
   std::ostringstream o;
   print(in, o);
   std::cout << o.str();

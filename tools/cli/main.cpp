@@ -67,6 +67,9 @@ int main(int argc, char** argv) {
   insp->add_option("CONFIG|FILE", inspect_target, "config (.yaml) or lab file (.c3d, .trc, .mot, .sto, Moore .csv)")->required();
   insp->add_option("--out", inspect_out, "also write the summary as YAML");
   insp->add_option("--set", overrides, "override a config value: dotted.key=value");
+  cli::InspectOptions insp_opts;
+  insp->add_flag("--strict", insp_opts.strict, "refuse a truncated C3D file instead of reading it up to its end");
+  insp->add_option("--export", insp_opts.export_dir, "a .c3d file: write DIR/markers.csv and DIR/plates.csv (lab frame, SI)");
 
   try {
     app.parse(argc, argv);
@@ -83,7 +86,7 @@ int main(int argc, char** argv) {
       if (!fixed_from.empty()) cli::fix_from_fit(c, fixed_from);
       return cli::cmd_fit(c, fit_opts);
     }
-    if (*insp) return cli::cmd_inspect(inspect_target, inspect_out, overrides);
+    if (*insp) return cli::cmd_inspect(inspect_target, inspect_out, overrides, insp_opts);
     if (*diag) {
       config::Config c = config::load_config(diag_opts.config, overrides);
       cli::install_sigint();
