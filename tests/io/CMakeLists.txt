@@ -8,6 +8,7 @@ include(GoogleTest)
 
 add_executable(test_io
   test_c3d.cpp
+  test_c3d_plates.cpp
   test_opensim.cpp
   test_moore.cpp
   test_table_csv.cpp
