@@ -3,6 +3,6 @@
 # angles, smoothing and inverse dynamics against analytic, forward-simulation and lab references; the
 # kinematic replay.
 add_executable(test_lab test_trial_formats.cpp test_column_map.cpp test_stance_windows.cpp test_stance_geometry.cpp
-  test_markers.cpp test_inverse_dynamics.cpp test_replay.cpp)
+  test_markers.cpp test_inverse_dynamics.cpp test_replay.cpp test_format_c3d.cpp)
 target_link_libraries(test_lab PRIVATE gaitid_lab gaitid_test_support GTest::gtest_main)
 gtest_discover_tests(test_lab DISCOVERY_TIMEOUT 60)

@@ -420,6 +420,39 @@ std::vector<identify::Trial> load_c3d(const SpecContext& cx, TrialSpec s, TrialS
     }
   }
   for (const std::string side : {"r", "l"}) kin.grf_x[side] = grf_x[side], kin.grf_y[side] = grf_y[side], kin.cop_x[side] = cop_x[side];
+  // The COP registered to the model's foot. The planar chain puts the hip at the pelvis point (the
+  // mid-point of both hip markers) and uses one thigh and one shank length for both legs, so the
+  // model's ankle lies centimetres from the ankle markers when the pelvis rotates about the vertical;
+  // the ankle moment needs the COP where it lies against the foot: each side's COP is shifted by
+  // (model ankle - ankle markers), horizontally and vertically (cop_y), frame by frame.
+  for (const std::string side : {"r", "l"}) {
+    const LegMarkerRoles& r = roles.side(side);
+    if (r.ankle.empty() || !kin.coordinates.count("hip_" + side) || !kin.coordinates.count("knee_" + side) ||
+        !kin.coordinates.count("pelvis_tx") || !kin.coordinates.count("pelvis_ty"))
+      continue;
+    const auto ank = m.trajectory(r.ankle);
+    const auto& hip = kin.coordinates.at("hip_" + side);
+    const auto& knee = kin.coordinates.at("knee_" + side);
+    const auto& px = kin.coordinates.at("pelvis_tx");
+    const auto& py = kin.coordinates.at("pelvis_ty");
+    std::vector<double> cy(time.size(), kNaN);
+    double shift_sum = 0, shift_max = 0;
+    int n = 0;
+    for (std::size_t k = 0; k < time.size(); ++k) {
+      const double th = hip[k], ts = hip[k] + knee[k];
+      const Vector2d model_ankle(px[k] + a.thigh_length * std::sin(th) + a.shank_length * std::sin(ts),
+                                 py[k] - a.thigh_length * std::cos(th) - a.shank_length * std::cos(ts));
+      const Vector2d d = model_ankle - ank[k];
+      if (!d.allFinite() || !std::isfinite(kin.cop_x[side][k])) continue;
+      kin.cop_x[side][k] += d.x();
+      cy[k] = d.y();
+      shift_sum += d.norm(), shift_max = std::max(shift_max, d.norm()), ++n;
+    }
+    kin.cop_y[side] = cy;
+    if (n > 0)
+      N.push_back(side_name(side) + " COP registered to the model's ankle (the planar chain's ankle against the ankle markers): shifted by " +
+                  fixed3(1e3 * shift_sum / n) + " mm on average, at most " + fixed3(1e3 * shift_max) + " mm, over " + std::to_string(n) + " loaded frames");
+  }
   // The stance windows: complete contacts of the stance side on the plates.
   std::map<std::string, Windows> plate_windows;
   for (const auto& c : contacts)
@@ -477,7 +510,7 @@ std::vector<identify::Trial> load_c3d(const SpecContext& cx, TrialSpec s, TrialS
   auto cut = [&](std::vector<double> v) { return std::vector<double>(v.begin() + static_cast<long>(k0), v.begin() + static_cast<long>(k1)); };
   kin.time = cut(kin.time);
   for (auto& [c, v] : kin.coordinates) v = cut(v);
-  for (auto* mp : {&kin.grf_x, &kin.grf_y, &kin.cop_x})
+  for (auto* mp : {&kin.grf_x, &kin.grf_y, &kin.cop_x, &kin.cop_y})
     for (auto& [c, v] : *mp) v = cut(v);
   InverseDynamicsResult id;
   try {
@@ -493,7 +526,7 @@ std::vector<identify::Trial> load_c3d(const SpecContext& cx, TrialSpec s, TrialS
   for (const std::string side : {"r", "l"})
     if (s.columns.at("mtp_" + side).from_floor) mtp_from_floor(a, full.coordinates, full.time.size(), side, sum);
   for (const auto& [side, mm] : s.moments) full.ankle_moment[side] = id.tau.at("ankle_" + side);
-  full.grf_x = kin.grf_x, full.grf_y = kin.grf_y, full.cop_x = kin.cop_x;
+  full.grf_x = kin.grf_x, full.grf_y = kin.grf_y, full.cop_x = kin.cop_x, full.cop_y = kin.cop_y;
   // ---- steps off the plates, from the markers; the belt
   std::map<std::string, Windows> marker_windows;
   io::MarkerStanceOptions mo = s.marker_events;

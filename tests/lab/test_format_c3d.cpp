@@ -1,0 +1,102 @@
+// trial.format c3d on Qualisys.c3d (read in place from the shared datasets): the right stance on
+// plate 2 against a hand calculation from the raw markers and plate channels of the same file
+// (io::read_c3d: marker positions and plate force/COP, tested on their own in tests/io), and the
+// loader's errors and warnings.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "gaitid/io/c3d.hpp"
+#include "gaitid/lab/trial_formats.hpp"
+#include "gaitid/test/data.hpp"
+#include "gaitid/test/expect_error.hpp"
+#include "gaitid/test/temp_dir.hpp"
+
+using namespace gaitid;
+using namespace gaitid::lab;
+using gaitid::test::TempDir;
+
+namespace {
+TrialSpec qualisys_spec(const std::string& path) {
+  TrialSpec s;
+  s.config_path = "q.yaml";
+  s.config_dir = ".";
+  s.format = "c3d";
+  s.name = "qualisys";
+  find_trial_format("c3d")->defaults(s);
+  s.files = {{"c3d", path}};
+  s.mass = 67;
+  s.stance_side = "r";
+  s.strides = {0};
+  s.pad_s = -1;
+  s.markers = {{"hip_r", "R_FTC"},         {"knee_r", "R_FLE+R_FME"}, {"ankle_r", "R_FAL+R_TAM"}, {"heel_r", "R_FCC"},
+               {"met_r", "R_FM1+R_FM5"},   {"hip_l", "L_FTC"},        {"knee_l", "L_FLE+L_FME"}, {"ankle_l", "L_FAL+L_TAM"},
+               {"heel_l", "L_FCC"},        {"met_l", "L_FM1+L_FM5"},  {"shoulders", "L_SAJ+R_SAJ"}};
+  s.columns["mtp_r"] = ColumnMap{};
+  s.columns["mtp_r"].from_floor = true;
+  return s;
+}
+
+// Sagittal (lab x forward, z up: the file's own axes, which the loader finds) position of a role.
+Eigen::Vector2d at(const io::C3DFile& f, std::size_t k, std::initializer_list<const char*> names) {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (const char* n : names) p += f.point(k, static_cast<std::size_t>(f.point_index(n)));
+  p /= static_cast<double>(names.size());
+  return {p.x(), p.z()};
+}
+double from_down(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return std::atan2(b.x() - a.x(), -(b.y() - a.y())); }
+double from_horizontal(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return std::atan2(b.y() - a.y(), b.x() - a.x()); }
+std::size_t index_of(const std::vector<double>& t, double v) {
+  std::size_t best = 0;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (std::fabs(t[i] - v) < std::fabs(t[best] - v)) best = i;
+  return best;
+}
+}  // namespace
+
+TEST(FormatC3D, QualisysAnglesAndAnkleMomentAgainstAHandCalculation) {
+  GAITID_REQUIRE_DATA(path, "c3d/Qualisys.c3d");
+  TrialSpec s = qualisys_spec(path);
+  s.smoothing_hz = 0;  // interpolating: the trial's angles pass through the markers' own
+  TrialSummary sum;
+  const auto trials = load_trials(s, &sum);
+  ASSERT_EQ(trials.size(), 1u);
+  const identify::Trial& T = trials[0];
+  // stance on plate 2 (the file's EVENT group: RHS 4.050, RTO 4.650)
+  EXPECT_NEAR(T.stance_start, 4.058, 0.003);
+  EXPECT_NEAR(T.stance_end, 4.643, 0.003);
+  const io::C3DFile f = io::read_c3d(path);
+  double ankle_ref = 0, ankle_ref_hand = 0;
+  bool first = true;
+  for (double t : {4.10, 4.25, 4.40, 4.55}) {
+    const std::size_t k = index_of(T.time, t);
+    const std::size_t fr = static_cast<std::size_t>(std::lround((T.time[k] - f.frame_time(0)) * f.point_rate));
+    ASSERT_NEAR(f.frame_time(fr), T.time[k], 1e-9);
+    const auto hip = at(f, fr, {"R_FTC"}), knee = at(f, fr, {"R_FLE", "R_FME"}), ankle = at(f, fr, {"R_FAL", "R_TAM"});
+    const auto heel = at(f, fr, {"R_FCC"}), met = at(f, fr, {"R_FM1", "R_FM5"});
+    const double thigh = from_down(hip, knee), shank = from_down(knee, ankle), foot = from_horizontal(heel, met);
+    EXPECT_NEAR(T.coordinates.at("hip_r")[k], thigh, 1e-6) << "t " << t;
+    EXPECT_NEAR(T.coordinates.at("knee_r")[k], shank - thigh, 1e-6) << "t " << t;
+    // the ankle angle up to the foot line's constant offset (the model's heel-metatarsal line)
+    if (first) ankle_ref = T.coordinates.at("ankle_r")[k], ankle_ref_hand = foot - shank, first = false;
+    EXPECT_NEAR(T.coordinates.at("ankle_r")[k] - ankle_ref, (foot - shank) - ankle_ref_hand, 1e-6) << "t " << t;
+    // Ankle moment, quasi-static: the plate's force at its COP about the malleoli's mid-point, the
+    // muscles holding it (+ dorsiflexing), plus the foot's weight (mass from the trial's subject) acting
+    // at the heel-metatarsal mid-point; the foot's inertia is neglected in mid-stance.
+    const auto& pl = f.plates[1];
+    Eigen::Vector3d F = Eigen::Vector3d::Zero(), C = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (std::size_t i = fr * f.analog_per_frame - f.analog_per_frame / 2; i < fr * f.analog_per_frame + f.analog_per_frame / 2; ++i)
+      F += pl.force[i], C += pl.cop[i], ++n;
+    F /= n, C /= n;
+    const double dx = C.x() - ankle.x(), dy = C.z() - ankle.y();
+    const double m_grf = dx * F.z() - dy * F.x();
+    const double foot_mass = T.subject.foot.mass * T.subject.mass, gx = 0.5 * (heel.x() + met.x()) - ankle.x();
+    const double hand = -(m_grf - gx * foot_mass * 9.81);
+    std::printf("t %.3f  hip %.2f knee %.2f deg; ankle moment gaitid %.1f N.m, hand %.1f N.m (F %.0f N)\n", T.time[k],
+                thigh * 180 / M_PI, (shank - thigh) * 180 / M_PI, T.ankle_moment.at("r")[k], hand, F.z());
+    if (t > 4.2) EXPECT_NEAR(T.ankle_moment.at("r")[k], hand, 0.1 * std::fabs(hand) + 3.0) << "t " << t;
+  }
+}
