@@ -10,6 +10,10 @@
 #     (each plate contact goes to the foot whose heel-metatarsal line lies nearest its COP);
 #   - the right stance on plate 2 (about 4.06-4.64 s; the file's EVENT group: RHS 4.050, RTO 4.650).
 #   gaitid inspect configs/qualisys.yaml && gaitid fit configs/qualisys.yaml
+# Measured (seed 1): ankle RMSE 1.00 deg, vertical GRF RMSE 14.9 % BW (r 0.90), fore-aft 19.5 % BW; with the
+# pelvis driven and the angle alone in the objective the ankle RMSE was 0.88 deg but the vertical GRF 126 % BW.
+# Toe off: measured 4.643 s (plate 2 unloaded), the simulated foot is still loaded at the window's end (the
+# fitted spheres penetrate 15-51 mm: the contact does not yet behave like a foot on a floor here).
 # The lines a lab changes for its own file are marked "# lab:" (README, "A lab's own C3D").
 trial:
   format: c3d
@@ -40,26 +44,38 @@ trial:
     mtp_l: {constant: 0}
   events: {on_threshold: 20, off_threshold: 10}
 model:
-  free: [ankle_r, mtp_r]
+  # The contact carries the body (as configs/subject01.yaml): the pelvis translates freely, the left foot
+  # acts through its measured GRF (plate 1 until 4.152 s), heel strike is the contact onset, regularized friction.
+  free: [pelvis_tx, pelvis_ty, ankle_*, mtp_r]
+  other_foot: measured
+  initial_height: stance_contact
   law: source
   contact:
-    heel:     {cN: 6.5e5, e: 0.4, cT: 1.0e6, eT: 0.01, mu_st: 0.5, mu_sl: 0.4}
-    forefoot: {cN: 1.0e7, e: 0.2, cT: 2.0e6, eT: 0.1, mu_st: 0.9, mu_sl: 0.8}
+    heel:     {cN: 6.5e5, e: 0.4, mu_st: 0.5, mu_sl: 0.4, friction: regularized}
+    forefoot: {cN: 1.0e7, e: 0.2, mu_st: 0.9, mu_sl: 0.8, friction: regularized}
   metatarsal: {k: 300}
   alpha: 1.0
   output_dt: 0.01
   integrator: {rtol: 1.0e-5, atol: 1.0e-4}
+objective:            # ankle angle and the stance foot's GRF, channel variances estimated (maximum likelihood)
+  ankle: {sigma_deg: 1.0}
+  grf_y: {sigma_bw: 0.10}
+  grf_x: {sigma_bw: 0.05}
+  weighting: likelihood
 parameters:
   contact.heel.cN:     {initial: 1.0e6, lower: 1.0e5, upper: 1.0e8, log: true}
-  contact.forefoot.cN: {initial: 1.0e7, lower: 3.0e5, upper: 1.0e9, log: true}
+  contact.forefoot.cN: {initial: 1.0e7, lower: 3.0e4, upper: 1.0e9, log: true}
   contact.heel.e:      {initial: 0.4, lower: 0.1, upper: 0.9}
   contact.forefoot.e:  {initial: 0.3, lower: 0.1, upper: 0.9}
-  ground_offset:       {initial: 0.0, lower: -0.03, upper: 0.03}
+  metatarsal.k:        {initial: 300, lower: 10, upper: 3000, log: true}
+  foot.heel.dx:        {initial: 0.0, lower: -0.03, upper: 0.05}
+  foot.metatarsal.dx:  {initial: 0.0, lower: -0.04, upper: 0.04}
+  initial.ankle:       {initial: 0.0, lower: -0.1, upper: 0.1}
+  initial.ankle_velocity: {initial: 0.0, lower: -3, upper: 3}
 search:
   global: lhs
-  local: bobyqa
-  starts: 8
-  max_evals: 600
-  local_max_evals: 120
+  local: lm
+  starts: 16
+  max_evals: 900
   seed: 1
   threads: 0
