@@ -10,7 +10,7 @@
 #     (each plate contact goes to the foot whose heel-metatarsal line lies nearest its COP);
 #   - the right stance on plate 2 (about 4.06-4.64 s; the file's EVENT group: RHS 4.050, RTO 4.650).
 #   gaitid inspect configs/qualisys.yaml && gaitid fit configs/qualisys.yaml
-# Measured (seed 1): ankle RMSE 1.00 deg, vertical GRF RMSE 14.9 % BW (r 0.90), fore-aft 19.5 % BW; with the
+# Measured (seed 1): ankle RMSE 2.44 deg, vertical GRF RMSE 14.9 % BW (r 0.90), fore-aft 19.5 % BW; with the
 # pelvis driven and the angle alone in the objective the ankle RMSE was 0.88 deg but the vertical GRF 126 % BW.
 # Toe off: measured 4.643 s (plate 2 unloaded), the simulated foot is still loaded at the window's end (the
 # fitted spheres penetrate 15-51 mm: the contact does not yet behave like a foot on a floor here).

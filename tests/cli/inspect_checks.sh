@@ -98,5 +98,34 @@ expect_error mm_as_m "column pelvis_ty of $W/ik_mm.mot has a median of 1027: tha
 expect_error m_as_mm "trial.columns.pelvis_ty: column pelvis_ty of" "$G" inspect "$SRC/configs/subject01.yaml" --set trial.columns.pelvis_ty.unit=mm
 expect_error events_bad "expected markers, force or a mapping of thresholds, found 'marker'" "$G" inspect "$SRC/configs/subject01.yaml" --set trial.events=marker
 [ ! -e "$W/x.yaml" ] && ok || bad "a failed inspect left its --out file"
+# C3D as tables (--export): one row per frame / analog sample, metres and newtons in the lab frame, empty
+# where a plate is unloaded; the largest plate-2 normal force is the one inspect reports (839.7 N).
+Q="$D/c3d/Qualisys.c3d"
+"$G" inspect "$Q" --export "$W/ex" > "$W/ex.txt" 2>&1 || bad "inspect --export: $(cat "$W/ex.txt")"
+[ "$(head -1 "$W/ex/markers.csv" | cut -d, -f1-4)" = "time,L_IAS_x,L_IAS_y,L_IAS_z" ] && ok || bad "markers.csv header: $(head -1 "$W/ex/markers.csv" | cut -c1-80)"
+[ "$(wc -l < "$W/ex/markers.csv")" = 341 ] && [ "$(wc -l < "$W/ex/plates.csv")" = 3401 ] && ok || bad "markers.csv / plates.csv rows: $(wc -l < "$W/ex/markers.csv") / $(wc -l < "$W/ex/plates.csv") (expected 340 / 3400 + header)"
+h=$(head -1 "$W/ex/plates.csv"); [ "$h" = "time,plate1_Fx,plate1_Fy,plate1_Fz,plate1_COPx,plate1_COPy,plate1_COPz,plate1_Tz,plate2_Fx,plate2_Fy,plate2_Fz,plate2_COPx,plate2_COPy,plate2_COPz,plate2_Tz" ] && ok || bad "plates.csv header: $h"
+pk=$(awk -F, 'NR>1 && $11>m {m=$11} END{printf "%.1f", m}' "$W/ex/plates.csv"); near "$pk" 839.7 0.06 && ok || bad "plates.csv plate2_Fz peak $pk N (inspect: 839.7 N)"
+awk -F, 'NR==2 {exit !($12=="" && $15=="")}' "$W/ex/plates.csv" && ok || bad "plates.csv: unloaded plate 2 at the first sample has a COP: $(sed -n 2p "$W/ex/plates.csv")"
+awk -F, 'NR>1 && $1+0>4.3 && $1+0<4.31 {if ($12=="" || $12<0.5 || $12>1.1) bad=1; n++} END{exit !(n>0 && !bad)}' "$W/ex/plates.csv" && ok || bad "plates.csv: plate 2 COP x not on plate 2 (0.51-1.02 m) in mid-stance"
+# A truncated export (the first 150 kB: the header still promises 340 frames): read to its end with a
+# warning, refused with --strict.
+head -c 150000 "$Q" > "$W/trunc.c3d"
+out=$("$G" inspect "$W/trunc.c3d" 2>&1); grep -q "declare 340 frames" <<<"$out" && grep -q "truncated file" <<<"$out" && ok || bad "truncated C3D: $out"
+expect_error trunc_strict "strict reading refuses a truncated file" "$G" inspect "$W/trunc.c3d" --strict
+# trial.format c3d: configs/qualisys.yaml runs as is; its errors name the key and list the file's labels.
+"$G" inspect "$SRC/configs/qualisys.yaml" --out "$W/q.yaml" > "$W/q.txt" 2>&1 || bad "inspect qualisys: $(cat "$W/q.txt")"
+r=$(awk '/^stance:/{f=1} f&&/^  right:/{getline; gsub(/[][,-]/," "); print $1, $2; exit}' "$W/q.yaml")
+grep -q "lab frame: model x = lab +x (the pelvis markers' travel" "$W/q.txt" && grep -q "model y = lab +z (the plates' normal)" "$W/q.txt" && ok || bad "qualisys lab frame: $(grep 'lab frame' "$W/q.txt")"
+expect_error c3d_role "trial.markers.heel_r: marker 'R_HEEL' is not in" "$G" inspect "$SRC/configs/qualisys.yaml" --set trial.markers.heel_r=R_HEEL
+expect_error c3d_labels "(the file has: L_IAS, L_IPS" "$G" inspect "$SRC/configs/qualisys.yaml" --set trial.markers.heel_r=R_HEEL
+out=$("$G" inspect "$SRC/configs/qualisys.yaml" --set trial.subject.mass=90 --set 'trial.standing=[4.06, 4.53]' 2>&1)
+grep -q "trial.subject.mass 90 kg disagrees with the quiet-standing force by 34.9 %" <<<"$out" && ok || bad "mass against the standing force: no warning: $(grep -i warn <<<"$out")"
+out=$("$G" inspect "$SRC/configs/qualisys.yaml" --set 'trial.plates={r: [1], l: [2]}' 2>&1)
+grep -q "trial.plates gives plate 1 (3.595-4.152 s) to the right foot, but its COP lies 0.421 m" <<<"$out" && ok || bad "swapped plates: no warning"
+# The fit: ankle RMSE 2.44 deg, vertical GRF 14.9 % BW (seed 1; bounds hold some slack).
+"$G" fit "$SRC/configs/qualisys.yaml" --out "$W/qf" --quiet --threads 2 > "$W/qf.txt" 2>&1 || bad "fit qualisys: $(tail -5 "$W/qf.txt")"
+rm=$(awk '/^rmse_deg:/{print $2; exit}' "$W/qf/fit.yaml"); vb=$(awk '/^      vertical:/{v=1} v&&/rmse_bw:/{print $2; exit}' "$W/qf/fit.yaml")
+awk -v r="${rm:-99}" -v v="${vb:-99}" 'BEGIN{exit !(r<=3.0 && v<=0.25)}' && ok || bad "qualisys fit: ankle RMSE '$rm' deg, vertical GRF '$vb' BW (expected <= 3.0, <= 0.25)"
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

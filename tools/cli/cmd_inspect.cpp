@@ -215,6 +215,7 @@ void inspect_config(Inspection& in, const std::string& path, const std::vector<s
     }
   in.gaps = sum.gaps;
   in.notes = sum.notes;
+  for (const auto& w : sum.warnings) in.warnings.push_back(w);
   add_replays(in, trials, by_side);
 }
 

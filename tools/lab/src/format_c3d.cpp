@@ -308,6 +308,11 @@ std::vector<identify::Trial> load_c3d(const SpecContext& cx, TrialSpec s, TrialS
     }
     if (given("r") || given("l")) {
       c.side = given("r") ? "r" : "l";
+      const int me = c.side == "r" ? 0 : 1;
+      if (std::isfinite(c.distance[me]) && std::isfinite(c.distance[1 - me]) && c.distance[me] > 0.1 && c.distance[me] > c.distance[1 - me])
+        W.push_back(cx.path + ": trial.plates gives plate " + std::to_string(c.plate + 1) + " (" + fixed3(c.window.start) + "-" + fixed3(c.window.end) + " s) to the " +
+                    side_name(c.side) + " foot, but its COP lies " + fixed3(c.distance[me]) + " m from that foot's heel-metatarsal line and " +
+                    fixed3(c.distance[1 - me]) + " m from the other's: check the plate numbers");
     } else if (!s.c3d_plates.empty()) {
       c.side = "";
     } else if (std::isfinite(c.distance[0]) || std::isfinite(c.distance[1])) {
@@ -320,6 +325,16 @@ std::vector<identify::Trial> load_c3d(const SpecContext& cx, TrialSpec s, TrialS
                 (std::isfinite(c.distance[1]) ? fixed3(c.distance[1]) + " m" : std::string("-")) +
                 (s.c3d_plates.empty() ? "" : " (trial.plates)"));
   }
+  // A plate the config assigns must carry a load.
+  for (const auto& [side, plates] : s.c3d_plates)
+    for (int p : plates) {
+      if (p > static_cast<int>(f.plates.size()))
+        cx.fail("trial.plates." + side, "plate " + std::to_string(p) + " does not exist: " + path + " has " + std::to_string(f.plates.size()) + " force plates");
+      if (!f.plates[p - 1].supported) cx.fail("trial.plates." + side, "plate " + std::to_string(p) + " of " + path + " cannot be converted: " + f.plates[p - 1].note);
+      if (std::none_of(contacts.begin(), contacts.end(), [&](const PlateContact& c) { return static_cast<int>(c.plate) + 1 == p; }))
+        cx.fail("trial.plates." + side, "plate " + std::to_string(p) + " of " + path + " carries no load (no contact reaches " + fmt(s.events.on_threshold) +
+                                           " N of normal force): a plate with no load cannot give the " + side_name(side) + " foot's force");
+    }
   // Per side and analog sample: the assigned contacts' force and their force-weighted COP (lab frame).
   const std::size_t ns = at.size();
   std::map<std::string, std::vector<Vector3d>> side_force, side_cop_w;
