@@ -61,3 +61,21 @@ TEST(Moore2015, Events) {
       if (!s.starts_in_contact && std::fabs(s.start - hs) < 0.03) ++matched;
   EXPECT_GE(matched, 19);
 }
+
+// The authors' full trials end with a row whose later events are NaN (the recording stopped
+// mid-stride): that row's NaN events are left out with a note; NaN anywhere else is still an error.
+TEST(Moore2015, EventsLastRowNaNAsPublished) {
+  const std::string text = "lto,rto,lhs,rhs\n1.0,1.5,1.2,1.7\n2.0,2.5,2.2,2.7\n3.0,NaN,3.2,NaN\n";
+  const Moore2015Events ev = parse_moore2015_events(text, "s15_event.csv");
+  EXPECT_EQ(ev.lto, (std::vector<double>{1.0, 2.0, 3.0}));
+  EXPECT_EQ(ev.lhs, (std::vector<double>{1.2, 2.2, 3.2}));
+  EXPECT_EQ(ev.rto, (std::vector<double>{1.5, 2.5}));
+  EXPECT_EQ(ev.rhs, (std::vector<double>{1.7, 2.7}));
+  EXPECT_EQ(ev.incomplete, (std::vector<std::string>{"rto", "rhs"}));
+  ASSERT_EQ(ev.notes.size(), 1u);
+  EXPECT_NE(ev.notes[0].find("s15_event.csv: line 4, the last row, has NaN for rto, rhs"), std::string::npos) << ev.notes[0];
+  EXPECT_NE(ev.notes[0].find("incomplete stride skipped"), std::string::npos) << ev.notes[0];
+  const std::string middle = "lto,rto,lhs,rhs\n1.0,1.5,1.2,1.7\n2.0,NaN,2.2,2.7\n3.0,3.5,3.2,3.7\n";
+  EXPECT_READ_ERROR(parse_moore2015_events(middle, "m_event.csv"), "m_event.csv", "line 3", "a finite time for rto",
+                    "NaN is read in the last row only");
+}

@@ -6,7 +6,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <cstring>
 #include <fstream>
+#include <iterator>
 
 #include "gaitid/io/c3d.hpp"
 #include "gaitid/lab/trial_formats.hpp"
@@ -98,5 +100,34 @@ TEST(FormatC3D, QualisysAnglesAndAnkleMomentAgainstAHandCalculation) {
     std::printf("t %.3f  hip %.2f knee %.2f deg; ankle moment gaitid %.1f N.m, hand %.1f N.m (F %.0f N)\n", T.time[k],
                 thigh * 180 / M_PI, (shank - thigh) * 180 / M_PI, T.ankle_moment.at("r")[k], hand, F.z());
     if (t > 4.2) EXPECT_NEAR(T.ankle_moment.at("r")[k], hand, 0.1 * std::fabs(hand) + 3.0) << "t " << t;
+  }
+}
+
+TEST(FormatC3D, ErrorsNameTheKeyTheMarkerAndTheFilesLabels) {
+  GAITID_REQUIRE_DATA(path, "c3d/Qualisys.c3d");
+  // a stance-leg role missing: the error lists the file's labels so a lab can map its own names
+  TrialSpec s = qualisys_spec(path);
+  s.markers.erase("heel_r");
+  EXPECT_ERROR_WITH(load_trials(s), std::runtime_error, "q.yaml: trial.markers.heel_r: missing", "has: L_IAS, L_IPS, R_IPS");
+  s = qualisys_spec(path);
+  s.markers["knee_r"] = "R_FLE+R_KNEE";
+  EXPECT_ERROR_WITH(load_trials(s), std::runtime_error, "trial.markers.knee_r: marker 'R_KNEE' is not in", "(the file has: L_IAS");
+  // R_FCC (the right heel) invalid in every frame (residual word -1, the C3D convention): no sample in the window
+  {
+    std::ifstream in(path, std::ios::binary);
+    std::vector<char> b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const io::C3DFile f = io::read_c3d(path);
+    const std::size_t heel = static_cast<std::size_t>(f.point_index("R_FCC"));
+    const std::size_t per_frame = (f.point_count() * 4 + f.analog_count() * f.analog_per_frame) * 4;  // float file
+    const float minus_one = -1.0f;
+    for (std::size_t k = 0; k < f.frames; ++k) std::memcpy(&b[f.data_offset + k * per_frame + (heel * 4 + 3) * 4], &minus_one, 4);
+    TempDir d;
+    const std::string nan_path = d.file("heel_nan.c3d");
+    std::ofstream(nan_path, std::ios::binary).write(b.data(), static_cast<std::streamsize>(b.size()));
+    ASSERT_FALSE(io::read_c3d(nan_path).point(100, heel).allFinite());
+    s = qualisys_spec(nan_path);
+    s.c3d_plates = {{"r", {2}}, {"l", {1}}};  // the heel cannot assign plate 2 now
+    EXPECT_ERROR_WITH(load_trials(s), std::runtime_error, "trial.markers.heel_r: marker 'R_FCC' of", "has no valid sample in the right stance window 4.058-4.643 s",
+                      "all missing");
   }
 }
