@@ -237,7 +237,7 @@ std::string csv_name(std::string s) {
 std::string csv_num(double v) {
   if (!std::isfinite(v)) return "";
   char b[48];
-  std::snprintf(b, sizeof b, "%.9g", v);
+  std::snprintf(b, sizeof b, "%.9g", v + 0.0);  // + 0.0: no "-0"
   return b;
 }
 
