@@ -12,6 +12,7 @@
 
 #include "gaitid/io/c3d.hpp"
 #include "gaitid/lab/trial_formats.hpp"
+#include "gaitid/test/c3d_writer.hpp"
 #include "gaitid/test/data.hpp"
 #include "gaitid/test/expect_error.hpp"
 #include "gaitid/test/temp_dir.hpp"
@@ -130,4 +131,79 @@ TEST(FormatC3D, ErrorsNameTheKeyTheMarkerAndTheFilesLabels) {
     EXPECT_ERROR_WITH(load_trials(s), std::runtime_error, "trial.markers.heel_r: marker 'R_FCC' of", "has no valid sample in the right stance window 4.058-4.643 s",
                       "all missing");
   }
+}
+
+namespace {
+// A hand-written treadmill C3D: lab -y forward, z up; the pelvis stays at y = -0.5 while the right foot
+// stands on the belt (one level type-2 plate, 700 N over 0.10-0.45 s) and moves backwards (+y) at
+// 1.2 m/s; the left leg swings. 60 frames at 100 Hz, 11 markers in metres.
+std::string treadmill_c3d(const TempDir& d) {
+  test::C3DWriter w;
+  w.rate = 100, w.spf = 2, w.frames = 60, w.npoints = 11, w.nchan = 6;
+  const char* names[11] = {"R_HIP", "R_KNE", "R_ANK", "R_HEE", "R_MET", "L_HIP", "L_KNE", "L_ANK", "L_HEE", "L_MET", "C_SHO"};
+  for (std::size_t k = 0; k < w.frames; ++k) {
+    const double t = 0.01 * static_cast<double>(k), b = 1.2 * t, sw = 0.3 * std::sin(6.0 * t);
+    std::vector<double> p;
+    auto put = [&](double fwd, double side, double up) { p.insert(p.end(), {side, -fwd, up, 0.0}); };  // lab x = side, y = -forward
+    put(0.5, -0.1, 0.9), put(0.45 - 0.3 * b, -0.1, 0.5), put(0.4 - b, -0.1, 0.09), put(0.34 - b, -0.1, 0.04), put(0.56 - b, -0.1, 0.03);
+    put(0.5, 0.1, 0.9), put(0.6 + sw, 0.1, 0.5), put(0.7 + sw, 0.1, 0.15), put(0.64 + sw, 0.1, 0.12), put(0.85 + sw, 0.1, 0.1);
+    put(0.52, 0.0, 1.45);
+    w.points.push_back(p);
+  }
+  w.analog.assign(6, std::vector<double>(w.frames * w.spf, 0.0));
+  for (std::size_t i = 0; i < w.frames * w.spf; ++i) {
+    const double t = 0.005 * static_cast<double>(i);
+    if (t > 0.1 && t < 0.45) w.analog[2][i] = 700.0;
+  }
+  w.add({"POINT", "USED", 2, {}, {11}, {}});
+  w.add({"POINT", "UNITS", -1, {2}, {}, {"m"}});
+  w.add({"POINT", "LABELS", -1, {5, 11}, {}, {names, names + 11}});
+  w.add({"POINT", "RATE", 4, {}, {100}, {}});
+  w.add({"POINT", "FRAMES", 2, {}, {60}, {}});
+  w.add({"POINT", "SCALE", 4, {}, {-1}, {}});
+  w.add({"ANALOG", "USED", 2, {}, {6}, {}});
+  w.add({"ANALOG", "RATE", 4, {}, {200}, {}});
+  w.add({"ANALOG", "GEN_SCALE", 4, {}, {1}, {}});
+  w.add({"ANALOG", "SCALE", 4, {6}, {1, 1, 1, 1, 1, 1}, {}});
+  w.add({"ANALOG", "OFFSET", 2, {6}, {0, 0, 0, 0, 0, 0}, {}});
+  w.add({"ANALOG", "LABELS", -1, {2, 6}, {}, {"FX", "FY", "FZ", "MX", "MY", "MZ"}});
+  w.add({"ANALOG", "UNITS", -1, {2, 6}, {}, {"N", "N", "N", "Nm", "Nm", "Nm"}});
+  w.add({"FORCE_PLATFORM", "USED", 2, {}, {1}, {}});
+  w.add({"FORCE_PLATFORM", "TYPE", 2, {1}, {2}, {}});
+  w.add({"FORCE_PLATFORM", "CHANNEL", 2, {6, 1}, {1, 2, 3, 4, 5, 6}, {}});
+  // the belt under the right foot: x -0.3..0.1, y -1.0..0.0, z = 0 (z up)
+  w.add({"FORCE_PLATFORM", "CORNERS", 4, {3, 4, 1}, {0.1, 0.0, 0, -0.3, 0.0, 0, -0.3, -1.0, 0, 0.1, -1.0, 0}, {}});
+  w.add({"FORCE_PLATFORM", "ORIGIN", 4, {3, 1}, {0, 0, -0.04}, {}});
+  return d.write("treadmill.c3d", w.build());
+}
+}  // namespace
+
+TEST(FormatC3D, TreadmillForwardFromTheFeetAndBeltFromTheHeel) {
+  TempDir d;
+  TrialSpec s;
+  s.config_path = "t.yaml";
+  s.config_dir = ".";
+  s.format = "c3d";
+  s.name = "treadmill";
+  find_trial_format("c3d")->defaults(s);
+  s.files = {{"c3d", treadmill_c3d(d)}};
+  s.mass = 70, s.height = 1.75, s.stance_side = "r", s.strides = {0}, s.pad_s = -1, s.belt_mode = "auto";
+  s.markers = {{"hip_r", "R_HIP"}, {"knee_r", "R_KNE"}, {"ankle_r", "R_ANK"}, {"heel_r", "R_HEE"}, {"met_r", "R_MET"},
+               {"hip_l", "L_HIP"}, {"knee_l", "L_KNE"}, {"ankle_l", "L_ANK"}, {"heel_l", "L_HEE"}, {"met_l", "L_MET"}, {"shoulders", "C_SHO"}};
+  TrialSummary sum;
+  const auto trials = load_trials(s, &sum);
+  ASSERT_EQ(trials.size(), 1u);
+  std::string frame, belt;
+  for (const auto& [k, v] : sum.facts) {
+    if (k == "lab frame") frame = v;
+    if (k == "belt speed") belt = v;
+  }
+  // the pelvis does not travel: forward is the heel -> metatarsal direction, lab -y; up the plate's normal
+  EXPECT_NE(frame.find("model x = lab -y (the heel -> metatarsal marker direction"), std::string::npos) << frame;
+  EXPECT_NE(frame.find("model y = lab +z (the plates' normal)"), std::string::npos) << frame;
+  EXPECT_NEAR(trials[0].stance_start, 0.105, 0.006);
+  EXPECT_NEAR(trials[0].stance_end, 0.45, 0.006);
+  // the belt: the heel moves backwards at 1.2 m/s in the model's x
+  ASSERT_FALSE(trials[0].belt_speed.empty());
+  EXPECT_NEAR(trials[0].belt_speed[0], -1.2, 1e-6) << belt;
 }
