@@ -48,7 +48,11 @@ StanceModel::StanceModel(const Trial& trial, ModelOptions base) : trial_(trial),
   if (!(base_.end_trim >= 0.0)) throw std::invalid_argument("end_trim must be >= 0");
   const int n = static_cast<int>(std::floor((trial_.stance_end - base_.end_trim - trial_.stance_start) / base_.output_dt + 1e-9));
   for (int k = 0; k <= n; ++k) t_out_.push_back(trial_.stance_start + k * base_.output_dt);
-  if (t_out_.size() < 2) throw std::invalid_argument("stance window shorter than two output samples");
+  if (t_out_.size() < 2)
+    throw std::invalid_argument("trial '" + trial_.name + "': stance window [" + std::to_string(trial_.stance_start) + ", " +
+                                std::to_string(trial_.stance_end) + "] s less model.end_trim " + std::to_string(base_.end_trim) +
+                                " s: expected at least two samples at model.output_dt = " + std::to_string(base_.output_dt) + " s, found " +
+                                std::to_string(t_out_.size()));
   const auto& meas = trial_.coordinate(core::gait::kCoordinateNames[static_cast<std::size_t>(ankle_index_)]);
   core::CubicSpline ankle_spline(trial_.time, meas);
   for (double t : t_out_) {

@@ -1,8 +1,12 @@
 #include "gaitid/identify/parameter_registry.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
+#include "gaitid/core/gait_model.hpp"
 #include "gaitid/identify/parameters.hpp"
 
 namespace gaitid::identify {
@@ -11,6 +15,16 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 using Field = double& (*)(ModelOptions&);
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+/// (0, inf): stiffnesses that carry a load, exponents, radii, velocities that divide.
+const ValueRange kPositive{0.0, kInf, true, false};
+/// [0, inf): springs, dampers, friction coefficients that may be off.
+const ValueRange kNonNegative{0.0, kInf, false, false};
+/// Any finite number: offsets, delays, rest angles.
+const ValueRange kFinite{};
+/// [0, 1]
+const ValueRange kUnit{0.0, 1.0, false, false};
 
 ParameterInfo row(const char* name, const char* acts_on, const char* unit, Field field, bool log_default = false) {
   ParameterInfo p;
@@ -47,8 +61,10 @@ Extension extension(const char* name, const char* description, const char* key, 
 /// mu_st 0.5; forefoot c_N = c_T 1e9, e 0.2, e_T 0.1, mu_st 0.9; n 1.5 for both.
 void contact_rows(std::vector<ParameterInfo>& t, bool heel) {
   const std::string prefix = heel ? "contact.heel." : "contact.forefoot.", where = heel ? "heel sphere: " : "metatarsal and toe spheres: ";
-  auto add = [&](const char* f, const char* what, const char* unit, Field hf, Field ff, bool log, double src_heel, double src_fore) {
+  auto add = [&](const char* f, const char* what, const char* unit, Field hf, Field ff, bool log, double src_heel, double src_fore,
+                 ValueRange range) {
     ParameterInfo p = row("", "", unit, heel ? hf : ff, log);
+    p.range = range;
     p.name = prefix + f;
     p.acts_on = where + what;
     const double src = heel ? src_heel : src_fore;
@@ -57,26 +73,26 @@ void contact_rows(std::vector<ParameterInfo>& t, bool heel) {
   };
   const double none = std::nan("");
   add("cN", "normal stiffness c_N", "N/m^n", [](ModelOptions& o) -> double& { return o.heel.cN; },
-      [](ModelOptions& o) -> double& { return o.forefoot.cN; }, true, 6.5e5, 1.0e9);
+      [](ModelOptions& o) -> double& { return o.forefoot.cN; }, true, 6.5e5, 1.0e9, kPositive);
   add("n", "normal force exponent", "1", [](ModelOptions& o) -> double& { return o.heel.n; },
-      [](ModelOptions& o) -> double& { return o.forefoot.n; }, false, 1.5, 1.5);
+      [](ModelOptions& o) -> double& { return o.forefoot.n; }, false, 1.5, 1.5, kPositive);
   add("e", "normal restitution", "1", [](ModelOptions& o) -> double& { return o.heel.e; },
-      [](ModelOptions& o) -> double& { return o.forefoot.e; }, false, 0.4, 0.2);
+      [](ModelOptions& o) -> double& { return o.forefoot.e; }, false, 0.4, 0.2, ValueRange{0.0, 1.0, true, false});
   add("cT", "tangential stiffness c_T", "N/m^nT", [](ModelOptions& o) -> double& { return o.heel.cT; },
-      [](ModelOptions& o) -> double& { return o.forefoot.cT; }, true, 6.5e5, 1.0e9);
+      [](ModelOptions& o) -> double& { return o.forefoot.cT; }, true, 6.5e5, 1.0e9, kNonNegative);
   add("nT", "tangential force exponent", "1", [](ModelOptions& o) -> double& { return o.heel.nT; },
-      [](ModelOptions& o) -> double& { return o.forefoot.nT; }, false, none, none);
+      [](ModelOptions& o) -> double& { return o.forefoot.nT; }, false, none, none, kPositive);
   add("eT", "tangential restitution", "1", [](ModelOptions& o) -> double& { return o.heel.eT; },
-      [](ModelOptions& o) -> double& { return o.forefoot.eT; }, false, 0.01, 0.1);
+      [](ModelOptions& o) -> double& { return o.forefoot.eT; }, false, 0.01, 0.1, kUnit);
   add("mu_st", "static friction coefficient", "1", [](ModelOptions& o) -> double& { return o.heel.mu_st; },
-      [](ModelOptions& o) -> double& { return o.forefoot.mu_st; }, false, 0.5, 0.9);
+      [](ModelOptions& o) -> double& { return o.forefoot.mu_st; }, false, 0.5, 0.9, kNonNegative);
   add("mu_sl", "sliding friction coefficient", "1", [](ModelOptions& o) -> double& { return o.heel.mu_sl; },
-      [](ModelOptions& o) -> double& { return o.forefoot.mu_sl; }, false, none, none);
+      [](ModelOptions& o) -> double& { return o.forefoot.mu_sl; }, false, none, none, kNonNegative);
   // friction: regularized (Simbody's and OpenSim's law): where the force peaks at mu_st F_N, and the viscous term.
   add("v_t", "regularized friction's transition velocity", "m/s", [](ModelOptions& o) -> double& { return o.heel.v_t; },
-      [](ModelOptions& o) -> double& { return o.forefoot.v_t; }, false, none, none);
+      [](ModelOptions& o) -> double& { return o.forefoot.v_t; }, false, none, none, kPositive);
   add("mu_v", "regularized friction's viscous coefficient", "s/m", [](ModelOptions& o) -> double& { return o.heel.mu_v; },
-      [](ModelOptions& o) -> double& { return o.forefoot.mu_v; }, false, none, none);
+      [](ModelOptions& o) -> double& { return o.forefoot.mu_v; }, false, none, none, kNonNegative);
 }
 
 std::vector<ParameterInfo> make_table() {
@@ -87,9 +103,11 @@ std::vector<ParameterInfo> make_table() {
   // The AFO on the stance ankle (every afo.* parameter puts it on).
   ParameterInfo p = row("afo.k", "AFO spring on the stance ankle: stiffness (dorsiflexion side when bilinear)", "N m/rad",
                         [](ModelOptions& o) -> double& { return o.afo_k; }, true);
+  p.range = kNonNegative;
   p.switches_on = &ModelOptions::afo;
   t.push_back(source(p, 50.0));
   p = row("afo.c", "AFO: viscous damping", "N m s/rad", [](ModelOptions& o) -> double& { return o.afo_c; });
+  p.range = kNonNegative;
   p.switches_on = &ModelOptions::afo;
   p.extension = extension("afo_damping", "viscous damping of the AFO", "c", 1.0, "N m s/rad", 0.0, 10.0, false, 0.5, true);
   t.push_back(source(p, 0.0));
@@ -110,8 +128,10 @@ std::vector<ParameterInfo> make_table() {
   // Metatarsal joint spring of both feet.
   p = row("metatarsal.k", "metatarsal joint spring of both feet: stiffness", "N m/rad",
           [](ModelOptions& o) -> double& { return o.metatarsal_k; }, true);
+  p.range = kNonNegative;
   t.push_back(source(p, 22.5));
   p = row("metatarsal.c", "metatarsal joint spring: viscous damping", "N m s/rad", [](ModelOptions& o) -> double& { return o.metatarsal_c; });
+  p.range = kNonNegative;
   p.extension = extension("metatarsal_damping", "viscous damping of the metatarsal spring", "c", 1.0, "N m s/rad", 0.0, 60.0, false,
                           2.0, false);
   t.push_back(p);
@@ -119,6 +139,7 @@ std::vector<ParameterInfo> make_table() {
   // A fourth sphere under the stance midfoot (every midfoot.* parameter puts it on).
   p = row("midfoot.cN", "midfoot sphere (halfway between heel and metatarsal): normal stiffness", "N/m^n",
           [](ModelOptions& o) -> double& { return o.midfoot_cN; }, true);
+  p.range = kPositive;
   p.switches_on = &ModelOptions::midfoot;
   p.extension = extension("midfoot_contact", "a fourth contact sphere under the midfoot", "cN", 1.0, "N/m^n", 1e3, 1e9, true, 100.0,
                           false);
@@ -127,6 +148,7 @@ std::vector<ParameterInfo> make_table() {
   p.extension.enabled = [](const ModelOptions& o) { return o.midfoot; };
   t.push_back(p);
   p = row("midfoot.radius", "midfoot sphere: radius", "m", [](ModelOptions& o) -> double& { return o.midfoot_radius; });
+  p.range = kPositive;
   p.switches_on = &ModelOptions::midfoot;
   t.push_back(p);
 
@@ -141,6 +163,7 @@ std::vector<ParameterInfo> make_table() {
                           1.0, false);
   t.push_back(p);
   p = row("alpha", "scale of the measured ankle moment", "1", [](ModelOptions& o) -> double& { return o.alpha; });
+  p.range = kNonNegative;
   t.push_back(source(p, 0.85));
 
   // Nuisance parameters: the stance ankle's heel-strike state and the stance foot's geometry.
@@ -160,6 +183,84 @@ std::vector<ParameterInfo> make_table() {
   return t;
 }
 }  // namespace
+
+bool ValueRange::contains(double v) const {
+  if (!std::isfinite(v)) return false;
+  if (lower_open ? !(v > lower) : !(v >= lower)) return false;
+  if (upper_open ? !(v < upper) : !(v <= upper)) return false;
+  return true;
+}
+
+std::string ValueRange::text() const {
+  const bool lo = std::isfinite(lower), hi = std::isfinite(upper);
+  if (!lo && !hi) return "a finite number";
+  if (lo && !hi) return std::string("a number ") + (lower_open ? "> " : ">= ") + value_text(lower);
+  if (!lo) return std::string("a number ") + (upper_open ? "< " : "<= ") + value_text(upper);
+  return std::string("a number in ") + (lower_open ? "(" : "[") + value_text(lower) + ", " + value_text(upper) + (upper_open ? ")" : "]");
+}
+
+std::string value_text(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.15g", v);
+  if (std::strtod(b, nullptr) != v) std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+std::vector<ValueProblem> model_option_problems(const ModelOptions& o, const std::string& stance_side) {
+  std::vector<ValueProblem> out;
+  auto check = [&](const std::string& key, double v, const ValueRange& r) {
+    if (!r.contains(v)) out.push_back({key, r.text(), value_text(v)});
+  };
+  ModelOptions& m = const_cast<ModelOptions&>(o);  // the rows' accessors are read only here
+  for (const auto& p : parameter_table()) check("model." + p.name, p.field(m), p.range);
+  // The model's options that are not fit parameters.
+  check("model.output_dt", o.output_dt, ValueRange{0.0, 1.0, true, false});
+  check("model.smoothing_deg", o.smoothing_deg, kNonNegative);
+  check("model.end_trim", o.end_trim, kNonNegative);
+  check("model.initial_window", o.initial_window, kNonNegative);
+  for (const auto& [group, c] : {std::pair<const char*, const core::ContactParams*>{"heel", &o.heel}, {"forefoot", &o.forefoot}}) {
+    // Floors on the impact and tangential reference velocities: they divide.
+    check(std::string("model.contact.") + group + ".v_impact_min", c->v_impact_min, kPositive);
+    check(std::string("model.contact.") + group + ".vT_ref_min", c->vT_ref_min, kPositive);
+  }
+  const core::IntegratorOptions& in = o.integrator;
+  check("model.integrator.rtol", in.rtol, ValueRange{0.0, 1.0, true, true});
+  check("model.integrator.atol", in.atol, kPositive);
+  check("model.integrator.atol_tangential", in.atol_tangential, kPositive);
+  check("model.integrator.max_step", in.max_step, kNonNegative);
+  if (in.max_steps < 100) out.push_back({"model.integrator.max_steps", "a whole number >= 100", std::to_string(in.max_steps)});
+  if (in.max_events < 1) out.push_back({"model.integrator.max_events", "a whole number >= 1", std::to_string(in.max_events)});
+  // Free coordinates: known names (the stance side may be written as *), and a stance ankle among them:
+  // a driven stance ankle follows the measured angle, and the fit would report a perfect 0 deg.
+  bool ankle = false;
+  for (const auto& f : o.free_coordinates) {
+    std::string r = f, l = f;
+    if (const auto star = f.find('*'); star != std::string::npos) {
+      r.replace(star, 1, "r");
+      l.replace(star, 1, "l");
+    }
+    const auto& names = core::gait::kCoordinateNames;
+    const bool known = std::find(names.begin(), names.end(), r) != names.end() && std::find(names.begin(), names.end(), l) != names.end();
+    if (!known) {
+      std::vector<std::string> all(names.begin(), names.end());
+      all.push_back("ankle_*");
+      all.push_back("mtp_*");
+      out.push_back({"model.free", "coordinate names (did you mean '" + closest_name(f, all) + "'?)", "'" + f + "'"});
+    }
+    if (stance_side.empty() ? (r == "ankle_r" || l == "ankle_l") : (stance_side == "r" ? r == "ankle_r" : l == "ankle_l")) ankle = true;
+  }
+  if (!ankle) {
+    std::string list;
+    for (const auto& f : o.free_coordinates) list += (list.empty() ? "" : ", ") + f;
+    const std::string which = stance_side.empty() ? "the stance ankle (ankle_*, ankle_r or ankle_l)"
+                                                  : "the stance ankle (ankle_* or ankle_" + stance_side + ": the trial's stance side is " + stance_side + ")";
+    out.push_back({"model.free", "a list with " + which + ": a driven stance ankle follows the measured angle and fits nothing",
+                   "[" + list + "]"});
+  }
+  return out;
+}
 
 void ParameterInfo::set(ModelOptions& o, double value) const {
   field(o) = value;

@@ -3,6 +3,8 @@
 // the dotted key, what was expected and what was found.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <cmath>
 
 #include "config.hpp"
@@ -190,7 +192,7 @@ TEST(Config, BadInputNamesFileKeyExpectedAndFound) {
   EXPECT_ERROR_WITH(load(dir, "model: {afo: {worn: perhaps}}\n"), ConfigError, "model.afo.worn: expected true or false, found 'perhaps'");
   EXPECT_ERROR_WITH(load(dir, "model: {midfoot: true}\n"), ConfigError, "model.midfoot: expected {cN: N/m^n, radius: m}");
   EXPECT_ERROR_WITH(load(dir, "model: {law: hertz}\n"), ConfigError, "model.law: expected source, hunt_crossley", "found 'hertz'");
-  EXPECT_ERROR_WITH(load(dir, "model: {output_dt: 0}\n"), ConfigError, "model.output_dt: expected > 0");
+  EXPECT_ERROR_WITH(load(dir, "model: {output_dt: 0}\n"), ConfigError, "model.output_dt: expected a number > 0, found 0");
   EXPECT_ERROR_WITH(load(dir, "parameters: {afo.kk: {initial: 1}}\n"), ConfigError,
                     "parameters.afo.kk: unknown parameter (did you mean 'afo.k'?)");
   EXPECT_ERROR_WITH(load(dir, "parameters: {alpha: {initial: 1, lower: 0.5}}\n"), ConfigError,
@@ -212,4 +214,30 @@ TEST(Config, BadInputNamesFileKeyExpectedAndFound) {
   EXPECT_ERROR_WITH(load(dir, "model: [1, 2\n"), ConfigError, f + ": line ", "not valid YAML");
   EXPECT_ERROR_WITH(load_config(dir.file("none.yaml"), {}), ConfigError, "none.yaml: config file does not exist");
   EXPECT_ERROR_WITH(load(dir, "search: {starts: 3}\n", {"search.starts"}), ConfigError, "--set search.starts: expected dotted.key=value");
+}
+
+// Issue 18: ranges from the specification (physical values, whole-number budgets, 32-bit seeds), each
+// message with the file, the key, the range and what was found, and --set named when it gave the value.
+TEST(Config, ValuesOutsideTheirRangeAreErrorsBeforeAnySimulation) {
+  TempDir dir;
+  const std::string f = dir.file("c.yaml");
+  EXPECT_ERROR_WITH(load(dir, "model: {contact: {heel: {e: 1.5}}}\n"), ConfigError, f + ": model.contact.heel.e: expected a number in (0, 1], found 1.5");
+  EXPECT_ERROR_WITH(load(dir, "model: {contact: {heel: {cN: .nan}}}\n"), ConfigError, "model.contact.heel.cN: expected a number > 0, found nan");
+  EXPECT_ERROR_WITH(load(dir, "model: {integrator: {max_steps: 1.0e308}}\n"), ConfigError, "model.integrator.max_steps: expected a whole number in [100,",
+                    "found 1e+308");
+  EXPECT_ERROR_WITH(load(dir, "model: {free: ankle_r}\n"), ConfigError, "model.free: expected a list of coordinate names", "'ankle_r'");
+  EXPECT_ERROR_WITH(load(dir, "model: {free: [ankle_l]}\n"), ConfigError, "model.free: expected a list with the stance ankle", "found [ankle_l]");
+  EXPECT_ERROR_WITH(load(dir, "search: {starts: 1.0e308}\n"), ConfigError, "search.starts: expected a whole number in [1, 100000000], found 1e+308");
+  EXPECT_ERROR_WITH(load(dir, "search: {starts: .nan}\n"), ConfigError, "search.starts: expected a whole number", "found nan");
+  EXPECT_ERROR_WITH(load(dir, "search: {max_evals: -5}\n"), ConfigError, "search.max_evals: expected a whole number in [1,", "found -5");
+  EXPECT_ERROR_WITH(load(dir, "search: {seed: -1}\n"), ConfigError, "search.seed: expected a whole number in [0, 4294967295], found -1");
+  EXPECT_ERROR_WITH(load(dir, "search: {threads: 10000}\n"), ConfigError, "search.threads: expected a whole number in [0, 1024], found 10000");
+  EXPECT_ERROR_WITH(load(dir, "parameters: {alpha: {initial: 0.5, lower: -1, upper: 1}}\n"), ConfigError,
+                    "parameters.alpha.lower: expected a number >= 0", "found -1");
+  EXPECT_ERROR_WITH(load(dir, "synthetic: {pattern: {rate: 1.0e9}}\n"), ConfigError, "synthetic.pattern.rate: expected a number in (0, 100000], found 1000000000");
+  EXPECT_ERROR_WITH(load(dir, "model: {alpha: 1}\n", {"model.contact.heel.e=1.5"}), ConfigError, "model.contact.heel.e", "found 1.5",
+                    "(from --set model.contact.heel.e=...)");
+  EXPECT_ERROR_WITH(load(dir, "model: {alpha: 1}\n", {"model.alpha=[1,"}), ConfigError, "--set model.alpha=[1,: expected a YAML value");
+  std::filesystem::create_directories(dir.file("folder.yaml"));
+  EXPECT_ERROR_WITH(load_config(dir.file("folder.yaml"), {}), ConfigError, "folder.yaml: expected a YAML config file, found a directory");
 }

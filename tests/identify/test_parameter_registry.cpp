@@ -6,7 +6,9 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <limits>
 #include <set>
+#include <vector>
 
 #include "gaitid/identify/parameter_registry.hpp"
 #include "gaitid/identify/parameters.hpp"
@@ -170,4 +172,56 @@ TEST(ParameterRegistry, TheCatalogueIsTheTablesExtensionsWithTheDocumentedKeysAn
   apply_parameter(base, "midfoot.radius", 0.02);
   EXPECT_TRUE(extension_enabled(base, find_extension("midfoot_contact")));
   EXPECT_THROW(find_extension("moment_dealy"), std::invalid_argument);
+}
+
+// Issue 18: the physical ranges, against the values the contact laws and the integrator can take
+// (core/include/gaitid/core/model.hpp: e in (0, 1], eT in [0, 1], cN > 0, mu >= 0; CVODES: rtol in (0, 1)).
+TEST(ParameterRegistry, DefaultsAreInsideTheirRanges) {
+  const ModelOptions o;
+  EXPECT_TRUE(model_option_problems(o, "r").empty());
+  EXPECT_TRUE(model_option_problems(o, "").empty());
+}
+
+TEST(ParameterRegistry, ValuesOutsideThePhysicalRangeAreNamed) {
+  struct Case {
+    std::string key;
+    std::function<void(ModelOptions&)> set;
+    std::string expected, found;
+  };
+  const double nan = std::nan("");
+  const std::vector<Case> cases = {
+      {"model.contact.heel.e", [](ModelOptions& o) { o.heel.e = 1.5; }, "a number in (0, 1]", "1.5"},
+      {"model.contact.heel.e", [](ModelOptions& o) { o.heel.e = 0.0; }, "a number in (0, 1]", "0"},
+      {"model.contact.forefoot.cN", [&](ModelOptions& o) { o.forefoot.cN = nan; }, "a number > 0", "nan"},
+      {"model.contact.heel.cN", [](ModelOptions& o) { o.heel.cN = -1.0; }, "a number > 0", "-1"},
+      {"model.contact.heel.mu_st", [](ModelOptions& o) { o.heel.mu_st = -0.1; }, "a number >= 0", "-0.1"},
+      {"model.contact.heel.eT", [](ModelOptions& o) { o.heel.eT = 2.0; }, "a number in [0, 1]", "2"},
+      {"model.metatarsal.k", [](ModelOptions& o) { o.metatarsal_k = -300.0; }, "a number >= 0", "-300"},
+      {"model.integrator.rtol", [](ModelOptions& o) { o.integrator.rtol = 0.0; }, "a number in (0, 1)", "0"},
+      {"model.integrator.max_steps", [](ModelOptions& o) { o.integrator.max_steps = 1; }, "a whole number >= 100", "1"},
+      {"model.output_dt", [](ModelOptions& o) { o.output_dt = std::numeric_limits<double>::infinity(); }, "a number in (0, 1]", "inf"},
+  };
+  for (const auto& c : cases) {
+    ModelOptions o;
+    c.set(o);
+    const auto p = model_option_problems(o, "r");
+    ASSERT_EQ(p.size(), 1u) << c.key;
+    EXPECT_EQ(p[0].key, c.key);
+    EXPECT_EQ(p[0].expected, c.expected) << c.key;
+    EXPECT_EQ(p[0].found, c.found) << c.key;
+  }
+}
+
+TEST(ParameterRegistry, TheStanceAnkleMustBeFree) {
+  ModelOptions o;
+  o.free_coordinates = {"ankle_l", "mtp_r"};
+  ASSERT_EQ(model_option_problems(o, "r").size(), 1u);
+  EXPECT_EQ(model_option_problems(o, "r")[0].key, "model.free");
+  EXPECT_TRUE(model_option_problems(o, "l").empty());  // a left stance: ankle_l moves the fit
+  EXPECT_TRUE(model_option_problems(o, "").empty());   // side not known yet: either ankle
+  o.free_coordinates = {};
+  EXPECT_EQ(model_option_problems(o, "").size(), 1u);
+  o.free_coordinates = {"ankle_*", "ankel_r"};
+  ASSERT_EQ(model_option_problems(o, "r").size(), 1u);
+  EXPECT_EQ(model_option_problems(o, "r")[0].found, "'ankel_r'");
 }

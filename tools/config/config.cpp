@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <set>
 
 #include "gaitid/identify/optimizer.hpp"
@@ -16,22 +17,64 @@ namespace gaitid::config {
 
 namespace fs = std::filesystem;
 
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr long long kMaxCount = 100000000;   ///< evaluations, starts, points: 1e8 is days of simulations
+constexpr long long kMaxSeed = 4294967295LL;  ///< seeds are 32-bit unsigned
+constexpr double kMaxRateHz = 100000.0;       ///< a synthetic pattern's sample rate
+}  // namespace
+
 Config load_config(const std::string& path, const std::vector<std::string>& overrides) {
   Config c;
   c.path = path;
   if (!fs::exists(path)) throw ConfigError(path + ": config file does not exist");
+  if (!fs::is_regular_file(path)) throw ConfigError(path + ": expected a YAML config file, found " + (fs::is_directory(path) ? "a directory" : "not a regular file"));
   try {
     c.root = YAML::LoadFile(path);
   } catch (const YAML::Exception& e) {
     throw ConfigError(path + ": line " + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  } catch (const std::exception& e) {
+    throw ConfigError(path + ": cannot read the config file (" + e.what() + ")");
   }
   c.dir = fs::path(path).parent_path().string();
-  const YamlReader y{c.path};
+  YamlReader y{c.path, {}};
   for (const auto& o : overrides) {
     const auto eq = o.find('=');
     if (eq == std::string::npos || eq == 0) throw ConfigError("--set " + o + ": expected dotted.key=value");
-    set_dotted(c.root, o.substr(0, eq), o.substr(eq + 1));
+    try {
+      set_dotted(c.root, o.substr(0, eq), o.substr(eq + 1));
+    } catch (const YAML::Exception& e) {
+      throw ConfigError("--set " + o + ": cannot set this key in " + path + " (" + e.msg + ")");
+    }
+    y.overridden.push_back(o.substr(0, eq));
   }
+  try {
+    read_config(c, y);
+  } catch (const YAML::Exception& e) {
+    // yaml-cpp's own message (a conversion it refused): with the file and the line it came from.
+    throw ConfigError(path + ": line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  return c;
+}
+
+namespace {
+/// A model value outside its physical range, against the row's range (identify::model_option_problems),
+/// named with the config file.
+void check_model(const Config& c, const YamlReader& y) {
+  const auto problems = identify::model_option_problems(c.model, c.stance_side);
+  if (!problems.empty()) y.fail(problems.front().key, "expected " + problems.front().expected + ", found " + problems.front().found);
+  for (const auto& s : c.parameters) {
+    const identify::ParameterInfo* p = identify::find_parameter(identify::split_trial_suffix(s.name));
+    if (!p) continue;
+    for (const auto& [field, v] : {std::pair<const char*, double>{"initial", s.initial}, {"lower", s.lower}, {"upper", s.upper}})
+      if (!p->range.contains(v))
+        y.fail("parameters." + s.name + "." + field, "expected " + p->range.text() + " (model." + p->name + "'s physical range), found " +
+                                                           identify::value_text(v));
+  }
+}
+}  // namespace
+
+void read_config(Config& c, const YamlReader& y) {
   const YAML::Node& R = c.root;
   y.keys(R, "", {"trial", "model", "parameters", "search", "objective", "synthetic", "extensions", "diagnose", "report"});
   c.trial_spec.config_path = c.path;
@@ -77,20 +120,21 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
       throw ConfigError(c.path + ": " + e.what());
     }
   }
+  check_model(c, y);
   if (R["search"]) {
     const YAML::Node& S = R["search"];
     y.keys(S, "search", {"global", "local", "starts", "max_evals", "local_max_evals", "max_time_s", "xtol_rel", "ftol_abs", "seed", "threads"});
     auto& s = c.search;
     if (S["global"]) s.global = y.str(S["global"], "search.global");
     if (S["local"]) s.local = y.str(S["local"], "search.local");
-    if (S["starts"]) s.starts = static_cast<int>(y.num(S["starts"], "search.starts"));
-    if (S["max_evals"]) s.max_evals = static_cast<int>(y.num(S["max_evals"], "search.max_evals"));
-    if (S["local_max_evals"]) s.local_max_evals = static_cast<int>(y.num(S["local_max_evals"], "search.local_max_evals"));
-    if (S["max_time_s"]) s.max_time_s = y.num(S["max_time_s"], "search.max_time_s");
-    if (S["xtol_rel"]) s.xtol_rel = y.num(S["xtol_rel"], "search.xtol_rel");
-    if (S["ftol_abs"]) s.ftol_abs = y.num(S["ftol_abs"], "search.ftol_abs");
-    if (S["seed"]) s.seed = static_cast<unsigned>(y.num(S["seed"], "search.seed"));
-    if (S["threads"]) s.threads = static_cast<int>(y.num(S["threads"], "search.threads"));
+    if (S["starts"]) s.starts = static_cast<int>(y.count(S["starts"], "search.starts", 1, kMaxCount));
+    if (S["max_evals"]) s.max_evals = static_cast<int>(y.count(S["max_evals"], "search.max_evals", 1, kMaxCount));
+    if (S["local_max_evals"]) s.local_max_evals = static_cast<int>(y.count(S["local_max_evals"], "search.local_max_evals", 1, kMaxCount));
+    if (S["max_time_s"]) s.max_time_s = y.num_in(S["max_time_s"], "search.max_time_s", 0.0, kInf);
+    if (S["xtol_rel"]) s.xtol_rel = y.num_in(S["xtol_rel"], "search.xtol_rel", 0.0, kInf);
+    if (S["ftol_abs"]) s.ftol_abs = y.num_in(S["ftol_abs"], "search.ftol_abs", 0.0, kInf);
+    if (S["seed"]) s.seed = static_cast<unsigned>(y.count(S["seed"], "search.seed", 0, kMaxSeed));
+    if (S["threads"]) s.threads = static_cast<int>(y.count(S["threads"], "search.threads", 0, kMaxThreads));
     const auto& globals = identify::global_search_names();
     const auto& locals = identify::local_optimizer_names();
     if (std::find(globals.begin(), globals.end(), s.global) == globals.end())
@@ -104,7 +148,7 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     if (O["grf_weight"])
       y.fail("objective.grf_weight", "replaced by objective.grf_y: {sigma_bw: S} (the vertical force's residual scale as a fraction of "
                                      "body weight; with weighting: likelihood only its starting value)");
-    if (O["failure_penalty_deg"]) c.objective.failure_penalty_deg = y.num(O["failure_penalty_deg"], "objective.failure_penalty_deg");
+    if (O["failure_penalty_deg"]) c.objective.failure_penalty_deg = y.num_above(O["failure_penalty_deg"], "objective.failure_penalty_deg", 0.0);
     for (const auto& [key, unit, ch] : {std::tuple<const char*, const char*, identify::ChannelOptions*>{"ankle", "sigma_deg", &c.objective.ankle},
                                         {"grf_y", "sigma_bw", &c.objective.grf_y}, {"grf_x", "sigma_bw", &c.objective.grf_x}}) {
       if (!O[key]) continue;
@@ -112,8 +156,7 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
       y.keys(O[key], k, {"use", unit});
       ch->use = true;
       if (O[key]["use"]) ch->use = y.flag(O[key]["use"], k + ".use");
-      if (O[key][unit]) ch->sigma = y.num(O[key][unit], k + "." + unit);
-      if (!(ch->sigma > 0.0) || !std::isfinite(ch->sigma)) y.fail(k + "." + unit, "expected a number > 0, found " + std::to_string(ch->sigma));
+      if (O[key][unit]) ch->sigma = y.num_above(O[key][unit], k + "." + unit, 0.0);
     }
     if (!c.objective.ankle.use) y.fail("objective.ankle.use", "the stance ankle angle is always fitted");
     if (O["weighting"]) {
@@ -129,22 +172,17 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
       if (c.report.uncertainty != "auto" && c.report.uncertainty != "white" && c.report.uncertainty != "ar1" && c.report.uncertainty != "newey_west")
         y.fail("report.uncertainty", "expected auto, white, ar1 or newey_west, found '" + c.report.uncertainty + "'");
     }
-    if (R["report"]["profile_max_free"]) {
-      const double v = y.num(R["report"]["profile_max_free"], "report.profile_max_free");
-      if (!(v >= 0)) y.fail("report.profile_max_free", "expected a count >= 0, found " + std::to_string(v));
-      c.report.profile_max_free = static_cast<int>(v);
-    }
-    if (R["report"]["profile_inner_evals"]) {
-      const double v = y.num(R["report"]["profile_inner_evals"], "report.profile_inner_evals");
-      if (!(v >= 1)) y.fail("report.profile_inner_evals", "expected a count >= 1, found " + std::to_string(v));
-      c.report.profile_inner_evals = static_cast<int>(v);
-    }
+    if (R["report"]["profile_max_free"])
+      c.report.profile_max_free = static_cast<int>(y.count(R["report"]["profile_max_free"], "report.profile_max_free", 0, kMaxCount));
+    if (R["report"]["profile_inner_evals"])
+      c.report.profile_inner_evals = static_cast<int>(y.count(R["report"]["profile_inner_evals"], "report.profile_inner_evals", 1, kMaxCount));
   }
   if (R["diagnose"]) {
     const YAML::Node& D = R["diagnose"];
     y.keys(D, "diagnose", {"candidates", "min_delta_bic", "lrt_alpha", "noise_deg", "profile_points", "iterations", "heldout"});
     auto& d = c.diagnose;
     if (D["candidates"]) {
+      if (!D["candidates"].IsSequence()) y.fail("diagnose.candidates", "expected a list of extension names, found '" + (D["candidates"].IsScalar() ? D["candidates"].Scalar() : std::string("a mapping")) + "'");
       for (std::size_t i = 0; i < D["candidates"].size(); ++i) {
         const std::string n = y.str(D["candidates"][i], "diagnose.candidates");
         try {
@@ -155,16 +193,18 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
         d.candidates.push_back(n);
       }
     }
-    if (D["min_delta_bic"]) d.min_delta_bic = y.num(D["min_delta_bic"], "diagnose.min_delta_bic");
+    if (D["min_delta_bic"]) d.min_delta_bic = y.num_in(D["min_delta_bic"], "diagnose.min_delta_bic", -kInf, kInf);
     if (D["lrt_alpha"]) d.lrt_alpha = y.num(D["lrt_alpha"], "diagnose.lrt_alpha");
-    if (D["noise_deg"]) d.noise_deg = y.num(D["noise_deg"], "diagnose.noise_deg");
-    if (D["profile_points"]) d.profile_points = static_cast<int>(y.num(D["profile_points"], "diagnose.profile_points"));
-    if (D["iterations"]) d.refit.local_max_evals = static_cast<int>(y.num(D["iterations"], "diagnose.iterations"));
-    if (D["heldout"])
+    if (D["noise_deg"]) d.noise_deg = y.num_in(D["noise_deg"], "diagnose.noise_deg", 0.0, kInf);
+    if (D["profile_points"]) d.profile_points = static_cast<int>(y.count(D["profile_points"], "diagnose.profile_points", 3, kMaxCount));
+    if (D["iterations"]) d.refit.local_max_evals = static_cast<int>(y.count(D["iterations"], "diagnose.iterations", 1, kMaxCount));
+    if (D["heldout"]) {
+      if (!D["heldout"].IsSequence()) y.fail("diagnose.heldout", "expected a list of trial indices");
       for (std::size_t i = 0; i < D["heldout"].size(); ++i)
-        c.diagnose_heldout.push_back(static_cast<int>(y.num(D["heldout"][i], "diagnose.heldout")));
-    if (!(d.lrt_alpha > 0 && d.lrt_alpha < 1)) y.fail("diagnose.lrt_alpha", "expected a number in (0, 1)");
-    if (d.profile_points < 3) y.fail("diagnose.profile_points", "expected at least 3");
+        c.diagnose_heldout.push_back(static_cast<int>(y.count(D["heldout"][i], "diagnose.heldout", 0, kMaxCount)));
+    }
+    if (!(d.lrt_alpha > 0 && d.lrt_alpha < 1))
+      y.fail("diagnose.lrt_alpha", "expected a number in (0, 1), found " + number_text(d.lrt_alpha));
   }
   if (R["synthetic"]) {
     const YAML::Node& Y = R["synthetic"];
@@ -183,11 +223,19 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
       const YAML::Node& P = Y["pattern"];
       y.keys(P, "synthetic.pattern", {"period", "stance_fraction", "belt_speed", "mass", "height", "rate", "peak_moment_per_kg", "load_fraction", "consistent", "swing_clearance"});
       auto& p = c.pattern;
-      auto get = [&](const char* f, double& v) { if (P[f]) v = y.num(P[f], std::string("synthetic.pattern.") + f); };
-      get("period", p.period); get("stance_fraction", p.stance_fraction); get("belt_speed", p.belt_speed);
-      get("mass", p.mass); get("height", p.height); get("rate", p.rate); get("peak_moment_per_kg", p.peak_moment_per_kg);
-      get("load_fraction", p.load_fraction);
-      get("swing_clearance", p.swing_clearance);
+      // (lower, upper], the lower end open where the value divides or scales a body.
+      auto get = [&](const char* f, double& v, double lower, double upper, bool open) {
+        if (!P[f]) return;
+        const std::string k = std::string("synthetic.pattern.") + f;
+        v = open ? y.num_above(P[f], k, lower, upper) : y.num_in(P[f], k, lower, upper);
+      };
+      get("period", p.period, 0.0, 100.0, true); get("stance_fraction", p.stance_fraction, 0.0, 1.0, true);
+      get("belt_speed", p.belt_speed, -kInf, kInf, false);
+      get("mass", p.mass, 0.0, 1000.0, true); get("height", p.height, 0.0, 3.0, true);
+      get("rate", p.rate, 0.0, kMaxRateHz, true);  // samples per second: 1e9 would run for hours
+      get("peak_moment_per_kg", p.peak_moment_per_kg, -kInf, kInf, false);
+      get("load_fraction", p.load_fraction, 0.0, 1.0, false);
+      get("swing_clearance", p.swing_clearance, -kInf, kInf, false);
       if (P["consistent"]) p.consistent = y.flag(P["consistent"], "synthetic.pattern.consistent");
     }
     if (Y["truth"]) {
@@ -199,10 +247,9 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
         c.truth.emplace_back(n, y.num(kv.second, "synthetic.truth." + n));
       }
     }
-    if (Y["noise_deg"]) c.noise_deg = y.num(Y["noise_deg"], "synthetic.noise_deg");
-    if (Y["seed"]) c.synthetic_seed = static_cast<unsigned>(y.num(Y["seed"], "synthetic.seed"));
+    if (Y["noise_deg"]) c.noise_deg = y.num_in(Y["noise_deg"], "synthetic.noise_deg", 0.0, kInf);
+    if (Y["seed"]) c.synthetic_seed = static_cast<unsigned>(y.count(Y["seed"], "synthetic.seed", 0, kMaxSeed));
   }
-  return c;
 }
 
 identify::FitSetup fit_setup(const Config& c, std::vector<identify::Trial> trials) {

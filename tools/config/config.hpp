@@ -45,9 +45,19 @@ struct Config {
   std::vector<std::string> deprecations;
 };
 
+/// The most worker threads a config or --threads may ask for (a count far above any machine's cores
+/// is a typo, and the report's "used" column would repeat it).
+constexpr int kMaxThreads = 1024;
+
 /// Load a config, apply `--set key=value` overrides (dotted keys), validate everything. Throws
 /// ConfigError naming the file and the key. The model section: model_config.hpp.
+/// Every model value against its physical range (identify::model_option_problems: the parameter
+/// table's ranges, the integrator, the free coordinates with the stance side) and every parameter's
+/// initial value and bounds against its row's range, before the first simulation.
 Config load_config(const std::string& path, const std::vector<std::string>& overrides);
+
+/// The sections of an already loaded c.root into `c` (load_config's body; `y` names the file).
+void read_config(Config& c, const YamlReader& y);
 
 /// The fit pipeline's input (identify/fit.hpp) from a config and its loaded trials: model,
 /// parameters, objective, search and report settings.

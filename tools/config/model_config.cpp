@@ -1,6 +1,7 @@
 #include "model_config.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -92,6 +93,10 @@ void read_node(const YamlReader& y, const YAML::Node& node, const std::string& p
     if (opt != number_options().end()) {
       opt->field(m) = y.num(v, key);
     } else if (k == "free") {
+      // A scalar (free: ankle_r) is not a list of one: yaml-cpp would give it size 0, an empty list.
+      if (!v.IsSequence())
+        y.fail(key, "expected a list of coordinate names ([ankle_*, mtp_r]), found " +
+                        (v.IsScalar() ? "the single value '" + v.Scalar() + "' (write [" + v.Scalar() + "])" : std::string("a mapping")));
       m.free_coordinates.clear();
       for (std::size_t i = 0; i < v.size(); ++i) m.free_coordinates.push_back(y.str(v[i], "model.free"));
     } else if (k == "law") {
@@ -99,7 +104,8 @@ void read_node(const YamlReader& y, const YAML::Node& node, const std::string& p
     } else if (k == "afo.worn") {
       m.afo = y.flag(v, key);
     } else if (k == "integrator.max_steps") {
-      m.integrator.max_steps = static_cast<long>(y.num(v, key));
+      // Fewer than 100 steps cannot integrate a stance (every simulation would fail).
+      m.integrator.max_steps = static_cast<long>(y.count(v, key, 100, 1000000000));
     } else if (k == "other_foot") {
       m.other_foot = y.str(v, key);
       if (m.other_foot != "contact" && m.other_foot != "measured") y.fail(key, "expected contact or measured, found '" + m.other_foot + "'");
@@ -119,17 +125,11 @@ void read_node(const YamlReader& y, const YAML::Node& node, const std::string& p
   }
 }
 
-std::string number_text(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.15g", v);
-  if (std::strtod(b, nullptr) != v) std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
 }  // namespace
 
 void read_model(const YamlReader& y, const YAML::Node& model, ModelOptions& m, std::set<std::string>& given) {
   read_node(y, model, "", m, given);
-  if (!(m.output_dt > 0)) y.fail("model.output_dt", "expected > 0");
+  if (!(m.output_dt > 0) || !std::isfinite(m.output_dt)) y.fail("model.output_dt", "expected a number > 0, found " + number_text(m.output_dt));
 }
 
 std::string model_key_text(const std::string& parameter, double si_value) {

@@ -96,7 +96,7 @@ ColumnMap parse_column(const YamlReader& cx, const YAML::Node& n, const std::str
 }  // namespace
 
 TrialSpec parse_trial_spec(const YAML::Node& T, const std::string& config_path, const std::string& config_dir) {
-  YamlReader cx{config_path};
+  YamlReader cx{config_path, {}};
   TrialSpec s;
   s.config_path = config_path;
   s.config_dir = config_dir;

@@ -10,6 +10,7 @@
 ///
 /// To add a parameter: a ModelOptions field (forward_model.hpp), its effect (forward_model.cpp), and a
 /// row here. To make it a catalogue extension: fill the row's `extension`.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,18 @@ struct Extension {
   bool (*enabled)(const ModelOptions& o) = nullptr;
 };
 
+/// The values a quantity may physically take, checked before the first simulation (identify::
+/// model_option_problems, identify::validate): every bound optional, each end open or closed; a value
+/// outside, NaN or infinite is an error that names the key, this range and what was found.
+struct ValueRange {
+  double lower = -std::numeric_limits<double>::infinity();
+  double upper = std::numeric_limits<double>::infinity();
+  bool lower_open = false, upper_open = false;
+  bool contains(double v) const;
+  /// "a finite number", "a number > 0", "a number in (0, 1]", ...
+  std::string text() const;
+};
+
 /// One row of the table.
 struct ParameterInfo {
   std::string name;               ///< e.g. contact.heel.cN, afo.k, moment_delay
@@ -59,6 +72,7 @@ struct ParameterInfo {
   bool has_source_value = false;  ///< the source study tuned it by hand
   double source_value = 0.0;      ///< that value
   Extension extension;            ///< name empty: not a catalogue extension
+  ValueRange range;               ///< physically meaningful values (e in (0, 1], cN > 0, k >= 0, ...)
 
   void set(ModelOptions& o, double value) const;
   double get(const ModelOptions& o) const;
@@ -83,6 +97,24 @@ class ParameterBinding {
  private:
   std::vector<const ParameterInfo*> rows_;
 };
+
+/// One value out of range: the key (model.<name>, model.integrator.rtol, ...), what was expected and
+/// what was found.
+struct ValueProblem {
+  std::string key, expected, found;
+  std::string text() const { return key + ": expected " + expected + ", found " + found; }
+};
+
+/// Every model value that is not physically meaningful or cannot be integrated: the parameters'
+/// values against their rows' ranges, the contact floors, the integrator's tolerances and budgets,
+/// output_dt, the trims and windows, and the free-coordinate list (known names, the stance ankle free:
+/// ankle_<stance_side>, or either ankle while the side is not known yet). Empty when the options can be
+/// simulated. The config reader reports them with its file; StanceModel throws the first as
+/// std::invalid_argument.
+std::vector<ValueProblem> model_option_problems(const ModelOptions& options, const std::string& stance_side = "");
+
+/// "1.5", "nan", "-inf": a number as a message shows it (shortest round-trip form).
+std::string value_text(double v);
 
 /// afo_damping, afo_neutral_angle, afo_bilinear, metatarsal_damping, midfoot_contact, moment_delay,
 /// ground_offset: the rows with an extension, in table order.
