@@ -74,6 +74,15 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
     }
     d.baseline_search.evaluations += lm.evaluations;
   }
+  // A baseline whose best point does not simulate is no baseline: every comparison would be with a penalty.
+  for (std::size_t j = 0; j < fit.size(); ++j) {
+    if (d.baseline_search.values_best.empty()) throw std::runtime_error("diagnose: the baseline fit did not happen: the search evaluated no point");
+    const StanceSimulation sim = base_obj.simulate_trial(j, d.baseline_search.values_best);
+    if (!sim.ok())
+      throw std::runtime_error("diagnose: the baseline fit did not happen: its best point (" + std::to_string(d.baseline_search.failures) + " of " +
+                               std::to_string(d.baseline_search.evaluations) + " evaluations failed) is a failed simulation. First failure: trial '" +
+                               fit[j]->trial().name + "': " + core::to_string(sim.status) + (sim.message.empty() ? "" : ": " + sim.message));
+  }
   d.baseline = make_report(base_obj, d.baseline_search);
   d.evaluations = base_obj.evaluations();
   const std::vector<double>& vbest = d.baseline_search.values_best;
@@ -349,6 +358,14 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
                     ", " + fmt(flag->max_shift_ratio, 3) + " times its interval" : std::string("a headline parameter")) +
                     ": do not read the baseline's value as it stands; fit with the extension, or with more data";
     }
+  }
+  if (cancel && cancel->load()) {
+    // Candidates not run are not evidence against them: no verdict, whatever the finished ones say.
+    v = Verdict{};
+    v.cause = "interrupted";
+    v.rmse_before_deg = v.rmse_after_deg = d.residual.rmse_deg;
+    v.heldout_before_deg = v.heldout_after_deg = d.heldout_rmse_deg;
+    v.statement = "interrupted: the diagnosis was stopped before every candidate was refitted; no verdict";
   }
   d.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   say("verdict: " + v.statement);

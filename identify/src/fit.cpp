@@ -1,8 +1,17 @@
 #include "gaitid/identify/fit.hpp"
 
+#include <cstdio>
+#include <stdexcept>
+
+#include "gaitid/identify/parameter_registry.hpp"
+
 namespace gaitid::identify {
 
 Fit::Fit(FitSetup setup) : setup_(std::move(setup)) {
+  for (const auto& t : setup_.trials) {
+    const auto problems = model_option_problems(setup_.model, t.stance_side);
+    if (!problems.empty()) throw std::invalid_argument("trial '" + t.name + "': " + problems.front().text());
+  }
   for (const auto& t : setup_.trials) models_.push_back(std::make_shared<StanceModel>(t, setup_.model));
   objective_ = std::make_unique<Objective>(models_, ParameterTransform(setup_.parameters), setup_.objective);
 }
@@ -12,10 +21,30 @@ FitOutcome Fit::run(const std::atomic<bool>* cancel, const std::function<void(co
   ChannelFit cf = fit_channels(models_, objective_->transform(), setup_.objective, setup_.search, cancel, progress);
   out.search = std::move(cf.search);
   out.objective = cf.options;
+  // The best point must be a simulation, not a penalty: otherwise nothing was fitted.
+  if (out.search.values_best.empty()) {
+    out.failed = true;
+    out.failure = "the search evaluated no point";
+    return out;
+  }
+  for (std::size_t j = 0; j < models_.size() && !out.failed; ++j) {
+    const StanceSimulation sim = objective_->simulate_trial(j, out.search.values_best);
+    if (sim.ok()) continue;
+    out.failed = true;
+    out.failure = "trial '" + models_[j]->trial().name + "': " + std::string(core::to_string(sim.status)) + (sim.message.empty() ? "" : ": " + sim.message);
+  }
+  if (out.failed) return out;
   ReportOptions ro = setup_.report;
   if (ro.threads <= 0) ro.threads = setup_.search.threads;
   const Objective final_objective(models_, objective_->transform(), out.objective);
   out.report = make_report(final_objective, out.search, ro);
+  const long n = out.search.evaluations, f = out.search.failures;
+  if (n > 0 && static_cast<double>(f) > FitOutcome::kFailureShareWarning * static_cast<double>(n)) {
+    char b[200];
+    std::snprintf(b, sizeof b, "%ld of %ld evaluations (%.0f %%) failed to simulate: the search saw a penalty, not the model, over much of the box",
+                  f, n, 100.0 * static_cast<double>(f) / static_cast<double>(n));
+    out.report.warnings.insert(out.report.warnings.begin(), b);
+  }
   return out;
 }
 

@@ -339,7 +339,8 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
     r.parameters.push_back(pr);
   }
   // Profile-likelihood intervals (small fits): both sides of every free parameter in parallel.
-  if (p > 0 && p <= options.profile_max_free && n > p && std::isfinite(r.s2)) detail::add_profile_intervals(objective, s, cov_u, rr, options, r, inflation);
+  // An interrupted search (a signal) reports its best point at once: no profile (minutes of refits).
+  if (p > 0 && p <= options.profile_max_free && n > p && std::isfinite(r.s2) && !s.interrupted) detail::add_profile_intervals(objective, s, cov_u, rr, options, r, inflation);
   for (int a = 0; a < p; ++a)
     for (int b = a + 1; b < p; ++b) {
       const double d = std::sqrt(cov_u(a, a) * cov_u(b, b));

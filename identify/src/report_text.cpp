@@ -21,6 +21,8 @@ std::string full_report(const FitReport& r) {
   std::ostringstream o;
   char b[512];
   o << "\ngaitid fitted-parameter report\n\n";
+  if (r.interrupted)
+    o << "INTERRUPTED: the search was stopped (a signal) before it finished; the best point so far, without profile intervals\n\n";
   for (const auto& t : r.trials) {
     o << "Trial " << t.name << (t.synthetic ? "  [SYNTHETIC]" : "") << (t.orthosis ? "  [orthosis]" : "  [barefoot]")
       << "\n  stance window " << fmt(t.stance_start) << " - " << fmt(t.stance_end) << " s\n";

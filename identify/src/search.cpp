@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <random>
 #include <stdexcept>
@@ -57,6 +58,15 @@ struct Shared {
 /// against 1 of 4 BOBYQA polishes in 80).
 StartResult polish(Shared& sh, const std::vector<double>& u0, int budget) {
   const int d = static_cast<int>(u0.size());
+  if (sh.cancel && sh.cancel->load()) {
+    // Interrupted (a signal): not even the start's first evaluation, so that a round of hundreds of
+    // starts ends at once. Only a cancel: a run without one polishes exactly as before.
+    StartResult r;
+    r.u_start = r.u_best = u0;
+    r.cost_best = std::numeric_limits<double>::infinity();
+    r.termination = "USER_STOP (interrupted before this start)";
+    return r;
+  }
   LocalProblem problem;
   problem.dimension = d;
   problem.evaluate = [&](const std::vector<double>& u) {

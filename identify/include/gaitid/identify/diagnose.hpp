@@ -82,7 +82,7 @@ struct Verdict {
   /// parameter by more than that parameter's own 95 % interval, so the baseline's value cannot be read
   /// as it stands (the case issue 13 measured: hidden AFO damping c = 7 fitted as k = 114 with a clean
   /// verdict). `flagged` names that candidate; key, value, interval and RMSE after are its.
-  std::string cause = "none";
+  std::string cause = "none";     ///< ... or "interrupted": the run was stopped (a signal) before its end
   std::string flagged;
   std::string statement;           ///< one sentence
   std::string key, unit;

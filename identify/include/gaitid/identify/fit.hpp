@@ -31,13 +31,22 @@ struct FitOutcome {
   SearchResult search;
   FitReport report;
   ObjectiveOptions objective;  ///< the channel weights the fit ended with (weighting: likelihood re-estimates them)
+  /// The best point's simulation failed on some trial (every evaluation failed, or the best cost is a
+  /// failure penalty): nothing was fitted and `report` is not computed (its default values).
+  bool failed = false;
+  /// Why, when failed: "trial '<name>': <the simulation's message>" at the best point.
+  std::string failure;
+  /// Failed evaluations above this share of all make a warning in the report (and on gaitid's stderr).
+  static constexpr double kFailureShareWarning = 0.2;
 };
 
 /// A fit's models and objective, built and validated once; run() searches and reports.
 class Fit {
  public:
   /// Builds the models and the objective. Throws std::invalid_argument naming the parameter (unknown,
-  /// bad bounds, a trial index past the trials) or the trial (Trial::validate).
+  /// bad bounds, a trial index past the trials), the trial (Trial::validate) or a model value outside
+  /// its physical range (model_option_problems with each trial's stance side: a stance ankle that is
+  /// not free, e = 1.5, rtol 0, ...).
   explicit Fit(FitSetup setup);
   /// The search from the parameters' initial values (with weighting "likelihood", identify::fit_channels:
   /// rounds until each channel's sigma is its RMSE), then the report at its best point with the final
