@@ -1,4 +1,4 @@
-add_library(gaitid_cli_lib STATIC run_options.cpp fit_yaml.cpp svg.cpp cmd_simulate.cpp cmd_fit.cpp cmd_inspect.cpp cmd_diagnose.cpp cmd_parameters.cpp)
+add_library(gaitid_cli_lib STATIC run_options.cpp fit_yaml.cpp result_set.cpp svg.cpp cmd_simulate.cpp cmd_fit.cpp cmd_inspect.cpp cmd_diagnose.cpp cmd_parameters.cpp)
 target_include_directories(gaitid_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gaitid_cli_lib PUBLIC gaitid_config gaitid_lab gaitid_identify gaitid_io yaml-cpp)
 add_executable(gaitid main.cpp)

@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "fit_yaml.hpp"
+#include "result_set.hpp"
 #include "gaitid/identify/diagnose.hpp"
 #include "gaitid/lab/trial_formats.hpp"
 #include "svg.hpp"
@@ -45,7 +46,7 @@ std::string to_yaml(const identify::Diagnosis& d, const config::Config& c) {
   y << YAML::Key << "statement" << YAML::Value << d.verdict.statement;
   if (!d.verdict.flagged.empty()) y << YAML::Key << "flagged" << YAML::Value << d.verdict.flagged;
   y << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
-  if (d.verdict.cause != "none") {
+  if (d.verdict.cause != "none" && d.verdict.cause != "interrupted") {
     y << YAML::Key << d.verdict.key << YAML::Value << YAML::BeginMap;
     y << YAML::Key << "value" << YAML::Value << d.verdict.value;
     y << YAML::Key << "ci95" << YAML::Value << YAML::Flow << YAML::BeginSeq << d.verdict.ci_lo << d.verdict.ci_hi << YAML::EndSeq;
@@ -141,9 +142,11 @@ int cmd_diagnose(const config::Config& c, const RunOptions& o, const std::atomic
   const std::string& out_dir = o.out;
   const bool quiet = o.quiet;
   if (c.parameters.empty()) throw std::runtime_error(c.path + ": parameters: nothing to fit for the baseline");
-  std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  if (ec || !fs::is_directory(out_dir)) throw std::runtime_error(out_dir + ": output folder cannot be created");
+  // Before minutes of refits: the folder can be written and is no input.
+  check_not_input(out_dir, c.trial_files, {"diagnosis.yaml", "diagnosis.txt"});
+  check_not_input(out_dir, {c.path});
+  ensure_writable_dir(out_dir);
+  for (const char* f : {"diagnosis.yaml", "diagnosis.txt"}) check_output_target((fs::path(out_dir) / f).string());
   const std::vector<identify::Trial> trials = lab::load_trials(c.trial_spec);
   std::vector<std::shared_ptr<const identify::StanceModel>> fit, held;
   for (std::size_t i = 0; i < trials.size(); ++i) {
@@ -159,25 +162,33 @@ int cmd_diagnose(const config::Config& c, const RunOptions& o, const std::atomic
   identify::DiagnoseOptions dopt = c.diagnose;
   dopt.refit.threads = so.threads;
   auto log = [&](const std::string& s) { if (!quiet) std::cerr << "  " << s << "\n"; };
-  const identify::Diagnosis d = identify::diagnose(fit, held, c.parameters, so, c.objective, dopt, cancel, log);
-  write_atomic((fs::path(out_dir) / "diagnosis.yaml").string(), to_yaml(d, c));
+  const identify::Diagnosis d = [&] {
+    try {
+      return identify::diagnose(fit, held, c.parameters, so, c.objective, dopt, cancel, log);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(c.path + ": " + e.what() + "; nothing was written to " + out_dir);
+    }
+  }();
+  ResultSet set(out_dir);  // one set, diagnosis.yaml renamed into place last (result_set.hpp)
   const std::string text = identify::diagnosis_text(d);
-  write_atomic((fs::path(out_dir) / "diagnosis.txt").string(), text);
+  set.add("diagnosis.txt", text);
   // Plots: the residual before and after the verdict, and every refitted candidate's profile.
   std::vector<Series> res{{"baseline", "#1f77b4", d.t, d.residual_deg}};
   for (const auto& k : d.candidates)
     if (k.name == (d.verdict.flagged.empty() ? d.verdict.cause : d.verdict.flagged) && !k.residual_deg.empty())
       res.push_back({"with " + k.name, "#d62728", d.t, k.residual_deg});
-  write_atomic((fs::path(out_dir) / "residual.svg").string(),
+  set.add("residual.svg",
                svg_plot("Residual over stance (simulated - measured)", "time (s)", "ankle angle residual (deg)", res));
   for (const auto& k : d.candidates) {
     if (k.profile_values.empty()) continue;
-    write_atomic((fs::path(out_dir) / ("profile_" + k.name + ".svg")).string(),
+    set.add("profile_" + k.name + ".svg",
                  svg_plot("Profile of " + k.name + " (baseline parameters refitted at each value)", k.key + " (" + k.unit + ")",
                           "RMSE (deg)", {{k.name, "#2ca02c", k.profile_values, k.profile_rmse_deg}}));
   }
+  set.add("diagnosis.yaml", to_yaml(d, c));
+  set.commit("diagnosis.yaml");
   std::cout << text;
-  return cancel && cancel->load() ? 130 : 0;
+  return cancel && cancel->load() ? interrupted_exit_code() : 0;
 }
 
 }  // namespace gaitid::cli

@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "fit_yaml.hpp"
+#include "result_set.hpp"
 #include "gaitid/identify/fit.hpp"
 #include "gaitid/identify/parameters.hpp"
 #include "gaitid/identify/report.hpp"
@@ -20,16 +21,16 @@ namespace gaitid::cli {
 namespace fs = std::filesystem;
 
 namespace {
-void write_plots(const identify::FitReport& r, const std::string& dir) {
+void write_plots(const identify::FitReport& r, ResultSet& set) {
   for (std::size_t i = 0; i < r.trials.size(); ++i) {
     const auto& t = r.trials[i];
     const std::string suffix = r.trials.size() > 1 ? "_" + std::to_string(i) : "";
     std::vector<double> res;
     for (std::size_t k = 0; k < t.t.size(); ++k) res.push_back(t.simulated_deg[k] - t.measured_deg[k]);
-    write_atomic((fs::path(dir) / ("ankle_angle" + suffix + ".svg")).string(),
+    set.add("ankle_angle" + suffix + ".svg",
                       svg_plot("Stance ankle angle: " + t.name, "time (s)", "ankle angle (deg, dorsiflexion +)",
                                     {{"measured", "black", t.t, t.measured_deg}, {"simulated", "#d62728", t.t, t.simulated_deg}}));
-    write_atomic((fs::path(dir) / ("residual" + suffix + ".svg")).string(),
+    set.add("residual" + suffix + ".svg",
                       svg_plot("Residual over stance: " + t.name, "time (s)", "simulated - measured (deg)",
                                     {{"residual", "#1f77b4", t.t, res}}));
     if (!t.grf_y_measured.empty() || !t.grf_x_measured.empty()) {
@@ -40,10 +41,10 @@ void write_plots(const identify::FitReport& r, const std::string& dir) {
         g.push_back({"fore-aft, measured", "#555555", t.t, t.grf_x_measured});
         g.push_back({"fore-aft, simulated", "#ff9896", t.t, t.grf_x_simulated});
       }
-      write_atomic((fs::path(dir) / ("grf" + suffix + ".svg")).string(),
+      set.add("grf" + suffix + ".svg",
                    svg_plot("Ground reaction force of the stance foot: " + t.name, "time (s)", "force (N)", g));
     }
-    write_atomic((fs::path(dir) / ("moment_angle" + suffix + ".svg")).string(),
+    set.add("moment_angle" + suffix + ".svg",
                       svg_plot("Ankle moment-angle loop: " + t.name, "ankle angle (deg)", "applied moment alpha*M (N m)",
                                     {{"simulated angle", "#2ca02c", t.simulated_deg, t.moment},
                                      {"measured angle", "black", t.measured_deg, t.moment}}));
@@ -94,7 +95,10 @@ int cmd_fit(const config::Config& c, const RunOptions& o) {
       throw std::runtime_error(c.path + ": " + e.what());
     }
   }();
+  check_not_input(out_dir, c.trial_files, {"fit.yaml", "report.txt"});
+  check_not_input(out_dir, {c.path});
   ensure_writable_dir(out_dir);
+  for (const char* f : {"fit.yaml", "report.txt"}) check_output_target((fs::path(out_dir) / f).string());
   install_sigint();
   auto progress = [&](const identify::Progress& p) {
     if (quiet) return;
@@ -103,13 +107,31 @@ int cmd_fit(const config::Config& c, const RunOptions& o) {
   };
   const identify::FitOutcome outcome = fit.run(&g_cancel, progress);
   if (!quiet) std::fprintf(stderr, "\n");
+  if (outcome.failed && g_cancel.load()) {
+    std::cerr << "gaitid: interrupted before the search reached a point that simulates: nothing was written to " << out_dir << "\n";
+    return interrupted_exit_code();
+  }
+  if (outcome.failed) {
+    const auto& s = outcome.search;
+    const std::string what = s.evaluations > 0 && s.failures >= s.evaluations
+                                 ? "every one of its " + std::to_string(s.evaluations) + " evaluations failed to simulate"
+                                 : "its best point (" + std::to_string(s.failures) + " of " + std::to_string(s.evaluations) +
+                                       " evaluations failed) is a failed simulation, whose cost is the failure penalty";
+    throw std::runtime_error(c.path + ": the fit did not happen: " + what + "; nothing was written to " + out_dir + ". First failure: " +
+                             outcome.failure);
+  }
   const identify::FitReport& rep = outcome.report;
-  write_atomic((fs::path(out_dir) / "fit.yaml").string(), fit_to_yaml(rep, o.config));
+  if (rep.evaluations > 0 && static_cast<double>(rep.failures) > identify::FitOutcome::kFailureShareWarning * static_cast<double>(rep.evaluations))
+    std::cerr << "gaitid: warning: " << rep.warnings.front() << "\n";
+  // One set: fit.yaml renamed into place last (result_set.hpp).
+  ResultSet set(out_dir);
   const std::string text = identify::full_report(rep);
-  write_atomic((fs::path(out_dir) / "report.txt").string(), text);
-  write_plots(rep, out_dir);
+  set.add("report.txt", text);
+  write_plots(rep, set);
+  set.add("fit.yaml", fit_to_yaml(rep, o.config));
+  set.commit("fit.yaml");
   std::cout << text;
-  return outcome.search.interrupted ? 130 : 0;
+  return outcome.search.interrupted || g_cancel.load() ? interrupted_exit_code() : 0;
 }
 
 }  // namespace gaitid::cli

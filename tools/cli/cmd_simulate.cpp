@@ -2,6 +2,10 @@
 // measured trial with the source's recipe) with the config's truth, in gaitid's CSV layout.
 #include "cmd_simulate.hpp"
 
+#include <cmath>
+
+#include "result_set.hpp"
+
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -26,6 +30,11 @@ int cmd_simulate(const config::Config& c, const std::string& out, double noise, 
                  bool seed_set, const std::string& cmdline) {
   const identify::ModelOptions truth = truth_options(c);
   const double nd = noise_set ? noise : c.noise_deg;
+  if (!(nd >= 0.0) || !std::isfinite(nd))
+    throw std::runtime_error(std::string(noise_set ? "--noise-deg" : c.path + ": synthetic.noise_deg") + ": expected a number >= 0, found " +
+                             config::number_text(nd));
+  check_output_target(out);
+  check_not_input(out, {c.path});
   const unsigned sd = seed_set ? seed : c.synthetic_seed;
   std::vector<std::pair<std::string, identify::Trial>> outputs;  // path, trial
   if (c.synthetic_base == "trial") {
@@ -72,6 +81,7 @@ int cmd_simulate(const config::Config& c, const std::string& out, double noise, 
     outputs.emplace_back(out, std::move(trial));
   }
   for (const auto& [path, trial] : outputs) {  // every truth simulated before the first file is written
+    check_output_target(path);
     lab::write_trial_csv(path, trial, cmdline);
     std::cerr << "wrote " << path << " (" << trial.time.size() << " samples, stance " << trial.stance_start << "-"
               << trial.stance_end << " s)\n";

@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <unistd.h>
 
+#include "result_set.hpp"
+
 namespace gaitid::cli {
 
 namespace {
@@ -39,21 +41,9 @@ std::vector<double> unvec(const YAML::Node& n) {
 
 void write_atomic(const std::string& path, const std::string& text) {
   const std::filesystem::path p(path);
-  const std::string tmp = (p.parent_path() / ("." + p.filename().string() + ".tmp." + std::to_string(::getpid()))).string();
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    if (!f) throw std::runtime_error(path + ": cannot write (the folder does not exist or is not writable)");
-    f << text;
-    f.flush();
-    if (!f) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error(path + ": write failed");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot rename the temporary file into place");
-  }
+  ResultSet set(p.parent_path().empty() ? "." : p.parent_path().string());
+  set.add(p.filename().string(), text);
+  set.commit(p.filename().string());
 }
 
 std::string fit_to_yaml(const identify::FitReport& r, const std::string& config_path) {
@@ -208,6 +198,9 @@ identify::FitReport fit_from_yaml(const std::string& path) {
     throw std::runtime_error(path + ": line " + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
   if (!root["gaitid_fit"]) throw std::runtime_error(path + ": not a gaitid fit.yaml (key 'gaitid_fit' missing)");
+  for (const char* k : {"rmse_deg", "rmse_initial_deg", "evaluations", "failures", "wall_s", "termination", "seed", "n_residuals", "n_free",
+                        "s2_deg2", "parameters"})
+    if (!root[k]) throw std::runtime_error(path + ": " + k + ": expected this key of a gaitid fit.yaml, found it missing");
   identify::FitReport r;
   try {
     r.ankle_rmse_deg = as_num(root["rmse_deg"]);
@@ -340,7 +333,8 @@ identify::FitReport fit_from_yaml(const std::string& path) {
       r.trials.push_back(t);
     }
   } catch (const YAML::Exception& e) {
-    throw std::runtime_error(path + ": line " + std::to_string(e.mark.line + 1) + ": unexpected content: " + e.msg);
+    if (e.mark.line >= 0) throw std::runtime_error(path + ": line " + std::to_string(e.mark.line + 1) + ": unexpected content: " + e.msg);
+    throw std::runtime_error(path + ": a key of a gaitid fit.yaml is missing or of the wrong type (" + e.msg + ")");
   }
   return r;
 }

@@ -7,6 +7,7 @@
 namespace gaitid::cli {
 std::string fit_to_yaml(const identify::FitReport& r, const std::string& config_path);
 identify::FitReport fit_from_yaml(const std::string& path);
-/// Write text to path atomically (temporary file in the same folder, then rename).
+/// Write text to path atomically (result_set.hpp: temporary file in the same folder, fsync'd, then
+/// renamed; a symbolic link or a non-regular file at `path` is refused).
 void write_atomic(const std::string& path, const std::string& text);
 }  // namespace gaitid::cli

@@ -39,12 +39,12 @@ int main(int argc, char** argv) {
 
   std::string cfg, out, fit_file, fixed_from;
   double noise = 0.0;
-  unsigned seed = 1;
+  long long seed = 1;
   auto* sim = app.add_subcommand("simulate", "simulate a config's synthetic trial and write it in gaitid's CSV layout");
   sim->add_option("CONFIG", cfg, "config file")->required();
   sim->add_option("--out", out, "trial CSV to write")->required();
   auto* noise_opt = sim->add_option("--noise-deg", noise, "Gaussian noise on the stance ankle angle (deg)");
-  auto* sim_seed = sim->add_option("--seed", seed, "noise seed");
+  auto* sim_seed = sim->add_option("--seed", seed, "noise seed (0 to 4294967295)")->check(CLI::Range(0LL, 4294967295LL));
   sim->add_option("--set", overrides, "override a config value: dotted.key=value");
 
   cli::RunOptions fit_opts, diag_opts;
@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
   try {
     if (*sim) {
       config::Config c = config::load_config(cfg, overrides);
-      return cli::cmd_simulate(c, out, noise, noise_opt->count() > 0, seed, sim_seed->count() > 0, command_line(argc, argv));
+      return cli::cmd_simulate(c, out, noise, noise_opt->count() > 0, static_cast<unsigned>(seed), sim_seed->count() > 0, command_line(argc, argv));
     }
     if (*fit) {
       config::Config c = config::load_config(fit_opts.config, overrides);

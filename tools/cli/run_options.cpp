@@ -5,16 +5,34 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include <signal.h>
+#include <unistd.h>
+
 namespace gaitid::cli {
 
 namespace fs = std::filesystem;
 
 std::atomic<bool> g_cancel{false};
 namespace {
-extern "C" void on_sigint(int) { g_cancel.store(true); }
+volatile std::sig_atomic_t g_signal = 0;
+/// The first signal asks the search to stop (its best point is still written); a second one exits at
+/// once with the first one's code (128 + signal).
+extern "C" void on_signal(int sig) {
+  if (g_signal != 0) _exit(128 + g_signal);
+  g_signal = sig;
+  g_cancel.store(true);
+}
 }  // namespace
 
-void install_sigint() { std::signal(SIGINT, on_sigint); }
+void install_sigint() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  for (int s : {SIGINT, SIGTERM, SIGHUP}) sigaction(s, &sa, nullptr);
+}
+
+int interrupted_exit_code() { return g_signal != 0 ? 128 + static_cast<int>(g_signal) : 130; }
 
 void ensure_writable_dir(const std::string& dir) {
   std::error_code ec;
