@@ -6,3 +6,5 @@ add_test(NAME cli.real_trials COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/real_tria
 set_tests_properties(cli.real_trials PROPERTIES TIMEOUT 400 SKIP_RETURN_CODE 77)
 add_test(NAME cli.diagnose COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/diagnose_checks.sh $<TARGET_FILE:gaitid> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.diagnose PROPERTIES TIMEOUT 600)
+add_test(NAME cli.bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_checks.sh $<TARGET_FILE:gaitid> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.bad_inputs PROPERTIES TIMEOUT 180)
