@@ -51,6 +51,7 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   const auto t0 = std::chrono::steady_clock::now();
   auto say = [&](const std::string& s) { if (log) log(s); };
   Diagnosis d;
+  bool out_of_time = false;  // a candidate skipped for search.max_time_s
   validate(baseline);
   for (const auto& b : baseline) {
     int trial = -1;
@@ -191,6 +192,13 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
     }
     if (cancel && cancel->load()) {
       c.note = "not run: interrupted";
+      d.candidates.push_back(c);
+      continue;
+    }
+    if (baseline_search.max_time_s > 0.0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > baseline_search.max_time_s) {
+      c.note = "not run: the time budget (search.max_time_s) ran out";
+      out_of_time = true;
       d.candidates.push_back(c);
       continue;
     }
@@ -359,13 +367,14 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
                     ": do not read the baseline's value as it stands; fit with the extension, or with more data";
     }
   }
-  if (cancel && cancel->load()) {
+  if ((cancel && cancel->load()) || out_of_time) {
     // Candidates not run are not evidence against them: no verdict, whatever the finished ones say.
     v = Verdict{};
     v.cause = "interrupted";
     v.rmse_before_deg = v.rmse_after_deg = d.residual.rmse_deg;
     v.heldout_before_deg = v.heldout_after_deg = d.heldout_rmse_deg;
-    v.statement = "interrupted: the diagnosis was stopped before every candidate was refitted; no verdict";
+    v.statement = std::string("interrupted: ") + (out_of_time ? "the time budget (search.max_time_s) ran out" : "the diagnosis was stopped (a signal)") +
+                  " before every candidate was refitted; no verdict";
   }
   d.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   say("verdict: " + v.statement);

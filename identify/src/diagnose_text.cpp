@@ -58,8 +58,9 @@ std::string diagnosis_text(const Diagnosis& d) {
   }
   o << "\nVerdict: " << d.verdict.cause << (d.verdict.flagged.empty() ? "" : " (" + d.verdict.flagged + ")") << "\n  "
     << d.verdict.statement << "\n";
-  if (d.verdict.cause != "none") {
-    const Extension& e = find_extension(d.verdict.cause);
+  if (d.verdict.cause != "none" && d.verdict.cause != "interrupted") {
+    // inconclusive: the flagged candidate's value (its name is in `flagged`, not in `cause`).
+    const Extension& e = find_extension(d.verdict.flagged.empty() ? d.verdict.cause : d.verdict.flagged);
     const ParameterInfo* p = find_parameter(e.parameter.parameter);
     o << "  in a config's model section: " << e.parameter.parameter << ": " << fmt(d.verdict.value * e.parameter.to_model, 6) << " ("
       << (p ? p->unit : std::string()) << ")\n";

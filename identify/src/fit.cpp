@@ -1,5 +1,6 @@
 #include "gaitid/identify/fit.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 
@@ -36,6 +37,10 @@ FitOutcome Fit::run(const std::atomic<bool>* cancel, const std::function<void(co
   if (out.failed) return out;
   ReportOptions ro = setup_.report;
   if (ro.threads <= 0) ro.threads = setup_.search.threads;
+  ro.cancel = cancel;
+  // search.max_time_s bounds the whole fit: the profile gets what the search left (at least a moment,
+  // so that a budget the search used up cuts the profile at its first point).
+  if (setup_.search.max_time_s > 0.0) ro.max_time_s = std::max(1e-9, setup_.search.max_time_s - out.search.wall_s);
   const Objective final_objective(models_, objective_->transform(), out.objective);
   out.report = make_report(final_objective, out.search, ro);
   const long n = out.search.evaluations, f = out.search.failures;

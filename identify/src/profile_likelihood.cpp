@@ -1,6 +1,8 @@
 #include "profile_likelihood.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <functional>
 #include <cmath>
 
 #include "gaitid/identify/optimizer.hpp"
@@ -57,12 +59,17 @@ double profile_rss(const Objective& objective, int k, double uk, std::vector<dou
 // until the profile crosses rss0 + chi2 s^2, then bisect. Returns the crossing in unit coordinates
 // (the bound where none is found); `lower_rss` gets the least profile value seen.
 double profile_side(const Objective& objective, int k, const std::vector<double>& u_best, double rss0, double threshold,
-                    double step0, int side, int budget, long& evals, double& lower_rss, bool& at_bound) {
+                    double step0, int side, int budget, long& evals, double& lower_rss, bool& at_bound,
+                    const std::function<bool()>& stop, bool& stopped) {
   std::vector<double> warm = u_best;
   double a = u_best[static_cast<std::size_t>(k)], rss_a = rss0, step = step0;
   at_bound = false;
   for (int walk = 0; walk < 8; ++walk) {
     const double b = std::clamp(a + side * step, 0.0, 1.0);
+    if (stop()) {
+      stopped = true;
+      return a;
+    }
     if (b == a) {
       at_bound = true;
       return a;
@@ -75,6 +82,10 @@ double profile_side(const Objective& objective, int k, const std::vector<double>
       std::vector<double> wlo = warm;
       for (int it = 0; it < 3; ++it) {
         const double m = 0.5 * (lo + hi);
+        if (stop()) {
+          stopped = true;
+          return lo;
+        }
         std::vector<double> wm = wlo;
         const double rm = profile_rss(objective, k, m, wm, budget, evals);
         lower_rss = std::min(lower_rss, rm);
@@ -111,7 +122,13 @@ void add_profile_intervals(const Objective& objective, const SearchResult& s, co
   auto threshold_of = [&](int k) {
     return rr + 3.8415 * r.s2 * (static_cast<std::size_t>(k) < inflation.size() ? inflation[static_cast<std::size_t>(k)] : 1.0);
   };
-  struct Task { int k, side; double u = 0, lower_rss = 0; bool at_bound = false; long evals = 0; };
+  struct Task { int k, side; double u = 0, lower_rss = 0; bool at_bound = false, stopped = false; long evals = 0; };
+  // A budget (search.max_time_s' remainder) or a signal cuts the profile: never checked without one.
+  const auto start = std::chrono::steady_clock::now();
+  const std::function<bool()> stop = [&] {
+    if (options.cancel && options.cancel->load()) return true;
+    return options.max_time_s > 0.0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > options.max_time_s;
+  };
   std::vector<Task> tasks;
   for (int kk = 0; kk < p; ++kk)
     for (int side : {-1, +1}) tasks.push_back({kk, side});
@@ -121,13 +138,20 @@ void add_profile_intervals(const Objective& objective, const SearchResult& s, co
     const double step0 = std::clamp(std::isfinite(se) && se > 0.0 ? se : 0.05, 0.01, 0.25);
     t.lower_rss = rr;
     t.u = profile_side(objective, t.k, s.u_best, rr, threshold_of(t.k), step0, t.side, options.profile_inner_evals, t.evals,
-                       t.lower_rss, t.at_bound);
+                       t.lower_rss, t.at_bound, stop, t.stopped);
   });
   std::vector<int> free_to_param;
   for (std::size_t i = 0; i < r.parameters.size(); ++i)
     if (!r.parameters[i].fixed) free_to_param.push_back(static_cast<int>(i));
   for (const Task& t : tasks) {
     ParameterReport& pr = r.parameters[static_cast<std::size_t>(free_to_param[static_cast<std::size_t>(t.k)])];
+    r.profile_evaluations += t.evals;
+    if (t.stopped || pr.profile_note.rfind("not profiled", 0) == 0) {
+      pr.profiled = false;
+      pr.profile_note = std::string("not profiled: ") +
+                        (options.cancel && options.cancel->load() ? "interrupted" : "the time budget (search.max_time_s) ran out");
+      continue;
+    }
     pr.profiled = true;
     const double v = tf.value_at(t.k, t.u);
     if (t.side < 0) pr.profile_lo = v;
@@ -136,7 +160,6 @@ void add_profile_intervals(const Objective& objective, const SearchResult& s, co
     if (t.lower_rss < rr - 1e-9 * std::max(1.0, rr))
       pr.profile_note += std::string(pr.profile_note.empty() ? "" : "; ") + "a lower cost lies on the profile (RMSE " +
                          fmt(std::sqrt(t.lower_rss / n)) + (r.channels.size() > 1 ? " in sigma units" : " deg") + "): the search stopped short";
-    r.profile_evaluations += t.evals;
   }
 }
 

@@ -74,6 +74,8 @@ std::string full_report(const FitReport& r) {
       o << b;
     }
   }
+  for (const auto& p : r.parameters)
+    if (!p.profiled && p.profile_note.rfind("not profiled", 0) == 0) o << "  " << p.name << ": " << p.profile_note << "\n";
   if (!r.minima.empty()) {
     o << "\nOther minima within chi2(1, 0.95) of the best (other starts; the data do not choose between them):\n";
     for (const auto& m : r.minima) {

@@ -5,6 +5,7 @@
 /// (s^2 = r^T r / (n - p)), correlations, identifiability, fit quality per stance sub-phase,
 /// toe-off timing, ankle work of the muscles and energy stored and returned by the AFO.
 #include <limits>
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -143,6 +144,10 @@ struct ReportOptions {
   /// noise is white by construction), ar1 for measured ones (the residual is model error, correlated over
   /// tens of samples: lag-1 autocorrelation 0.87-0.94 on Moore 2015 and subject01).
   std::string uncertainty = "auto";
+  /// Wall time the profile may take (s); 0 = none. Fit::run gives it what search.max_time_s left.
+  /// A side not finished within it, or after `cancel` is set, leaves its parameter unprofiled (noted).
+  double max_time_s = 0.0;
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 /// Build the report at the search's best point (adds 12 p simulations for the Jacobian, and the
