@@ -126,6 +126,17 @@ expect diagnose_out_under_file 2 "cannot be created" -- "$G" diagnose "$W/o.yaml
 printf 'gaitid_fit: 1\nrmse_deg: 1\n' > "$W/partial.yaml"
 expect fit_yaml_missing_key 2 "partial.yaml: rmse_initial_deg" "missing" -- "$G" report "$W/partial.yaml"
 
+# --- a C3D that never ends (/dev/zero) is refused at once, not read to std::bad_alloc ---
+ln -s /dev/zero "$W/zero.c3d"
+expect c3d_device 2 "zero.c3d" "expected a regular C3D file" "found a device" -- "$G" inspect "$W/zero.c3d"
+# --- search.max_time_s bounds the profile and the diagnosis too ---
+"$G" fit "$W/o.yaml" --out "$W/budget" --quiet --threads 2 --set search.max_time_s=0.5 >/dev/null 2>&1; rc=$?
+[ $rc -eq 0 ] && grep -q "not profiled: the time budget (search.max_time_s) ran out" "$W/budget/report.txt" && ! grep -q "ci95_profile" "$W/budget/fit.yaml" \
+  && ok || bad "max_time_s: exit $rc, the profile was not cut: $(grep -i profile "$W/budget/report.txt" | head -3)"
+"$G" diagnose "$W/o.yaml" --out "$W/dbudget" --quiet --threads 2 --set search.max_time_s=0.5 >/dev/null 2>&1; rc=$?
+[ $rc -eq 0 ] && grep -q "^  cause: interrupted" "$W/dbudget/diagnosis.yaml" && grep -q "not run: the time budget" "$W/dbudget/diagnosis.txt" \
+  && ok || bad "diagnose max_time_s: exit $rc, verdict $(grep -A1 '^verdict' "$W/dbudget/diagnosis.yaml" 2>&1 | tail -1)"
+
 # --- signals: stop the search, write the best point marked interrupted, exit 128 + n ---
 # A long search (a budget it does not reach in seconds); the signal goes once the progress line shows
 # evaluations, so a best point exists.
@@ -145,6 +156,13 @@ signal_run() {  # signal, exit code, folder
 signal_run TERM 143 "$W/sig_term"
 signal_run HUP 129 "$W/sig_hup"
 signal_run INT 130 "$W/sig_int"
+# An interrupted diagnosis says interrupted, never none.
+"$G" diagnose "$W/o.yaml" --out "$W/dsig" --threads 2 2> "$W/dsig.err" > /dev/null &
+pid=$!
+for _ in $(seq 1 300); do grep -q "baseline fit" "$W/dsig.err" 2>/dev/null && break; sleep 0.1; done
+kill -TERM $pid; wait $pid; rc=$?
+[ $rc -eq 143 ] && grep -q "^  cause: interrupted" "$W/dsig/diagnosis.yaml" && ! grep -q "^  cause: none" "$W/dsig/diagnosis.yaml" \
+  && ok || bad "diagnose SIGTERM: exit $rc, verdict $(grep -A1 '^verdict' "$W/dsig/diagnosis.yaml" 2>&1 | tail -1)"
 # A second signal exits at once: two in a row, no result written by the second.
 "$G" fit "$W/o.yaml" --out "$W/sig2" --threads 2 --set search.max_evals=200000 --set search.starts=400 2> "$W/sig2.err" > /dev/null &
 pid=$!

@@ -162,13 +162,15 @@ int cmd_diagnose(const config::Config& c, const RunOptions& o, const std::atomic
   identify::DiagnoseOptions dopt = c.diagnose;
   dopt.refit.threads = so.threads;
   auto log = [&](const std::string& s) { if (!quiet) std::cerr << "  " << s << "\n"; };
-  const identify::Diagnosis d = [&] {
-    try {
-      return identify::diagnose(fit, held, c.parameters, so, c.objective, dopt, cancel, log);
-    } catch (const std::runtime_error& e) {
-      throw std::runtime_error(c.path + ": " + e.what() + "; nothing was written to " + out_dir);
-    }
-  }();
+  identify::Diagnosis d;
+  try {
+    d = identify::diagnose(fit, held, c.parameters, so, c.objective, dopt, cancel, log);
+  } catch (const std::runtime_error& e) {
+    const std::string what = c.path + ": " + e.what() + "; nothing was written to " + out_dir;
+    if (!(cancel && cancel->load())) throw std::runtime_error(what);
+    std::cerr << "gaitid: interrupted: " << what << "\n";
+    return interrupted_exit_code();
+  }
   ResultSet set(out_dir);  // one set, diagnosis.yaml renamed into place last (result_set.hpp)
   const std::string text = identify::diagnosis_text(d);
   set.add("diagnosis.txt", text);

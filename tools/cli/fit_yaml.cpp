@@ -103,6 +103,8 @@ std::string fit_to_yaml(const identify::FitReport& r, const std::string& config_
     if (p.profiled) {
       n["ci95_profile"] = vec({p.profile_lo, p.profile_hi});
       if (!p.profile_note.empty()) n["profile_note"] = p.profile_note;
+    } else if (!p.profile_note.empty()) {
+      n["profile_note"] = p.profile_note;
     }
     root["parameters"][p.name] = n;
   }
@@ -258,6 +260,8 @@ identify::FitReport fit_from_yaml(const std::string& path) {
         p.profile_lo = as_num(n["ci95_profile"][0]);
         p.profile_hi = as_num(n["ci95_profile"][1]);
         if (n["profile_note"]) p.profile_note = n["profile_note"].as<std::string>();
+      } else if (n["profile_note"]) {
+        p.profile_note = n["profile_note"].as<std::string>();  // "not profiled: ..."
       }
       r.parameters.push_back(p);
     }

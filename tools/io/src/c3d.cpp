@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -616,6 +617,14 @@ C3DFile read_c3d(const std::string& path, const C3DOptions& opt) {
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw ReadError(path, "cannot open file", "an existing, readable C3D file", "nothing (missing or unreadable)");
+  // Not read to its end when it has none (/dev/zero ran to std::bad_alloc after 10 s) or is beyond any
+  // gait trial (the header's promises are checked against the size in parse_c3d).
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw ReadError(path, "file type", "a regular C3D file", "a device, FIFO, folder or other special file");
+  constexpr std::uintmax_t kMaxBytes = 4ull << 30;
+  if (const std::uintmax_t size = std::filesystem::file_size(path, ec); !ec && size > kMaxBytes)
+    throw ReadError(path, "file size", "at most 4 GiB", std::to_string(size) + " bytes");
   std::vector<std::uint8_t> buf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   return parse_c3d(buf.data(), buf.size(), path, opt);
 }
