@@ -127,3 +127,40 @@ TEST(Fit, PipelineChecksItsInputAndReportsTheSearchsBestPoint) {
   EXPECT_NEAR(fit.objective().evaluate_values(out.search.values_best).cost, out.search.cost_final, 1e-12);
   EXPECT_LT(out.search.cost_final, out.search.cost_initial);
 }
+
+// Issue 18: a fit whose every simulation fails did not happen. A trial without the other hip's angle
+// cannot drive it (forward_model: "coordinate 'hip_l' is driven but the trial does not measure it"),
+// so every evaluation fails: the outcome says failed, quotes that message, and makes no report.
+TEST(Fit, AFitWhoseBestPointFailsSaysSoAndQuotesTheFirstFailure) {
+  FitSetup setup;
+  Trial trial = test::orthosis_trial(50.0, 0.85, 0.3, 5);
+  trial.coordinates.erase("hip_l");
+  setup.trials = {trial};
+  setup.model = test::orthosis_fit_model();
+  setup.parameters = {{"afo.k", 20, 1, 300, false, true}};
+  setup.search.starts = 2;
+  setup.search.max_evals = 12;
+  setup.search.local_max_evals = 5;
+  setup.search.threads = 1;
+  const FitOutcome out = Fit(setup).run();
+  EXPECT_TRUE(out.failed);
+  EXPECT_EQ(out.search.failures, out.search.evaluations);
+  EXPECT_NE(out.failure.find("hip_l"), std::string::npos) << out.failure;
+  EXPECT_TRUE(out.report.parameters.empty()) << "no report for a fit that did not happen";
+}
+
+// The stance ankle must be free: with it driven the fit would follow the measured angle (RMSE 0).
+TEST(Fit, ADrivenStanceAnkleIsRejectedBeforeAnySimulation) {
+  FitSetup setup;
+  setup.trials = {test::orthosis_trial(50.0, 0.85, 0.3, 5)};
+  setup.model = test::orthosis_fit_model();
+  setup.model.free_coordinates = {"ankle_l", "mtp_r"};  // the trial's stance is right
+  setup.parameters = {{"afo.k", 20, 1, 300, false, true}};
+  try {
+    Fit f(setup);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("model.free"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("[ankle_l, mtp_r]"), std::string::npos) << e.what();
+  }
+}
