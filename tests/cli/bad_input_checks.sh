@@ -121,6 +121,7 @@ expect simulate_over_config 2 "would overwrite an input file" -- "$G" simulate "
 ln -s "$W/target.txt" "$W/link.csv"
 expect simulate_symlink 2 "link.csv" "symbolic link" -- "$G" simulate "$W/o.yaml" --out "$W/link.csv"
 [ "$(cat "$W/target.txt")" = keep ] && ok || bad "simulate_symlink wrote through the link"
+expect simulate_no_folder 2 "nodir/x.csv" "expected a writable folder" "does not exist" -- "$G" simulate "$W/o.yaml" --out "$W/nodir/x.csv"
 expect diagnose_out_under_file 2 "cannot be created" -- "$G" diagnose "$W/o.yaml" --out "$W/trial.csv/sub" --quiet
 # --- a fit.yaml with a key missing names the file and the key ---
 printf 'gaitid_fit: 1\nrmse_deg: 1\n' > "$W/partial.yaml"

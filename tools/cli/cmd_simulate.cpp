@@ -3,6 +3,7 @@
 #include "cmd_simulate.hpp"
 
 #include <cmath>
+#include <unistd.h>
 
 #include "result_set.hpp"
 
@@ -35,6 +36,14 @@ int cmd_simulate(const config::Config& c, const std::string& out, double noise, 
                              config::number_text(nd));
   check_output_target(out);
   check_not_input(out, {c.path});
+  {
+    // Before simulating: the folder must exist and take a file (as root, access() says yes to a
+    // read-only folder; the write itself still fails cleanly).
+    const fs::path dir = fs::path(out).parent_path().empty() ? fs::path(".") : fs::path(out).parent_path();
+    if (!fs::is_directory(dir) || ::access(dir.c_str(), W_OK) != 0)
+      throw std::runtime_error(out + ": expected a writable folder '" + dir.string() + "', found " +
+                               (fs::is_directory(dir) ? "one that is not writable" : "none (it does not exist)"));
+  }
   const unsigned sd = seed_set ? seed : c.synthetic_seed;
   std::vector<std::pair<std::string, identify::Trial>> outputs;  // path, trial
   if (c.synthetic_base == "trial") {
