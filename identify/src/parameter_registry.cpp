@@ -213,8 +213,7 @@ std::vector<ValueProblem> model_option_problems(const ModelOptions& o, const std
   auto check = [&](const std::string& key, double v, const ValueRange& r) {
     if (!r.contains(v)) out.push_back({key, r.text(), value_text(v)});
   };
-  ModelOptions& m = const_cast<ModelOptions&>(o);  // the rows' accessors are read only here
-  for (const auto& p : parameter_table()) check("model." + p.name, p.field(m), p.range);
+  for (const auto& p : parameter_table()) check("model." + p.name, p.get(o), p.range);
   // The model's options that are not fit parameters.
   check("model.output_dt", o.output_dt, ValueRange{0.0, 1.0, true, false});
   check("model.smoothing_deg", o.smoothing_deg, kNonNegative);

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "gaitid/identify/parameter_registry.hpp"
 #include "gaitid/identify/parameters.hpp"
 
 namespace gaitid::config {
@@ -48,14 +49,7 @@ bool YamlReader::flag(const YAML::Node& n, const std::string& key) const {
   }
 }
 
-std::string number_text(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char b[40];
-  std::snprintf(b, sizeof b, "%.15g", v);
-  if (std::strtod(b, nullptr) != v) std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
+std::string number_text(double v) { return identify::value_text(v); }
 
 double YamlReader::num_in(const YAML::Node& n, const std::string& key, double lower, double upper) const {
   const double v = num(n, key);

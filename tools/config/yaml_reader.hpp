@@ -42,7 +42,7 @@ struct YamlReader {
   long long count(const YAML::Node& n, const std::string& key, long long lower, long long upper) const;
 };
 
-/// "1.5", "nan", "-inf": a number as the messages show it (shortest round-trip form).
+/// "1.5", "nan", "-inf": a number as the messages show it (identify::value_text).
 std::string number_text(double v);
 
 /// Sets `value` (YAML text) at a dotted key of `root` (--set key=value). Parameter names contain dots:
