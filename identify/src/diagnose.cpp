@@ -153,6 +153,7 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   const auto t0 = std::chrono::steady_clock::now();
   auto say = [&](const std::string& s) { if (log) log(s); };
   Diagnosis d;
+  bool out_of_time = false;  // a candidate skipped for search.max_time_s
   validate(baseline);
   for (const auto& b : baseline) {
     int trial = -1;
@@ -176,6 +177,15 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
       d.baseline_search.termination += "; Levenberg-Marquardt polish";
     }
     d.baseline_search.evaluations += lm.evaluations;
+  }
+  // A baseline whose best point does not simulate is no baseline: every comparison would be with a penalty.
+  for (std::size_t j = 0; j < fit.size(); ++j) {
+    if (d.baseline_search.values_best.empty()) throw std::runtime_error("diagnose: the baseline fit did not happen: the search evaluated no point");
+    const StanceSimulation sim = base_obj.simulate_trial(j, d.baseline_search.values_best);
+    if (!sim.ok())
+      throw std::runtime_error("diagnose: the baseline fit did not happen: its best point (" + std::to_string(d.baseline_search.failures) + " of " +
+                               std::to_string(d.baseline_search.evaluations) + " evaluations failed) is a failed simulation. First failure: trial '" +
+                               fit[j]->trial().name + "': " + core::to_string(sim.status) + (sim.message.empty() ? "" : ": " + sim.message));
   }
   d.baseline = make_report(base_obj, d.baseline_search);
   d.evaluations = base_obj.evaluations();
@@ -301,6 +311,13 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
     }
     if (cancel && cancel->load()) {
       c.note = "not run: interrupted";
+      d.candidates.push_back(c);
+      continue;
+    }
+    if (baseline_search.max_time_s > 0.0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > baseline_search.max_time_s) {
+      c.note = "not run: the time budget (search.max_time_s) ran out";
+      out_of_time = true;
       d.candidates.push_back(c);
       continue;
     }
@@ -437,6 +454,16 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
 
   // 5. Verdict.
   decide_verdict(d, opt, !heldout.empty());
+  if ((cancel && cancel->load()) || out_of_time) {
+    // Candidates not run are not evidence against them: no verdict, whatever the finished ones say.
+    Verdict& v = d.verdict;
+    v = Verdict{};
+    v.cause = "interrupted";
+    v.rmse_before_deg = v.rmse_after_deg = d.residual.rmse_deg;
+    v.heldout_before_deg = v.heldout_after_deg = d.heldout_rmse_deg;
+    v.statement = std::string("interrupted: ") + (out_of_time ? "the time budget (search.max_time_s) ran out" : "the diagnosis was stopped (a signal)") +
+                  " before every candidate was refitted; no verdict";
+  }
   d.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   say("verdict: " + d.verdict.statement);
   return d;

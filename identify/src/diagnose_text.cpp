@@ -77,7 +77,7 @@ std::string diagnosis_text(const Diagnosis& d) {
   o << "\nVerdict: " << d.verdict.cause << (d.verdict.flagged.empty() ? "" : " (" + d.verdict.flagged + ")") << "\n  "
     << d.verdict.statement << "\n";
   const std::string named = d.verdict.flagged.empty() ? d.verdict.cause : d.verdict.flagged;
-  if (d.verdict.cause != "none" && !d.verdict.key.empty()) {
+  if (d.verdict.cause != "none" && d.verdict.cause != "interrupted" && !d.verdict.key.empty()) {
     const Extension& e = find_extension(named);
     const ParameterInfo* p = find_parameter(e.parameter.parameter);
     o << "  in a config's model section: " << e.parameter.parameter << ": " << fmt(d.verdict.value * e.parameter.to_model, 6) << " ("

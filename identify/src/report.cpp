@@ -339,7 +339,8 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
     r.parameters.push_back(pr);
   }
   // Profile-likelihood intervals (small fits): both sides of every free parameter in parallel.
-  if (p > 0 && p <= options.profile_max_free && n > p && std::isfinite(r.s2)) detail::add_profile_intervals(objective, s, cov_u, rr, options, r, inflation);
+  // An interrupted search (a signal) reports its best point at once: no profile (minutes of refits).
+  if (p > 0 && p <= options.profile_max_free && n > p && std::isfinite(r.s2) && !s.interrupted) detail::add_profile_intervals(objective, s, cov_u, rr, options, r, inflation);
   for (int a = 0; a < p; ++a) {
     r.correlation_names.push_back(specs[static_cast<std::size_t>(tf.free_indices()[static_cast<std::size_t>(a)])].name);
     std::vector<double> row;
