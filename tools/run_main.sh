@@ -11,4 +11,4 @@ bash tools/setup.sh
 ./build/tools/cli/gaitid report out/orthosis/fit.yaml > /dev/null
 # What the orthosis fit gets wrong, if anything: residual analysis and the catalogue's extensions.
 ./build/tools/cli/gaitid diagnose configs/diagnose_orthosis.yaml --out out/diagnosis --quiet "$@"
-echo "fit.yaml, report.txt and SVG plots are in out/barefoot and out/orthosis; diagnosis.yaml in out/diagnosis"
+echo "fit.yaml, report.txt, report.html and SVG plots are in out/barefoot and out/orthosis; diagnosis.yaml, diagnosis.html and extended.yaml in out/diagnosis"
