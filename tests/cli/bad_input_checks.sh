@@ -126,6 +126,10 @@ expect diagnose_out_under_file 2 "cannot be created" -- "$G" diagnose "$W/o.yaml
 # --- a fit.yaml with a key missing names the file and the key ---
 printf 'gaitid_fit: 1\nrmse_deg: 1\n' > "$W/partial.yaml"
 expect fit_yaml_missing_key 2 "partial.yaml: rmse_initial_deg" "missing" -- "$G" report "$W/partial.yaml"
+# A fit.yaml that is one word (a scalar at the top: found by tests/config/fuzz_config, where yaml-cpp's
+# own "operator[] call on a scalar" leaked without the file's name).
+printf 'subject01.yaml writes\n' > "$W/scalar.yaml"
+expect fit_yaml_scalar 2 "scalar.yaml: not a gaitid fit.yaml" "mapping" -- "$G" report "$W/scalar.yaml"
 
 # --- a C3D that never ends (/dev/zero) is refused at once, not read to std::bad_alloc ---
 ln -s /dev/zero "$W/zero.c3d"

@@ -217,6 +217,9 @@ identify::FitReport fit_from_yaml(const std::string& path, std::string* config_p
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(path + ": line " + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
+  // A scalar or a list at the top (a truncated or foreign file): operator[] would throw yaml-cpp's own
+  // error, which names no file (found by tests/config/fuzz_config).
+  if (!root.IsMap()) throw std::runtime_error(path + ": not a gaitid fit.yaml (expected a mapping of keys at the top level)");
   if (config_path && root["config"] && root["config"].IsScalar()) *config_path = root["config"].as<std::string>();
   if (!root["gaitid_fit"]) throw std::runtime_error(path + ": not a gaitid fit.yaml (key 'gaitid_fit' missing)");
   for (const char* k : {"rmse_deg", "rmse_initial_deg", "evaluations", "failures", "wall_s", "termination", "seed", "n_residuals", "n_free",
