@@ -11,20 +11,13 @@ namespace gaitid::identify {
 
 using detail::fmt;
 
-namespace {
-
-/// Student's t quantile at 0.975 for 1..30 degrees of freedom (tables), 1.96 beyond.
-double t975(int dof) {
+double student_t975(int dof) {
   static const double t[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
                              2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
                              2.080,  2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
   if (dof < 1) return std::numeric_limits<double>::infinity();
   return dof <= 30 ? t[dof - 1] : 1.96;
 }
-
-}  // namespace
-
-double student_t975(int dof) { return t975(dof); }
 
 StrideJackknife stride_jackknife(const std::vector<std::shared_ptr<const StanceModel>>& models,
                                  const ParameterTransform& transform, const ObjectiveOptions& objective,
@@ -95,7 +88,7 @@ StrideJackknife stride_jackknife(const std::vector<std::shared_ptr<const StanceM
     for (const auto& u : out.u_left_out) ss += (u[static_cast<std::size_t>(k)] - mean) * (u[static_cast<std::size_t>(k)] - mean);
     out.se_u[static_cast<std::size_t>(k)] = std::sqrt(static_cast<double>(n - 1) / static_cast<double>(n) * ss);
   }
-  out.t_quantile = t975(static_cast<int>(n) - 1);
+  out.t_quantile = student_t975(static_cast<int>(n) - 1);
   out.done = true;
   return out;
 }
@@ -104,14 +97,12 @@ void apply_stride_jackknife(FitReport& report, const ParameterTransform& transfo
                             const StrideJackknife& jk) {
   if (!jk.done) return;
   const int p = transform.n_free();
-  const std::vector<int>& free = transform.free_indices();
-  const std::vector<double> u_best = full.u_best;
+  const std::vector<double>& u_best = full.u_best;
   double lo = 1e300, hi = 0.0;
   int k = 0;
   for (auto& pr : report.parameters) {
     if (pr.fixed) continue;
     if (k >= p) break;
-    (void)free;
     if (!jk.per_trial_only[static_cast<std::size_t>(k)] && pr.identifiable) {
       const double se_u = jk.se_u[static_cast<std::size_t>(k)];
       const double u = u_best[static_cast<std::size_t>(k)];
