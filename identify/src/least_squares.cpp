@@ -36,22 +36,81 @@ LocalResult LevenbergMarquardt::minimize(const LocalProblem& problem, const std:
     const int n = static_cast<int>(cur.residuals.size());
     const Eigen::Map<const Eigen::VectorXd> r(cur.residuals.data(), n);
     Eigen::MatrixXd J(n, p);
-    bool complete = true;
-    for (int k = 0; k < p && complete; ++k) {
-      if (halt()) { complete = false; break; }
-      double hk = u[static_cast<std::size_t>(k)] + h <= 1.0 ? h : -h;
-      std::vector<double> uh = u;
-      uh[static_cast<std::size_t>(k)] += hk;
-      Evaluation e = eval(uh);
-      if (e.failed && !cur.failed && u[static_cast<std::size_t>(k)] - hk >= 0.0 && u[static_cast<std::size_t>(k)] - hk <= 1.0) {
-        // The simulation failed on this side (its penalty is no slope): difference on the other.
-        if (halt()) { complete = false; break; }
-        hk = -hk;
-        uh[static_cast<std::size_t>(k)] = u[static_cast<std::size_t>(k)] + hk;
-        e = eval(uh);
+    // The columns' points are independent: evaluated as one batch (in parallel where the problem can),
+    // then, for a column whose simulation failed on its side (a penalty is no slope), the other side as
+    // a second batch. The evaluation budget caps each batch; a Jacobian it cuts short ends the polish, as
+    // the column-by-column loop did. Results are taken in column order, so the best point found and the
+    // counts do not depend on the batch's threads.
+    if (halt()) break;
+    auto run_batch = [&](const std::vector<std::vector<double>>& us) {
+      std::vector<Evaluation> es;
+      if (problem.evaluate_batch && us.size() > 1) {
+        es = problem.evaluate_batch(us);
+        for (std::size_t i = 0; i < us.size(); ++i) {
+          ++out.evaluations;
+          if (es[i].cost < out.cost_best) {
+            out.cost_best = es[i].cost;
+            out.u_best = us[i];
+          }
+        }
+      } else {
+        for (const auto& x : us) es.push_back(eval(x));
       }
+      return es;
+    };
+    auto room = [&](std::size_t want) {
+      if (o.max_evaluations <= 0) return want;
+      return static_cast<std::size_t>(std::clamp<long>(o.max_evaluations - out.evaluations, 0L, static_cast<long>(want)));
+    };
+    std::vector<double> hk(static_cast<std::size_t>(p));
+    std::vector<std::vector<double>> pts;
+    for (int k = 0; k < p; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      hk[kk] = u[kk] + h <= 1.0 ? h : -h;
+      pts.push_back(u);
+      pts.back()[kk] += hk[kk];
+    }
+    const std::size_t m = room(pts.size());
+    pts.resize(m);
+    std::vector<Evaluation> col = run_batch(pts);
+    bool complete = m == static_cast<std::size_t>(p);
+    if (complete) {
+      std::vector<int> retry;
+      std::vector<std::vector<double>> rpts;
+      for (int k = 0; k < p; ++k) {
+        const auto kk = static_cast<std::size_t>(k);
+        if (col[kk].failed && !cur.failed && u[kk] - hk[kk] >= 0.0 && u[kk] - hk[kk] <= 1.0) {
+          retry.push_back(k);
+          rpts.push_back(u);
+          rpts.back()[kk] = u[kk] - hk[kk];
+        }
+      }
+      if (!retry.empty()) {
+        if (problem.stop && problem.stop()) {
+          out.stopped = true;
+          complete = false;
+        } else {
+          const std::size_t mr = room(rpts.size());
+          rpts.resize(mr);
+          const std::vector<Evaluation> again = run_batch(rpts);
+          for (std::size_t i = 0; i < mr; ++i) {
+            const auto kk = static_cast<std::size_t>(retry[i]);
+            hk[kk] = -hk[kk];
+            col[kk] = again[i];
+          }
+          if (mr < retry.size()) {
+            out.stopped = true;
+            complete = false;
+          }
+        }
+      }
+    } else {
+      out.stopped = true;
+    }
+    for (int k = 0; k < p && complete; ++k) {
+      const Evaluation& e = col[static_cast<std::size_t>(k)];
       if (e.residuals.size() != cur.residuals.size()) { complete = false; break; }
-      for (int i = 0; i < n; ++i) J(i, k) = (e.residuals[static_cast<std::size_t>(i)] - r(i)) / hk;
+      for (int i = 0; i < n; ++i) J(i, k) = (e.residuals[static_cast<std::size_t>(i)] - r(i)) / hk[static_cast<std::size_t>(k)];
     }
     if (!complete) break;
     ++out.iterations;

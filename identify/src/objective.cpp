@@ -1,5 +1,8 @@
 #include "gaitid/identify/objective.hpp"
 
+#include "parallel.hpp"
+
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -141,32 +144,74 @@ Evaluation Objective::evaluate_values(const std::vector<double>& values) const {
   return ev;
 }
 
-Eigen::MatrixXd unit_jacobian(const Objective& objective, const std::vector<double>& u, const std::vector<double>& r0) {
+namespace {
+/// The residuals at each of `us`, on up to `threads` threads (<= 0: all cores), in the order given.
+std::vector<std::vector<double>> residuals_at(const Objective& objective, const std::vector<std::vector<double>>& us, int threads) {
+  std::vector<std::vector<double>> rs(us.size());
+  detail::parallel_for(us.size(), threads, [&](std::size_t i) { rs[i] = objective.evaluate_unit(us[i]).residuals; });
+  return rs;
+}
+}  // namespace
+
+Eigen::MatrixXd unit_jacobian(const Objective& objective, const std::vector<double>& u, const std::vector<double>& r0, int threads) {
   const int p = objective.transform().n_free();
   const int n = static_cast<int>(r0.size());
   Eigen::MatrixXd J(n, p);
+  const double h = 2e-3;
+  std::vector<double> hp(static_cast<std::size_t>(p)), hm(static_cast<std::size_t>(p));
+  std::vector<std::vector<double>> pts;
+  std::vector<int> at_p(static_cast<std::size_t>(p), -1), at_m(static_cast<std::size_t>(p), -1);
   for (int k = 0; k < p; ++k) {
-    const double h = 2e-3;
-    std::vector<double> up = u, um = u;
-    const double hp = up[static_cast<std::size_t>(k)] + h <= 1.0 ? h : 0.0;
-    const double hm = um[static_cast<std::size_t>(k)] - h >= 0.0 ? h : 0.0;
-    up[static_cast<std::size_t>(k)] += hp;
-    um[static_cast<std::size_t>(k)] -= hm;
-    const std::vector<double> rp = hp > 0 ? objective.evaluate_unit(up).residuals : r0;
-    const std::vector<double> rm = hm > 0 ? objective.evaluate_unit(um).residuals : r0;
-    for (int i = 0; i < n; ++i) J(i, k) = (rp[static_cast<std::size_t>(i)] - rm[static_cast<std::size_t>(i)]) / (hp + hm);
+    const auto kk = static_cast<std::size_t>(k);
+    hp[kk] = u[kk] + h <= 1.0 ? h : 0.0;
+    hm[kk] = u[kk] - h >= 0.0 ? h : 0.0;
+    if (hp[kk] > 0) {
+      at_p[kk] = static_cast<int>(pts.size());
+      pts.push_back(u);
+      pts.back()[kk] += hp[kk];
+    }
+    if (hm[kk] > 0) {
+      at_m[kk] = static_cast<int>(pts.size());
+      pts.push_back(u);
+      pts.back()[kk] -= hm[kk];
+    }
+  }
+  const std::vector<std::vector<double>> rs = residuals_at(objective, pts, threads);
+  for (int k = 0; k < p; ++k) {
+    const auto kk = static_cast<std::size_t>(k);
+    const std::vector<double>& rp = at_p[kk] >= 0 ? rs[static_cast<std::size_t>(at_p[kk])] : r0;
+    const std::vector<double>& rm = at_m[kk] >= 0 ? rs[static_cast<std::size_t>(at_m[kk])] : r0;
+    for (int i = 0; i < n; ++i) J(i, k) = (rp[static_cast<std::size_t>(i)] - rm[static_cast<std::size_t>(i)]) / (hp[kk] + hm[kk]);
   }
   return J;
 }
 
 Eigen::MatrixXd jump_aware_unit_jacobian(const Objective& objective, const std::vector<double>& u, const std::vector<double>& r0,
-                                         const std::vector<double>& steps, std::vector<int>& jump) {
+                                         const std::vector<double>& steps, std::vector<int>& jump, int threads) {
   const int p = objective.transform().n_free();
   const int n = static_cast<int>(r0.size());
   if (static_cast<int>(steps.size()) != p) throw std::invalid_argument("jump_aware_unit_jacobian: one step per free parameter expected");
   const Eigen::Map<const Eigen::VectorXd> r0v(r0.data(), n);
   Eigen::MatrixXd J(n, p);
   jump.assign(static_cast<std::size_t>(p), 0);
+  // Every column's points first (they do not depend on each other's results), evaluated as one batch.
+  struct Probe { std::size_t index; double h; int side; };
+  std::vector<std::vector<Probe>> probes(static_cast<std::size_t>(p));
+  std::vector<std::vector<double>> pts;
+  for (int k = 0; k < p; ++k) {
+    const auto kk = static_cast<std::size_t>(k);
+    for (double frac : {1.0, 0.25}) {
+      const double h = steps[kk] * frac;
+      for (int side : {+1, -1}) {
+        const double uk = u[kk] + side * h;
+        if (uk < 0.0 || uk > 1.0) continue;
+        probes[kk].push_back({pts.size(), h, side});
+        pts.push_back(u);
+        pts.back()[kk] = uk;
+      }
+    }
+  }
+  const std::vector<std::vector<double>> rs_all = residuals_at(objective, pts, threads);
   for (int k = 0; k < p; ++k) {
     const auto kk = static_cast<std::size_t>(k);
     // One-sided differences at h and h/4 on either side (inside the box): the fit often ends at the
@@ -174,16 +219,9 @@ Eigen::MatrixXd jump_aware_unit_jacobian(const Objective& objective, const std::
     // on both; a shorter step stays inside the piece.
     struct Diff { Eigen::VectorXd d; int side; };
     std::vector<Diff> diffs;
-    for (double frac : {1.0, 0.25}) {
-      const double h = steps[kk] * frac;
-      for (int side : {+1, -1}) {
-        const double uk = u[kk] + side * h;
-        if (uk < 0.0 || uk > 1.0) continue;
-        std::vector<double> us = u;
-        us[kk] = uk;
-        const std::vector<double> rs = objective.evaluate_unit(us).residuals;
-        diffs.push_back({(Eigen::Map<const Eigen::VectorXd>(rs.data(), n) - r0v) / (side * h), side});
-      }
+    for (const Probe& pr : probes[kk]) {
+      const std::vector<double>& rs = rs_all[pr.index];
+      diffs.push_back({(Eigen::Map<const Eigen::VectorXd>(rs.data(), n) - r0v) / (pr.side * pr.h), pr.side});
     }
     if (diffs.empty()) {
       J.col(k).setZero();  // a box narrower than the step: no information

@@ -10,6 +10,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <thread>
 #include <cstdio>
 #include <limits>
 #include <sstream>
@@ -204,6 +205,7 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
   // pass at 0.01 of the box, then twice again with each parameter's step set to its standard error
   // (kept within [3e-3, 0.1] of the box). For a smooth cost this changes nothing.
   const int p = tf.n_free();
+  const int report_threads = options.threads > 0 ? options.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const Evaluation best = objective.evaluate_unit(s.u_best);
   const int n = static_cast<int>(best.residuals.size());
   r.n_residuals = n;
@@ -217,7 +219,7 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
   std::vector<int> jumps;
   Eigen::MatrixXd J_last, inv_last;
   for (int pass = 0; pass < 3 && p > 0; ++pass) {
-    const Eigen::MatrixXd J = jump_aware_unit_jacobian(objective, s.u_best, best.residuals, steps, jumps);
+    const Eigen::MatrixXd J = jump_aware_unit_jacobian(objective, s.u_best, best.residuals, steps, jumps, report_threads);
     J_last = J;
     r.jacobian_steps = steps;
     r.jacobian_jumps = jumps;

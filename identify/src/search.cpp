@@ -12,6 +12,7 @@
 #include <mutex>
 #include <random>
 #include <stdexcept>
+#include <thread>
 
 namespace gaitid::identify {
 
@@ -56,7 +57,7 @@ struct Shared {
 /// where BOBYQA's quadratic model, built from points a jump apart, stalls (measured on the diagnosis'
 /// hidden-effect trials: from 8 random starts, 4 reached the minimum in about 32 evaluations each,
 /// against 1 of 4 BOBYQA polishes in 80).
-StartResult polish(Shared& sh, const std::vector<double>& u0, int budget) {
+StartResult polish(Shared& sh, const std::vector<double>& u0, int budget, int threads) {
   const int d = static_cast<int>(u0.size());
   if (sh.cancel && sh.cancel->load()) {
     // Interrupted (a signal): not even the start's first evaluation, so that a round of hundreds of
@@ -75,6 +76,13 @@ StartResult polish(Shared& sh, const std::vector<double>& u0, int budget) {
     return e;
   };
   problem.stop = [&] { return sh.stop(); };
+  if (threads > 1)
+    problem.evaluate_batch = [&sh, threads](const std::vector<std::vector<double>>& us) {
+      std::vector<Evaluation> es(us.size());
+      detail::parallel_for(us.size(), threads, [&](std::size_t i) { es[i] = sh.objective.evaluate_unit(us[i]); });
+      for (const auto& e : es) sh.note(e.cost);
+      return es;
+    };
   LocalSettings settings;
   settings.nlopt.max_evaluations = budget;
   settings.nlopt.xtol_rel = sh.opt.xtol_rel;
@@ -149,6 +157,7 @@ SearchResult run_search(const Objective& objective, const SearchOptions& opt, co
     // previous one left budget for another full polish. A polish that converges early (Levenberg-
     // Marquardt typically stops after 15-40 evaluations) so hands its budget to further starts. The
     // evaluation counts of a round do not depend on thread timing, so neither does the result.
+    const int total_threads = opt.threads > 0 ? opt.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     long remaining = std::max<long>(0, opt.max_evals - static_cast<long>(starts.size()));
     const long per = std::max(1, opt.local_max_evals);
     std::vector<StartResult> results;
@@ -159,8 +168,11 @@ SearchResult run_search(const Objective& objective, const SearchOptions& opt, co
       const std::size_t count = static_cast<std::size_t>(std::min<long>(fit_in, static_cast<long>(starts.size() - next)));
       const int budget = static_cast<int>(std::min<long>(per, std::max<long>(1, remaining / static_cast<long>(count))));
       std::vector<StartResult> round(count);
+      // Threads the round's polishes leave idle evaluate a polish's Jacobian columns (a round of one
+      // polish, as every reweighting round of a likelihood fit, gets them all).
+      const int inner = std::max(1, total_threads / static_cast<int>(count));
       detail::parallel_for(count, opt.threads, [&](std::size_t i) {
-        round[i] = polish(sh, starts[order[next + i]], budget);
+        round[i] = polish(sh, starts[order[next + i]], budget, inner);
         round[i].cost_start = start_cost[order[next + i]];
       });
       for (auto& r : round) {
@@ -221,7 +233,8 @@ SearchResult run_search(const Objective& objective, const SearchOptions& opt, co
     gr.cost_best = ctx.best;
     gr.evaluations = static_cast<int>(ctx.evaluations);
     gr.termination = detail::nlopt_result_text(res);
-    StartResult pr = polish(sh, gr.u_best, opt.local_max_evals);
+    StartResult pr = polish(sh, gr.u_best, opt.local_max_evals,
+                            opt.threads > 0 ? opt.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
     out.starts = {gr, pr};
     const StartResult& b = pr.cost_best <= gr.cost_best ? pr : gr;
     out.u_best = b.u_best;

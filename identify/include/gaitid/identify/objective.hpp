@@ -97,7 +97,8 @@ class Objective {
 
 /// Jacobian of the residuals with respect to the unit coordinates of the free parameters at u
 /// (central differences with step 2e-3, one-sided at a bound); r0 = the residuals at u.
-Eigen::MatrixXd unit_jacobian(const Objective& objective, const std::vector<double>& u, const std::vector<double>& r0);
+/// `threads` (<= 0: all cores) evaluate the columns' points in parallel; the result does not depend on it.
+Eigen::MatrixXd unit_jacobian(const Objective& objective, const std::vector<double>& u, const std::vector<double>& r0, int threads = 1);
 
 /// Jacobian for intervals on a cost that may jump: a contact's stick-slip state or a touch-down
 /// that happens or not (a grazing event) changes the rest of a stance discontinuously with the
@@ -107,6 +108,6 @@ Eigen::MatrixXd unit_jacobian(const Objective& objective, const std::vector<doub
 /// difference with the smallest norm (the smooth side) and `jump[k]` = +1 (the jump lies above) or
 /// -1 (below); 0 where they agree.
 Eigen::MatrixXd jump_aware_unit_jacobian(const Objective& objective, const std::vector<double>& u, const std::vector<double>& r0,
-                                         const std::vector<double>& steps, std::vector<int>& jump);
+                                         const std::vector<double>& steps, std::vector<int>& jump, int threads = 1);
 
 }  // namespace gaitid::identify

@@ -26,6 +26,10 @@ struct LocalProblem {
   std::function<Evaluation(const std::vector<double>& u)> evaluate;
   /// Polled before each evaluation (may be empty): true ends the minimisation, keeping its best point.
   std::function<bool()> stop;
+  /// Several independent points at once (may be empty: `evaluate` one after the other), in the order
+  /// given; the result must not depend on how the points are shared among threads. Levenberg-Marquardt
+  /// evaluates its Jacobian's columns through it.
+  std::function<std::vector<Evaluation>(const std::vector<std::vector<double>>& us)> evaluate_batch;
 };
 
 struct LocalResult {
