@@ -59,6 +59,7 @@ double bootstrap_p_value(const Calibration& cal, double lr) {
 }
 
 const char* const kNone = "none: the residual is consistent with noise and no candidate earns its parameter";
+}  // namespace
 
 /// The verdict. Fixed rule (no calibration): the candidate with the lowest Delta BIC below
 /// -min_delta_bic with LRT p < lrt_alpha; flagged at lrt_alpha / candidates when it moves a headline
@@ -142,7 +143,6 @@ void decide_verdict(Diagnosis& d, const DiagnoseOptions& opt, bool have_heldout)
                     : std::string("a headline parameter")) +
                 ": do not read the baseline's value as it stands; fit with the extension, or with more data";
 }
-}  // namespace
 
 Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
                    const std::vector<std::shared_ptr<const StanceModel>>& heldout,
@@ -267,7 +267,7 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   const Evaluation e0 = base_obj.evaluate_values(vbest);
   const std::vector<double>& r0 = e0.residuals;
   const Eigen::Map<const Eigen::VectorXd> r0v(r0.data(), static_cast<Eigen::Index>(r0.size()));
-  const Eigen::MatrixXd J = unit_jacobian(base_obj, d.baseline_search.u_best, r0);
+  const Eigen::MatrixXd J = unit_jacobian(base_obj, d.baseline_search.u_best, r0, opt.refit.threads);
   d.evaluations += 2L * J.cols();
   Eigen::MatrixXd Q;  // orthonormal basis of the baseline Jacobian's columns
   if (J.cols() > 0) {

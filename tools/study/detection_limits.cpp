@@ -10,6 +10,12 @@
 // --bootstrap B: the verdict by the threshold calibrated on B null trials (diagnose.threshold: bootstrap);
 //   the line also says what the fixed Delta BIC rule would have named from the same refits.
 // --null: trials without any effect (false alarms); magnitudes are ignored.
+// --multiples a,b: magnitudes a, b, ... times each entry's detection limit (the `limit` table below:
+//   the lower ends of the hidden-effect tests' ranges) instead of the ladders (issue 13's table: 1,2,4).
+// Each line also gives the baseline's afo.k and alpha with their 95 % intervals (truth 50, 0.85), whether
+// the truth lies outside them (the effect, not modelled, moved the answer), and the verdict of both rules
+// with the inconclusive flag; a summary line per entry and magnitude counts them.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -27,7 +33,7 @@ using namespace gaitid::study;
 
 int main(int argc, char** argv) {
   std::vector<std::string> entries;
-  std::vector<double> magnitudes;
+  std::vector<double> magnitudes, multiples;
   int seeds = 1, threads = 2, top = 0, bootstrap = 0;
   bool null_trials = false;
   unsigned seed0 = 500;
@@ -41,6 +47,10 @@ int main(int argc, char** argv) {
       std::stringstream ss(argv[++i]);
       std::string m;
       while (std::getline(ss, m, ',')) magnitudes.push_back(std::atof(m.c_str()));
+    } else if (!std::strcmp(argv[i], "--multiples") && i + 1 < argc) {
+      std::stringstream ss(argv[++i]);
+      std::string m;
+      while (std::getline(ss, m, ',')) multiples.push_back(std::atof(m.c_str()));
     } else if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc) {
       seeds = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) {
@@ -67,6 +77,13 @@ int main(int argc, char** argv) {
       {"midfoot_contact", {1e6, 3e6, 1e7, 3e7}},    {"moment_delay", {5.0, 10.0, 15.0, 25.0}},
       {"ground_offset", {0.5, 1.0, 2.0, 3.0}},
   };
+  // Detection limits at 0.3 deg noise (user units): the lower ends of the ranges the hidden-effect test
+  // draws from (tests/identify/test_diagnose.cpp), measured with this tool; afo_damping's from the
+  // bootstrap rule (5 of 5 at c = 3, seeds 700-704).
+  const std::map<std::string, double> limit_of = {
+      {"afo_damping", 3.0},        {"afo_neutral_angle", 3.0}, {"afo_bilinear", 400.0}, {"metatarsal_damping", 20.0},
+      {"midfoot_contact", 1e7},    {"moment_delay", 15.0},     {"ground_offset", 2.0},
+  };
   if (null_trials) entries = {extension_catalogue().front().name}, magnitudes = {0.0};
   if (entries.empty())
     for (const auto& e : extension_catalogue()) entries.push_back(e.name);
@@ -78,6 +95,13 @@ int main(int argc, char** argv) {
     // An entry without a tuned ladder gets one from its refit range: 1, 2, 4 and 8 probes (linear), or
     // 40 to 85 % of the way from its lower to its upper bound in log (log-scaled).
     std::vector<double> mags = magnitudes;
+    if (mags.empty() && !multiples.empty()) {
+      if (!limit_of.count(name)) {
+        std::fprintf(stderr, "gaitid_detection_limits: no detection limit recorded for '%s' (--multiples needs one)\n", name.c_str());
+        return 2;
+      }
+      for (double f : multiples) mags.push_back(f * limit_of.at(name));
+    }
     if (mags.empty() && ladder.count(name)) mags = ladder.at(name);
     if (mags.empty()) {
       const ExtensionParameter& p = ext.parameter;
@@ -86,7 +110,8 @@ int main(int argc, char** argv) {
     if (top > 0 && top < static_cast<int>(mags.size())) mags.erase(mags.begin(), mags.end() - top);
     int runs = 0, covered = 0;
     for (double mag : mags) {
-      int named = 0;
+      int named = 0, flagged = 0, fixed_named = 0, fixed_flagged = 0, k_out = 0, a_out = 0, moved = 0, moved_caught = 0, moved_caught_fixed = 0, done = 0;
+      std::vector<double> k_shift, a_shift;
       for (int s = 0; s < seeds; ++s) {
         const unsigned seed = seed0 + static_cast<unsigned>(s);
         const ModelOptions truth = null_trials ? [] {
@@ -118,13 +143,37 @@ int main(int argc, char** argv) {
         const Diagnosis r = diagnose({model}, {}, {{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}}, so,
                                      ObjectiveOptions{}, d);
         const bool ok = !null_trials && r.verdict.cause == name;
-        // The fixed rule's verdict from the same refits (Delta BIC below -min_delta_bic, LRT p < lrt_alpha).
-        std::string fixed = "none";
-        double best_bic = 0;
-        for (const auto& c : r.candidates)
-          if (c.note.empty() && c.delta_bic < -d.min_delta_bic && c.lrt_p < d.lrt_alpha && c.delta_bic < best_bic)
-            fixed = c.name, best_bic = c.delta_bic;
+        // The fixed rule's verdict from the same refits (Delta BIC below -min_delta_bic, LRT p < lrt_alpha,
+        // flagged at lrt_alpha / candidates): decide_verdict on a copy without the calibration.
+        Diagnosis fixed_d = r;
+        fixed_d.calibration = Calibration{};
+        decide_verdict(fixed_d, d, false);
+        const Verdict& fv = fixed_d.verdict;
+        const std::string fixed = fv.cause + (fv.flagged.empty() ? "" : "(" + fv.flagged + ")");
+        auto caught = [&](const Verdict& v) { return v.cause == name || (v.cause == "inconclusive" && v.flagged == name); };
+        auto alarm = [&](const Verdict& v) { return v.cause != "none"; };
         named += ok;
+        flagged += null_trials ? alarm(r.verdict) : caught(r.verdict);
+        fixed_named += null_trials ? fv.cause != "none" && fv.cause != "inconclusive" : fv.cause == name;
+        fixed_flagged += null_trials ? alarm(fv) : caught(fv);
+        ++done;
+        // The baseline's headline parameters (the effect hidden, not modelled) against the truth.
+        double kb = 0, klo = 0, khi = 0, ab = 0, alo = 0, ahi = 0;
+        for (const auto& p : r.baseline.parameters) {
+          const double lo = p.profiled ? p.profile_lo : p.ci_lo, hi = p.profiled ? p.profile_hi : p.ci_hi;
+          if (p.name == "afo.k") kb = p.value, klo = lo, khi = hi;
+          if (p.name == "alpha") ab = p.value, alo = lo, ahi = hi;
+        }
+        const bool kx = !(klo <= 50.0 && 50.0 <= khi), ax = !(alo <= 0.85 && 0.85 <= ahi);
+        k_out += kx;
+        a_out += ax;
+        k_shift.push_back(kb - 50.0);
+        a_shift.push_back(ab - 0.85);
+        if (kx || ax) {
+          ++moved;
+          moved_caught += null_trials ? alarm(r.verdict) : caught(r.verdict);
+          moved_caught_fixed += null_trials ? alarm(fv) : caught(fv);
+        }
         // The hidden entry's own refit, whatever the verdict: its estimate, interval and Delta BIC.
         const CandidateResult* own = nullptr;
         for (const auto& c : r.candidates)
@@ -140,9 +189,27 @@ int main(int argc, char** argv) {
         if (bootstrap > 0)
           std::printf("  LR %.2f threshold %.2f flag %.2f; fixed rule: %s", own ? own->lrt : 0.0, r.calibration.threshold,
                       r.calibration.flag_threshold, fixed.c_str());
-        std::printf("\n");
+        std::printf("  baseline k %.2f [%.2f, %.2f]%s alpha %.3f [%.3f, %.3f]%s  %.1f s\n", kb, klo, khi, kx ? " (truth out)" : "", ab, alo,
+                    ahi, ax ? " (truth out)" : "", r.wall_s);
         std::fflush(stdout);
       }
+      auto median = [](std::vector<double> v) {
+        if (v.empty()) return 0.0;
+        std::sort(v.begin(), v.end());
+        return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+      };
+      auto range = [](const std::vector<double>& v) {
+        if (v.empty()) return std::pair<double, double>{0, 0};
+        return std::pair<double, double>{*std::min_element(v.begin(), v.end()), *std::max_element(v.begin(), v.end())};
+      };
+      const auto kr = range(k_shift), ar = range(a_shift);
+      std::printf("SUMMARY %-20s %10.4g  trials %d  %s %d/%d  named-or-flagged %d/%d  fixed rule: named %d/%d, named-or-flagged %d/%d  "
+                  "k shift median %+.2f (%+.2f..%+.2f), truth outside k's interval %d/%d  alpha shift median %+.3f (%+.3f..%+.3f), outside %d/%d  "
+                  "moved (k or alpha past its interval) %d: named-or-flagged %d (bootstrap), %d (fixed)\n",
+                  null_trials ? "null" : name.c_str(), mag, done, bootstrap > 0 ? "named (bootstrap)" : "named", named, done, flagged, done,
+                  fixed_named, done, fixed_flagged, done, median(k_shift), kr.first, kr.second, k_out, done, median(a_shift), ar.first,
+                  ar.second, a_out, done, moved, moved_caught, moved_caught_fixed);
+      std::fflush(stdout);
       if (named == seeds && limit < 0) limit = mag;
       if (named < seeds) limit = -1;  // a larger magnitude missed: the limit lies above
     }

@@ -191,6 +191,11 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
                    const std::atomic<bool>* cancel = nullptr,
                    const std::function<void(const std::string&)>& log = {});
 
+/// The verdict from a diagnosis' refits, by the rule its calibration says (calibration.trials > 0: the
+/// bootstrap thresholds; 0: the fixed Delta BIC rule), with the inconclusive flag. diagnose() calls it;
+/// a study may call it on a copy with calibration.trials = 0 to see what the fixed rule would have said.
+void decide_verdict(Diagnosis& d, const DiagnoseOptions& opt, bool have_heldout);
+
 /// diagnose, then while the verdict names an extension (and max_rounds allows): its parameter is added
 /// to the baseline (free, within the catalogue's bounds, started at its fitted value, the other
 /// parameters at the candidate's refit) and the trials are diagnosed again. The baseline search of a
