@@ -5,12 +5,14 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 namespace gaitid::identify {
 
@@ -33,6 +35,9 @@ double pearson(const std::vector<double>& x, const std::vector<double>& y, doubl
   if (slope) *slope = sxx > 0 ? sxy / sxx : 0.0;
   return sxx > 0 && syy > 0 ? sxy / std::sqrt(sxx * syy) : 0.0;
 }
+
+/// The ankle angle's RMSE (deg) of an evaluation (its cost with the ankle alone at sigma 1 deg).
+double ankle_rmse_deg(const Evaluation& e) { return channel_rmse(e)[static_cast<std::size_t>(Channel::Ankle)]; }
 
 /// Upper tail of chi-square with one degree of freedom.
 double chi2_1_sf(double x) { return x <= 0 ? 1.0 : std::erfc(std::sqrt(0.5 * x)); }
@@ -129,11 +134,16 @@ void decide_verdict(Diagnosis& d, const DiagnoseOptions& opt, bool have_heldout)
   v.flagged = flag->name;
   take(*flag);
   v.threshold = boot ? cal.flag_threshold : -2.0 * std::log(alpha_each);
-  const std::string favoured =
+  const std::string favoured_short =
       boot ? "LR " + fmt(flag->lrt, 2) + " > " + fmt(cal.flag_threshold, 2) + ", the bootstrap's flag threshold; dBIC " + fmt(flag->delta_bic, 1) +
                  ", LR short of the " + fmt(cal.threshold, 2) + " a verdict needs"
            : "LRT p " + fmt(flag->lrt_p, 3) + " < " + fmt(alpha_each, 4) + ", the level over " + std::to_string(refitted) +
                  " candidates; dBIC " + fmt(flag->delta_bic, 1) + ", short of the -" + fmt(opt.min_delta_bic, 1) + " a verdict needs";
+  // What kept it from the verdict: the fit's criterion, or (held-out trials given) a worse held-out RMSE.
+  const bool fit_earned = boot ? flag->lrt > cal.threshold : flag->delta_bic < -opt.min_delta_bic && flag->lrt_p < opt.lrt_alpha;
+  const std::string favoured = !fit_earned ? favoured_short
+                                           : favoured_short.substr(0, favoured_short.find("; ")) + "; it would earn its parameter on the fitted trials, but " +
+                                                 "held out it is worse: RMSE " + fmt(d.heldout_rmse_deg) + " -> " + fmt(flag->heldout_rmse_deg) + " deg";
   v.statement = "inconclusive: " + flag->name + " (" + flag->description + "), " + flag->key + " = " + fmt(flag->value, 3) + " " +
                 flag->unit + " [" + fmt(flag->ci_lo, 3) + ", " + fmt(flag->ci_hi, 3) + "], is favoured by the data (" + favoured +
                 ") and would move " +
@@ -162,10 +172,19 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
       throw std::invalid_argument("parameters." + b.name + ": diagnose does not take per-trial parameters (name@j): its held-out "
                                   "trials and candidate refits share every parameter");
   }
-  // 1. Baseline fit.
-  const ObjectiveOptions& oo = oo_in;
+  // 1. Baseline fit. With weighting "likelihood" (each channel's noise variance unknown) the channels'
+  // sigmas are settled as `gaitid fit` settles them (fit_channels), and every later objective of the
+  // diagnosis (candidate refits, held-out trials, bootstrap) divides by the baseline's settled sigmas:
+  // Levenberg-Marquardt then steps in the maximum-likelihood metric of the baseline, and the
+  // likelihood-ratio statistic below profiles each channel's variance out separately.
+  ObjectiveOptions oo = oo_in;
+  if (oo.weighting == "likelihood") {
+    const ChannelFit cf = fit_channels(fit, ParameterTransform(baseline), oo, baseline_search, cancel);
+    oo = cf.options;
+    d.baseline_search = cf.search;
+  }
   const Objective base_obj(fit, ParameterTransform(baseline), oo);
-  d.baseline_search = run_search(base_obj, baseline_search, cancel);
+  if (oo.weighting != "likelihood") d.baseline_search = run_search(base_obj, baseline_search, cancel);
   {
     // Converge the baseline fully: every candidate is compared with it, and a baseline stopped a
     // little short would hand each candidate a spurious gain.
@@ -194,8 +213,9 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   for (const auto& s : baseline) names.push_back(s.name);
   d.baseline_specs = baseline;
   for (std::size_t i = 0; i < baseline.size(); ++i) d.baseline_specs[i].initial = vbest[i];
-  say("baseline fit: RMSE " + fmt(d.baseline_search.cost_initial) + " -> " + fmt(d.baseline_search.cost_final) + " deg, " +
-      std::to_string(d.baseline_search.evaluations) + " evaluations");
+  auto since_start = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  say("baseline fit: cost " + fmt(d.baseline_search.cost_initial) + " -> " + fmt(d.baseline_search.cost_final) + ", ankle RMSE " +
+      fmt(d.baseline.ankle_rmse_deg) + " deg, " + std::to_string(d.baseline_search.evaluations) + " evaluations, " + fmt(since_start(), 1) + " s");
 
   // 2. Residual over stance and its regressors (ankle residuals only, trials concatenated).
   std::vector<std::pair<std::string, std::string>> reg_names;
@@ -250,10 +270,17 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   }
   std::stable_sort(d.regressors.begin(), d.regressors.end(),
                    [](const RegressorCorrelation& a, const RegressorCorrelation& b) { return std::abs(a.r) > std::abs(b.r); });
-  if (!heldout.empty()) d.heldout_rmse_deg = Objective(heldout, ParameterTransform(baseline), oo).evaluate_values(vbest).cost;
+  if (!heldout.empty()) d.heldout_rmse_deg = ankle_rmse_deg(Objective(heldout, ParameterTransform(baseline), oo).evaluate_values(vbest));
   say("residual: RMSE " + fmt(d.residual.rmse_deg) + " deg, bias " + fmt(d.residual.bias_deg) + ", runs " +
       std::to_string(d.residual.runs) + " (expected " + fmt(d.residual.runs_expected, 1) + ", p " + fmt(d.residual.runs_p, 3) +
       "), " + (d.residual.systematic ? "systematic" : "consistent with noise"));
+
+  // The moment-angle loop: evidence for a damper the baseline lacks (no simulation but the baseline's).
+  d.loop = moment_loop(base_obj, vbest, opt.bootstrap_trials > 0 ? opt.bootstrap_trials : 400, opt.bootstrap_seed);
+  if (d.loop.computed)
+    say("moment-angle loop: work measured - simulated " + fmt(d.loop.difference_J, 3) + " J, null 95 % [" + fmt(d.loop.null_lo_J, 3) + ", " +
+        fmt(d.loop.null_hi_J, 3) + "] J" + (d.loop.outside ? " (outside)" : " (inside)") + ", equivalent damping " +
+        fmt(d.loop.equivalent_damping, 3) + " N m s/rad");
 
   // 3. Candidates: applicable catalogue entries not already in the model.
   const ModelOptions best_opts = fit.front()->options_with(names, vbest);
@@ -279,6 +306,8 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   }
   const double n = static_cast<double>(r0.size());
   const double rss0 = sumsq(r0);
+  const bool likelihood = oo.weighting == "likelihood";
+  const std::array<double, 3> n_ch = channel_counts(e0.blocks), rss0_ch = channel_rss(r0, e0.blocks);
   const double sigma2 = std::pow(std::max(d.residual.noise_deg, 1e-6), 2);
   // Headline parameters: every free baseline parameter but the initial.* offsets, with their intervals.
   std::vector<Headline> headline;
@@ -292,39 +321,59 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
     }
   }
   std::vector<BootstrapCandidate> boot;
-  for (const Extension* e : cands) {
+  // Which candidates run (the others get a note), then their refits in parallel (each a pure function
+  // of the baseline: the same numbers on any number of threads), then the results in catalogue order.
+  struct Work {
+    const Extension* e = nullptr;
     CandidateResult c;
+    double off = 0;
+    bool run = false;
+    Refit rf;
+    Evaluation ev;
+    double score_ss = 0, score_rs = 0;
+  };
+  std::vector<Work> work;
+  for (const Extension* e : cands) {
+    Work w;
+    w.e = e;
+    CandidateResult& c = w.c;
     c.name = e->name;
     c.description = e->description;
     c.key = e->parameter.key;
     c.unit = e->parameter.unit;
-    if (e->needs_afo && !best_opts.afo) {
-      c.note = "not applicable: no AFO in this model";
-      d.candidates.push_back(c);
-      continue;
-    }
-    if (extension_enabled(best_opts, *e) ||
-        std::find(names.begin(), names.end(), e->parameter.parameter) != names.end()) {
+    if (e->needs_afo && !best_opts.afo) c.note = "not applicable: no AFO in this model";
+    else if (extension_enabled(best_opts, *e) || std::find(names.begin(), names.end(), e->parameter.parameter) != names.end())
       c.note = "already in the model";
-      d.candidates.push_back(c);
-      continue;
-    }
+    else w.run = true;
+    w.off = extension_off_value(*e, best_opts);
+    work.push_back(std::move(w));
+  }
+  std::vector<std::size_t> runnable;
+  for (std::size_t i = 0; i < work.size(); ++i)
+    if (work[i].run) runnable.push_back(i);
+  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = opt.refit.threads > 0 ? opt.refit.threads : hw;
+  const int outer = std::max(1, std::min<int>(threads, static_cast<int>(runnable.size())));
+  SearchOptions inner = opt.refit;
+  inner.threads = std::max(1, threads / outer);
+  std::atomic<bool> time_out{false};
+  detail::parallel_for(runnable.size(), outer, [&](std::size_t ji) {
+    Work& w = work[runnable[ji]];
+    const Extension* e = w.e;
+    CandidateResult& c = w.c;
     if (cancel && cancel->load()) {
       c.note = "not run: interrupted";
-      d.candidates.push_back(c);
-      continue;
+      return;
     }
     if (baseline_search.max_time_s > 0.0 &&
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > baseline_search.max_time_s) {
       c.note = "not run: the time budget (search.max_time_s) ran out";
-      out_of_time = true;
-      d.candidates.push_back(c);
-      continue;
+      time_out = true;
+      return;
     }
     // Score: the residual's share along the extension's sensitivity, after projecting out what the
     // baseline parameters can already absorb.
-    const double off = extension_off_value(*e, best_opts);
-    const double probe = e->parameter.log_scale ? off * e->parameter.probe : off + e->parameter.probe;
+    const double probe = e->parameter.log_scale ? w.off * e->parameter.probe : w.off + e->parameter.probe;
     std::vector<ParameterSpec> ps = baseline;
     ParameterSpec xs;
     xs.name = e->parameter.parameter;
@@ -334,18 +383,30 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
     std::vector<double> pv = vbest;
     pv.push_back(xs.initial);
     const std::vector<double> r1 = Objective(fit, ParameterTransform(ps), oo).evaluate_values(pv).residuals;
-    ++d.evaluations;
-    Eigen::VectorXd s(static_cast<Eigen::Index>(r0.size()));
-    for (Eigen::Index i = 0; i < s.size(); ++i) s(i) = r1[static_cast<std::size_t>(i)] - r0[static_cast<std::size_t>(i)];
-    if (Q.cols() > 0) s -= Q * (Q.transpose() * s);
-    const double ss = s.squaredNorm();
-    const double rs = r0v.dot(s);
+    Eigen::VectorXd sv(static_cast<Eigen::Index>(r0.size()));
+    for (Eigen::Index i = 0; i < sv.size(); ++i) sv(i) = r1[static_cast<std::size_t>(i)] - r0[static_cast<std::size_t>(i)];
+    if (Q.cols() > 0) sv -= Q * (Q.transpose() * sv);
+    w.score_ss = sv.squaredNorm();
+    w.score_rs = r0v.dot(sv);
+    // Warm-started refit along the extension's profile.
+    w.rf = refit_candidate(fit, baseline, vbest, *e, w.off, oo, inner, opt.profile_points, d.baseline.n_free + 1, r0.size(), cancel);
+    if (!w.rf.values_best.empty()) w.ev = w.rf.objective->evaluate_values(w.rf.values_best);
+    if (!heldout.empty() && !w.rf.values_best.empty())
+      c.heldout_rmse_deg = ankle_rmse_deg(Objective(heldout, w.rf.objective->transform(), oo).evaluate_values(w.rf.values_best));
+  });
+  out_of_time = time_out.load();
+  for (Work& w : work) {
+    const Extension* e = w.e;
+    CandidateResult c = std::move(w.c);
+    if (!w.run || !c.note.empty()) {
+      d.candidates.push_back(c);
+      continue;
+    }
+    ++d.evaluations;  // the score's probe
+    const double ss = w.score_ss, rs = w.score_rs;
     c.score = ss > 0 && rss0 > 0 ? rs * rs / (ss * rss0) : 0.0;
     c.score_chi2 = ss > 0 ? rs * rs / (ss * sigma2) : 0.0;
-
-    // Warm-started refit along the extension's profile.
-    Refit rf = refit_candidate(fit, baseline, vbest, *e, off, oo, opt.refit, opt.profile_points,
-                               d.baseline.n_free + 1, r0.size(), cancel);
+    Refit& rf = w.rf;
     c.evaluations = rf.evaluations;
     d.evaluations += rf.evaluations;
     c.wall_s = rf.wall_s;
@@ -356,30 +417,49 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
       d.candidates.push_back(c);
       continue;
     }
-    // Standard errors of the other parameters from the residual Jacobian at the profile's best point.
-    SearchResult at;
-    at.values_best = rf.values_best;
-    at.u_best = rf.objective->transform().to_unit(rf.values_best);
-    at.cost_initial = d.baseline_search.cost_final;
-    at.cost_final = rf.cost_best;
-    at.evaluations = rf.evaluations;
-    at.wall_s = rf.wall_s;
-    at.termination = "profile of " + e->parameter.parameter;
-    at.options_used = opt.refit;
-    const FitReport rep = make_report(*rf.objective, at);
-    d.evaluations += 2L * rf.objective->transform().n_free() + 1;
-    c.parameters = rep.parameters;
-    const Evaluation ev = rf.objective->evaluate_values(rf.values_best);
-    c.rss = std::min(sumsq(ev.residuals), rss0);  // nested: the refit can always fall back on the baseline
-    c.rmse_deg = std::sqrt(c.rss / n);
+    // Every refit parameter at the profile's best point (the extension's interval is the profile's;
+    // no Jacobian is spent on the others, whose values alone the shifts and the chain read).
+    {
+      const ParameterTransform& tf = rf.objective->transform();
+      const std::vector<double> u_best = tf.to_unit(rf.values_best);
+      int k = 0;
+      for (std::size_t i = 0; i < tf.specs().size(); ++i) {
+        const ParameterSpec& sp = tf.specs()[i];
+        ParameterReport pr;
+        pr.name = sp.name;
+        pr.value = rf.values_best[i];
+        pr.initial = sp.initial;
+        pr.lower = sp.lower;
+        pr.upper = sp.upper;
+        pr.fixed = sp.fixed;
+        pr.log_scale = sp.log_scale;
+        if (!sp.fixed) {
+          // As make_report judges it: in the search's space (log for log-scaled parameters).
+          const double u = u_best[static_cast<std::size_t>(k++)];
+          if (u <= 1e-3) pr.at_bound = "lower";
+          if (u >= 1.0 - 1e-3) pr.at_bound = "upper";
+        }
+        c.parameters.push_back(pr);
+      }
+    }
+    ++d.evaluations;
+    const Evaluation& ev = w.ev;
+    // The likelihood-ratio statistic 2 Delta ln L, the noise variance profiled out: one for all
+    // residuals with weighting "fixed", one per channel with "likelihood" (what the bootstrap computes
+    // on its null trials: lr_statistic). Nested: the refit can always fall back on the baseline.
+    const double lr = lr_statistic(rss0_ch, channel_rss(ev.residuals, ev.blocks), n_ch, likelihood);
+    const bool gained = lr > 0.0;
+    c.rss = gained ? sumsq(ev.residuals) : rss0;
+    // RMSE of the ankle angle (deg), the channel the residual analysis is about; the baseline's where
+    // the refit gained nothing.
+    const double ankle_sigma = oo.ankle.sigma;
+    c.rmse_deg = gained ? ankle_rmse_deg(ev) : ankle_sigma * std::sqrt(rss0_ch[0] / std::max(1.0, n_ch[0]));
     c.refit_ok = !ev.failed;
     c.residual_deg.assign(ev.residuals.begin(), ev.residuals.begin() + std::min<std::ptrdiff_t>(ev.residuals.size(), d.n_residuals));
-    // The likelihood-ratio statistic 2 Delta ln L, the noise variance profiled out (what the bootstrap
-    // computes on its null trials: lr_statistic).
-    const double dll = n * std::log(std::max(c.rss, 1e-300) / std::max(rss0, 1e-300));
-    c.delta_bic = dll + std::log(n);
-    c.delta_aic = dll + 2.0;
-    c.lrt = -dll;
+    for (double& x : c.residual_deg) x *= ankle_sigma;  // sigma units -> deg
+    c.lrt = std::max(0.0, lr);
+    c.delta_bic = -c.lrt + std::log(n);
+    c.delta_aic = -c.lrt + 2.0;
     c.lrt_p = chi2_1_sf(c.lrt);
     const double tm = e->parameter.to_model;
     c.value = rf.value / tm;
@@ -387,18 +467,15 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
     c.ci_hi = std::max(rf.ci_lo, rf.ci_hi) / tm;
     if (tm < 0) std::swap(c.ci_lo, c.ci_hi);
     c.stderr_ = (c.ci_hi - c.ci_lo) / (2 * 1.96);
-    const ParameterReport& xp = rep.parameters.back();
-    c.at_bound = xp.at_bound;
+    c.at_bound = c.parameters.back().at_bound;
     c.residual = residual_stats(c.residual_deg, d.residual.noise_estimated ? 0.0 : d.residual.noise_deg);
-    if (!heldout.empty())
-      c.heldout_rmse_deg = Objective(heldout, rf.objective->transform(), oo).evaluate_values(rf.values_best).cost;
     // Sensitivity of the answer: each headline parameter with the extension included at its fitted
     // value and at its interval's ends, against the baseline's value and interval.
     for (const auto& bp : d.baseline.parameters) {
       if (bp.fixed || bp.name.rfind("initial.", 0) == 0) continue;
-      const auto it = std::find_if(rep.parameters.begin(), rep.parameters.end(), [&](const ParameterReport& q) { return q.name == bp.name; });
-      if (it == rep.parameters.end()) continue;
-      const std::size_t idx = static_cast<std::size_t>(it - rep.parameters.begin());
+      const auto it = std::find_if(c.parameters.begin(), c.parameters.end(), [&](const ParameterReport& q) { return q.name == bp.name; });
+      if (it == c.parameters.end()) continue;
+      const std::size_t idx = static_cast<std::size_t>(it - c.parameters.begin());
       ParameterShift sh;
       sh.name = bp.name;
       sh.baseline = bp.value;
@@ -420,7 +497,9 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
       c.shifts.push_back(sh);
     }
     say("candidate " + c.name + ": " + c.key + " = " + fmt(c.value) + " " + c.unit + ", RMSE " + fmt(c.rmse_deg) +
-        " deg, LR " + fmt(c.lrt, 2) + ", dBIC " + fmt(c.delta_bic, 2) + ", score " + fmt(c.score, 3));
+        " deg, LR " + fmt(c.lrt, 2) + ", dBIC " + fmt(c.delta_bic, 2) + ", score " + fmt(c.score, 3) +
+        (c.heldout_rmse_deg >= 0 ? ", held out " + fmt(c.heldout_rmse_deg) + " deg" : std::string()) + ", " +
+        std::to_string(c.evaluations) + " evaluations, " + fmt(c.wall_s, 1) + " s");
     if (c.refit_ok) {
       BootstrapCandidate bc;
       bc.name = c.name;

@@ -104,9 +104,9 @@ Calibration calibrate_by_bootstrap(const std::vector<std::shared_ptr<const Stanc
   const ParameterTransform base_tf(baseline);
   const int p = base_tf.n_free();
   const Eigen::Index n = static_cast<Eigen::Index>(e0.residuals.size());
-  // The statistic as diagnose computes it: one noise variance for all residuals (the channels' sigmas
-  // give their ratios).
-  const bool likelihood = false;
+  // The statistic as diagnose computes it: one noise variance for all residuals with weighting "fixed"
+  // (the channels' sigmas give their ratios), one per channel with "likelihood".
+  const bool likelihood = oo.weighting == "likelihood";
   const std::array<double, 3> nc = channel_counts(e0.blocks);
   std::vector<int> ch_of(static_cast<std::size_t>(n), 0);
   for (const auto& b : e0.blocks)

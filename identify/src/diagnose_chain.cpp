@@ -77,7 +77,7 @@ std::string chain_text(const DiagnosisChain& c) {
     const Diagnosis& d = c.rounds[i];
     o << "  round " << i + 1 << ": baseline";
     for (std::size_t j = 0; j < i && j < c.included.size(); ++j) o << " + " << c.included[j];
-    o << ": RMSE " << fmt(d.baseline.cost_final) << " deg";
+    o << ": ankle RMSE " << fmt(d.residual.rmse_deg) << " deg";
     if (d.heldout_rmse_deg >= 0) o << " (held out " << fmt(d.heldout_rmse_deg) << ")";
     o << "; verdict " << d.verdict.cause;
     if (i < c.included.size())

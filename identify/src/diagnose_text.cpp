@@ -12,6 +12,13 @@ std::string diagnosis_text(const Diagnosis& d) {
   o << "gaitid diagnosis\n================\n\n";
   o << "Baseline fit: RMSE " << fmt(d.baseline.cost_initial) << " -> " << fmt(d.baseline.cost_final) << " deg, "
     << d.n_baseline_parameters << " free parameters, " << d.n_residuals << " residuals\n";
+  if (d.baseline.channels.size() > 1) {
+    // Several channels: the cost is their likelihood's geometric mean (sigma units); each channel's own RMSE.
+    o << "  channels (" << d.baseline.weighting << " weighting):";
+    for (const auto& ch : d.baseline.channels) o << " " << ch.name << " RMSE " << fmt(ch.rmse) << " " << ch.unit << " (sigma " << fmt(ch.sigma) << ")";
+    o << "; candidates' likelihood ratio " << (d.baseline.weighting == "likelihood" ? "per channel (variances unknown)" : "over all residuals")
+      << ", their RMSE the ankle's\n";
+  }
   for (const auto& p : d.baseline.parameters)
     o << "  " << p.name << " = " << fmt(p.value) << (p.fixed ? " (fixed)" : "") << "\n";
   o << "\nResidual (simulated - measured ankle angle)\n";
@@ -30,6 +37,19 @@ std::string diagnosis_text(const Diagnosis& d) {
   for (std::size_t i = 0; i < d.regressors.size() && i < 10; ++i)
     o << "  " << d.regressors[i].name << ": r = " << fmt(d.regressors[i].r, 3) << " (slope " << fmt(d.regressors[i].slope, 3)
       << " deg/" << d.regressors[i].unit << ")\n";
+  if (d.loop.computed) {
+    const MomentLoop& L = d.loop;
+    o << "\nMoment-angle loop (work of the baseline's ankle moment, integral of M dtheta over stance; evidence for a damper it lacks)\n";
+    o << "  along the measured angle " << fmt(L.work_measured_J, 4) << " J, along the simulated " << fmt(L.work_simulated_J, 4)
+      << " J: difference " << fmt(L.difference_J, 4) << " J, null 95 % [" << fmt(L.null_lo_J, 4) << ", " << fmt(L.null_hi_J, 4) << "] J ("
+      << L.draws << " draws of AR(1) noise " << fmt(L.noise_sigma_deg) << " deg, lag-1 " << fmt(L.noise_lag1, 3) << "; p " << fmt(L.p_two_sided, 3)
+      << "): " << (L.outside ? "OUTSIDE" : "inside") << "\n";
+    o << "  a damper dissipating the difference along the simulated angle: c = " << fmt(L.equivalent_damping, 3) << " N m s/rad (integral of "
+      << "theta_dot^2 dt " << fmt(L.rate_squared_integral, 4) << " rad^2/s)\n";
+    o << "  angle loop, integral of (simulated - measured) d(measured): " << fmt(L.angle_loop_rad2 / (detail::kDeg * detail::kDeg), 4)
+      << " deg^2, null 95 % [" << fmt(L.angle_loop_null_lo / (detail::kDeg * detail::kDeg), 4) << ", "
+      << fmt(L.angle_loop_null_hi / (detail::kDeg * detail::kDeg), 4) << "] (+: the measured angle lags, as behind a damper)\n";
+  }
   o << "\nCandidates (ranked by the residual's share along their sensitivity)\n";
   o << "  name                 score   parameter                          RMSE (deg)  dBIC      dAIC      LRT p      held-out\n";
   for (const auto& c : d.candidates) {

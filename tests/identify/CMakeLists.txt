@@ -18,3 +18,7 @@ gtest_discover_tests(test_free_pelvis DISCOVERY_TIMEOUT 60)
 add_executable(test_uncertainty test_uncertainty.cpp)
 target_link_libraries(test_uncertainty PRIVATE gaitid_identify GTest::gtest_main)
 gtest_discover_tests(test_uncertainty DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# The moment-angle loop (seconds).
+add_executable(test_diagnose_loop test_diagnose_loop.cpp)
+target_link_libraries(test_diagnose_loop PRIVATE gaitid_identify GTest::gtest_main)
+gtest_discover_tests(test_diagnose_loop DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

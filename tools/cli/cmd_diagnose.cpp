@@ -89,7 +89,7 @@ void emit_chain(YAML::Emitter& y, const identify::DiagnosisChain& ch) {
   for (std::size_t i = 0; i < ch.rounds.size(); ++i) {
     const identify::Diagnosis& d = ch.rounds[i];
     y << YAML::BeginMap;
-    y << YAML::Key << "baseline_rmse_deg" << YAML::Value << d.baseline.cost_final;
+    y << YAML::Key << "baseline_rmse_deg" << YAML::Value << d.residual.rmse_deg;
     if (d.heldout_rmse_deg >= 0) y << YAML::Key << "baseline_heldout_rmse_deg" << YAML::Value << d.heldout_rmse_deg;
     y << YAML::Key << "verdict" << YAML::Value << d.verdict.cause;
     y << YAML::Key << "statement" << YAML::Value << d.verdict.statement;
@@ -170,7 +170,15 @@ std::string to_yaml(const identify::Diagnosis& d, const config::Config& c, const
 
   y << YAML::Key << "baseline" << YAML::Value << YAML::BeginMap;
   y << YAML::Key << "rmse_initial_deg" << YAML::Value << d.baseline.cost_initial;
-  y << YAML::Key << "rmse_deg" << YAML::Value << d.baseline.cost_final;
+  y << YAML::Key << "rmse_deg" << YAML::Value << d.baseline.ankle_rmse_deg;  // the ankle angle's (the cost's with the ankle alone)
+  y << YAML::Key << "cost" << YAML::Value << d.baseline.cost_final;
+  y << YAML::Key << "weighting" << YAML::Value << d.baseline.weighting;
+  y << YAML::Key << "channels" << YAML::Value << YAML::BeginMap;
+  for (const auto& ch : d.baseline.channels)
+    y << YAML::Key << ch.name << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "rmse" << YAML::Value << ch.rmse << YAML::Key
+      << "unit" << YAML::Value << ch.unit << YAML::Key << "sigma" << YAML::Value << ch.sigma << YAML::Key << "samples" << YAML::Value
+      << ch.samples << YAML::EndMap;
+  y << YAML::EndMap;
   y << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
   for (const auto& p : d.baseline.parameters) {
     y << YAML::Key << p.name << YAML::Value << YAML::BeginMap << YAML::Key << "value" << YAML::Value << p.value;
@@ -200,6 +208,29 @@ std::string to_yaml(const identify::Diagnosis& d, const config::Config& c, const
       << YAML::EndMap;
   y << YAML::EndSeq;
 
+  if (d.loop.computed) {
+    const identify::MomentLoop& L = d.loop;
+    const double kDeg2 = (180.0 / M_PI) * (180.0 / M_PI);
+    y << YAML::Key << "moment_loop" << YAML::Value << YAML::BeginMap;
+    y << YAML::Key << "work_measured_J" << YAML::Value << L.work_measured_J;
+    y << YAML::Key << "work_simulated_J" << YAML::Value << L.work_simulated_J;
+    y << YAML::Key << "difference_J" << YAML::Value << L.difference_J;
+    y << YAML::Key << "null95_J" << YAML::Value << YAML::Flow << YAML::BeginSeq << L.null_lo_J << L.null_hi_J << YAML::EndSeq;
+    y << YAML::Key << "null_mean_J" << YAML::Value << L.null_mean_J;
+    y << YAML::Key << "null_sd_J" << YAML::Value << L.null_sd_J;
+    y << YAML::Key << "p_two_sided" << YAML::Value << L.p_two_sided;
+    y << YAML::Key << "outside" << YAML::Value << L.outside;
+    y << YAML::Key << "equivalent_damping" << YAML::Value << L.equivalent_damping;
+    y << YAML::Key << "rate_squared_integral" << YAML::Value << L.rate_squared_integral;
+    y << YAML::Key << "trial_difference_J" << YAML::Value << YAML::Flow << L.trial_difference_J;
+    y << YAML::Key << "angle_loop_deg2" << YAML::Value << L.angle_loop_rad2 * kDeg2;
+    y << YAML::Key << "angle_loop_null95_deg2" << YAML::Value << YAML::Flow << YAML::BeginSeq << L.angle_loop_null_lo * kDeg2
+      << L.angle_loop_null_hi * kDeg2 << YAML::EndSeq;
+    y << YAML::Key << "draws" << YAML::Value << L.draws;
+    y << YAML::Key << "noise" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "sigma_deg" << YAML::Value << L.noise_sigma_deg
+      << YAML::Key << "lag1" << YAML::Value << L.noise_lag1 << YAML::EndMap;
+    y << YAML::EndMap;
+  }
   y << YAML::Key << "candidates" << YAML::Value << YAML::BeginSeq;
   for (const auto& k : d.candidates) {
     y << YAML::BeginMap;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "gaitid/core/model.hpp"
 #include "gaitid/identify/objective.hpp"
 #include "gaitid/identify/parameter_registry.hpp"
 #include "gaitid/identify/parameters.hpp"
@@ -88,6 +89,33 @@ struct Calibration {
   std::vector<double> null_largest;        ///< the null trials' largest statistic, sorted (for p values)
   long evaluations = 0;        ///< simulations for the linearisations (the null trials themselves need none)
   double wall_s = 0;
+};
+
+/// Loading-unloading asymmetry of the stance ankle's moment-angle curve (diagnose_loop.cpp), evidence
+/// for a damper the baseline lacks: the work W = integral of M d(theta) over each stance (the loop's area
+/// where the curve closes), M the moment the baseline model applies at the ankle (alpha times the
+/// measured moment, delayed as the model delays it, plus the baseline's AFO spring-damper at the
+/// angle and its rate), once along the measured angle and once along the baseline's simulated angle.
+/// Elastic elements do work that depends only on a stance's end angles; a damper c missing from the
+/// model leaves measured minus simulated W near the energy it dissipates, c * integral of
+/// theta_dot^2 dt (+: the measured angle took more work than the model's). Its null range: the same
+/// difference with the measured angle replaced by the baseline's simulation plus AR(1) noise of the
+/// ankle residual's level and lag-1 autocorrelation (the bootstrap's noise model). Evidence, not a verdict.
+struct MomentLoop {
+  bool computed = false;
+  double work_measured_J = 0, work_simulated_J = 0;  ///< summed over the fit trials (J = N m rad)
+  double difference_J = 0;                           ///< measured - simulated
+  double null_lo_J = 0, null_hi_J = 0;              ///< the difference's 2.5 and 97.5 % on the null draws
+  double null_mean_J = 0, null_sd_J = 0;
+  double p_two_sided = 1;                            ///< rank of |difference - null mean| among the null draws
+  bool outside = false;                              ///< difference outside [null_lo, null_hi]
+  /// Integral of the simulated theta_dot^2 dt over the stances (rad^2/s), and the damping that would
+  /// dissipate the difference along it: difference / that (N m s/rad).
+  double rate_squared_integral = 0, equivalent_damping = 0;
+  std::vector<double> trial_difference_J;
+  double angle_loop_rad2 = 0, angle_loop_null_lo = 0, angle_loop_null_hi = 0;
+  int draws = 0;
+  double noise_sigma_deg = 0, noise_lag1 = 0;
 };
 
 struct CandidateResult {
@@ -168,6 +196,7 @@ struct Diagnosis {
   int n_residuals = 0, n_baseline_parameters = 0;
   Verdict verdict;
   Calibration calibration;
+  MomentLoop loop;                               ///< evidence for damping: the moment-angle loop
   std::vector<ParameterSpec> baseline_specs;     ///< the baseline's parameters as fitted (initial = fitted value)
   double wall_s = 0;
   long evaluations = 0;
@@ -201,6 +230,14 @@ DiagnosisChain diagnose_chain(const std::vector<std::shared_ptr<const StanceMode
                               const ObjectiveOptions& objective_options, const DiagnoseOptions& options,
                               const std::atomic<bool>* cancel = nullptr,
                               const std::function<void(const std::string&)>& log = {});
+
+/// The moment-angle loop (MomentLoop) of `baseline`'s trials at its parameter `values`; `draws` null
+/// draws of the noise, seeded by `seed`.
+MomentLoop moment_loop(const Objective& baseline, const std::vector<double>& values, int draws, unsigned seed);
+/// W = integral of M d(theta) by the trapezoid rule, M[k] = applied[k] + the AFO's moment at theta[k] and
+/// its central-difference rate (one-sided at the ends); `afo` null for none. theta rad, M N m, W J.
+double moment_angle_work(const std::vector<double>& t, const std::vector<double>& theta, const std::vector<double>& applied,
+                         const core::JointSpring* afo);
 
 /// Human-readable diagnosis (residual, regressors, candidates table, verdict).
 std::string diagnosis_text(const Diagnosis& d);
