@@ -258,4 +258,52 @@ TimeSample QuinticHermite::eval(double t) const {
   return r;
 }
 
+FirstOrderLag::FirstOrderLag(std::shared_ptr<const TimeFunction> u, double tau, std::vector<double> breaks)
+    : u_(std::move(u)), tau_(tau) {
+  if (!u_) throw std::invalid_argument("FirstOrderLag: no input function");
+  if (!(tau > 0.0) || !std::isfinite(tau)) throw std::invalid_argument("FirstOrderLag: tau must be > 0, found " + std::to_string(tau));
+  if (breaks.empty()) throw std::invalid_argument("FirstOrderLag: need at least the start time");
+  for (std::size_t i = 1; i < breaks.size(); ++i)
+    if (!(breaks[i] > breaks[i - 1]))
+      throw std::invalid_argument("FirstOrderLag: breakpoints not strictly increasing at " + std::to_string(i));
+  pieces_.reserve(breaks.size());
+  const double tau2 = tau * tau, tau3 = tau2 * tau;
+  double y_a = u_->value(breaks.front());  // y(t0) = u(t0)
+  for (std::size_t i = 0; i < breaks.size(); ++i) {
+    const double a = breaks[i];
+    // The piece's cubic from two interior points (a knot itself may belong to either neighbour).
+    const double h = i + 1 < breaks.size() ? breaks[i + 1] - a : (i > 0 ? a - breaks[i - 1] : 0.01);
+    const double q = 0.25 * h;
+    const TimeSample s1 = u_->eval(a + q), s3 = u_->eval(a + 3.0 * q);
+    Piece p;
+    p.a = a;
+    p.u3 = (s3.xdd - s1.xdd) / (2.0 * q);
+    p.u2 = s1.xdd - p.u3 * q;
+    p.u1 = s1.xd - p.u2 * q - 0.5 * p.u3 * q * q;
+    p.u0 = s1.x - p.u1 * q - 0.5 * p.u2 * q * q - p.u3 * q * q * q / 6.0;
+    p.c = y_a - (p.u0 - tau * p.u1 + tau2 * p.u2 - tau3 * p.u3);
+    pieces_.push_back(p);
+    if (i + 1 < breaks.size()) {  // y at the next breakpoint, the next piece's start
+      const double u_b = p.u0 + h * (p.u1 + h * (0.5 * p.u2 + h * p.u3 / 6.0));
+      const double u1_b = p.u1 + h * (p.u2 + 0.5 * h * p.u3), u2_b = p.u2 + h * p.u3;
+      y_a = u_b - tau * u1_b + tau2 * u2_b - tau3 * p.u3 + p.c * std::exp(-h / tau);
+    }
+  }
+}
+
+TimeSample FirstOrderLag::eval(double t) const {
+  if (t < pieces_.front().a) return u_->eval(t);
+  const auto it = std::upper_bound(pieces_.begin(), pieces_.end(), t, [](double x, const Piece& p) { return x < p.a; });
+  const Piece& p = *(it - 1);
+  const double s = t - p.a, tau = tau_;
+  const double u = p.u0 + s * (p.u1 + s * (0.5 * p.u2 + s * p.u3 / 6.0));
+  const double u1 = p.u1 + s * (p.u2 + 0.5 * s * p.u3), u2 = p.u2 + s * p.u3;
+  const double e = p.c * std::exp(-s / tau);
+  TimeSample y;
+  y.x = u - tau * u1 + tau * tau * u2 - tau * tau * tau * p.u3 + e;
+  y.xd = u1 - tau * u2 + tau * tau * p.u3 - e / tau;
+  y.xdd = u2 - tau * p.u3 + e / (tau * tau);
+  return y;
+}
+
 }  // namespace gaitid::core

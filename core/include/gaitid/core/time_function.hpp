@@ -91,4 +91,29 @@ class ShiftedFunction final : public TimeFunction {
   double shift_, scale_, offset_;
 };
 
+/// The response y of a first-order lag, tau y' = u - y with y(t0) = u(t0), to an input u that is a cubic
+/// polynomial between breakpoints (a CubicSpline's knots, shifted with it): exact on each piece,
+/// y = y_p + (y(a) - y_p(a)) exp(-(t - a) / tau), with the particular solution
+/// y_p = u - tau du/dt + tau^2 d2u/dt2 - tau^3 d3u/dt3. The pieces are found once at construction (two
+/// evaluations of u each), so an evaluation costs a binary search and one exp. Before t0 it is the
+/// input; past the last breakpoint the last piece's cubic continues.
+class FirstOrderLag final : public TimeFunction {
+ public:
+  /// \param[in] u      the input, a cubic on each [breaks[i], breaks[i+1]] and on [breaks.back(), inf)
+  /// \param[in] tau    time constant (s), > 0
+  /// \param[in] breaks t0 = breaks.front(), then the input's breakpoints after it, strictly increasing
+  FirstOrderLag(std::shared_ptr<const TimeFunction> u, double tau, std::vector<double> breaks);
+  TimeSample eval(double t) const override;
+
+ private:
+  struct Piece {
+    double a;               ///< start (s)
+    double u0, u1, u2, u3;  ///< the input's value and first three derivatives at a
+    double c;               ///< y(a) - y_p(a): the amplitude of the decaying part
+  };
+  std::shared_ptr<const TimeFunction> u_;
+  double tau_;
+  std::vector<Piece> pieces_;
+};
+
 }  // namespace gaitid::core

@@ -1,0 +1,84 @@
+// Time functions (core/time_function.hpp): the first-order lag against the closed-form responses of
+// tau y' = u - y to a ramp and a step, and against a fine Runge-Kutta integration for a smooth input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "gaitid/core/time_function.hpp"
+
+using namespace gaitid::core;
+
+namespace {
+/// u = 0 before t1, 1 from t1 on: piecewise constant, its one breakpoint at t1.
+class Step final : public TimeFunction {
+ public:
+  explicit Step(double t1) : t1_(t1) {}
+  TimeSample eval(double t) const override { return {t >= t1_ ? 1.0 : 0.0, 0.0, 0.0}; }
+ private:
+  double t1_;
+};
+}  // namespace
+
+TEST(FirstOrderLag, RampResponseIsTheClosedForm) {
+  // u = a + b (t - t0) sampled at 100 Hz (the spline reproduces a line), y(t0) = u(t0):
+  // y = u - b tau (1 - exp(-(t - t0) / tau)).
+  const double a = 2.0, b = -30.0, tau = 0.04, t0 = 0.13;
+  std::vector<double> ts, xs, breaks{t0};
+  for (int i = 0; i <= 100; ++i) {
+    ts.push_back(0.01 * i);
+    xs.push_back(a + b * (0.01 * i - t0));
+    if (0.01 * i > t0) breaks.push_back(0.01 * i);
+  }
+  const FirstOrderLag y(std::make_shared<CubicSpline>(ts, xs), tau, breaks);
+  for (double t = t0; t < 1.2; t += 0.0037) {
+    const double e = std::exp(-(t - t0) / tau);
+    const double u = a + b * (t - t0);
+    const TimeSample s = y.eval(t);
+    EXPECT_NEAR(s.x, u - b * tau * (1.0 - e), 1e-10) << t;
+    EXPECT_NEAR(s.xd, b - b * e, 1e-8) << t;
+    EXPECT_NEAR(s.xdd, b * e / tau, 1e-6) << t;
+  }
+  EXPECT_NEAR(y.value(t0 - 0.05), a + b * (-0.05), 1e-12) << "before t0: the input";
+}
+
+TEST(FirstOrderLag, StepResponseIsTheClosedForm) {
+  // u = 0 then 1 at t1; y(t0) = 0: y = 1 - exp(-(t - t1) / tau) from t1 on.
+  const double tau = 0.025, t0 = 0.0, t1 = 0.1;
+  const FirstOrderLag y(std::make_shared<Step>(t1), tau, {t0, t1});
+  EXPECT_EQ(y.value(0.05), 0.0);
+  for (double t : {0.1, 0.11, 0.125, 0.2, 0.4})
+    EXPECT_NEAR(y.value(t), 1.0 - std::exp(-(t - t1) / tau), 1e-14) << t;
+  EXPECT_NEAR(y.value(t1 + tau), 1.0 - std::exp(-1.0), 1e-14) << "63 % after one time constant";
+}
+
+TEST(FirstOrderLag, ShiftedSplineMatchesARungeKuttaIntegration) {
+  // A smooth moment-like input (two harmonics) sampled at 100 Hz, splined, shifted by 20 ms (the
+  // moment_delay composition: the lag's breakpoints move with the knots), lagged by 30 ms; reference:
+  // RK4 at 1e-5 s on tau y' = u(t) - y with the same spline.
+  std::vector<double> ts, xs;
+  for (int i = 0; i <= 120; ++i) {
+    const double t = 0.01 * i;
+    ts.push_back(t);
+    xs.push_back(40.0 * std::sin(2 * M_PI * t / 1.1) + 15.0 * std::cos(4 * M_PI * t / 1.1 + 0.3));
+  }
+  const double d = 0.02, tau = 0.03, t0 = 0.205;
+  auto u = std::make_shared<ShiftedFunction>(std::make_shared<CubicSpline>(ts, xs), d);
+  std::vector<double> breaks{t0};
+  for (double tk : ts)
+    if (tk + d > t0) breaks.push_back(tk + d);
+  const FirstOrderLag y(u, tau, breaks);
+  double t = t0, yr = u->value(t0);
+  const double h = 1e-5;
+  auto f = [&](double tt, double yy) { return (u->value(tt) - yy) / tau; };
+  double worst = 0.0;
+  for (int k = 1; k <= 90000; ++k) {
+    const double k1 = f(t, yr), k2 = f(t + h / 2, yr + h / 2 * k1), k3 = f(t + h / 2, yr + h / 2 * k2), k4 = f(t + h, yr + h * k3);
+    yr += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    t = t0 + k * h;
+    if (k % 1000 == 0) worst = std::max(worst, std::abs(y.value(t) - yr));
+  }
+  EXPECT_LT(worst, 1e-8) << "N m, on an input of about 50 N m";
+  EXPECT_GT(std::abs(y.value(0.6) - u->value(0.6)), 0.5) << "and the lag does something";
+}
