@@ -111,7 +111,12 @@ core::Model StanceModel::build_model(const ModelOptions& o) const {
     if (!(g.metatarsal.x() > g.heel.x()) || !(g.toe_length > 0.0))
       throw std::invalid_argument("foot geometry offsets put the metatarsal sphere behind the heel or the toe length <= 0");
   }
-  core::Model m = core::build_gait_model(subject, o.heel, o.forefoot, o.metatarsal_k);
+  core::ContactParams heel = o.heel;
+  if (o.heel_pad_n != 0.0) {
+    heel.cN *= std::pow(o.heel_pad_depth, o.heel.n - o.heel_pad_n);
+    heel.n = o.heel_pad_n;
+  }
+  core::Model m = core::build_gait_model(subject, heel, o.forefoot, o.metatarsal_k);
   for (auto& s : m.springs) s.c = o.metatarsal_c;
   m.floor_height = o.ground_offset;
   if (o.other_foot == "measured") {
@@ -134,6 +139,9 @@ core::Model StanceModel::build_model(const ModelOptions& o) const {
     s.params.cN = o.midfoot_cN;
     m.contacts.push_back(s);
   }
+  if (o.foot_heel_drop != 0.0)
+    for (auto& c : m.contacts)
+      if (c.body == foot && c.name == "heel_" + trial_.stance_side) c.center.y() -= o.foot_heel_drop;
   if (o.afo) {
     core::JointSpring afo;
     afo.name = "afo";
@@ -275,6 +283,17 @@ StanceSimulation StanceModel::simulate(const ModelOptions& o) const {
   }
   std::shared_ptr<const core::TimeFunction> moment = moment_fn_;
   if (o.moment_delay != 0.0) moment = std::make_shared<core::ShiftedFunction>(moment_fn_, o.moment_delay);
+  if (o.activation_tau > 0.0) {
+    // The lag's pieces: the (shifted) spline's knots after the start, up to the first past the last output.
+    std::vector<double> breaks{t0};
+    for (double tk : trial_.time) {
+      const double b = tk + o.moment_delay;
+      if (b <= t0) continue;
+      breaks.push_back(b);
+      if (b > t_out_.back()) break;
+    }
+    moment = std::make_shared<core::FirstOrderLag>(moment, o.activation_tau, std::move(breaks));
+  }
   in.moments.push_back({ankle_index_, moment, o.alpha});
   if (o.other_foot == "measured" && other_fx_fn_) {
     in.moments.push_back({core::gait::kPelvisTx, other_fx_fn_, 1.0});

@@ -181,6 +181,25 @@ std::vector<ParameterInfo> make_table() {
   p.extension = extension("ground_offset", "the floor sits higher (+) or lower than assumed", "offset_mm", 1e-3, "mm", -15.0, 15.0, false,
                           1.0, false);
   t.push_back(p);
+  p = row("activation_tau", "first-order lag of the applied ankle moment (activation dynamics): time constant; 0 = none", "s",
+          [](ModelOptions& o) -> double& { return o.activation_tau; });
+  p.range = ValueRange{0.0, 0.5, false, false};
+  p.extension = extension("activation_lag", "the applied moment lags the measured one by a first-order activation lag (time constant tau)",
+                          "tau_ms", 1e-3, "ms", 0.0, 150.0, false, 5.0, false);
+  t.push_back(p);
+  p = row("contact.heel.pad_n", "heel spheres: normal force exponent, the force at model.contact.heel.pad_depth (3 mm) kept; 0 = contact.heel.n",
+          "1", [](ModelOptions& o) -> double& { return o.heel_pad_n; });
+  p.range = ValueRange{0.0, 3.0, false, false};  // and not in (0, 1): model_option_problems
+  p.extension = extension("heel_pad_exponent", "the heel pad's force-penetration curve has another exponent (the same force at contact.heel.pad_depth)", "n",
+                          1.0, "1", 1.0, 3.0, false, 0.1, false);
+  p.extension.off_value = [](const Extension&, const ModelOptions& o) { return o.heel_pad_n != 0.0 ? o.heel_pad_n : o.heel.n; };
+  t.push_back(p);
+  p = row("foot.heel_drop", "stance foot: heel sphere lowered relative to the forefoot (a shoe's heel-to-forefoot drop, + heel thicker)",
+          "m", [](ModelOptions& o) -> double& { return o.foot_heel_drop; });
+  p.range = ValueRange{-0.03, 0.05, false, false};
+  p.extension = extension("heel_drop", "the heel sits lower than the forefoot by more than assumed (a shoe's drop, + heel thicker)",
+                          "drop_mm", 1e-3, "mm", -20.0, 20.0, false, 1.0, false);
+  t.push_back(p);
   p = row("alpha", "scale of the measured ankle moment", "1", [](ModelOptions& o) -> double& { return o.alpha; });
   p.range = kNonNegative;
   t.push_back(source(p, 0.85));
@@ -247,8 +266,12 @@ std::vector<ValueProblem> model_option_problems(const ModelOptions& o, const std
   };
   for (const auto& p : parameter_table()) check("model." + p.name, p.get(o), p.range);
   // The model's options that are not fit parameters.
+  // Between off and the law's smallest exponent: a force law whose stiffness grows without bound at contact.
+  if (o.heel_pad_n > 0.0 && o.heel_pad_n < 1.0)
+    out.push_back({"model.contact.heel.pad_n", "0 (off: contact.heel.n) or a number in [1, 3]", value_text(o.heel_pad_n)});
   check("model.output_dt", o.output_dt, ValueRange{0.0, 1.0, true, false});
   check("model.smoothing_deg", o.smoothing_deg, kNonNegative);
+  check("model.contact.heel.pad_depth", o.heel_pad_depth, ValueRange{0.0, 0.05, true, false});
   check("model.end_trim", o.end_trim, kNonNegative);
   check("model.initial_window", o.initial_window, kNonNegative);
   for (const auto& [group, c] : {std::pair<const char*, const core::ContactParams*>{"heel", &o.heel}, {"forefoot", &o.forefoot}}) {

@@ -258,3 +258,78 @@ TEST(ContactState, FreeOffTheFloorSlideByTheFrictionLaw) {
     EXPECT_LT(slides, on) << "and does not slide all the time";
   }
 }
+
+TEST(ActivationLag, AppliedMomentIsTheDelayedMomentThroughAFirstOrderLag) {
+  // activation_tau with moment_delay: the applied moment obeys tau dM_a/dt = alpha M(t - d) - M_a from
+  // M_a(t0) = alpha M(t0 - d); reference: RK4 at 1e-5 s on the trial's moment samples splined.
+  ModelOptions o = base_options();
+  Trial trial = synthesize_trial(pattern_for(o), o, 0.0, 1, "test");
+  StanceModel model(trial, o);
+  const double tau = 0.03, d = 0.012, alpha = 0.9;
+  const StanceSimulation s = model.simulate({"activation_tau", "moment_delay", "alpha"}, {tau, d, alpha});
+  ASSERT_TRUE(s.ok()) << s.message;
+  const core::CubicSpline m(trial.time, trial.ankle_moment.at(trial.stance_side));
+  auto u = [&](double t) { return alpha * m.value(t - d); };
+  const double h = 1e-5;
+  double t = s.t.front(), y = u(t), worst = 0.0, scale = 0.0;
+  for (std::size_t k = 0; k < s.t.size(); ++k) {
+    const int steps = static_cast<int>(std::lround((s.t[k] - t) / h));
+    for (int i = 0; i < steps; ++i) {
+      auto f = [&](double tt, double yy) { return (u(tt) - yy) / tau; };
+      const double k1 = f(t, y), k2 = f(t + h / 2, y + h / 2 * k1), k3 = f(t + h / 2, y + h / 2 * k2), k4 = f(t + h, y + h * k3);
+      y += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+      t += h;
+    }
+    worst = std::max(worst, std::abs(s.applied_moment[k] - y));
+    scale = std::max(scale, std::abs(y));
+  }
+  EXPECT_LT(worst, 1e-7 * scale) << "N m";
+  const StanceSimulation plain = model.simulate({"moment_delay", "alpha"}, {d, alpha});
+  ASSERT_TRUE(plain.ok());
+  EXPECT_NEAR(plain.applied_moment[0], s.applied_moment[0], 1e-9) << "the lag starts at the input";
+  EXPECT_GT(std::abs(plain.applied_moment[30] - s.applied_moment[30]), 1.0) << "and lags it";
+}
+
+TEST(HeelPad, ExponentKeepsTheHeelsForceAtTheReferenceDepth) {
+  using namespace core::gait;
+  // contact.heel.pad_n = n: the heel spheres' law c_N' delta^n with c_N' d_ref^n = c_N d_ref^n_heel
+  // (d_ref = model.contact.heel.pad_depth); the forefoot is untouched.
+  ModelOptions o = base_options();
+  Trial trial = synthesize_trial(pattern_for(o), o, 0.0, 1, "test");
+  StanceModel model(trial, o);
+  const core::Model a = model.build_model(o);
+  ModelOptions p = o;
+  apply_parameter(p, "contact.heel.pad_n", 2.2);
+  const core::Model b = model.build_model(p);
+  const double dref = o.heel_pad_depth, n0 = o.heel.n;
+  EXPECT_EQ(dref, 0.003);
+  for (int c : {kHeelR, kHeelL}) {
+    EXPECT_EQ(b.contacts[c].params.n, 2.2);
+    EXPECT_NEAR(b.contacts[c].params.cN * std::pow(dref, 2.2), a.contacts[c].params.cN * std::pow(dref, n0), 1e-9 * o.heel.cN * std::pow(dref, n0));
+    // At twice the reference depth the force is 2^(n - n_heel) times the old law's.
+    EXPECT_NEAR(b.contacts[c].params.cN * std::pow(2 * dref, 2.2) / (a.contacts[c].params.cN * std::pow(2 * dref, n0)), std::pow(2.0, 2.2 - n0), 1e-12);
+  }
+  EXPECT_EQ(b.contacts[kHeelR + 1].params.cN, a.contacts[kHeelR + 1].params.cN);
+  EXPECT_EQ(b.contacts[kHeelR + 1].params.n, a.contacts[kHeelR + 1].params.n);
+  ModelOptions same = o;
+  apply_parameter(same, "contact.heel.pad_n", n0);  // the off value: the law as it was
+  EXPECT_EQ(model.build_model(same).contacts[kHeelR].params.cN, a.contacts[kHeelR].params.cN);
+}
+
+TEST(HeelDrop, LowersTheStanceHeelSphereOnly) {
+  using namespace core::gait;
+  // foot.heel_drop = h: the stance heel sphere's centre h lower in the foot frame; the metatarsal and
+  // toe spheres and the other foot keep theirs.
+  ModelOptions o = base_options();
+  Trial trial = synthesize_trial(pattern_for(o), o, 0.0, 1, "test");
+  StanceModel model(trial, o);
+  const core::Model a = model.build_model(o);
+  ModelOptions p = o;
+  apply_parameter(p, "foot.heel_drop", 0.004);
+  const core::Model b = model.build_model(p);
+  const int heel = trial.stance_side == "r" ? kHeelR : kHeelL, other = trial.stance_side == "r" ? kHeelL : kHeelR;
+  EXPECT_NEAR(b.contacts[heel].center.y() - a.contacts[heel].center.y(), -0.004, 1e-15);
+  EXPECT_EQ(b.contacts[heel].center.x(), a.contacts[heel].center.x());
+  EXPECT_EQ(b.contacts[heel].radius, a.contacts[heel].radius);
+  for (int c : {heel + 1, heel + 2, other, other + 1, other + 2}) EXPECT_EQ(b.contacts[c].center, a.contacts[c].center) << c;
+}

@@ -50,6 +50,9 @@ const std::map<std::string, std::function<double(const ModelOptions&)>>& by_hand
       {"midfoot.radius", [](const ModelOptions& o) { return o.midfoot_radius; }},
       {"moment_delay", [](const ModelOptions& o) { return o.moment_delay; }},
       {"ground_offset", [](const ModelOptions& o) { return o.ground_offset; }},
+      {"activation_tau", [](const ModelOptions& o) { return o.activation_tau; }},
+      {"contact.heel.pad_n", [](const ModelOptions& o) { return o.heel_pad_n; }},
+      {"foot.heel_drop", [](const ModelOptions& o) { return o.foot_heel_drop; }},
       {"alpha", [](const ModelOptions& o) { return o.alpha; }},
       {"initial.ankle", [](const ModelOptions& o) { return o.initial_ankle_offset; }},
       {"initial.ankle_velocity", [](const ModelOptions& o) { return o.initial_ankle_velocity_offset; }},
@@ -164,7 +167,10 @@ TEST(ParameterRegistry, TheCatalogueIsTheTablesExtensionsWithTheDocumentedKeysAn
       {"metatarsal_damping", "c", "N m s/rad", "metatarsal.c"},
       {"midfoot_contact", "cN", "N/m^n", "midfoot.cN"},
       {"moment_delay", "delay_ms", "ms", "moment_delay"},
-      {"ground_offset", "offset_mm", "mm", "ground_offset"}};
+      {"ground_offset", "offset_mm", "mm", "ground_offset"},
+      {"activation_lag", "tau_ms", "ms", "activation_tau"},
+      {"heel_pad_exponent", "n", "1", "contact.heel.pad_n"},
+      {"heel_drop", "drop_mm", "mm", "foot.heel_drop"}};
   const auto& cat = extension_catalogue();
   ASSERT_EQ(cat.size(), readme.size());
   for (std::size_t i = 0; i < cat.size(); ++i) {
@@ -189,6 +195,14 @@ TEST(ParameterRegistry, TheCatalogueIsTheTablesExtensionsWithTheDocumentedKeysAn
   EXPECT_EQ(extension_off_value(find_extension("afo_bilinear"), base), 40.0) << "k_pf off = the dorsiflexion stiffness";
   EXPECT_EQ(extension_off_value(find_extension("midfoot_contact"), base), 1e3) << "the softest sphere";
   EXPECT_EQ(extension_off_value(find_extension("moment_delay"), base), 0.0);
+  EXPECT_EQ(extension_off_value(find_extension("activation_lag"), base), 0.0) << "no lag";
+  EXPECT_EQ(extension_off_value(find_extension("heel_pad_exponent"), base), 1.5) << "the heel's own exponent";
+  EXPECT_EQ(extension_off_value(find_extension("heel_drop"), base), 0.0);
+  EXPECT_FALSE(extension_enabled(base, find_extension("heel_pad_exponent")));
+  enable_extension(o, find_extension("activation_lag"), 25.0);
+  EXPECT_NEAR(o.activation_tau, 0.025, 1e-15);
+  enable_extension(o, find_extension("heel_drop"), 4.0);
+  EXPECT_NEAR(o.foot_heel_drop, 0.004, 1e-15);
   EXPECT_FALSE(extension_enabled(base, find_extension("midfoot_contact")));
   apply_parameter(base, "midfoot.radius", 0.02);
   EXPECT_TRUE(extension_enabled(base, find_extension("midfoot_contact")));
@@ -221,6 +235,11 @@ TEST(ParameterRegistry, ValuesOutsideThePhysicalRangeAreNamed) {
       {"model.integrator.rtol", [](ModelOptions& o) { o.integrator.rtol = 0.0; }, "a number in (0, 1)", "0"},
       {"model.integrator.max_steps", [](ModelOptions& o) { o.integrator.max_steps = 1; }, "a whole number >= 100", "1"},
       {"model.output_dt", [](ModelOptions& o) { o.output_dt = std::numeric_limits<double>::infinity(); }, "a number in (0, 1]", "inf"},
+      {"model.activation_tau", [](ModelOptions& o) { o.activation_tau = -0.01; }, "a number in [0, 0.5]", "-0.01"},
+      {"model.contact.heel.pad_n", [](ModelOptions& o) { o.heel_pad_n = 0.5; }, "0 (off: contact.heel.n) or a number in [1, 3]", "0.5"},
+      {"model.contact.heel.pad_n", [](ModelOptions& o) { o.heel_pad_n = 3.5; }, "a number in [0, 3]", "3.5"},
+      {"model.contact.heel.pad_depth", [](ModelOptions& o) { o.heel_pad_depth = 0.0; }, "a number in (0, 0.05]", "0"},
+      {"model.foot.heel_drop", [](ModelOptions& o) { o.foot_heel_drop = 0.08; }, "a number in [-0.03, 0.05]", "0.08"},
   };
   for (const auto& c : cases) {
     ModelOptions o;

@@ -25,6 +25,7 @@ const std::vector<Option>& number_options() {
       {"initial_window", [](ModelOptions& o) -> double& { return o.initial_window; }},
       {"contact.heel.v_impact_min", [](ModelOptions& o) -> double& { return o.heel.v_impact_min; }},
       {"contact.heel.vT_ref_min", [](ModelOptions& o) -> double& { return o.heel.vT_ref_min; }},
+      {"contact.heel.pad_depth", [](ModelOptions& o) -> double& { return o.heel_pad_depth; }},
       {"contact.forefoot.v_impact_min", [](ModelOptions& o) -> double& { return o.forefoot.v_impact_min; }},
       {"contact.forefoot.vT_ref_min", [](ModelOptions& o) -> double& { return o.forefoot.vT_ref_min; }},
       {"integrator.rtol", [](ModelOptions& o) -> double& { return o.integrator.rtol; }},

@@ -65,7 +65,8 @@ int main(int argc, char** argv) {
       {"afo_damping", {0.5, 1.0, 2.0, 4.0}},        {"afo_neutral_angle", {1.0, 2.0, 3.0, 5.0}},
       {"afo_bilinear", {75.0, 100.0, 150.0, 250.0}}, {"metatarsal_damping", {5.0, 10.0, 20.0, 40.0}},
       {"midfoot_contact", {1e6, 3e6, 1e7, 3e7}},    {"moment_delay", {5.0, 10.0, 15.0, 25.0}},
-      {"ground_offset", {0.5, 1.0, 2.0, 3.0}},
+      {"ground_offset", {0.5, 1.0, 2.0, 3.0}},      {"activation_lag", {10.0, 20.0, 40.0}},
+      {"heel_pad_exponent", {2.0, 2.5, 3.0}},        {"heel_drop", {1.0, 2.0, 4.0}},
   };
   if (null_trials) entries = {extension_catalogue().front().name}, magnitudes = {0.0};
   if (entries.empty())

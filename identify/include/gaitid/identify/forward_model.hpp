@@ -29,6 +29,25 @@ struct ModelOptions {
   double alpha = 1.0;                   ///< scale of the measured ankle moment
   double moment_delay = 0.0;            ///< s: the moment applied at t is the measured one at t - delay
   double ground_offset = 0.0;           ///< m: floor height relative to the assumed one
+  /// s: a first-order lag of the applied moment standing for activation dynamics (extension
+  /// activation_lag): tau dM_a/dt = alpha M(t - moment_delay) - M_a, M_a(t0) = alpha M(t0 - moment_delay)
+  /// at the simulation's start t0; solved exactly on the measured moment's spline pieces once per
+  /// simulation (core::FirstOrderLag), not as a state. 0 = no lag.
+  double activation_tau = 0.0;
+  /// The heel spheres' normal force exponent n with their force at heel_pad_depth kept (extension
+  /// heel_pad_exponent): the law's c_N delta^n_heel becomes c_N d_ref^(n_heel - n) delta^n, so that
+  /// contact.heel.cN keeps its unit (N/m^n_heel, n_heel = contact.heel.n) and, near d_ref, its meaning:
+  /// the exponent changes the shape of the force-penetration curve, not the force where the heel works.
+  /// 0 = contact.heel.n as given.
+  double heel_pad_n = 0.0;
+  /// m: that reference penetration d_ref (config model.contact.heel.pad_depth; not a fit parameter). 3 mm:
+  /// the synthetic orthosis trial's heel works at 2.1 mm on average while loaded, 4.6 mm at most (745 N);
+  /// where the baseline fits contact.heel.cN the refit absorbs any other choice.
+  double heel_pad_depth = 0.003;
+  /// m: the stance foot's heel sphere lowered relative to the metatarsal and toe spheres (extension
+  /// heel_drop): a shoe's heel-to-forefoot drop. A uniform sole under the whole stance foot moves every
+  /// sphere's lowest point as a higher floor does (ground_offset) and is not told apart from it.
+  double foot_heel_drop = 0.0;
   bool midfoot = false;                 ///< a fourth sphere under the midfoot (extension midfoot_contact; midfoot.* put it on)
   double midfoot_cN = 1e6;              ///< N/m^n
   double midfoot_radius = 0.015;        ///< m

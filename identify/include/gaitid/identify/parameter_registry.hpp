@@ -117,7 +117,7 @@ std::vector<ValueProblem> model_option_problems(const ModelOptions& options, con
 std::string value_text(double v);
 
 /// afo_damping, afo_neutral_angle, afo_bilinear, metatarsal_damping, midfoot_contact, moment_delay,
-/// ground_offset: the rows with an extension, in table order.
+/// ground_offset, activation_lag, heel_pad_exponent, heel_drop: the rows with an extension, in table order.
 const std::vector<Extension>& extension_catalogue();
 /// The entry of that name; throws std::invalid_argument naming the closest valid one.
 const Extension& find_extension(const std::string& name);
