@@ -141,6 +141,40 @@ TEST(HiddenEffect, VerdictNamesEveryCatalogueEntryAndItsIntervalsCoverTheTruth) 
   EXPECT_GE(covered, 5) << "missed:" << missed;
 }
 
+// The entries real data asked for (issue 13), in a test of their own so that ctest runs it beside the
+// one above. Ranges above the detection limits measured by `gaitid_detection_limits --entries NAME
+// --magnitudes a,b,c --seeds 3 --threads 1` (seeds 500-502; the verdict per seed):
+// heel_drop 1 mm: heel_drop 3 of 3 (fitted 2.16, 0.97, 0.60 mm); 2 mm: heel_drop (seed 500; the rest not
+// run): a limit at or below 1 mm.
+// activation_lag 10 ms: moment_delay, activation_lag, none; 20 ms: activation_lag (dBIC -30.4), moment_delay
+// (its own dBIC -23.1): a lag this short is a delay to the ankle angle (their sensitivities correlate
+// 0.92 with afo.k and alpha projected out); 40 ms: activation_lag 3 of 3 (fitted 44.9, 39.4, 25.1 ms,
+// dBIC -49.7, -42.6, -26.8): a limit of 40 ms, its interval covering the truth in 6 of the 9 trials.
+// heel_pad_exponent is not here: with the force at 3 mm kept, n = 2.0 gave none on seeds 500 and 501
+// (dBIC -1.1 and +3.8), and this test's draw n = 2.705 (seed 42) gave none with an RMSE unchanged
+// (0.2986 deg): on this trial the heel's curve shape moves the ankle angle by 0.10 deg RMS at n = 2.5
+// (0.14 at n = 3), below what 0.3 deg noise lets the verdict name within n in [1, 3].
+const std::vector<HiddenCase>& issue13_cases() {
+  static const std::vector<HiddenCase> c = {
+      {"activation_lag", 40.0, 60.0, false},
+      {"heel_drop", 2.0, 4.0, false},
+  };
+  return c;
+}
+
+TEST(HiddenEffect, ActivationLagAndHeelDropAreNamed) {
+  for (std::size_t i = 0; i < issue13_cases().size(); ++i) {
+    const HiddenCase& h = issue13_cases()[i];
+    const unsigned seed = 41 + static_cast<unsigned>(i);
+    const double truth = draw(h, seed);
+    const Outcome o = run_case(h.extension, truth, seed);
+    print(o, h.extension);
+    const bool named = o.d.verdict.cause == h.extension || (o.d.verdict.cause == "inconclusive" && o.d.verdict.flagged == h.extension);
+    EXPECT_TRUE(named) << h.extension << " " << truth << ": " << o.d.verdict.statement;
+    EXPECT_LT(o.d.verdict.rmse_after_deg, o.d.verdict.rmse_before_deg) << h.extension;
+  }
+}
+
 TEST(HiddenEffect, AfoDampingAbsorbedIntoTheStiffnessIsNamedOrFlagged) {
   // Issue 13: hidden AFO damping c = 7 N m s/rad (truth k 50, alpha 0.85) came back as k = 114 with the
   // verdict "none" (the candidate reached dBIC -6.2, LRT p 0.001). The damping is absorbed into a stiffer
