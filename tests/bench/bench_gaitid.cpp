@@ -114,8 +114,17 @@ void BM_GaitMassMatrix(benchmark::State& state) {
 }
 BENCHMARK(BM_GaitMassMatrix);
 
-void run_stance(benchmark::State& state, bool pelvis_driven) {
-  const core::Model& model = gait_model();
+/// The gait model with regularized Coulomb friction on every sphere (the real-data configs' law).
+const core::Model& gait_model_regularized() {
+  static const core::Model m = [] {
+    core::ContactParams p;
+    p.friction = core::FrictionLaw::Regularized;
+    return core::build_gait_model(core::Anthropometry{}, p, p);
+  }();
+  return m;
+}
+
+void run_stance(benchmark::State& state, bool pelvis_driven, const core::Model& model = gait_model()) {
   const StanceScenario s = stance(model, pelvis_driven);
   core::SimulationResult res;
   for (auto _ : state) {
@@ -132,6 +141,7 @@ void run_stance(benchmark::State& state, bool pelvis_driven) {
   state.counters["jac_evals"] = static_cast<double>(res.stats.jac_evals);
   state.counters["events"] = static_cast<double>(res.events.size());
   state.counters["reinits"] = static_cast<double>(res.stats.reinits);
+  state.counters["err_test_fails"] = static_cast<double>(res.stats.err_test_fails);
   // Plausibility of the motion: pelvis height range and final pelvis tilt.
   state.counters["ty_min"] = res.q.col(g::kPelvisTy).minCoeff();
   state.counters["ty_max"] = res.q.col(g::kPelvisTy).maxCoeff();
@@ -145,6 +155,11 @@ BENCHMARK(BM_StanceSimulation)->Unit(benchmark::kMillisecond);
 /// Same with the pelvis driven along the designed motion.
 void BM_StanceSimulationPelvisDriven(benchmark::State& state) { run_stance(state, true); }
 BENCHMARK(BM_StanceSimulationPelvisDriven)->Unit(benchmark::kMillisecond);
+/// The free-pelvis stance with regularized friction (the real-data configs' law): 3 contact events
+/// instead of 14, so the restarts at events are not where its time goes (issue 16: keeping CVODES'
+/// history at its onsets and releases saved 29 of 1756 right-hand sides and no time).
+void BM_StanceSimulationRegularizedFriction(benchmark::State& state) { run_stance(state, false, gait_model_regularized()); }
+BENCHMARK(BM_StanceSimulationRegularizedFriction)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

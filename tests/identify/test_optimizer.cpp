@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <thread>
 
 #include "gaitid/identify/optimizer.hpp"
 
@@ -67,6 +68,38 @@ TEST(Optimizer, LevenbergMarquardtReachesTheZeroResidual) {
   EXPECT_GT(r.iterations, 0);
   EXPECT_TRUE(r.converged) << r.termination;
   EXPECT_GT(least_squares().evaluate({0.8, 0.2}).cost, 0.5) << "the start is far from it";
+}
+
+TEST(Optimizer, LevenbergMarquardtBatchedJacobianTakesTheSameStepsOnThreads) {
+  // The Jacobian's columns through evaluate_batch on four threads: the same zero residual, and the
+  // same iterates, evaluation count and best point as one evaluation after the other (issue 16: the
+  // columns run in parallel in a fit, and a fit's result must not depend on its threads).
+  LmSettings s;
+  s.max_iterations = 50;
+  s.max_evaluations = 400;
+  s.ftol_abs = 1e-12;
+  const LocalProblem serial = least_squares();
+  LocalProblem batched = least_squares();
+  long batches = 0, batched_points = 0;
+  batched.evaluate_batch = [&, f = serial.evaluate](const std::vector<std::vector<double>>& us) {
+    ++batches;
+    batched_points += static_cast<long>(us.size());
+    std::vector<Evaluation> es(us.size());
+    std::vector<std::thread> pool;
+    for (std::size_t i = 0; i < us.size(); ++i) pool.emplace_back([&, i] { es[i] = f(us[i]); });
+    for (auto& t : pool) t.join();
+    return es;
+  };
+  const LocalResult a = LevenbergMarquardt(s).minimize(serial, {0.9, 0.1});
+  const LocalResult b = LevenbergMarquardt(s).minimize(batched, {0.9, 0.1});
+  EXPECT_NEAR(b.u_best[0], 0.25, 1e-5);
+  EXPECT_NEAR(b.u_best[1], 0.6, 1e-5);
+  EXPECT_GT(batches, 0) << "the Jacobian went through the batch";
+  EXPECT_EQ(batched_points, 2 * batches) << "a batch holds one point per column";
+  EXPECT_EQ(a.evaluations, b.evaluations);
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_EQ(a.u_best, b.u_best);
+  EXPECT_EQ(a.cost_best, b.cost_best);
 }
 
 TEST(Optimizer, StopEndsTheMinimisationAndKeepsTheBestPoint) {

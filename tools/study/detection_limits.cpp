@@ -84,6 +84,7 @@ int main(int argc, char** argv) {
   const std::map<std::string, double> limit_of = {
       {"afo_damping", 3.0},        {"afo_neutral_angle", 3.0}, {"afo_bilinear", 400.0}, {"metatarsal_damping", 20.0},
       {"midfoot_contact", 1e7},    {"moment_delay", 15.0},     {"ground_offset", 2.0},
+      {"activation_lag", 40.0},    {"heel_drop", 1.0},  // seeds 500-502, 3 of 3 (issue 13); heel_pad_exponent: none in [1, 3]
   };
   if (null_trials) entries = {extension_catalogue().front().name}, magnitudes = {0.0};
   if (entries.empty())
