@@ -154,7 +154,8 @@ int main(int argc, char** argv) {
         const std::string fixed = fv.cause + (fv.flagged.empty() ? "" : "(" + fv.flagged + ")");
         auto caught = [&](const Verdict& v) { return v.cause == name || (v.cause == "inconclusive" && v.flagged == name); };
         auto alarm = [&](const Verdict& v) { return v.cause != "none"; };
-        named += ok;
+        // On null trials "named" counts false alarms that name an entry, "named-or-flagged" any verdict but none.
+        named += null_trials ? alarm(r.verdict) && r.verdict.cause != "inconclusive" : ok;
         flagged += null_trials ? alarm(r.verdict) : caught(r.verdict);
         fixed_named += null_trials ? fv.cause != "none" && fv.cause != "inconclusive" : fv.cause == name;
         fixed_flagged += null_trials ? alarm(fv) : caught(fv);
