@@ -10,13 +10,16 @@ LocalResult LevenbergMarquardt::minimize(const LocalProblem& problem, const std:
   const LmSettings& o = settings_;
   std::vector<double> u = u0;
   LocalResult out;
-  auto eval = [&](const std::vector<double>& x) {
+  auto count = [&](const std::vector<double>& x, const Evaluation& e) {
     ++out.evaluations;
-    Evaluation e = problem.evaluate(x);
     if (e.cost < out.cost_best) {
       out.cost_best = e.cost;
       out.u_best = x;
     }
+  };
+  auto eval = [&](const std::vector<double>& x) {
+    Evaluation e = problem.evaluate(x);
+    count(x, e);
     return e;
   };
   auto halt = [&] {
@@ -46,13 +49,7 @@ LocalResult LevenbergMarquardt::minimize(const LocalProblem& problem, const std:
       std::vector<Evaluation> es;
       if (problem.evaluate_batch && us.size() > 1) {
         es = problem.evaluate_batch(us);
-        for (std::size_t i = 0; i < us.size(); ++i) {
-          ++out.evaluations;
-          if (es[i].cost < out.cost_best) {
-            out.cost_best = es[i].cost;
-            out.u_best = us[i];
-          }
-        }
+        for (std::size_t i = 0; i < us.size(); ++i) count(us[i], es[i]);
       } else {
         for (const auto& x : us) es.push_back(eval(x));
       }

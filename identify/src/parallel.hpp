@@ -14,9 +14,13 @@
 
 namespace gaitid::identify::detail {
 
+/// The threads a `threads` option stands for: itself, or all cores where it is <= 0.
+inline int thread_count(int threads) {
+  return threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 inline void parallel_for(std::size_t count, int threads, const std::function<void(std::size_t)>& work) {
-  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int n = std::min<int>(threads > 0 ? threads : hw, static_cast<int>(count));
+  const int n = std::min<int>(thread_count(threads), static_cast<int>(count));
   std::atomic<std::size_t> next{0};
   std::mutex err_mutex;
   std::exception_ptr err;

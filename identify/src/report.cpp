@@ -10,7 +10,6 @@
 
 #include <Eigen/Dense>
 #include <cmath>
-#include <thread>
 #include <cstdio>
 #include <limits>
 #include <sstream>
@@ -177,6 +176,22 @@ GrfComparison compare_grf(const std::vector<double>& t, const std::vector<double
 
 }  // namespace
 
+ParameterReport parameter_row(const ParameterSpec& sp, double value, double u) {
+  ParameterReport pr;
+  pr.name = sp.name;
+  pr.value = value;
+  pr.initial = sp.initial;
+  pr.lower = sp.lower;
+  pr.upper = sp.upper;
+  pr.fixed = sp.fixed;
+  pr.log_scale = sp.log_scale;
+  if (!sp.fixed) {
+    if (u <= 1e-3) pr.at_bound = "lower";
+    if (u >= 1.0 - 1e-3) pr.at_bound = "upper";
+  }
+  return pr;
+}
+
 FitReport make_report(const Objective& objective, const SearchResult& s, const ReportOptions& options) {
   FitReport r;
   const ParameterTransform& tf = objective.transform();
@@ -205,7 +220,6 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
   // pass at 0.01 of the box, then twice again with each parameter's step set to its standard error
   // (kept within [3e-3, 0.1] of the box). For a smooth cost this changes nothing.
   const int p = tf.n_free();
-  const int report_threads = options.threads > 0 ? options.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const Evaluation best = objective.evaluate_unit(s.u_best);
   const int n = static_cast<int>(best.residuals.size());
   r.n_residuals = n;
@@ -219,7 +233,7 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
   std::vector<int> jumps;
   Eigen::MatrixXd J_last, inv_last;
   for (int pass = 0; pass < 3 && p > 0; ++pass) {
-    const Eigen::MatrixXd J = jump_aware_unit_jacobian(objective, s.u_best, best.residuals, steps, jumps, report_threads);
+    const Eigen::MatrixXd J = jump_aware_unit_jacobian(objective, s.u_best, best.residuals, steps, jumps, options.threads);
     J_last = J;
     r.jacobian_steps = steps;
     r.jacobian_jumps = jumps;
@@ -301,21 +315,10 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
   int k = 0;
   for (std::size_t i = 0; i < specs.size(); ++i) {
     const ParameterSpec& sp = specs[i];
-    ParameterReport pr;
-    pr.name = sp.name;
-    pr.value = s.values_best[i];
-    pr.initial = sp.initial;
-    pr.lower = sp.lower;
-    pr.upper = sp.upper;
-    pr.fixed = sp.fixed;
-    pr.log_scale = sp.log_scale;
+    const double u = sp.fixed ? 0.0 : s.u_best[static_cast<std::size_t>(k)];
+    ParameterReport pr = parameter_row(sp, s.values_best[i], u);
     pr.source_value = source_hand_tuned(sp.name);
     if (!sp.fixed) {
-      const double u = s.u_best[static_cast<std::size_t>(k)];
-      // Judged where the search moves (log space for log-scaled parameters): metatarsal.k = 3.56 in
-      // [1, 3000] is 16 % of the way up, not at the lower bound.
-      if (u <= 1e-3) pr.at_bound = "lower";
-      if (u >= 1.0 - 1e-3) pr.at_bound = "upper";
       const double var = cov_u(k, k);
       // Also not identifiable in practice: a 95 % interval wider than the whole search box.
       pr.identifiable = ident[static_cast<std::size_t>(k)] && std::isfinite(var) && var > 0.0 &&

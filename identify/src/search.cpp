@@ -12,7 +12,6 @@
 #include <mutex>
 #include <random>
 #include <stdexcept>
-#include <thread>
 
 namespace gaitid::identify {
 
@@ -157,7 +156,7 @@ SearchResult run_search(const Objective& objective, const SearchOptions& opt, co
     // previous one left budget for another full polish. A polish that converges early (Levenberg-
     // Marquardt typically stops after 15-40 evaluations) so hands its budget to further starts. The
     // evaluation counts of a round do not depend on thread timing, so neither does the result.
-    const int total_threads = opt.threads > 0 ? opt.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int total_threads = detail::thread_count(opt.threads);
     long remaining = std::max<long>(0, opt.max_evals - static_cast<long>(starts.size()));
     const long per = std::max(1, opt.local_max_evals);
     std::vector<StartResult> results;
@@ -233,8 +232,7 @@ SearchResult run_search(const Objective& objective, const SearchOptions& opt, co
     gr.cost_best = ctx.best;
     gr.evaluations = static_cast<int>(ctx.evaluations);
     gr.termination = detail::nlopt_result_text(res);
-    StartResult pr = polish(sh, gr.u_best, opt.local_max_evals,
-                            opt.threads > 0 ? opt.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+    StartResult pr = polish(sh, gr.u_best, opt.local_max_evals, detail::thread_count(opt.threads));
     out.starts = {gr, pr};
     const StartResult& b = pr.cost_best <= gr.cost_best ? pr : gr;
     out.u_best = b.u_best;
