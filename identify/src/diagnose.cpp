@@ -425,21 +425,7 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
       int k = 0;
       for (std::size_t i = 0; i < tf.specs().size(); ++i) {
         const ParameterSpec& sp = tf.specs()[i];
-        ParameterReport pr;
-        pr.name = sp.name;
-        pr.value = rf.values_best[i];
-        pr.initial = sp.initial;
-        pr.lower = sp.lower;
-        pr.upper = sp.upper;
-        pr.fixed = sp.fixed;
-        pr.log_scale = sp.log_scale;
-        if (!sp.fixed) {
-          // As make_report judges it: in the search's space (log for log-scaled parameters).
-          const double u = u_best[static_cast<std::size_t>(k++)];
-          if (u <= 1e-3) pr.at_bound = "lower";
-          if (u >= 1.0 - 1e-3) pr.at_bound = "upper";
-        }
-        c.parameters.push_back(pr);
+        c.parameters.push_back(parameter_row(sp, rf.values_best[i], sp.fixed ? 0.0 : u_best[static_cast<std::size_t>(k++)]));
       }
     }
     ++d.evaluations;

@@ -156,6 +156,12 @@ struct ReportOptions {
   const std::atomic<bool>* cancel = nullptr;
 };
 
+/// A parameter's row before any interval: its spec, its value, and for a free one whether it sits at a
+/// bound, judged where the search moves (`u`, its unit-box coordinate: log space for log-scaled
+/// parameters, so metatarsal.k = 3.56 in [1, 3000] is 16 % of the way up, not at the lower bound).
+/// `u` is not read for a fixed parameter. make_report and the diagnosis' refits share it.
+ParameterReport parameter_row(const ParameterSpec& spec, double value, double u);
+
 /// Build the report at the search's best point (adds 12 p simulations for the Jacobian, and the
 /// profiles when options.profile_max_free >= p).
 FitReport make_report(const Objective& objective, const SearchResult& search, const ReportOptions& options = {});
