@@ -130,7 +130,7 @@ TEST(HiddenEffect, VerdictNamesEveryCatalogueEntryAndItsIntervalsCoverTheTruth) 
     print(o, h.extension);
     // Named, or flagged: "inconclusive" naming it when it falls short of the verdict's threshold but
     // would move k or alpha by more than their intervals (issue 13: never a clean "none").
-    const bool named = o.d.verdict.cause == h.extension || (o.d.verdict.cause == "inconclusive" && o.d.verdict.flagged == h.extension);
+    const bool named = o.d.verdict.names_or_flags(h.extension);
     EXPECT_TRUE(named) << o.d.verdict.statement;
     EXPECT_LT(o.d.verdict.rmse_after_deg, o.d.verdict.rmse_before_deg) << h.extension;
     EXPECT_LT(o.d.verdict.rmse_after_deg, 0.38) << h.extension << ": with the effect modelled the residual falls towards the 0.3 deg noise";
@@ -169,7 +169,7 @@ TEST(HiddenEffect, ActivationLagAndHeelDropAreNamed) {
     const double truth = draw(h, seed);
     const Outcome o = run_case(h.extension, truth, seed);
     print(o, h.extension);
-    const bool named = o.d.verdict.cause == h.extension || (o.d.verdict.cause == "inconclusive" && o.d.verdict.flagged == h.extension);
+    const bool named = o.d.verdict.names_or_flags(h.extension);
     EXPECT_TRUE(named) << h.extension << " " << truth << ": " << o.d.verdict.statement;
     EXPECT_LT(o.d.verdict.rmse_after_deg, o.d.verdict.rmse_before_deg) << h.extension;
   }
@@ -182,7 +182,7 @@ TEST(HiddenEffect, AfoDampingAbsorbedIntoTheStiffnessIsNamedOrFlagged) {
   for (unsigned seed : {700u, 701u, 702u}) {
     const Outcome o = run_case("afo_damping", 7.0, seed, {"afo_damping"});
     print(o, "afo_damping");
-    const bool named = o.d.verdict.cause == "afo_damping" || (o.d.verdict.cause == "inconclusive" && o.d.verdict.flagged == "afo_damping");
+    const bool named = o.d.verdict.names_or_flags("afo_damping");
     EXPECT_TRUE(named) << "seed " << seed << ": " << o.d.verdict.statement;
     ASSERT_EQ(o.d.candidates.size(), 1u);
     const auto& c = o.d.candidates.front();

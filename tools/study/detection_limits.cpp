@@ -152,13 +152,12 @@ int main(int argc, char** argv) {
         decide_verdict(fixed_d, d, false);
         const Verdict& fv = fixed_d.verdict;
         const std::string fixed = fv.cause + (fv.flagged.empty() ? "" : "(" + fv.flagged + ")");
-        auto caught = [&](const Verdict& v) { return v.cause == name || (v.cause == "inconclusive" && v.flagged == name); };
         auto alarm = [&](const Verdict& v) { return v.cause != "none"; };
         // On null trials "named" counts false alarms that name an entry, "named-or-flagged" any verdict but none.
         named += null_trials ? alarm(r.verdict) && r.verdict.cause != "inconclusive" : ok;
-        flagged += null_trials ? alarm(r.verdict) : caught(r.verdict);
+        flagged += null_trials ? alarm(r.verdict) : r.verdict.names_or_flags(name);
         fixed_named += null_trials ? fv.cause != "none" && fv.cause != "inconclusive" : fv.cause == name;
-        fixed_flagged += null_trials ? alarm(fv) : caught(fv);
+        fixed_flagged += null_trials ? alarm(fv) : fv.names_or_flags(name);
         ++done;
         // The baseline's headline parameters (the effect hidden, not modelled) against the truth.
         double kb = 0, klo = 0, khi = 0, ab = 0, alo = 0, ahi = 0;
@@ -174,8 +173,8 @@ int main(int argc, char** argv) {
         a_shift.push_back(ab - 0.85);
         if (kx || ax) {
           ++moved;
-          moved_caught += null_trials ? alarm(r.verdict) : caught(r.verdict);
-          moved_caught_fixed += null_trials ? alarm(fv) : caught(fv);
+          moved_caught += null_trials ? alarm(r.verdict) : r.verdict.names_or_flags(name);
+          moved_caught_fixed += null_trials ? alarm(fv) : fv.names_or_flags(name);
         }
         // The hidden entry's own refit, whatever the verdict: its estimate, interval and Delta BIC.
         const CandidateResult* own = nullptr;

@@ -162,6 +162,8 @@ struct Verdict {
   std::string rule;                ///< "bootstrap" (calibrated) or "delta_bic" (fixed)
   double heldout_before_deg = -1, heldout_after_deg = -1;
   bool systematic_left = false;    ///< the residual after the verdict is still systematic
+  /// The verdict names `entry`, or is inconclusive flagging it: either way not a clean none about it.
+  bool names_or_flags(const std::string& entry) const { return cause == entry || (cause == "inconclusive" && flagged == entry); }
 };
 
 struct DiagnoseOptions {
