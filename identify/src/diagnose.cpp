@@ -63,8 +63,54 @@ double bootstrap_p_value(const Calibration& cal, double lr) {
   return (1.0 + above) / (1.0 + static_cast<double>(s.size()));
 }
 
+/// Widen d.robust by one candidate's profile (widen_robust_range), with the values where the profile
+/// crosses its line (no room left there).
+void widen_robust_ranges(Diagnosis& d, const Refit& rf, const CandidateResult& c, const Extension& e, double n, int n_params_total) {
+  if (rf.grid.empty() || rf.point_values.size() != rf.grid.size() || rf.profile.size() != rf.grid.size()) return;
+  std::vector<double> rss;
+  double m = std::numeric_limits<double>::infinity();
+  for (double cost : rf.profile) {
+    rss.push_back(std::isfinite(cost) ? n * cost * cost : std::numeric_limits<double>::infinity());
+    m = std::min(m, rss.back());
+  }
+  if (!std::isfinite(m)) return;
+  const double rise = 3.841 * m / std::max(1.0, n - n_params_total);
+  rss.push_back(m + rise);
+  rss.push_back(m + rise);
+  for (RobustRange& rr : d.robust) {
+    if (rr.name == e.redefines) continue;  // another quantity under the same name there
+    const auto it = std::find_if(c.parameters.begin(), c.parameters.end(), [&](const ParameterReport& q) { return q.name == rr.name; });
+    if (it == c.parameters.end()) continue;
+    const std::size_t idx = static_cast<std::size_t>(it - c.parameters.begin());
+    std::vector<double> values;
+    for (const auto& pv : rf.point_values) values.push_back(idx < pv.size() ? pv[idx] : std::numeric_limits<double>::quiet_NaN());
+    values.push_back(profile_value_at(rf, std::min(rf.ci_lo, rf.ci_hi), idx));
+    values.push_back(profile_value_at(rf, std::max(rf.ci_lo, rf.ci_hi), idx));
+    widen_robust_range(rr, rss, values, rise, it->log_scale, c.name);
+  }
+}
+
 const char* const kNone = "none: the residual is consistent with noise and no candidate earns its parameter";
 }  // namespace
+
+void widen_robust_range(RobustRange& r, const std::vector<double>& rss, const std::vector<double>& values, double rise, bool log_scale,
+                        const std::string& by) {
+  double m = std::numeric_limits<double>::infinity();
+  for (double q : rss)
+    if (std::isfinite(q)) m = std::min(m, q);
+  if (!std::isfinite(m) || !(rise > 0)) return;
+  const double line = m + rise;
+  const bool ratio = log_scale && r.value > 0 && r.lo > 0;
+  for (std::size_t g = 0; g < rss.size() && g < values.size(); ++g) {
+    const double v = values[g];
+    if (!std::isfinite(rss[g]) || rss[g] > line || !std::isfinite(v)) continue;
+    const double room = std::sqrt(std::max(0.0, line - rss[g]) / rise);
+    const double lo = ratio ? v * std::pow(r.lo / r.value, room) : v - room * (r.value - r.lo);
+    const double hi = ratio ? v * std::pow(r.hi / r.value, room) : v + room * (r.hi - r.value);
+    if (lo < r.robust_lo) r.robust_lo = lo, r.lo_by = by;
+    if (hi > r.robust_hi) r.robust_hi = hi, r.hi_by = by;
+  }
+}
 
 /// The verdict. Fixed rule (no calibration): the candidate with the lowest Delta BIC below
 /// -min_delta_bic with LRT p < lrt_alpha; flagged at lrt_alpha / candidates when it moves a headline
@@ -72,6 +118,7 @@ const char* const kNone = "none: the residual is consistent with noise and no ca
 /// flagged above the flag threshold. Either way no worse on held-out trials.
 void decide_verdict(Diagnosis& d, const DiagnoseOptions& opt, bool have_heldout) {
   Verdict& v = d.verdict;
+  v = Verdict{};  // a verdict decided again (a study's fixed rule on a copy) keeps nothing of the last one
   const Calibration& cal = d.calibration;
   const bool boot = cal.trials > 0;
   v.rule = boot ? "bootstrap" : "delta_bic";
@@ -93,17 +140,26 @@ void decide_verdict(Diagnosis& d, const DiagnoseOptions& opt, bool have_heldout)
     v.lrt = c.lrt;
     v.heldout_after_deg = c.heldout_rmse_deg;
   };
-  const CandidateResult* win = nullptr;
-  for (const auto& c : d.candidates) {
-    if (!c.note.empty()) continue;
+  // A candidate earns its parameter: by the calibrated or the fixed criterion, and no worse held out.
+  auto earns = [&](const CandidateResult& c) {
+    if (!c.note.empty()) return false;
     const bool better_held = !have_heldout || c.heldout_rmse_deg < d.heldout_rmse_deg;
-    const bool earns = boot ? c.refit_ok && c.lrt > cal.threshold && better_held
-                            : c.delta_bic < -opt.min_delta_bic && c.lrt_p < opt.lrt_alpha && better_held;
-    if (earns && (!win || c.delta_bic < win->delta_bic)) win = &c;
-  }
+    return boot ? c.refit_ok && c.lrt > cal.threshold && better_held
+                : c.delta_bic < -opt.min_delta_bic && c.lrt_p < opt.lrt_alpha && better_held;
+  };
+  const CandidateResult* win = nullptr;
+  for (const auto& c : d.candidates)
+    if (earns(c) && (!win || c.delta_bic < win->delta_bic)) win = &c;
+  v.alternatives.clear();
   if (win) {
     v.cause = win->name;
     take(*win);
+    // The others that earn their parameter too, within alternative_delta_bic of the named one.
+    std::vector<const CandidateResult*> alt;
+    for (const auto& c : d.candidates)
+      if (&c != win && earns(c) && c.delta_bic - win->delta_bic < opt.alternative_delta_bic) alt.push_back(&c);
+    std::stable_sort(alt.begin(), alt.end(), [](const CandidateResult* a, const CandidateResult* b) { return a->delta_bic < b->delta_bic; });
+    for (const auto* c : alt) v.alternatives.push_back(c->name);
     v.threshold = boot ? cal.threshold : std::log(static_cast<double>(d.n_residuals)) + opt.min_delta_bic;
     v.systematic_left = win->residual.systematic;
     v.statement = win->name + " (" + win->description + "): " + win->key + " = " + fmt(win->value, 3) + " " + win->unit +
@@ -112,6 +168,12 @@ void decide_verdict(Diagnosis& d, const DiagnoseOptions& opt, bool have_heldout)
     if (boot)
       v.statement += ", LR " + fmt(win->lrt, 2) + " > " + fmt(cal.threshold, 2) + " (bootstrap, " + fmt(100 * cal.false_alarm, 0) +
                      " % false alarms over the catalogue)";
+    if (!alt.empty()) {
+      v.statement += "; the data do not tell it from ";
+      for (std::size_t i = 0; i < alt.size(); ++i)
+        v.statement += (i ? ", " : "") + alt[i]->name + " (dBIC " + fmt(alt[i]->delta_bic, 1) + ")";
+      v.statement += ", within " + fmt(opt.alternative_delta_bic, 1) + " of it";
+    }
     if (v.systematic_left) v.statement += "; a systematic residual remains";
     return;
   }
@@ -320,6 +382,17 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
       headline.push_back({static_cast<int>(k), bp.value - lo, hi - bp.value});
     }
   }
+  // The headline parameters' range over the candidates the data cannot rule out (RobustRange), from
+  // the baseline's own intervals up.
+  for (const auto& bp : d.baseline.parameters) {
+    if (bp.fixed || bp.name.rfind("initial.", 0) == 0) continue;
+    RobustRange rr;
+    rr.name = bp.name;
+    rr.value = bp.value;
+    rr.lo = rr.robust_lo = bp.profiled ? bp.profile_lo : bp.ci_lo;
+    rr.hi = rr.robust_hi = bp.profiled ? bp.profile_hi : bp.ci_hi;
+    d.robust.push_back(rr);
+  }
   std::vector<BootstrapCandidate> boot;
   // Which candidates run (the others get a note), then their refits in parallel (each a pure function
   // of the baseline: the same numbers on any number of threads), then the results in catalogue order.
@@ -482,6 +555,7 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
       }
       c.shifts.push_back(sh);
     }
+    widen_robust_ranges(d, rf, c, *e, n, d.baseline.n_free + 1);
     say("candidate " + c.name + ": " + c.key + " = " + fmt(c.value) + " " + c.unit + ", RMSE " + fmt(c.rmse_deg) +
         " deg, LR " + fmt(c.lrt, 2) + ", dBIC " + fmt(c.delta_bic, 2) + ", score " + fmt(c.score, 3) +
         (c.heldout_rmse_deg >= 0 ? ", held out " + fmt(c.heldout_rmse_deg) + " deg" : std::string()) + ", " +

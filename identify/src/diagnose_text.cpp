@@ -77,6 +77,14 @@ std::string diagnosis_text(const Diagnosis& d) {
       o << "\n";
     }
   }
+  if (!d.robust.empty()) {
+    o << "\nHeadline parameters over the models the data cannot rule out (the baseline's 95 % interval assumes the baseline model;\n"
+      << "the range takes in every candidate's fits below its own profile-interval line)\n";
+    for (const auto& r : d.robust)
+      o << "  " << r.name << " = " << fmt(r.value, 4) << " [" << fmt(r.lo, 4) << ", " << fmt(r.hi, 4) << "] baseline; [" << fmt(r.robust_lo, 4) << ", "
+        << fmt(r.robust_hi, 4) << "] not ruled out (" << fmt(r.widening(), 2) << "x as wide; lower end "
+        << (r.lo_by.empty() ? std::string("baseline") : r.lo_by) << ", upper end " << (r.hi_by.empty() ? std::string("baseline") : r.hi_by) << ")\n";
+  }
   const Calibration& cal = d.calibration;
   if (cal.trials > 0) {
     o << "\nThreshold calibrated by simulation: " << cal.trials << " null trials from the baseline fit (seed " << cal.seed

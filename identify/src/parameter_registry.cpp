@@ -142,6 +142,7 @@ std::vector<ParameterInfo> make_table() {
                           "N m/rad", 1.0, 1000.0, true, 1.5, true);
   p.extension.off_value = [](const Extension&, const ModelOptions& o) { return o.afo_k_pf >= 0 ? o.afo_k_pf : o.afo_k; };
   p.extension.enabled = [](const ModelOptions& o) { return o.afo_k_pf >= 0.0; };
+  p.extension.redefines = "afo.k";
   t.push_back(p);
 
   // Metatarsal joint spring of both feet.

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/Dense>
+
 #include "gaitid/identify/diagnose.hpp"
 #include "gaitid/identify/search.hpp"
 #include "gaitid/identify/synthetic.hpp"
@@ -191,6 +193,15 @@ TEST(HiddenEffect, AfoDampingAbsorbedIntoTheStiffnessIsNamedOrFlagged) {
     std::printf("seed %u: baseline k %.1f, with the damping %.1f (truth 50), %.2f times k's interval\n", seed, k->baseline,
                 k->with_candidate, k->ratio);
     EXPECT_LT(std::abs(k->with_candidate - 50.0), std::abs(k->baseline - 50.0)) << "the damping should take k back towards its truth";
+    // The baseline's interval misses the truth (the damping absorbed); the range over the fits the data
+    // cannot rule out (here the damping's profile) must take it in.
+    const auto rk = std::find_if(o.d.robust.begin(), o.d.robust.end(), [](const RobustRange& r) { return r.name == "afo.k"; });
+    ASSERT_NE(rk, o.d.robust.end());
+    std::printf("seed %u: k %.1f [%.1f, %.1f], not ruled out [%.1f, %.1f] (%s / %s)\n", seed, rk->value, rk->lo, rk->hi, rk->robust_lo,
+                rk->robust_hi, rk->lo_by.c_str(), rk->hi_by.c_str());
+    EXPECT_FALSE(rk->lo <= 50.0 && 50.0 <= rk->hi) << "the absorbed damping should move k past its interval";
+    EXPECT_LE(rk->robust_lo, 50.0) << "seed " << seed;
+    EXPECT_GE(rk->robust_hi, 50.0) << "seed " << seed;
   }
 }
 
@@ -239,6 +250,12 @@ TEST_P(NullTrial, VerdictIsNone) {
   print(o, "none");
   EXPECT_EQ(o.d.verdict.cause, "none") << o.d.verdict.statement;
   EXPECT_FALSE(o.d.residual.systematic) << "white 0.3 deg noise left by a correct model";
+  // The truth (k 50, alpha 0.85) inside the range over the fits the data cannot rule out.
+  for (const auto& r : o.d.robust) {
+    const double truth = r.name == "afo.k" ? 50.0 : 0.85;
+    std::printf("%s %.4g [%.4g, %.4g], not ruled out [%.4g, %.4g]\n", r.name.c_str(), r.value, r.lo, r.hi, r.robust_lo, r.robust_hi);
+    EXPECT_TRUE(r.robust_lo <= truth && truth <= r.robust_hi) << r.name;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, NullTrial, ::testing::Range(101u, 111u));
@@ -279,4 +296,81 @@ TEST(Catalogue, EveryEntryChangesTheModelAndUnknownNamesSuggestTheClosest) {
   } catch (const std::invalid_argument& ex) {
     EXPECT_NE(std::string(ex.what()).find("moment_delay"), std::string::npos);
   }
+}
+
+TEST(RobustRange, OnAQuadraticProfileItIsTheExtendedModelsProfileInterval) {
+  // Linear least squares y = k a + c b + noise, the baseline without b. Along the profile of c, k(c) and
+  // RSS(c) are exact; with the baseline's curvature a'a in k, the union of the slices widened by
+  // sqrt((line - RSS(c)) / rise) is the projection of the extended model's confidence ellipse on k:
+  // k_hat +- sqrt(rise (X'X)^-1_kk), computed here from the normal equations, not from the profile.
+  std::mt19937 rng(9);
+  std::normal_distribution<double> g(0.0, 0.3);
+  const int n = 200;
+  Eigen::MatrixXd X(n, 2);
+  Eigen::VectorXd y(n);
+  for (int i = 0; i < n; ++i) {
+    const double t = i / (n - 1.0);
+    X(i, 0) = std::sin(3 * t) + 0.2;
+    X(i, 1) = X(i, 0) + 0.3 * std::cos(5 * t);  // correlated with a: c trades against k
+    y(i) = 50 * X(i, 0) + 0.02 * X(i, 1) + g(rng);
+  }
+  const Eigen::VectorXd a = X.col(0), b = X.col(1);
+  const Eigen::Vector2d beta = (X.transpose() * X).ldlt().solve(X.transpose() * y);
+  const double rss_min = (y - X * beta).squaredNorm();
+  const double rise = 3.841 * rss_min / (n - 2);
+  const double k0 = a.dot(y) / a.dot(a);  // the baseline (c = 0)
+  const double hw0 = std::sqrt(rise / a.dot(a));
+  RobustRange r;
+  r.name = "k";
+  r.value = k0;
+  r.lo = r.robust_lo = k0 - hw0;
+  r.hi = r.robust_hi = k0 + hw0;
+  std::vector<double> rss, values;
+  const double c_hw = std::sqrt(rise * (X.transpose() * X).inverse()(1, 1));  // c's own interval: the grid spans twice it
+  for (int j = 0; j <= 2000; ++j) {
+    const double c = beta(1) + c_hw * (-2 + 4 * j / 2000.0);
+    const double kc = a.dot(y - c * b) / a.dot(a);
+    rss.push_back((y - kc * a - c * b).squaredNorm());
+    values.push_back(kc);
+  }
+  widen_robust_range(r, rss, values, rise, false, "c");
+  const double hw = std::sqrt(rise * (X.transpose() * X).inverse()(0, 0));
+  std::printf("baseline %.3f [%.3f, %.3f]; range %.4f .. %.4f; extended model's profile interval %.4f .. %.4f\n", k0, r.lo, r.hi, r.robust_lo,
+              r.robust_hi, beta(0) - hw, beta(0) + hw);
+  ASSERT_GT(hw, 2 * hw0) << "the example should make c trade against k";
+  // The range starts from the baseline's own interval (the baseline is c = 0, not ruled out here).
+  EXPECT_NEAR(r.robust_lo, std::min(k0 - hw0, beta(0) - hw), 1e-3 * hw);
+  EXPECT_NEAR(r.robust_hi, std::max(k0 + hw0, beta(0) + hw), 1e-3 * hw);
+  EXPECT_EQ(r.lo_by, "c");
+  EXPECT_EQ(r.hi_by, "c");
+}
+
+TEST(Verdict, NamesTheLowestDeltaBicAndListsTheOthersWithinTheMargin) {
+  // The fixed rule: a candidate earns its parameter below dBIC -10 with LRT p < 0.01; of those, the
+  // lowest is named and the others within alternative_delta_bic (6) of it are listed, best first.
+  Diagnosis d;
+  d.n_residuals = 300;
+  auto cand = [](const std::string& name, double dbic, double p, const std::string& note = "") {
+    CandidateResult c;
+    c.name = name;
+    c.delta_bic = dbic;
+    c.lrt_p = p;
+    c.refit_ok = true;
+    c.note = note;
+    return c;
+  };
+  d.candidates = {cand("a", -25.0, 1e-6), cand("b", -30.0, 1e-7), cand("c", -24.5, 1e-6), cand("d", -23.9, 1e-6),
+                  cand("e", -29.0, 1e-6, "not applicable"), cand("f", -28.0, 0.02)};
+  DiagnoseOptions opt;
+  decide_verdict(d, opt, false);
+  EXPECT_EQ(d.verdict.cause, "b");
+  EXPECT_EQ(d.verdict.alternatives, (std::vector<std::string>{"a", "c"}));  // d is 6.1 away; e has a note; f fails the LRT
+  EXPECT_TRUE(d.verdict.names_flags_or_lists("c"));
+  EXPECT_FALSE(d.verdict.names_or_flags("c"));
+  EXPECT_FALSE(d.verdict.names_flags_or_lists("d"));
+  // Nothing earns: none, and no alternatives.
+  for (auto& c : d.candidates) c.delta_bic = -5.0;
+  decide_verdict(d, opt, false);
+  EXPECT_EQ(d.verdict.cause, "none");
+  EXPECT_TRUE(d.verdict.alternatives.empty());
 }

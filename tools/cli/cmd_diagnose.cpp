@@ -117,6 +117,7 @@ std::string to_yaml(const identify::Diagnosis& d, const config::Config& c, const
   y << YAML::Key << "cause" << YAML::Value << d.verdict.cause;
   y << YAML::Key << "statement" << YAML::Value << d.verdict.statement;
   if (!d.verdict.flagged.empty()) y << YAML::Key << "flagged" << YAML::Value << d.verdict.flagged;
+  if (!d.verdict.alternatives.empty()) y << YAML::Key << "alternatives" << YAML::Value << YAML::Flow << d.verdict.alternatives;
   y << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
   if (d.verdict.cause != "none" && d.verdict.cause != "interrupted") {
     y << YAML::Key << d.verdict.key << YAML::Value << YAML::BeginMap;
@@ -141,6 +142,20 @@ std::string to_yaml(const identify::Diagnosis& d, const config::Config& c, const
     y << YAML::Key << "threshold" << YAML::Value << d.verdict.threshold;
   }
   y << YAML::EndMap;
+  // The headline parameters' range over every candidate model the data cannot rule out (model units).
+  if (!d.robust.empty()) {
+    y << YAML::Key << "robust_ranges" << YAML::Value << YAML::BeginMap;
+    for (const auto& r : d.robust) {
+      y << YAML::Key << r.name << YAML::Value << YAML::BeginMap;
+      y << YAML::Key << "value" << YAML::Value << r.value;
+      y << YAML::Key << "ci95_baseline" << YAML::Value << YAML::Flow << YAML::BeginSeq << r.lo << r.hi << YAML::EndSeq;
+      y << YAML::Key << "range_not_ruled_out" << YAML::Value << YAML::Flow << YAML::BeginSeq << r.robust_lo << r.robust_hi << YAML::EndSeq;
+      y << YAML::Key << "lower_end_by" << YAML::Value << (r.lo_by.empty() ? std::string("baseline") : r.lo_by);
+      y << YAML::Key << "upper_end_by" << YAML::Value << (r.hi_by.empty() ? std::string("baseline") : r.hi_by);
+      y << YAML::EndMap;
+    }
+    y << YAML::EndMap;
+  }
   if (d.calibration.trials > 0) {
     const identify::Calibration& k = d.calibration;
     y << YAML::Key << "calibration" << YAML::Value << YAML::BeginMap;

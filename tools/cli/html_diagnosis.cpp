@@ -53,7 +53,23 @@ std::string verdict_section(const identify::Diagnosis& d) {
   }
   if (v.heldout_before_deg >= 0) kv("held-out RMSE, before &rarr; after", html::num(v.heldout_before_deg, 3) + " &rarr; " + html::num(v.heldout_after_deg, 3) + " deg");
   kv("systematic residual left", v.systematic_left ? "yes" : "no");
-  o << "</div>\n</div>\n</section>\n";
+  o << "</div>\n</div>\n";
+  if (!d.robust.empty()) {
+    // What a user reads off the fit: each headline parameter's interval under the baseline model, and
+    // its range over every candidate model the data cannot rule out.
+    o << "<table>\n<tr><th>headline parameter</th><th>baseline value</th><th>95 % interval (baseline model)</th>"
+         "<th>range not ruled out (every candidate)</th><th>as wide</th><th>ends set by</th></tr>\n";
+    for (const auto& r : d.robust)
+      o << "<tr>" << html::td(escape(r.name)) << html::td(r.value, 4)
+        << html::td("[" + html::num(r.lo, 4) + ", " + html::num(r.hi, 4) + "]")
+        << html::td("[" + html::num(r.robust_lo, 4) + ", " + html::num(r.robust_hi, 4) + "]") << html::td(html::num(r.widening(), 3) + "&times;")
+        << html::td(escape(r.lo_by.empty() ? std::string("baseline") : r.lo_by) + " / " + escape(r.hi_by.empty() ? std::string("baseline") : r.hi_by))
+        << "</tr>\n";
+    o << "</table>\n<p class=\"note\">The baseline's interval holds if the baseline model is right. The range takes in every fit of a catalogue "
+         "extension that the data cannot reject (below the extension's own 95 % profile line): where it is much wider, an effect the data "
+         "cannot tell from none would move the answer that far.</p>\n";
+  }
+  o << "</section>\n";
   return o.str();
 }
 

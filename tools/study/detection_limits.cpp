@@ -9,6 +9,8 @@
 // --magnitudes x,y: this ladder (user units) instead of each entry's own (with one --entries entry).
 // --bootstrap B: the verdict by the threshold calibrated on B null trials (diagnose.threshold: bootstrap);
 //   the line also says what the fixed Delta BIC rule would have named from the same refits.
+// --free-initial: the baseline fits the initial ankle angle and rate offsets too (initial.ankle, initial.ankle_velocity).
+// --profile: after each line, every candidate's statistic, largest headline shift and profile (value:cost).
 // --null: trials without any effect (false alarms); magnitudes are ignored.
 // --multiples a,b: magnitudes a, b, ... times each entry's detection limit (the `limit` table below:
 //   the lower ends of the hidden-effect tests' ranges) instead of the ladders (issue 13's table: 1,2,4).
@@ -35,7 +37,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> entries;
   std::vector<double> magnitudes, multiples;
   int seeds = 1, threads = 2, top = 0, bootstrap = 0;
-  bool null_trials = false;
+  bool null_trials = false, show_profile = false, free_initial = false;
   unsigned seed0 = 500;
   std::string local = "lm";
   for (int i = 1; i < argc; ++i) {
@@ -61,6 +63,10 @@ int main(int argc, char** argv) {
       seed0 = static_cast<unsigned>(std::atoi(argv[++i]));
     } else if (!std::strcmp(argv[i], "--bootstrap") && i + 1 < argc) {
       bootstrap = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--free-initial")) {
+      free_initial = true;
+    } else if (!std::strcmp(argv[i], "--profile")) {
+      show_profile = true;
     } else if (!std::strcmp(argv[i], "--null")) {
       null_trials = true;
     } else if (!std::strcmp(argv[i], "--top") && i + 1 < argc) {
@@ -113,6 +119,7 @@ int main(int argc, char** argv) {
     int runs = 0, covered = 0;
     for (double mag : mags) {
       int named = 0, flagged = 0, fixed_named = 0, fixed_flagged = 0, k_out = 0, a_out = 0, moved = 0, moved_caught = 0, moved_caught_fixed = 0, done = 0;
+      int listed = 0, robust_k_in = 0, robust_a_in = 0, moved_robust_in = 0, moved_caught_or_robust = 0;
       std::vector<double> k_shift, a_shift;
       for (int s = 0; s < seeds; ++s) {
         const unsigned seed = seed0 + static_cast<unsigned>(s);
@@ -142,8 +149,10 @@ int main(int argc, char** argv) {
         d.refit.threads = threads;
         d.bootstrap_trials = bootstrap;
         d.bootstrap_seed = seed;
-        const Diagnosis r = diagnose({model}, {}, {{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}}, so,
-                                     ObjectiveOptions{}, d);
+        std::vector<ParameterSpec> base{{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}};
+        if (free_initial)  // the initial ankle state's offsets from the swing window: nuisance parameters of the baseline
+          base.insert(base.end(), {{"initial.ankle", 0, -0.05, 0.05, false, false}, {"initial.ankle_velocity", 0, -1, 1, false, false}});
+        const Diagnosis r = diagnose({model}, {}, base, so, ObjectiveOptions{}, d);
         const bool ok = !null_trials && r.verdict.cause == name;
         // The fixed rule's verdict from the same refits (Delta BIC below -min_delta_bic, LRT p < lrt_alpha,
         // flagged at lrt_alpha / candidates): decide_verdict on a copy without the calibration.
@@ -171,10 +180,22 @@ int main(int argc, char** argv) {
         a_out += ax;
         k_shift.push_back(kb - 50.0);
         a_shift.push_back(ab - 0.85);
+        // The range over the candidates the data cannot rule out (RobustRange), against the truth.
+        double krl = klo, krh = khi, arl = alo, arh = ahi;
+        for (const auto& rr : r.robust) {
+          if (rr.name == "afo.k") krl = rr.robust_lo, krh = rr.robust_hi;
+          if (rr.name == "alpha") arl = rr.robust_lo, arh = rr.robust_hi;
+        }
+        const bool krin = krl <= 50.0 && 50.0 <= krh, arin = arl <= 0.85 && 0.85 <= arh;
+        robust_k_in += krin;
+        robust_a_in += arin;
+        listed += null_trials ? alarm(r.verdict) : r.verdict.names_flags_or_lists(name);
         if (kx || ax) {
           ++moved;
           moved_caught += null_trials ? alarm(r.verdict) : r.verdict.names_or_flags(name);
           moved_caught_fixed += null_trials ? alarm(fv) : fv.names_or_flags(name);
+          moved_robust_in += krin && arin;
+          moved_caught_or_robust += (null_trials ? alarm(r.verdict) : r.verdict.names_flags_or_lists(name)) || (krin && arin);
         }
         // The hidden entry's own refit, whatever the verdict: its estimate, interval and Delta BIC.
         const CandidateResult* own = nullptr;
@@ -191,8 +212,36 @@ int main(int argc, char** argv) {
         if (bootstrap > 0)
           std::printf("  LR %.2f threshold %.2f flag %.2f; fixed rule: %s", own ? own->lrt : 0.0, r.calibration.threshold,
                       r.calibration.flag_threshold, fixed.c_str());
-        std::printf("  baseline k %.2f [%.2f, %.2f]%s alpha %.3f [%.3f, %.3f]%s  %.1f s\n", kb, klo, khi, kx ? " (truth out)" : "", ab, alo,
-                    ahi, ax ? " (truth out)" : "", r.wall_s);
+        std::printf("  baseline k %.2f [%.2f, %.2f]%s alpha %.3f [%.3f, %.3f]%s", kb, klo, khi, kx ? " (truth out)" : "", ab, alo,
+                    ahi, ax ? " (truth out)" : "");
+        std::printf("  not ruled out: k [%.2f, %.2f]%s alpha [%.3f, %.3f]%s", krl, krh, krin ? "" : " (truth out)", arl, arh, arin ? "" : " (truth out)");
+        if (!r.verdict.alternatives.empty()) {
+          std::printf("  alternatives");
+          for (const auto& a : r.verdict.alternatives) std::printf(" %s", a.c_str());
+        }
+        std::printf("  %.1f s\n", r.wall_s);
+        if (show_profile) {
+          // The cost at the truth (the hidden entry at its magnitude, k 50, alpha 0.85), in the profile's units:
+          // a profile that stays above it stopped in another basin.
+          std::vector<ParameterSpec> ts{{"afo.k", 50, 50, 50, true, false}, {"alpha", 0.85, 0.85, 0.85, true, false}};
+          if (!null_trials) {
+            const double v = mag * ext.parameter.to_model;
+            ts.push_back({ext.parameter.parameter, v, v, v, true, false});
+          }
+          std::vector<double> tv;
+          for (const auto& t : ts) tv.push_back(t.initial);
+          const Evaluation te = Objective({model}, ParameterTransform(ts), ObjectiveOptions{}).evaluate_values(tv);
+          std::printf("    cost at the truth %.4f (baseline %.4f)\n", te.cost, r.baseline_search.cost_final);
+        }
+        if (show_profile)
+          for (const auto& c : r.candidates) {
+            if (!c.note.empty()) continue;
+            std::printf("    %-20s LR %7.2f dBIC %7.1f shift %.2f (%s)  profile", c.name.c_str(), c.lrt, c.delta_bic, c.max_shift_ratio,
+                        c.max_shift_parameter.c_str());
+            for (std::size_t g = 0; g < c.profile_values.size(); ++g)
+              std::printf(" %.4g:%.4f", c.profile_values[g], g < c.profile_rmse_deg.size() ? c.profile_rmse_deg[g] : 0.0);
+            std::printf("\n");
+          }
         std::fflush(stdout);
       }
       auto median = [](std::vector<double> v) {
@@ -207,10 +256,13 @@ int main(int argc, char** argv) {
       const auto kr = range(k_shift), ar = range(a_shift);
       std::printf("SUMMARY %-20s %10.4g  trials %d  %s %d/%d  named-or-flagged %d/%d  fixed rule: named %d/%d, named-or-flagged %d/%d  "
                   "k shift median %+.2f (%+.2f..%+.2f), truth outside k's interval %d/%d  alpha shift median %+.3f (%+.3f..%+.3f), outside %d/%d  "
-                  "moved (k or alpha past its interval) %d: named-or-flagged %d (bootstrap), %d (fixed)\n",
+                  "moved (k or alpha past its interval) %d: named-or-flagged %d (bootstrap), %d (fixed)",
                   null_trials ? "null" : name.c_str(), mag, done, bootstrap > 0 ? "named (bootstrap)" : "named", named, done, flagged, done,
                   fixed_named, done, fixed_flagged, done, median(k_shift), kr.first, kr.second, k_out, done, median(a_shift), ar.first,
                   ar.second, a_out, done, moved, moved_caught, moved_caught_fixed);
+      std::printf("  named, flagged or listed %d/%d  truth inside the range not ruled out: k %d/%d, alpha %d/%d  moved: both inside %d/%d, "
+                  "named, flagged, listed or both inside %d/%d\n",
+                  listed, done, robust_k_in, done, robust_a_in, done, moved_robust_in, moved, moved_caught_or_robust, moved);
       std::fflush(stdout);
       if (named == seeds && limit < 0) limit = mag;
       if (named < seeds) limit = -1;  // a larger magnitude missed: the limit lies above

@@ -5,6 +5,7 @@
 /// model extension most likely explains it (a score test along each extension's sensitivity, then a
 /// warm-started refit of each), and what it buys (RMSE before -> after, Delta BIC / AIC, a
 /// likelihood-ratio test, held-out trials). Knows nothing of files.
+#include <algorithm>
 #include <atomic>
 #include <functional>
 #include <memory>
@@ -56,6 +57,34 @@ struct ParameterShift {
   double at_ci_lo = 0, at_ci_hi = 0;
   double ratio_ends = 0;
 };
+
+/// A headline parameter's range over the models the data cannot rule out (issue 13: a damper the data
+/// cannot tell from none, absorbed into a stiffer spring, left the baseline's interval far from the
+/// truth with a clean verdict). The baseline's 95 % interval assumes the baseline model; this range
+/// widens it to every candidate model the catalogue holds, read off each candidate's profile: at every
+/// profile point whose RSS lies below the candidate's own interval line (RSS_min + chi2(1, 0.95) s^2)
+/// the parameter's refitted value there, widened by the baseline's half-width scaled by the square root
+/// of the room left under the line (a quadratic approximation of the extended model's profile for the
+/// parameter; ratio-wise for a log-scaled parameter), and the values where the profile crosses the line.
+/// The union over candidates is the range of the parameter over all the fits the data cannot reject.
+/// A candidate that changes what the parameter means (Extension::redefines: afo_bilinear's afo.k is the
+/// dorsiflexion side only) is left out of that parameter's range.
+struct RobustRange {
+  std::string name;
+  double value = 0, lo = 0, hi = 0;         ///< the baseline's value and 95 % interval (model units)
+  double robust_lo = 0, robust_hi = 0;      ///< the range over the candidates not ruled out
+  std::string lo_by, hi_by;                 ///< the candidate that set each end; empty: the baseline's own interval
+  /// How much wider than the baseline's interval: (robust_hi - robust_lo) / (hi - lo).
+  double widening() const { return hi > lo ? (robust_hi - robust_lo) / (hi - lo) : 1.0; }
+};
+
+/// Widen `r` by one candidate model's profile: per point, the residual sum of squares there and the
+/// parameter's value refitted there. The candidate's line is min(rss) + rise (rise = chi2(1, 0.95) s^2);
+/// a point at RSS q below it widens by the baseline's half-width (r.value - r.lo, r.hi - r.value; ratios
+/// when `log_scale`) times sqrt((line - q) / rise), exact where the RSS is quadratic with the baseline's
+/// curvature in the parameter. `by` names the candidate at the ends it moves.
+void widen_robust_range(RobustRange& r, const std::vector<double>& rss, const std::vector<double>& values, double rise, bool log_scale,
+                        const std::string& by);
 
 /// The verdict's threshold calibrated by a parametric bootstrap (diagnose_bootstrap.cpp): null trials
 /// simulated from the baseline fit (its simulation plus noise of the residual's level and lag-1
@@ -162,8 +191,16 @@ struct Verdict {
   std::string rule;                ///< "bootstrap" (calibrated) or "delta_bic" (fixed)
   double heldout_before_deg = -1, heldout_after_deg = -1;
   bool systematic_left = false;    ///< the residual after the verdict is still systematic
+  /// Where a candidate is named: the others that earn their parameter by the same criterion and whose
+  /// Delta BIC lies within DiagnoseOptions::alternative_delta_bic of the named one's (the data do not tell
+  /// them apart; best first).
+  std::vector<std::string> alternatives;
   /// The verdict names `entry`, or is inconclusive flagging it: either way not a clean none about it.
   bool names_or_flags(const std::string& entry) const { return cause == entry || (cause == "inconclusive" && flagged == entry); }
+  /// ... or lists it among the alternatives the data do not tell from the named one.
+  bool names_flags_or_lists(const std::string& entry) const {
+    return names_or_flags(entry) || std::find(alternatives.begin(), alternatives.end(), entry) != alternatives.end();
+  }
 };
 
 struct DiagnoseOptions {
@@ -176,6 +213,9 @@ struct DiagnoseOptions {
   /// among the candidates (Bonferroni).
   double min_delta_bic = 10.0;
   double lrt_alpha = 0.01;
+  /// A named candidate's alternatives: the others that also earn their parameter, within this much of its
+  /// Delta BIC (6: the upper end of Kass and Raftery's "positive" evidence; beyond it "strong").
+  double alternative_delta_bic = 6.0;
   double noise_deg = 0.0;               ///< known angle noise; 0 = estimate from second differences
   /// The calibrated rule: null trials simulated from the baseline fit (Calibration); 0 = the fixed rule.
   int bootstrap_trials = 0;
@@ -199,6 +239,7 @@ struct Diagnosis {
   Verdict verdict;
   Calibration calibration;
   MomentLoop loop;                               ///< evidence for damping: the moment-angle loop
+  std::vector<RobustRange> robust;               ///< headline parameters over the candidates not ruled out
   std::vector<ParameterSpec> baseline_specs;     ///< the baseline's parameters as fitted (initial = fitted value)
   double wall_s = 0;
   long evaluations = 0;

@@ -47,6 +47,9 @@ struct Extension {
   double (*off_value)(const Extension& e, const ModelOptions& o) = nullptr;
   /// Whether these options already have it; null: the parameter's value is not 0.
   bool (*enabled)(const ModelOptions& o) = nullptr;
+  /// A baseline parameter whose meaning it changes (afo_bilinear: afo.k becomes the dorsiflexion side
+  /// only); the diagnosis' range of that parameter over the candidates (RobustRange) leaves it out.
+  std::string redefines;
 };
 
 /// The values a quantity may physically take, checked before the first simulation (identify::
