@@ -16,13 +16,19 @@ namespace gaitid::identify::detail {
 /// derivative-free trust region needs many more evaluations. (The search's adaptive 1 % step made
 /// these warm-started polishes worse: afo_neutral_angle, hidden-effect seed 22, RSS 7.12 against
 /// 6.96 at 5 deg.)
-LocalResult polish_lm(const Objective& obj, std::vector<double> u, int max_iter, const std::atomic<bool>* cancel) {
+LocalResult polish_lm(const Objective& obj, std::vector<double> u, int max_iter, const std::atomic<bool>* cancel, int threads) {
   LmSettings o;
   o.max_iterations = max_iter;
   o.retry_step = 1e-2;
   LocalProblem problem;
   problem.dimension = static_cast<int>(u.size());
-  problem.evaluate = [&obj](const std::vector<double>& x) { return obj.evaluate_unit(x); };
+  problem.evaluate = [&obj, threads](const std::vector<double>& x) { return obj.evaluate_unit(x, threads); };
+  if (threads > 1)
+    problem.evaluate_batch = [&obj, threads](const std::vector<std::vector<double>>& us) {
+      std::vector<Evaluation> es(us.size());
+      detail::parallel_for(us.size(), threads, [&](std::size_t i) { es[i] = obj.evaluate_unit(us[i]); });
+      return es;
+    };
   problem.stop = [cancel] { return cancel && cancel->load(); };
   return LevenbergMarquardt(o).minimize(problem, u);
 }

@@ -49,7 +49,7 @@ ModelOptions Objective::trial_options(std::size_t j, const std::vector<double>& 
   return models_[j]->options_with(trial_bindings_[j], trial_values(j, values));
 }
 
-Evaluation Objective::evaluate_unit(const std::vector<double>& u) const { return evaluate_values(transform_.to_values(u)); }
+Evaluation Objective::evaluate_unit(const std::vector<double>& u, int threads) const { return evaluate_values(transform_.to_values(u), threads); }
 
 const char* channel_name(Channel c) {
   switch (c) {
@@ -75,15 +75,16 @@ std::vector<double> channel_rmse(const Evaluation& e) {
   return out;
 }
 
-Evaluation Objective::evaluate_values(const std::vector<double>& values) const {
+Evaluation Objective::evaluate_values(const std::vector<double>& values, int threads) const {
   ++evals_;
   Evaluation ev;
-  std::vector<StanceSimulation> sims;
-  sims.reserve(models_.size());
-  for (std::size_t j = 0; j < models_.size(); ++j) {
-    sims.push_back(simulate_trial(j, values));
-    if (!sims.back().ok()) ev.failed = true;
-  }
+  std::vector<StanceSimulation> sims(models_.size());
+  if (threads > 1 && models_.size() > 1)
+    detail::parallel_for(models_.size(), threads, [&](std::size_t j) { sims[j] = simulate_trial(j, values); });
+  else
+    for (std::size_t j = 0; j < models_.size(); ++j) sims[j] = simulate_trial(j, values);
+  for (const auto& sim : sims)
+    if (!sim.ok()) ev.failed = true;
   const double penalty = options_.failure_penalty_deg;
   auto clamp = [&](double r) {
     if (!std::isfinite(r) || std::abs(r) > penalty) return r >= 0 ? penalty : -penalty;

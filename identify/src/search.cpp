@@ -69,8 +69,10 @@ StartResult polish(Shared& sh, const std::vector<double>& u0, int budget, int th
   }
   LocalProblem problem;
   problem.dimension = d;
-  problem.evaluate = [&](const std::vector<double>& u) {
-    Evaluation e = sh.objective.evaluate_unit(u);
+  // A single evaluation (a trial step) simulates its strides on the threads this polish was given;
+  // a batch (the Jacobian's columns) spreads its points over them instead.
+  problem.evaluate = [&sh, threads](const std::vector<double>& u) {
+    Evaluation e = sh.objective.evaluate_unit(u, threads);
     sh.note(e.cost);
     return e;
   };

@@ -78,3 +78,28 @@ TEST(Objective, FailedSimulationIsARejectedPointNotACrash) {
   EXPECT_GT(ev.cost, 10.0);
   EXPECT_EQ(obj.failures(), 1);
 }
+
+TEST(Objective, StridesSimulatedOnThreadsGiveEachStrideAloneInTrialOrder) {
+  // evaluate_unit(u, threads) simulates the strides side by side: its residuals must be, bit for bit,
+  // each stride's own objective's residuals one after another, as the serial call gives them.
+  ModelOptions o = base_options();
+  std::vector<std::shared_ptr<const StanceModel>> ms;
+  for (unsigned s : {1u, 2u, 3u}) ms.push_back(std::make_shared<StanceModel>(synthesize_trial(pattern_for(o), o, 0.2, s, "test"), o));
+  const std::vector<ParameterSpec> specs{{"contact.heel.cN", 2e6, 1e5, 1e8, false, true}, {"initial.ankle", 0.01, -0.05, 0.05, false, false}};
+  const Objective all(ms, ParameterTransform(specs));
+  const std::vector<double> u = all.transform().initial_unit();
+  const Evaluation serial = all.evaluate_unit(u), threaded = all.evaluate_unit(u, 3);
+  std::vector<double> concatenated;
+  for (const auto& m : ms) {
+    const Evaluation e = Objective({m}, ParameterTransform(specs)).evaluate_unit(u);
+    ASSERT_FALSE(e.failed);
+    concatenated.insert(concatenated.end(), e.residuals.begin(), e.residuals.end());
+  }
+  ASSERT_EQ(threaded.residuals.size(), concatenated.size());
+  for (std::size_t i = 0; i < concatenated.size(); ++i) {
+    ASSERT_EQ(threaded.residuals[i], concatenated[i]) << "residual " << i;
+    ASSERT_EQ(serial.residuals[i], concatenated[i]) << "residual " << i;
+  }
+  EXPECT_EQ(threaded.cost, serial.cost);
+  EXPECT_EQ(threaded.blocks.size(), 3u);
+}

@@ -66,10 +66,11 @@ class Objective {
  public:
   Objective(std::vector<std::shared_ptr<const StanceModel>> models, ParameterTransform transform,
             ObjectiveOptions options = {});
-  /// Evaluate at unit coordinates (free parameters). Thread-safe.
-  Evaluation evaluate_unit(const std::vector<double>& u) const;
+  /// Evaluate at unit coordinates (free parameters). Thread-safe. `threads` > 1 simulates the trials
+  /// (strides) on that many threads, for a caller with idle cores; the result does not depend on it.
+  Evaluation evaluate_unit(const std::vector<double>& u, int threads = 1) const;
   /// Evaluate at full parameter values (all specs).
-  Evaluation evaluate_values(const std::vector<double>& values) const;
+  Evaluation evaluate_values(const std::vector<double>& values, int threads = 1) const;
   const ParameterTransform& transform() const { return transform_; }
   const ObjectiveOptions& options() const { return options_; }
   const std::vector<std::shared_ptr<const StanceModel>>& models() const { return models_; }
