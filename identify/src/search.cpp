@@ -56,7 +56,9 @@ struct Shared {
 /// where BOBYQA's quadratic model, built from points a jump apart, stalls (measured on the diagnosis'
 /// hidden-effect trials: from 8 random starts, 4 reached the minimum in about 32 evaluations each,
 /// against 1 of 4 BOBYQA polishes in 80).
-StartResult polish(Shared& sh, const std::vector<double>& u0, int budget, int threads) {
+/// `threads()` says, at each evaluation, how many threads the polish may use now (the threads its round
+/// leaves idle: more as the round's other polishes finish); results do not depend on it.
+StartResult polish(Shared& sh, const std::vector<double>& u0, int budget, const std::function<int()>& threads) {
   const int d = static_cast<int>(u0.size());
   if (sh.cancel && sh.cancel->load()) {
     // Interrupted (a signal): not even the start's first evaluation, so that a round of hundreds of
@@ -71,19 +73,22 @@ StartResult polish(Shared& sh, const std::vector<double>& u0, int budget, int th
   problem.dimension = d;
   // A single evaluation (a trial step) simulates its strides on the threads this polish was given;
   // a batch (the Jacobian's columns) spreads its points over them instead.
-  problem.evaluate = [&sh, threads](const std::vector<double>& u) {
-    Evaluation e = sh.objective.evaluate_unit(u, threads);
+  problem.evaluate = [&sh, &threads](const std::vector<double>& u) {
+    Evaluation e = sh.objective.evaluate_unit(u, threads());
     sh.note(e.cost);
     return e;
   };
   problem.stop = [&] { return sh.stop(); };
-  if (threads > 1)
-    problem.evaluate_batch = [&sh, threads](const std::vector<std::vector<double>>& us) {
-      std::vector<Evaluation> es(us.size());
-      detail::parallel_for(us.size(), threads, [&](std::size_t i) { es[i] = sh.objective.evaluate_unit(us[i]); });
-      for (const auto& e : es) sh.note(e.cost);
-      return es;
-    };
+  problem.evaluate_batch = [&sh, &threads](const std::vector<std::vector<double>>& us) {
+    std::vector<Evaluation> es(us.size());
+    const int t = threads();
+    if (t > 1)
+      detail::parallel_for(us.size(), t, [&](std::size_t i) { es[i] = sh.objective.evaluate_unit(us[i]); });
+    else
+      for (std::size_t i = 0; i < us.size(); ++i) es[i] = sh.objective.evaluate_unit(us[i]);
+    for (const auto& e : es) sh.note(e.cost);
+    return es;
+  };
   LocalSettings settings;
   settings.nlopt.max_evaluations = budget;
   settings.nlopt.xtol_rel = sh.opt.xtol_rel;
@@ -169,12 +174,18 @@ SearchResult run_search(const Objective& objective, const SearchOptions& opt, co
       const std::size_t count = static_cast<std::size_t>(std::min<long>(fit_in, static_cast<long>(starts.size() - next)));
       const int budget = static_cast<int>(std::min<long>(per, std::max<long>(1, remaining / static_cast<long>(count))));
       std::vector<StartResult> round(count);
-      // Threads the round's polishes leave idle evaluate a polish's Jacobian columns (a round of one
-      // polish, as every reweighting round of a likelihood fit, gets them all).
-      const int inner = std::max(1, total_threads / static_cast<int>(count));
+      // Threads the round's polishes leave idle evaluate a polish's Jacobian columns and its trial
+      // steps' strides: a round of one polish (every reweighting round of a likelihood fit) gets them
+      // all, and as a round's polishes finish, those still running share the freed threads.
+      std::atomic<int> finished{0};
+      const std::function<int()> share = [&finished, total_threads, count] {
+        const int left = std::max(1, static_cast<int>(count) - finished.load());
+        return std::max(1, total_threads / left);
+      };
       detail::parallel_for(count, opt.threads, [&](std::size_t i) {
-        round[i] = polish(sh, starts[order[next + i]], budget, inner);
+        round[i] = polish(sh, starts[order[next + i]], budget, share);
         round[i].cost_start = start_cost[order[next + i]];
+        ++finished;
       });
       for (auto& r : round) {
         remaining -= r.evaluations;
@@ -234,7 +245,8 @@ SearchResult run_search(const Objective& objective, const SearchOptions& opt, co
     gr.cost_best = ctx.best;
     gr.evaluations = static_cast<int>(ctx.evaluations);
     gr.termination = detail::nlopt_result_text(res);
-    StartResult pr = polish(sh, gr.u_best, opt.local_max_evals, detail::thread_count(opt.threads));
+    const int all_threads = detail::thread_count(opt.threads);
+    StartResult pr = polish(sh, gr.u_best, opt.local_max_evals, [all_threads] { return all_threads; });
     out.starts = {gr, pr};
     const StartResult& b = pr.cost_best <= gr.cost_best ? pr : gr;
     out.u_best = b.u_best;
