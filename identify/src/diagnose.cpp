@@ -430,7 +430,14 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   SearchOptions inner = opt.refit;
   inner.threads = std::max(1, threads / outer);
   std::atomic<bool> time_out{false};
+  // As refits finish, those still running share the freed threads (the last of ten candidates on two
+  // cores ran alone on one).
+  std::atomic<int> finished{0};
+  const std::function<int()> share = [&finished, threads, n = static_cast<int>(runnable.size())] {
+    return std::max(1, threads / std::max(1, n - finished.load()));
+  };
   detail::parallel_for(runnable.size(), outer, [&](std::size_t ji) {
+    struct Done { std::atomic<int>& f; ~Done() { ++f; } } done{finished};
     Work& w = work[runnable[ji]];
     const Extension* e = w.e;
     CandidateResult& c = w.c;
@@ -462,7 +469,7 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
     w.score_ss = sv.squaredNorm();
     w.score_rs = r0v.dot(sv);
     // Warm-started refit along the extension's profile.
-    w.rf = refit_candidate(fit, baseline, vbest, *e, w.off, oo, inner, opt.profile_points, d.baseline.n_free + 1, r0.size(), cancel);
+    w.rf = refit_candidate(fit, baseline, vbest, *e, w.off, oo, inner, opt.profile_points, d.baseline.n_free + 1, r0.size(), cancel, share);
     if (!w.rf.values_best.empty()) w.ev = w.rf.objective->evaluate_values(w.rf.values_best);
     if (!heldout.empty() && !w.rf.values_best.empty())
       c.heldout_rmse_deg = ankle_rmse_deg(Objective(heldout, w.rf.objective->transform(), oo).evaluate_values(w.rf.values_best));

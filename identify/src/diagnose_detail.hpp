@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -53,7 +54,8 @@ struct Refit {
 Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit, const std::vector<ParameterSpec>& base_specs,
                       const std::vector<double>& base_values, const Extension& e, double off_user,
                       const ObjectiveOptions& oo, const SearchOptions& so_in, int grid_points, int n_params_total,
-                      std::size_t n_residuals, const std::atomic<bool>* cancel);
+                      std::size_t n_residuals, const std::atomic<bool>* cancel,
+                      const std::function<int()>& threads_now = {});
 
 /// Sum of squared residuals per channel (Channel order) and the number of residuals per channel.
 std::array<double, 3> channel_rss(const std::vector<double>& residuals, const std::vector<ResidualBlock>& blocks);

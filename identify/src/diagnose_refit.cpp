@@ -42,7 +42,7 @@ LocalResult polish_lm(const Objective& obj, std::vector<double> u, int max_iter,
 Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit, const std::vector<ParameterSpec>& base_specs,
                       const std::vector<double>& base_values, const Extension& e, double off_user,
                       const ObjectiveOptions& oo, const SearchOptions& so_in, int grid_points, int n_params_total,
-                      std::size_t n_residuals, const std::atomic<bool>* cancel) {
+                      std::size_t n_residuals, const std::atomic<bool>* cancel, const std::function<int()>& threads_now) {
   const auto t0 = std::chrono::steady_clock::now();
   const ExtensionParameter& ep = e.parameter;
   std::vector<ParameterSpec> specs = base_specs;
@@ -72,7 +72,11 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   // replaces that point when it is lower (another warm start reached a better basin).
   auto evaluate = [&](const std::vector<double>& us, const std::vector<std::vector<double>>& starts = {}) {
     std::vector<Point> fresh(us.size());
-    detail::parallel_for(us.size(), so_in.threads, [&](std::size_t i) {
+    // The threads this refit may use now (more as the diagnosis' other refits finish): over the points,
+    // and within a point's polish where there are fewer points than threads. No effect on the result.
+    const int t = threads_now ? std::max(1, threads_now()) : so_in.threads;
+    const int per_point = std::max(1, detail::thread_count(t) / std::max<int>(1, static_cast<int>(us.size())));
+    detail::parallel_for(us.size(), t, [&](std::size_t i) {
       fresh[i].u = us[i];
       fresh[i].cost = std::numeric_limits<double>::infinity();
       if (cancel && cancel->load()) return;
@@ -89,7 +93,7 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
       ps.back().log_scale = false;
       const ParameterTransform tf(ps);
       const Objective obj(fit, tf, oo);
-      const LocalResult r = polish_lm(obj, tf.initial_unit(), inner_iterations, cancel);
+      const LocalResult r = polish_lm(obj, tf.initial_unit(), inner_iterations, cancel, per_point);
       fresh[i].cost = r.cost_returned;
       fresh[i].values = tf.to_values(r.u_returned);
       fresh[i].evals = r.evaluations;
