@@ -5,10 +5,10 @@ target_link_libraries(test_identify PRIVATE gaitid_identify gaitid_test_support 
 gtest_discover_tests(test_identify DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 # The diagnosis (hidden-effect and null trials: minutes).
 add_executable(test_diagnose test_diagnose.cpp)
-target_link_libraries(test_diagnose PRIVATE gaitid_identify GTest::gtest_main)
+target_link_libraries(test_diagnose PRIVATE gaitid_identify gaitid_test_support GTest::gtest_main)
 gtest_discover_tests(test_diagnose DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 add_executable(test_diagnose_bootstrap test_diagnose_bootstrap.cpp)
-target_link_libraries(test_diagnose_bootstrap PRIVATE gaitid_identify GTest::gtest_main)
+target_link_libraries(test_diagnose_bootstrap PRIVATE gaitid_identify gaitid_test_support GTest::gtest_main)
 gtest_discover_tests(test_diagnose_bootstrap DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 # The source's split (free pelvis) on the dynamically consistent synthetic pattern.
 add_executable(test_free_pelvis test_free_pelvis.cpp)
@@ -20,5 +20,5 @@ target_link_libraries(test_uncertainty PRIVATE gaitid_identify GTest::gtest_main
 gtest_discover_tests(test_uncertainty DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 # The moment-angle loop (seconds).
 add_executable(test_diagnose_loop test_diagnose_loop.cpp)
-target_link_libraries(test_diagnose_loop PRIVATE gaitid_identify GTest::gtest_main)
+target_link_libraries(test_diagnose_loop PRIVATE gaitid_identify gaitid_test_support GTest::gtest_main)
 gtest_discover_tests(test_diagnose_loop DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -13,17 +13,12 @@
 #include "gaitid/identify/diagnose.hpp"
 #include "gaitid/identify/search.hpp"
 #include "gaitid/identify/synthetic.hpp"
+#include "gaitid/test/synthetic.hpp"
 
 using namespace gaitid;
 using namespace gaitid::identify;
 
 namespace {
-ModelOptions base_options() {
-  ModelOptions o = synthetic_reference_model();
-  o.afo = true;
-  return o;
-}
-
 struct HiddenCase {
   std::string extension;
   double lo, hi;   ///< magnitude range (user units); the sign is drawn too when `signed_`
@@ -37,32 +32,11 @@ struct Outcome {
 
 Outcome run_case(const std::string& ext, double truth_value, unsigned seed, std::vector<std::string> only = {},
                  std::shared_ptr<const StanceModel>* model_out = nullptr) {
-  ModelOptions truth = base_options();
-  truth.afo_k = 50;
-  truth.alpha = 0.85;
+  ModelOptions truth = test::hidden_truth_options();
   if (!ext.empty()) enable_extension(truth, find_extension(ext), truth_value);
-  truth.integrator.rtol = 1e-6;  // the truth integrated as tightly as the diagnosis integrates
-  truth.integrator.atol = 1e-5;
-  GaitPatternSpec sp;
-  sp.load_fraction = 0.6;
-  sp.heel = truth.heel;
-  sp.forefoot = truth.forefoot;
-  Trial trial = synthesize_trial(make_gait_pattern(sp), truth, 0.3, seed, "hidden " + ext);
-  ModelOptions fit_opts = base_options();
-  // Diagnosis compares RMSEs a few thousandths of a degree apart: integrate tighter than the
-  // source's 1e-5 / 1e-4 so that the integration error stays below that.
-  fit_opts.integrator.rtol = 1e-6;
-  fit_opts.integrator.atol = 1e-5;
-  fit_opts.end_trim = 0.03;
-  fit_opts.initial_window = 0.05;
-  auto model = std::make_shared<StanceModel>(trial, fit_opts);
-  SearchOptions so;
-  so.starts = 4;
-  so.max_evals = 120;
-  so.local_max_evals = 60;
-  so.local = "lm";  // BOBYQA's polishes stalled in other basins of (k, alpha) on some of these trials
-  so.seed = seed;
-  so.threads = 2;
+  Trial trial = synthesize_trial(test::pattern_for(truth), truth, 0.3, seed, "hidden " + ext);
+  auto model = std::make_shared<StanceModel>(trial, test::hidden_fit_options());
+  const SearchOptions so = test::hidden_search_options(seed);
   if (model_out) *model_out = model;
   DiagnoseOptions dopt;
   dopt.candidates = std::move(only);
@@ -285,7 +259,7 @@ TEST(ResidualStats, SmoothResidualIsSystematic) {
 
 TEST(Catalogue, EveryEntryChangesTheModelAndUnknownNamesSuggestTheClosest) {
   for (const auto& e : extension_catalogue()) {
-    ModelOptions o = base_options();
+    ModelOptions o = test::orthosis_fit_model();  // the synthetic reference model with the AFO worn
     EXPECT_FALSE(extension_enabled(o, e)) << e.name;
     enable_extension(o, e, 0.25 * e.parameter.lower + 0.75 * e.parameter.upper);
     EXPECT_TRUE(extension_enabled(o, e)) << e.name;

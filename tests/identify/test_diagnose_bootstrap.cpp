@@ -9,37 +9,18 @@
 #include "gaitid/identify/diagnose.hpp"
 #include "gaitid/identify/search.hpp"
 #include "gaitid/identify/synthetic.hpp"
+#include "gaitid/test/synthetic.hpp"
 
 using namespace gaitid;
 using namespace gaitid::identify;
 
 namespace {
 Diagnosis run(double afo_c, unsigned seed) {
-  ModelOptions truth = synthetic_reference_model();
-  truth.afo = true;
-  truth.afo_k = 50;
-  truth.alpha = 0.85;
+  ModelOptions truth = test::hidden_truth_options();
   if (afo_c > 0) enable_extension(truth, find_extension("afo_damping"), afo_c);
-  truth.integrator.rtol = 1e-6;
-  truth.integrator.atol = 1e-5;
-  GaitPatternSpec sp;
-  sp.load_fraction = 0.6;
-  sp.heel = truth.heel;
-  sp.forefoot = truth.forefoot;
-  const Trial trial = synthesize_trial(make_gait_pattern(sp), truth, 0.3, seed, "bootstrap");
-  ModelOptions fit_opts = synthetic_reference_model();
-  fit_opts.afo = true;
-  fit_opts.integrator.rtol = 1e-6;
-  fit_opts.integrator.atol = 1e-5;
-  fit_opts.end_trim = 0.03;
-  fit_opts.initial_window = 0.05;
-  SearchOptions so;
-  so.starts = 4;
-  so.max_evals = 120;
-  so.local_max_evals = 60;
-  so.local = "lm";
-  so.seed = seed;
-  so.threads = 2;
+  const Trial trial = synthesize_trial(test::pattern_for(truth), truth, 0.3, seed, "bootstrap");
+  const ModelOptions fit_opts = test::hidden_fit_options();
+  const SearchOptions so = test::hidden_search_options(seed);
   DiagnoseOptions dopt;
   // The entries that compete for a velocity- or timing-like residual (the whole catalogue: test_diagnose).
   dopt.candidates = {"afo_damping", "moment_delay", "afo_neutral_angle"};

@@ -8,28 +8,17 @@
 #include "gaitid/identify/diagnose.hpp"
 #include "gaitid/identify/search.hpp"
 #include "gaitid/identify/synthetic.hpp"
+#include "gaitid/test/synthetic.hpp"
 
 using namespace gaitid;
 using namespace gaitid::identify;
 
 namespace {
+/// The hidden-effect truth with AFO damping c (0: none).
 ModelOptions orthosis(double c) {
-  ModelOptions o = synthetic_reference_model();
-  o.afo = true;
-  o.afo_k = 50;
-  o.alpha = 0.85;
+  ModelOptions o = test::hidden_truth_options();
   o.afo_c = c;
-  o.integrator.rtol = 1e-6;
-  o.integrator.atol = 1e-5;
   return o;
-}
-
-Trial pattern(const ModelOptions& truth) {
-  GaitPatternSpec sp;
-  sp.load_fraction = 0.6;
-  sp.heel = truth.heel;
-  sp.forefoot = truth.forefoot;
-  return make_gait_pattern(sp);
 }
 
 struct LoopCase {
@@ -43,7 +32,7 @@ struct LoopCase {
 /// the damping as diagnose's baseline would be, and the loop at that fit.
 LoopCase run(double c, unsigned seed) {
   const ModelOptions truth = orthosis(c);
-  const Trial pat = pattern(truth);
+  const Trial pat = test::pattern_for(truth);
   LoopCase out;
   {
     // The closed form along the true (noise-free) motion.
@@ -54,20 +43,10 @@ LoopCase run(double c, unsigned seed) {
       out.dissipated += c * 0.5 * (s.ankle_velocity[k] * s.ankle_velocity[k] + s.ankle_velocity[k + 1] * s.ankle_velocity[k + 1]) *
                         (s.t[k + 1] - s.t[k]);
   }
-  ModelOptions fit = orthosis(0.0);
-  fit.end_trim = 0.03;
-  fit.initial_window = 0.05;
-  auto model = std::make_shared<StanceModel>(synthesize_trial(pat, truth, 0.3, seed, "hidden damping"), fit);
+  auto model = std::make_shared<StanceModel>(synthesize_trial(pat, truth, 0.3, seed, "hidden damping"), test::hidden_fit_options());
   const std::vector<ParameterSpec> specs{{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}};
   const Objective obj({model}, ParameterTransform(specs));
-  SearchOptions so;
-  so.starts = 4;
-  so.max_evals = 120;
-  so.local_max_evals = 60;
-  so.local = "lm";
-  so.seed = seed;
-  so.threads = 2;
-  const SearchResult r = run_search(obj, so);
+  const SearchResult r = run_search(obj, test::hidden_search_options(seed));
   out.k = r.values_best[0];
   out.alpha = r.values_best[1];
   out.loop = moment_loop(obj, r.values_best, 400, 1);

@@ -1,6 +1,7 @@
 #pragma once
 // Synthetic trials the identify tests fit: gaitid's gait pattern (60 % of the body weight on the
 // stance foot) with a known truth, simulated and noised by identify::synthesize_trial.
+#include "gaitid/identify/search.hpp"
 #include "gaitid/identify/synthetic.hpp"
 
 namespace gaitid::test {
@@ -31,6 +32,42 @@ inline identify::ModelOptions orthosis_fit_model() {
   identify::ModelOptions start = base_options();
   start.afo = true;
   return start;
+}
+
+/// The diagnosis tests' hidden-effect truth: the AFO worn, k 50, alpha 0.85, integrated as tightly as the
+/// diagnosis compares (1e-6 / 1e-5). A test switches its hidden effect on in it.
+inline identify::ModelOptions hidden_truth_options() {
+  identify::ModelOptions o = orthosis_fit_model();
+  o.afo_k = 50;
+  o.alpha = 0.85;
+  o.integrator.rtol = 1e-6;
+  o.integrator.atol = 1e-5;
+  return o;
+}
+
+/// The model the diagnosis tests fit such a trial with: integrated at 1e-6 / 1e-5 (the diagnosis compares
+/// RMSEs a few thousandths of a degree apart), trimmed 0.03 s before toe off, the initial state from the
+/// last 0.05 s of swing.
+inline identify::ModelOptions hidden_fit_options() {
+  identify::ModelOptions o = orthosis_fit_model();
+  o.integrator.rtol = 1e-6;
+  o.integrator.atol = 1e-5;
+  o.end_trim = 0.03;
+  o.initial_window = 0.05;
+  return o;
+}
+
+/// Their baseline search: 4 LHS starts, Levenberg-Marquardt polishes (BOBYQA's stalled in other basins
+/// of (k, alpha) on some of these trials), 120 evaluations, 2 threads.
+inline identify::SearchOptions hidden_search_options(unsigned seed) {
+  identify::SearchOptions so;
+  so.starts = 4;
+  so.max_evals = 120;
+  so.local_max_evals = 60;
+  so.local = "lm";
+  so.seed = seed;
+  so.threads = 2;
+  return so;
 }
 
 }  // namespace gaitid::test
