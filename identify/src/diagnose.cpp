@@ -150,7 +150,6 @@ void decide_verdict(Diagnosis& d, const DiagnoseOptions& opt, bool have_heldout)
   const CandidateResult* win = nullptr;
   for (const auto& c : d.candidates)
     if (earns(c) && (!win || c.delta_bic < win->delta_bic)) win = &c;
-  v.alternatives.clear();
   if (win) {
     v.cause = win->name;
     take(*win);

@@ -24,11 +24,7 @@ LocalResult polish_lm(const Objective& obj, std::vector<double> u, int max_iter,
   problem.dimension = static_cast<int>(u.size());
   problem.evaluate = [&obj, threads](const std::vector<double>& x) { return obj.evaluate_unit(x, threads); };
   if (threads > 1)
-    problem.evaluate_batch = [&obj, threads](const std::vector<std::vector<double>>& us) {
-      std::vector<Evaluation> es(us.size());
-      detail::parallel_for(us.size(), threads, [&](std::size_t i) { es[i] = obj.evaluate_unit(us[i]); });
-      return es;
-    };
+    problem.evaluate_batch = [&obj, threads](const std::vector<std::vector<double>>& us) { return obj.evaluate_units(us, threads); };
   problem.stop = [cancel] { return cancel && cancel->load(); };
   return LevenbergMarquardt(o).minimize(problem, u);
 }

@@ -51,6 +51,18 @@ ModelOptions Objective::trial_options(std::size_t j, const std::vector<double>& 
 
 Evaluation Objective::evaluate_unit(const std::vector<double>& u, int threads) const { return evaluate_values(transform_.to_values(u), threads); }
 
+std::vector<Evaluation> Objective::evaluate_units(const std::vector<std::vector<double>>& us, int threads) const {
+  std::vector<Evaluation> es(us.size());
+  const int t = detail::thread_count(threads);
+  if (us.size() == 1)
+    es[0] = evaluate_unit(us[0], t);
+  else if (t > 1)
+    detail::parallel_for(us.size(), t, [&](std::size_t i) { es[i] = evaluate_unit(us[i]); });
+  else
+    for (std::size_t i = 0; i < us.size(); ++i) es[i] = evaluate_unit(us[i]);
+  return es;
+}
+
 const char* channel_name(Channel c) {
   switch (c) {
     case Channel::Ankle: return "ankle";
@@ -148,8 +160,9 @@ Evaluation Objective::evaluate_values(const std::vector<double>& values, int thr
 namespace {
 /// The residuals at each of `us`, on up to `threads` threads (<= 0: all cores), in the order given.
 std::vector<std::vector<double>> residuals_at(const Objective& objective, const std::vector<std::vector<double>>& us, int threads) {
-  std::vector<std::vector<double>> rs(us.size());
-  detail::parallel_for(us.size(), threads, [&](std::size_t i) { rs[i] = objective.evaluate_unit(us[i]).residuals; });
+  std::vector<Evaluation> es = objective.evaluate_units(us, threads);
+  std::vector<std::vector<double>> rs(es.size());
+  for (std::size_t i = 0; i < es.size(); ++i) rs[i] = std::move(es[i].residuals);
   return rs;
 }
 }  // namespace

@@ -80,12 +80,7 @@ StartResult polish(Shared& sh, const std::vector<double>& u0, int budget, const 
   };
   problem.stop = [&] { return sh.stop(); };
   problem.evaluate_batch = [&sh, &threads](const std::vector<std::vector<double>>& us) {
-    std::vector<Evaluation> es(us.size());
-    const int t = threads();
-    if (t > 1)
-      detail::parallel_for(us.size(), t, [&](std::size_t i) { es[i] = sh.objective.evaluate_unit(us[i]); });
-    else
-      for (std::size_t i = 0; i < us.size(); ++i) es[i] = sh.objective.evaluate_unit(us[i]);
+    std::vector<Evaluation> es = sh.objective.evaluate_units(us, threads());
     for (const auto& e : es) sh.note(e.cost);
     return es;
   };

@@ -69,6 +69,9 @@ class Objective {
   /// Evaluate at unit coordinates (free parameters). Thread-safe. `threads` > 1 simulates the trials
   /// (strides) on that many threads, for a caller with idle cores; the result does not depend on it.
   Evaluation evaluate_unit(const std::vector<double>& u, int threads = 1) const;
+  /// Evaluate at each of `us` (unit coordinates), in the order given, the points on up to `threads`
+  /// threads (<= 0: all cores; 1: one after another; a single point simulates its strides on them).
+  std::vector<Evaluation> evaluate_units(const std::vector<std::vector<double>>& us, int threads) const;
   /// Evaluate at full parameter values (all specs).
   Evaluation evaluate_values(const std::vector<double>& values, int threads = 1) const;
   const ParameterTransform& transform() const { return transform_; }
