@@ -23,6 +23,12 @@ model:
 parameters:
   afo.k: {initial: 20, lower: 1, upper: 300, log: true}
   alpha: {initial: 1.0, lower: 0.4, upper: 1.2}
+  # The stance ankle's angle and rate at heel strike come from the noisy last 50 ms of swing; fitted as
+  # nuisances (not headline parameters), so that no catalogue entry is named for absorbing that noise.
+  # Null trials (gaitid_detection_limits --null --seeds 20 --seed0 2000): 3 of 20 named an effect without
+  # these two, 0 of 20 with them.
+  initial.ankle:          {initial: 0.0, lower: -0.05, upper: 0.05}
+  initial.ankle_velocity: {initial: 0.0, lower: -1.0, upper: 1.0}
 search:
   global: lhs
   local: lm

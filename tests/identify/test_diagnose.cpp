@@ -42,7 +42,7 @@ Outcome run_case(const std::string& ext, double truth_value, unsigned seed, std:
   dopt.candidates = std::move(only);
   dopt.refit = so;
   dopt.refit.local_max_evals = 8;
-  std::vector<ParameterSpec> specs{{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}};
+  const std::vector<ParameterSpec> specs = test::hidden_baseline_parameters();
   Outcome out{diagnose({model}, {}, specs, so, ObjectiveOptions{}, dopt), truth_value};
   return out;
 }
@@ -96,6 +96,9 @@ TEST(HiddenEffect, VerdictNamesEveryCatalogueEntryAndItsIntervalsCoverTheTruth) 
   // ratio statistic at the truth stayed below chi2(1, 0.95) in 9 of 10 for both entries. The one
   // afo_neutral_angle outlier (23.5) was the heel-strike sample's noise carried into the initial
   // state; with initial.ankle and initial.ankle_velocity fitted as nuisance parameters, 10 of 10.
+  // The baseline now fits those two offsets (test::hidden_baseline_parameters, as
+  // configs/diagnose_orthosis.yaml): 7 of 7 named or flagged (afo_damping c 3.88 flagged inconclusive,
+  // LRT p 0.0002), 6 of 7 covered (midfoot_contact 1.73e7 [1.52e7, 2.02e7] against 1.43e7 missed).
   int covered = 0;
   std::string missed;
   for (std::size_t i = 0; i < hidden_cases().size(); ++i) {
@@ -199,8 +202,8 @@ TEST(DiagnoseProfile, IntervalEndsLieWhereAnIndependentFitCrossesTheChiSquareLin
   const double rise = 3.841 * c.rss / (n - (o.d.n_baseline_parameters + 1));
   for (double end_deg : {c.ci_lo, c.ci_hi}) {
     const double theta0 = end_deg * M_PI / 180.0;
-    std::vector<ParameterSpec> specs{{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false},
-                                     {"afo.theta0", theta0, theta0 - 1, theta0 + 1, true, false}};
+    std::vector<ParameterSpec> specs = test::hidden_baseline_parameters();  // the diagnosis' baseline, theta0 held
+    specs.push_back({"afo.theta0", theta0, theta0 - 1, theta0 + 1, true, false});
     Objective obj({model}, ParameterTransform(specs));
     SearchOptions so;
     so.local = "lm";

@@ -28,7 +28,7 @@ Diagnosis run(double afo_c, unsigned seed) {
   dopt.refit.local_max_evals = 8;
   dopt.bootstrap_trials = 200;
   dopt.bootstrap_seed = seed;
-  const std::vector<ParameterSpec> specs{{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}};
+  const std::vector<ParameterSpec> specs = test::hidden_baseline_parameters();
   Diagnosis d = diagnose({std::make_shared<StanceModel>(trial, fit_opts)}, {}, specs, so, ObjectiveOptions{}, dopt);
   std::printf("[afo c %.3g, seed %u] noise %.3f deg (lag-1 %.2f), threshold %.2f (flag %.2f), null alarms %.3f; verdict %s: %s\n", afo_c, seed,
               d.calibration.noise_sigma.empty() ? 0.0 : d.calibration.noise_sigma.front(),

@@ -251,7 +251,9 @@ TEST(ContactState, FreeOffTheFloorSlideByTheFrictionLaw) {
         if (c == SphereContact::Free) continue;
         ++on;
         slides += c == SphereContact::Slide;
-        if (regularized) EXPECT_EQ(c == SphereContact::Slide, std::abs(s.sphere_slip[j][k]) >= 0.01) << s.sphere_names[j] << " at " << s.t[k];
+        if (regularized) {
+          EXPECT_EQ(c == SphereContact::Slide, std::abs(s.sphere_slip[j][k]) >= 0.01) << s.sphere_names[j] << " at " << s.t[k];
+        }
       }
     }
     EXPECT_GT(on, static_cast<int>(s.t.size())) << "the foot is on the floor over stance";

@@ -9,7 +9,9 @@
 // --magnitudes x,y: this ladder (user units) instead of each entry's own (with one --entries entry).
 // --bootstrap B: the verdict by the threshold calibrated on B null trials (diagnose.threshold: bootstrap);
 //   the line also says what the fixed Delta BIC rule would have named from the same refits.
-// --free-initial: the baseline fits the initial ankle angle and rate offsets too (initial.ankle, initial.ankle_velocity).
+// --fixed-initial: the baseline fits (afo.k, alpha) only, with the initial ankle state as the swing window gives it;
+//   by default it also fits the initial angle and rate offsets (initial.ankle, initial.ankle_velocity), as
+//   configs/diagnose_orthosis.yaml and the hidden-effect tests do.
 // --profile: after each line, every candidate's statistic, largest headline shift and profile (value:cost).
 // --null: trials without any effect (false alarms); magnitudes are ignored.
 // --multiples a,b: magnitudes a, b, ... times each entry's detection limit (the `limit` table below:
@@ -37,7 +39,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> entries;
   std::vector<double> magnitudes, multiples;
   int seeds = 1, threads = 2, top = 0, bootstrap = 0;
-  bool null_trials = false, show_profile = false, free_initial = false;
+  bool null_trials = false, show_profile = false, free_initial = true;
   unsigned seed0 = 500;
   std::string local = "lm";
   for (int i = 1; i < argc; ++i) {
@@ -63,7 +65,9 @@ int main(int argc, char** argv) {
       seed0 = static_cast<unsigned>(std::atoi(argv[++i]));
     } else if (!std::strcmp(argv[i], "--bootstrap") && i + 1 < argc) {
       bootstrap = std::atoi(argv[++i]);
-    } else if (!std::strcmp(argv[i], "--free-initial")) {
+    } else if (!std::strcmp(argv[i], "--fixed-initial")) {
+      free_initial = false;
+    } else if (!std::strcmp(argv[i], "--free-initial")) {  // the default; kept so that earlier command lines still run
       free_initial = true;
     } else if (!std::strcmp(argv[i], "--profile")) {
       show_profile = true;
@@ -72,7 +76,7 @@ int main(int argc, char** argv) {
     } else if (!std::strcmp(argv[i], "--top") && i + 1 < argc) {
       top = std::atoi(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: gaitid_detection_limits [--entries a,b] [--seeds N] [--seed0 S] [--threads N] [--top N] [--magnitudes x,y] [--local lm|bobyqa]\n");
+      std::fprintf(stderr, "usage: gaitid_detection_limits [--entries a,b] [--seeds N] [--seed0 S] [--threads N] [--top N] [--magnitudes x,y] [--local lm|bobyqa] [--bootstrap B] [--multiples a,b] [--null] [--fixed-initial] [--profile]\n");
       return 2;
     }
   }

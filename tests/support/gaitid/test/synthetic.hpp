@@ -57,6 +57,18 @@ inline identify::ModelOptions hidden_fit_options() {
   return o;
 }
 
+/// Their baseline parameters: afo.k (log) and alpha, and the stance ankle's initial angle and rate offsets
+/// from the swing window as nuisances (configs/diagnose_orthosis.yaml). With the initial state taken
+/// from the noisy last 50 ms of swing and not refitted, 3 of 20 null trials named an effect (heel_drop 2,
+/// heel_pad_exponent 1) that absorbed that error; with the offsets fitted, 0 of 20
+/// (gaitid_detection_limits --null --seeds 20 --seed0 2000).
+inline std::vector<identify::ParameterSpec> hidden_baseline_parameters() {
+  return {{"afo.k", 20, 1, 300, false, true},
+          {"alpha", 1.0, 0.4, 1.2, false, false},
+          {"initial.ankle", 0.0, -0.05, 0.05, false, false},
+          {"initial.ankle_velocity", 0.0, -1.0, 1.0, false, false}};
+}
+
 /// Their baseline search: 4 LHS starts, Levenberg-Marquardt polishes (BOBYQA's stalled in other basins
 /// of (k, alpha) on some of these trials), 120 evaluations, 2 threads.
 inline identify::SearchOptions hidden_search_options(unsigned seed) {
