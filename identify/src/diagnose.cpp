@@ -39,6 +39,15 @@ double pearson(const std::vector<double>& x, const std::vector<double>& y, doubl
 /// The ankle angle's RMSE (deg) of an evaluation (its cost with the ankle alone at sigma 1 deg).
 double ankle_rmse_deg(const Evaluation& e) { return channel_rmse(e)[static_cast<std::size_t>(Channel::Ankle)]; }
 
+/// A candidate's 95 % interval for a sentence: "[lo, hi]", and which end is the catalogue's refit bound
+/// rather than a crossing of the interval's line (an interval cut there is not the data's).
+std::string interval_text(const CandidateResult& c) {
+  std::string s = "[" + fmt(c.ci_lo, 3) + ", " + fmt(c.ci_hi, 3) + "]";
+  if (c.ci_open == "no") return s;
+  const char* which = c.ci_open == "both" ? "both ends are" : c.ci_open == "lower" ? "the lower end is" : "the upper end is";
+  return s + " (" + which + " the catalogue's refit bound: the data allow values beyond it)";
+}
+
 /// Upper tail of chi-square with one degree of freedom.
 double chi2_1_sf(double x) { return x <= 0 ? 1.0 : std::erfc(std::sqrt(0.5 * x)); }
 
@@ -134,6 +143,7 @@ void decide_verdict(Diagnosis& d, const DiagnoseOptions& opt, bool have_heldout)
     v.value = c.value;
     v.ci_lo = c.ci_lo;
     v.ci_hi = c.ci_hi;
+    v.ci_open = c.ci_open;
     v.rmse_after_deg = c.rmse_deg;
     v.delta_bic = c.delta_bic;
     v.lrt_p = c.lrt_p;
@@ -162,7 +172,7 @@ void decide_verdict(Diagnosis& d, const DiagnoseOptions& opt, bool have_heldout)
     v.threshold = boot ? cal.threshold : std::log(static_cast<double>(d.n_residuals)) + opt.min_delta_bic;
     v.systematic_left = win->residual.systematic;
     v.statement = win->name + " (" + win->description + "): " + win->key + " = " + fmt(win->value, 3) + " " + win->unit +
-                  " [" + fmt(win->ci_lo, 3) + ", " + fmt(win->ci_hi, 3) + "], RMSE " + fmt(v.rmse_before_deg, 3) + " -> " +
+                  " " + interval_text(*win) + ", RMSE " + fmt(v.rmse_before_deg, 3) + " -> " +
                   fmt(v.rmse_after_deg, 3) + " deg, dBIC " + fmt(v.delta_bic, 1);
     if (boot)
       v.statement += ", LR " + fmt(win->lrt, 2) + " > " + fmt(cal.threshold, 2) + " (bootstrap, " + fmt(100 * cal.false_alarm, 0) +
@@ -207,7 +217,7 @@ void decide_verdict(Diagnosis& d, const DiagnoseOptions& opt, bool have_heldout)
                                            : favoured_short.substr(0, favoured_short.find("; ")) + "; it would earn its parameter on the fitted trials, but " +
                                                  "held out it is worse: RMSE " + fmt(d.heldout_rmse_deg) + " -> " + fmt(flag->heldout_rmse_deg) + " deg";
   v.statement = "inconclusive: " + flag->name + " (" + flag->description + "), " + flag->key + " = " + fmt(flag->value, 3) + " " +
-                flag->unit + " [" + fmt(flag->ci_lo, 3) + ", " + fmt(flag->ci_hi, 3) + "], is favoured by the data (" + favoured +
+                flag->unit + " " + interval_text(*flag) + ", is favoured by the data (" + favoured +
                 ") and would move " +
                 (sh ? sh->name + " from " + fmt(sh->baseline, 4) + " to " + fmt(sh->with_candidate, 4) + ", " + fmt(flag->max_shift_ratio, 3) +
                           " times its interval"
@@ -531,6 +541,11 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
     c.ci_lo = std::min(rf.ci_lo, rf.ci_hi) / tm;
     c.ci_hi = std::max(rf.ci_lo, rf.ci_hi) / tm;
     if (tm < 0) std::swap(c.ci_lo, c.ci_hi);
+    {
+      // rf.ci_lo <= rf.ci_hi in model units; a negative scale to user units swaps the ends.
+      const bool lo_open = tm < 0 ? rf.hi_at_bound : rf.lo_at_bound, hi_open = tm < 0 ? rf.lo_at_bound : rf.hi_at_bound;
+      c.ci_open = lo_open && hi_open ? "both" : lo_open ? "lower" : hi_open ? "upper" : "no";
+    }
     c.stderr_ = (c.ci_hi - c.ci_lo) / (2 * 1.96);
     c.at_bound = c.parameters.back().at_bound;
     c.residual = residual_stats(c.residual_deg, d.residual.noise_estimated ? 0.0 : d.residual.noise_deg);

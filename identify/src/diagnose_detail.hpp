@@ -45,6 +45,9 @@ struct Refit {
   std::vector<double> grid, profile;     ///< extension value (model units), best RMSE there, sorted
   std::vector<std::vector<double>> point_values;  ///< per grid point: every parameter's value there (baseline..., extension)
   double value = 0, ci_lo = 0, ci_hi = 0;  ///< model units, from the profile
+  /// That end is the refit's bound (the profile stays below the line up to it) and the bound is not the
+  /// extension's off value (a damping's 0 is where the effect ends, not a search limit).
+  bool lo_at_bound = false, hi_at_bound = false;
   double lower = 0, upper = 0;           ///< the profile's range (model units)
   bool log_scale = false;
   long evaluations = 0;

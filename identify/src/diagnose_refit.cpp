@@ -247,6 +247,8 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
       hi = pts[i - 1].u + f * (pts[i].u - pts[i - 1].u);
       break;
     }
+  out.lo_at_bound = lo == ulo && std::abs(ulo - u_off) > 1e-12 * std::max(1.0, std::abs(ulo));
+  out.hi_at_bound = hi == uhi && std::abs(uhi - u_off) > 1e-12 * std::max(1.0, std::abs(uhi));
   out.value = from_u(u_hat);
   out.ci_lo = from_u(std::min(lo, u_hat));
   out.ci_hi = from_u(std::max(hi, u_hat));

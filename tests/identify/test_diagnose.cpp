@@ -158,6 +158,7 @@ TEST(HiddenEffect, AfoDampingAbsorbedIntoTheStiffnessIsNamedOrFlagged) {
   // Issue 13: hidden AFO damping c = 7 N m s/rad (truth k 50, alpha 0.85) came back as k = 114 with the
   // verdict "none" (the candidate reached dBIC -6.2, LRT p 0.001). The damping is absorbed into a stiffer
   // spring, so the verdict must name it or flag the baseline's k as not readable: never a clean "none".
+  int cut_by_bound = 0;
   for (unsigned seed : {700u, 701u, 702u}) {
     const Outcome o = run_case("afo_damping", 7.0, seed, {"afo_damping"});
     print(o, "afo_damping");
@@ -179,7 +180,22 @@ TEST(HiddenEffect, AfoDampingAbsorbedIntoTheStiffnessIsNamedOrFlagged) {
     EXPECT_FALSE(rk->lo <= 50.0 && 50.0 <= rk->hi) << "the absorbed damping should move k past its interval";
     EXPECT_LE(rk->robust_lo, 50.0) << "seed " << seed;
     EXPECT_GE(rk->robust_hi, 50.0) << "seed " << seed;
+    // An interval that ends at the catalogue's refit bound (c <= 10) says so: there the damping's own
+    // profile still lies below its interval's line (RSS_min + chi2(1, 0.95) s^2), so the data do not reject
+    // larger values. Its lower end, 0, is where the damping ends, not a search limit: never marked.
+    const double upper = find_extension("afo_damping").parameter.upper;
+    const bool at_upper = std::abs(c.ci_hi - upper) < 1e-9 * upper;
+    EXPECT_EQ(c.ci_open, at_upper ? "upper" : "no") << "seed " << seed << ": [" << c.ci_lo << ", " << c.ci_hi << "]";
+    ASSERT_FALSE(c.profile_values.empty());
+    const std::size_t top = static_cast<std::size_t>(std::max_element(c.profile_values.begin(), c.profile_values.end()) - c.profile_values.begin());
+    const double rmin = *std::min_element(c.profile_rmse_deg.begin(), c.profile_rmse_deg.end());
+    const double n = o.d.n_residuals, p = o.d.n_baseline_parameters + 1;
+    const bool below_line = c.profile_rmse_deg[top] * c.profile_rmse_deg[top] < rmin * rmin * (1 + 3.841 / (n - p));
+    EXPECT_EQ(at_upper, below_line && c.profile_values[top] >= upper * (1 - 1e-9)) << "seed " << seed;
+    EXPECT_EQ(at_upper, o.d.verdict.statement.find("refit bound") != std::string::npos) << o.d.verdict.statement;
+    cut_by_bound += at_upper;
   }
+  EXPECT_GE(cut_by_bound, 1) << "measured: seeds 700 and 701 reach c = 10 inside the interval";
 }
 
 TEST(DiagnoseProfile, IntervalEndsLieWhereAnIndependentFitCrossesTheChiSquareLine) {

@@ -123,6 +123,7 @@ std::string to_yaml(const identify::Diagnosis& d, const config::Config& c, const
     y << YAML::Key << d.verdict.key << YAML::Value << YAML::BeginMap;
     y << YAML::Key << "value" << YAML::Value << d.verdict.value;
     y << YAML::Key << "ci95" << YAML::Value << YAML::Flow << YAML::BeginSeq << d.verdict.ci_lo << d.verdict.ci_hi << YAML::EndSeq;
+    y << YAML::Key << "ci95_at_bound" << YAML::Value << d.verdict.ci_open;
     y << YAML::Key << "unit" << YAML::Value << d.verdict.unit;
     y << YAML::EndMap;
   }
@@ -267,7 +268,7 @@ std::string to_yaml(const identify::Diagnosis& d, const config::Config& c, const
       y << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
       y << YAML::Key << k.key << YAML::Value << YAML::BeginMap << YAML::Key << "value" << YAML::Value << k.value
         << YAML::Key << "ci95" << YAML::Value << YAML::Flow << YAML::BeginSeq << k.ci_lo << k.ci_hi << YAML::EndSeq
-        << YAML::Key << "unit" << YAML::Value << k.unit << YAML::Key << "at_bound" << YAML::Value << k.at_bound << YAML::EndMap;
+        << YAML::Key << "ci95_at_bound" << YAML::Value << k.ci_open << YAML::Key << "unit" << YAML::Value << k.unit << YAML::Key << "at_bound" << YAML::Value << k.at_bound << YAML::EndMap;
       for (const auto& p : k.parameters)
         if (!p.fixed && p.name != k.parameters.back().name) y << YAML::Key << p.name << YAML::Value << p.value;
       y << YAML::EndMap;

@@ -49,7 +49,8 @@ std::string verdict_section(const identify::Diagnosis& d) {
   kv("gain", v.cause == "none" ? std::string("&ndash;") : html::num(gain, 3) + " % lower RMSE");
   if (v.cause != "none") {
     kv("&Delta;BIC / LRT p", html::num(v.delta_bic, 3) + " / " + html::num(v.lrt_p, 3));
-    kv(escape(v.key) + " (" + escape(v.unit) + ")", html::num(v.value, 4) + " [" + html::num(v.ci_lo, 4) + ", " + html::num(v.ci_hi, 4) + "]");
+    kv(escape(v.key) + " (" + escape(v.unit) + ")", html::num(v.value, 4) + " [" + html::num(v.ci_lo, 4) + ", " + html::num(v.ci_hi, 4) + "]" +
+                                                          (v.ci_open != "no" ? " " + html::badge("interval cut by the refit's bound (" + v.ci_open + ")", "warn") : ""));
   }
   if (v.heldout_before_deg >= 0) kv("held-out RMSE, before &rarr; after", html::num(v.heldout_before_deg, 3) + " &rarr; " + html::num(v.heldout_after_deg, 3) + " deg");
   kv("systematic residual left", v.systematic_left ? "yes" : "no");
@@ -153,7 +154,9 @@ std::string candidates_section(const identify::Diagnosis& d, const identify::Dia
       continue;
     }
     o << html::td(c.score, 3) << html::td(html::num(c.value, 4) + " " + escape(c.unit) + (c.at_bound != "no" ? " " + html::badge("at " + c.at_bound + " bound", "warn") : ""))
-      << "<td class=\"num\">[" << html::num(c.ci_lo, 4) << ", " << html::num(c.ci_hi, 4) << "]</td>" << html::td(c.rmse_deg, 4) << html::td(c.delta_bic, 3)
+      << "<td class=\"num\">[" << html::num(c.ci_lo, 4) << ", " << html::num(c.ci_hi, 4) << "]"
+      << (c.ci_open != "no" ? " " + html::badge(c.ci_open == "both" ? "both ends at the bounds" : c.ci_open + " end at the bound", "warn") : "") << "</td>"
+      << html::td(c.rmse_deg, 4) << html::td(c.delta_bic, 3)
       << html::td(c.delta_aic, 3) << html::td(c.lrt_p, 3);
     if (d.heldout_rmse_deg >= 0) o << html::td(c.heldout_rmse_deg, 4);
     o << html::td(c.max_shift_parameter.empty() ? std::string("&ndash;") : escape(c.max_shift_parameter) + " " + html::num(c.max_shift_ratio, 3) + "&times; its interval")

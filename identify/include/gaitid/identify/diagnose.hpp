@@ -156,6 +156,9 @@ struct CandidateResult {
   std::string note;
   double value = 0, stderr_ = -1, ci_lo = 0, ci_hi = 0;  ///< fitted parameter, user units
   std::string at_bound = "no";
+  /// no | lower | upper | both: that end of the interval is the refit's bound, not a crossing of the
+  /// interval's line (the data allow values beyond the catalogue's range).
+  std::string ci_open = "no";
   std::vector<ParameterReport> parameters;  ///< all refit parameters (model units)
   double rmse_deg = 0, rss = 0;
   double delta_bic = 0, delta_aic = 0, lrt = 0, lrt_p = 1;  ///< lrt: the likelihood-ratio statistic (2 Delta ln L)
@@ -186,6 +189,7 @@ struct Verdict {
   std::string statement;           ///< one sentence
   std::string key, unit;
   double value = 0, ci_lo = 0, ci_hi = 0;
+  std::string ci_open = "no";      ///< as CandidateResult::ci_open
   double rmse_before_deg = 0, rmse_after_deg = 0, delta_bic = 0, lrt_p = 1;
   double lrt = 0, threshold = 0;   ///< its likelihood-ratio statistic and the one it had to exceed
   std::string rule;                ///< "bootstrap" (calibrated) or "delta_bic" (fixed)
