@@ -13,3 +13,6 @@ target_link_libraries(gaitid_stride_spread PRIVATE gaitid_config gaitid_lab)
 # gaitid_moment_timing: gaitid's inverse-dynamics ankle moment against the lab's, cross-correlation lag per stance.
 add_executable(gaitid_moment_timing moment_timing.cpp)
 target_link_libraries(gaitid_moment_timing PRIVATE gaitid_config gaitid_lab)
+# gaitid_metatarsal_moments: a config's metatarsal spring and damper moments and the damper's work over stance.
+add_executable(gaitid_metatarsal_moments metatarsal_moments.cpp)
+target_link_libraries(gaitid_metatarsal_moments PRIVATE gaitid_config gaitid_lab)
