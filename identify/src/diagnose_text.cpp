@@ -20,7 +20,9 @@ std::string diagnosis_text(const Diagnosis& d) {
       << ", their RMSE the ankle's\n";
   }
   for (const auto& p : d.baseline.parameters)
-    o << "  " << p.name << " = " << fmt(p.value) << (p.fixed ? " (fixed)" : "") << "\n";
+    o << "  " << p.name << " = " << fmt(p.value) << (p.fixed ? " (fixed)" : "")
+      << (!p.fixed && p.at_bound != "no" ? " (at its " + p.at_bound + " bound [" + fmt(p.lower) + ", " + fmt(p.upper) + "]: the data ask for more)" : "")
+      << "\n";
   o << "\nResidual (simulated - measured ankle angle)\n";
   const ResidualStats& r = d.residual;
   o << "  RMSE " << fmt(r.rmse_deg) << " deg, bias " << fmt(r.bias_deg) << " deg, lag-1 autocorrelation "
