@@ -23,13 +23,33 @@
 #include "config.hpp"
 #include "gaitid/identify/fit.hpp"
 #include "gaitid/identify/forward_model.hpp"
+#include "gaitid/io/table.hpp"
 #include "gaitid/lab/trial_formats.hpp"
 
 using namespace gaitid;
 
+namespace {
+/// d y / d t at each sample: central differences, one-sided at the ends.
+std::vector<double> rate_of(const std::vector<double>& t, const std::vector<double>& y) {
+  const std::size_t n = t.size();
+  std::vector<double> r(n, 0.0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t a = k == 0 ? 0 : k - 1, b = k + 1 < n ? k + 1 : n - 1;
+    if (b > a) r[k] = (y[b] - y[a]) / (t[b] - t[a]);
+  }
+  return r;
+}
+
+double max_abs(const std::vector<double>& v, double scale = 1.0) {
+  double m = 0;
+  for (double x : v) m = std::max(m, std::abs(scale * x));
+  return m;
+}
+}  // namespace
+
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: gaitid_metatarsal_moments CONFIG [--set key=value]...\n");
+    std::fprintf(stderr, "usage: gaitid_metatarsal_moments CONFIG [--set key=value]... [--series]\n");
     return 2;
   }
   const std::string config_path = argv[1];
@@ -66,36 +86,20 @@ int main(int argc, char** argv) {
         continue;
       }
       const std::size_t n = s.t.size();
-      double th_max = 0, rate_max = 0, spring_max = 0, damper_max = 0, work = 0, ankle_max = 0;
-      std::vector<double> rate(n, 0.0);
-      for (std::size_t k = 0; k < n; ++k) {
-        const std::size_t a = k == 0 ? 0 : k - 1, b = k + 1 < n ? k + 1 : n - 1;
-        rate[k] = b > a ? (s.mtp[b] - s.mtp[a]) / (s.t[b] - s.t[a]) : 0.0;
-        th_max = std::max(th_max, std::abs(s.mtp[k]));
-        rate_max = std::max(rate_max, std::abs(rate[k]));
-        spring_max = std::max(spring_max, std::abs(o.metatarsal_k * s.mtp[k]));
-        damper_max = std::max(damper_max, std::abs(o.metatarsal_c * rate[k]));
-        if (k < s.applied_moment.size()) ankle_max = std::max(ankle_max, std::abs(s.applied_moment[k]));
-      }
-      // The measured angle at the simulation's output times (linear), and its rate likewise.
+      const std::vector<double> rate = rate_of(s.t, s.mtp);
+      const double th_max = max_abs(s.mtp), rate_max = max_abs(rate), spring_max = max_abs(s.mtp, o.metatarsal_k),
+                   damper_max = max_abs(rate, o.metatarsal_c), ankle_max = max_abs(s.applied_moment);
+      // The measured angle at the simulation's output times (linear, clamped at the trial's ends), and its rate.
       double meas_max = NAN, meas_rate_max = NAN;
       std::vector<double> m(n, NAN), mrate(n, NAN);
       const auto it = trial.coordinates.find("mtp_" + trial.stance_side);
       if (it != trial.coordinates.end() && it->second.size() == trial.time.size()) {
-        for (std::size_t k = 0; k < n; ++k) {
-          const auto j = static_cast<std::size_t>(std::upper_bound(trial.time.begin(), trial.time.end(), s.t[k]) - trial.time.begin());
-          if (j == 0 || j >= trial.time.size()) { m[k] = j == 0 ? it->second.front() : it->second.back(); continue; }
-          const double w = (s.t[k] - trial.time[j - 1]) / (trial.time[j] - trial.time[j - 1]);
-          m[k] = it->second[j - 1] + w * (it->second[j] - it->second[j - 1]);
-        }
-        meas_max = meas_rate_max = 0;
-        for (std::size_t k = 0; k < n; ++k) {
-          const std::size_t a = k == 0 ? 0 : k - 1, b = k + 1 < n ? k + 1 : n - 1;
-          meas_max = std::max(meas_max, std::abs(m[k]));
-          if (b > a) mrate[k] = (m[b] - m[a]) / (s.t[b] - s.t[a]);
-          if (b > a) meas_rate_max = std::max(meas_rate_max, std::abs(mrate[k]));
-        }
+        for (std::size_t k = 0; k < n; ++k) m[k] = io::interpolate(trial.time, it->second, s.t[k]);
+        mrate = rate_of(s.t, m);
+        meas_max = max_abs(m);
+        meas_rate_max = max_abs(mrate);
       }
+      double work = 0;
       for (std::size_t k = 0; k + 1 < n; ++k)
         work += o.metatarsal_c * 0.5 * (rate[k] * rate[k] + rate[k + 1] * rate[k + 1]) * (s.t[k + 1] - s.t[k]);
       std::printf("%-28s %7.2f %9.1f %9.2f %9.1f %10.2f %10.2f %10.3f %9.3g %10.2f\n", trial.name.c_str(), th_max * 180 / M_PI,
