@@ -35,7 +35,9 @@ inline std::string fmt(double v, int prec = 4) {
 
 /// The inner polish of the profile and of the baseline (Levenberg-Marquardt, optimizer.hpp).
 /// `threads` > 1: the Jacobian's columns in parallel, and a single evaluation's strides (no effect on the result).
-LocalResult polish_lm(const Objective& obj, std::vector<double> u, int max_iter, const std::atomic<bool>* cancel, int threads = 1);
+/// `hint` (may be null): the first Jacobian, a neighbouring profile point's LocalResult::jacobian.
+LocalResult polish_lm(const Objective& obj, std::vector<double> u, int max_iter, const std::atomic<bool>* cancel, int threads = 1,
+                      const std::vector<double>* hint = nullptr);
 
 /// One candidate refitted along its profile (diagnose_refit.cpp).
 struct Refit {

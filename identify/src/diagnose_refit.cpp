@@ -16,11 +16,13 @@ namespace gaitid::identify::detail {
 /// derivative-free trust region needs many more evaluations. (The search's adaptive 1 % step made
 /// these warm-started polishes worse: afo_neutral_angle, hidden-effect seed 22, RSS 7.12 against
 /// 6.96 at 5 deg.)
-LocalResult polish_lm(const Objective& obj, std::vector<double> u, int max_iter, const std::atomic<bool>* cancel, int threads) {
+LocalResult polish_lm(const Objective& obj, std::vector<double> u, int max_iter, const std::atomic<bool>* cancel, int threads,
+                      const std::vector<double>* hint) {
   LmSettings o;
   o.max_iterations = max_iter;
   o.retry_step = 1e-2;
   LocalProblem problem;
+  if (hint) problem.jacobian_hint = *hint;
   problem.dimension = static_cast<int>(u.size());
   problem.evaluate = [&obj, threads](const std::vector<double>& x) { return obj.evaluate_unit(x, threads); };
   if (threads > 1)
@@ -60,11 +62,14 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   auto to_u = [&](double v) { return x.log_scale ? std::log(v) : v; };
   auto from_u = [&](double u) { return x.log_scale ? std::exp(u) : u; };
   /// A profile point; `tried` holds the warm starts (baseline parameters) it was polished from.
-  struct Point { double u, cost; std::vector<double> values; long evals; std::vector<std::vector<double>> tried; };
+  /// `jacobian`: its polish's last Jacobian (free coordinates, which every profile point shares), the
+  /// first Jacobian of a point polished from this one's values.
+  struct Point { double u, cost; std::vector<double> values; long evals; std::vector<std::vector<double>> tried; std::vector<double> jacobian; };
   std::vector<Point> pts;
   const int inner_iterations = std::max(2, so_in.local_max_evals);
-  // Evaluate the profile at u values in parallel, each warm-started from the nearest known point, or
-  // from `starts[i]` (baseline-parameter values) where given. A result at a u already in the profile
+  // Evaluate the profile at u values in parallel, each warm-started from the nearest known point (its
+  // Jacobian the first step's, its solution moved to the predicted start below), or from `starts[i]`
+  // (baseline-parameter values) where given. A result at a u already in the profile
   // replaces that point when it is lower (another warm start reached a better basin).
   auto evaluate = [&](const std::vector<double>& us, const std::vector<std::vector<double>>& starts = {}) {
     std::vector<Point> fresh(us.size());
@@ -81,18 +86,52 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
       for (const auto& p : pts)
         if (!near || std::abs(p.u - us[i]) < std::abs(near->u - us[i])) near = &p;
       const std::vector<double>* start = i < starts.size() ? &starts[i] : (near ? &near->values : nullptr);
+      // A predicted start: between two profile points, on the chord through their solutions; beyond
+      // the known ones, along the line through the two nearest on that side, a step at most as long as
+      // theirs. Clamped to the bounds.
+      std::vector<double> predicted;
+      if (i >= starts.size()) {
+        const Point* lo = nullptr;
+        const Point* hi = nullptr;
+        for (const auto& p : pts) {
+          if (p.u < us[i] && (!lo || p.u > lo->u)) lo = &p;
+          if (p.u > us[i] && (!hi || p.u < hi->u)) hi = &p;
+        }
+        const Point* a = lo ? lo : hi;  // v = a + f (b - a)
+        const Point* b = lo ? hi : nullptr;
+        double f = 0.0;
+        if (a && b) {
+          f = (us[i] - a->u) / (b->u - a->u);
+        } else if (a) {
+          for (const auto& p : pts)
+            if (&p != a && (lo ? p.u < a->u : p.u > a->u) && (!b || std::abs(p.u - a->u) < std::abs(b->u - a->u))) b = &p;
+          if (b) f = -std::min(1.0, (us[i] - a->u) / (a->u - b->u));
+        }
+        if (a && b && a->values.size() == specs.size() && b->values.size() == specs.size()) {
+          predicted.resize(specs.size());
+          for (std::size_t k = 0; k < predicted.size(); ++k)
+            predicted[k] = std::clamp(a->values[k] + f * (b->values[k] - a->values[k]), specs[k].lower, specs[k].upper);
+        }
+      }
+      const std::vector<double>* hint = nullptr;
+      if (start && !start->empty())
+        for (const auto& p : pts)
+          if (p.values == *start && !p.jacobian.empty()) { hint = &p.jacobian; break; }
       if (start && !start->empty())
         for (std::size_t k = 0; k + 1 < ps.size(); ++k) ps[k].initial = (*start)[k];
+      if (!predicted.empty())
+        for (std::size_t k = 0; k + 1 < ps.size(); ++k) ps[k].initial = predicted[k];
       fresh[i].tried.push_back(start ? *start : std::vector<double>{});
       ps.back().initial = ps.back().lower = ps.back().upper = from_u(us[i]);
       ps.back().fixed = true;
       ps.back().log_scale = false;
       const ParameterTransform tf(ps);
       const Objective obj(fit, tf, oo);
-      const LocalResult r = polish_lm(obj, tf.initial_unit(), inner_iterations, cancel, per_point);
+      const LocalResult r = polish_lm(obj, tf.initial_unit(), inner_iterations, cancel, per_point, hint);
       fresh[i].cost = r.cost_returned;
       fresh[i].values = tf.to_values(r.u_returned);
       fresh[i].evals = r.evaluations;
+      fresh[i].jacobian = r.jacobian;
     });
     for (auto& f : fresh) {
       out.evaluations += f.evals;
@@ -104,6 +143,7 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
         if (f.cost < same->cost) {
           same->cost = f.cost;
           same->values = std::move(f.values);
+          same->jacobian = std::move(f.jacobian);
         }
       }
     }
@@ -116,7 +156,25 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
     const double u = ulo + (uhi - ulo) * i / (g - 1.0);
     if (std::abs(u - coarse.front()) > 1e-9 * std::max(1.0, std::abs(u))) coarse.push_back(u);
   }
-  evaluate(coarse);
+  {
+    // Continuation: the off value first, then outward along each side, each point started where the
+    // line through the two inner ones points (the two sides in parallel). Measured on
+    // configs/diagnose_orthosis.yaml: 5511 -> 4452 evaluations (with the Jacobian hint and the
+    // bisection points started on the chord), and lower profile values far from the minimum (afo_damping
+    // at c = 10: RSS/n 1.0167^2 -> 0.9994^2), where every point polished from the baseline fit stopped
+    // at the 8-iteration cap.
+    evaluate({coarse.front()});
+    std::vector<double> up, down;
+    for (std::size_t i = 1; i < coarse.size(); ++i) (coarse[i] > coarse.front() ? up : down).push_back(coarse[i]);
+    std::sort(up.begin(), up.end());
+    std::sort(down.begin(), down.end(), std::greater<>());
+    for (std::size_t j = 0; j < std::max(up.size(), down.size()); ++j) {
+      std::vector<double> us;
+      if (j < up.size()) us.push_back(up[j]);
+      if (j < down.size()) us.push_back(down[j]);
+      evaluate(us);
+    }
+  }
   auto best_index = [&] {
     std::size_t b = 0;
     for (std::size_t i = 1; i < pts.size(); ++i)

@@ -34,86 +34,100 @@ LocalResult LevenbergMarquardt::minimize(const LocalProblem& problem, const std:
   double lambda = 1e-2;
   double h = o.step;
   double cap = 1.0;  // largest step (max norm on the unit box) after a failed simulation
+  Eigen::MatrixXd J;
+  bool have_j = false;  // J is the Jacobian to step with at u: the hint, or built there
+  bool fresh = false;   // ... built by finite differences at u
+  if (p > 0 && !problem.jacobian_hint.empty() &&
+      problem.jacobian_hint.size() == cur.residuals.size() * static_cast<std::size_t>(p) && !cur.failed) {
+    J = Eigen::Map<const Eigen::MatrixXd>(problem.jacobian_hint.data(), static_cast<Eigen::Index>(cur.residuals.size()), p);
+    have_j = J.allFinite();
+  }
   for (int it = 0; it < o.max_iterations && p > 0; ++it) {
     if (halt()) break;
     const int n = static_cast<int>(cur.residuals.size());
     const Eigen::Map<const Eigen::VectorXd> r(cur.residuals.data(), n);
-    Eigen::MatrixXd J(n, p);
-    // The columns' points are independent: evaluated as one batch (in parallel where the problem can),
-    // then, for a column whose simulation failed on its side (a penalty is no slope), the other side as
-    // a second batch. The evaluation budget caps each batch; a Jacobian it cuts short ends the polish, as
-    // the column-by-column loop did. Results are taken in column order, so the best point found and the
-    // counts do not depend on the batch's threads.
-    if (halt()) break;
-    auto run_batch = [&](const std::vector<std::vector<double>>& us) {
-      std::vector<Evaluation> es;
-      if (problem.evaluate_batch && us.size() > 1) {
-        es = problem.evaluate_batch(us);
-        for (std::size_t i = 0; i < us.size(); ++i) count(us[i], es[i]);
-      } else {
-        for (const auto& x : us) es.push_back(eval(x));
-      }
-      return es;
-    };
-    auto room = [&](std::size_t want) {
-      if (o.max_evaluations <= 0) return want;
-      return static_cast<std::size_t>(std::clamp<long>(o.max_evaluations - out.evaluations, 0L, static_cast<long>(want)));
-    };
-    std::vector<double> hk(static_cast<std::size_t>(p));
-    std::vector<std::vector<double>> pts;
-    for (int k = 0; k < p; ++k) {
-      const auto kk = static_cast<std::size_t>(k);
-      hk[kk] = u[kk] + h <= 1.0 ? h : -h;
-      pts.push_back(u);
-      pts.back()[kk] += hk[kk];
-    }
-    const std::size_t m = room(pts.size());
-    pts.resize(m);
-    std::vector<Evaluation> col = run_batch(pts);
-    bool complete = m == static_cast<std::size_t>(p);
-    if (complete) {
-      std::vector<int> retry;
-      std::vector<std::vector<double>> rpts;
+    if (have_j && J.rows() != n) have_j = false;
+    if (!have_j) {
+      J.resize(n, p);
+      // The columns' points are independent: evaluated as one batch (in parallel where the problem can),
+      // then, for a column whose simulation failed on its side (a penalty is no slope), the other side as
+      // a second batch. The evaluation budget caps each batch; a Jacobian it cuts short ends the polish, as
+      // the column-by-column loop did. Results are taken in column order, so the best point found and the
+      // counts do not depend on the batch's threads.
+      auto run_batch = [&](const std::vector<std::vector<double>>& us) {
+        std::vector<Evaluation> es;
+        if (problem.evaluate_batch && us.size() > 1) {
+          es = problem.evaluate_batch(us);
+          for (std::size_t i = 0; i < us.size(); ++i) count(us[i], es[i]);
+        } else {
+          for (const auto& x : us) es.push_back(eval(x));
+        }
+        return es;
+      };
+      auto room = [&](std::size_t want) {
+        if (o.max_evaluations <= 0) return want;
+        return static_cast<std::size_t>(std::clamp<long>(o.max_evaluations - out.evaluations, 0L, static_cast<long>(want)));
+      };
+      std::vector<double> hk(static_cast<std::size_t>(p));
+      std::vector<std::vector<double>> pts;
       for (int k = 0; k < p; ++k) {
         const auto kk = static_cast<std::size_t>(k);
-        if (col[kk].failed && !cur.failed && u[kk] - hk[kk] >= 0.0 && u[kk] - hk[kk] <= 1.0) {
-          retry.push_back(k);
-          rpts.push_back(u);
-          rpts.back()[kk] = u[kk] - hk[kk];
-        }
+        hk[kk] = u[kk] + h <= 1.0 ? h : -h;
+        pts.push_back(u);
+        pts.back()[kk] += hk[kk];
       }
-      if (!retry.empty()) {
-        if (problem.stop && problem.stop()) {
-          out.stopped = true;
-          complete = false;
-        } else {
-          const std::size_t mr = room(rpts.size());
-          rpts.resize(mr);
-          const std::vector<Evaluation> again = run_batch(rpts);
-          for (std::size_t i = 0; i < mr; ++i) {
-            const auto kk = static_cast<std::size_t>(retry[i]);
-            hk[kk] = -hk[kk];
-            col[kk] = again[i];
+      const std::size_t m = room(pts.size());
+      pts.resize(m);
+      std::vector<Evaluation> col = run_batch(pts);
+      bool complete = m == static_cast<std::size_t>(p);
+      if (complete) {
+        std::vector<int> retry;
+        std::vector<std::vector<double>> rpts;
+        for (int k = 0; k < p; ++k) {
+          const auto kk = static_cast<std::size_t>(k);
+          if (col[kk].failed && !cur.failed && u[kk] - hk[kk] >= 0.0 && u[kk] - hk[kk] <= 1.0) {
+            retry.push_back(k);
+            rpts.push_back(u);
+            rpts.back()[kk] = u[kk] - hk[kk];
           }
-          if (mr < retry.size()) {
+        }
+        if (!retry.empty()) {
+          if (problem.stop && problem.stop()) {
             out.stopped = true;
             complete = false;
+          } else {
+            const std::size_t mr = room(rpts.size());
+            rpts.resize(mr);
+            const std::vector<Evaluation> again = run_batch(rpts);
+            for (std::size_t i = 0; i < mr; ++i) {
+              const auto kk = static_cast<std::size_t>(retry[i]);
+              hk[kk] = -hk[kk];
+              col[kk] = again[i];
+            }
+            if (mr < retry.size()) {
+              out.stopped = true;
+              complete = false;
+            }
           }
         }
+      } else {
+        out.stopped = true;
       }
-    } else {
-      out.stopped = true;
+      for (int k = 0; k < p && complete; ++k) {
+        const Evaluation& e = col[static_cast<std::size_t>(k)];
+        if (e.residuals.size() != cur.residuals.size()) { complete = false; break; }
+        for (int i = 0; i < n; ++i) J(i, k) = (e.residuals[static_cast<std::size_t>(i)] - r(i)) / hk[static_cast<std::size_t>(k)];
+      }
+      if (!complete) break;
+      have_j = fresh = true;
+      ++out.jacobians;
     }
-    for (int k = 0; k < p && complete; ++k) {
-      const Evaluation& e = col[static_cast<std::size_t>(k)];
-      if (e.residuals.size() != cur.residuals.size()) { complete = false; break; }
-      for (int i = 0; i < n; ++i) J(i, k) = (e.residuals[static_cast<std::size_t>(i)] - r(i)) / hk[static_cast<std::size_t>(k)];
-    }
-    if (!complete) break;
     ++out.iterations;
     const Eigen::MatrixXd JtJ = J.transpose() * J;
     const Eigen::VectorXd g = J.transpose() * r;
+    const double lambda_in = lambda;
     bool improved = false;
+    double gain = 0.0;
     for (int tries = 0; tries < 4 && !improved; ++tries) {
       if (halt()) break;
       Eigen::MatrixXd A = JtJ;
@@ -129,34 +143,44 @@ LocalResult LevenbergMarquardt::minimize(const LocalProblem& problem, const std:
         un[static_cast<std::size_t>(k)] = std::clamp(u[static_cast<std::size_t>(k)] + step(k), 0.0, 1.0);
         moved = std::max(moved, std::abs(un[static_cast<std::size_t>(k)] - u[static_cast<std::size_t>(k)]));
       }
-      const Evaluation e = eval(un);
+      Evaluation e = eval(un);
       if (e.cost < cur.cost) {
-        const double gain = cur.cost - e.cost;
-        u = un;
-        cur = e;
+        gain = cur.cost - e.cost;
+        have_j = fresh = false;
+        u = std::move(un);
+        cur = std::move(e);
         lambda = std::max(1e-6, lambda / 3.0);
         cap = std::min(1.0, 2.0 * cap);
         improved = true;
         if (o.adaptive) h = std::clamp(moved, o.min_step, o.step);
-        if (gain < o.ftol_abs) {
-          out.converged = true;
-          it = o.max_iterations;
-        }
       } else {
         if (e.failed && !cur.failed) cap = 0.5 * std::max(moved, 1e-6);
         lambda *= 4.0;
       }
     }
+    if (improved && gain < o.ftol_abs) {
+      out.converged = true;
+      break;
+    }
     if (!improved) {
-      if (!out.stopped && o.retry_step > h) {
-        h = o.retry_step;  // the same point, a wider Jacobian
+      if (out.stopped) break;
+      if (!fresh) {  // the hint found nothing: a Jacobian built at the same point
+        have_j = false;
+        lambda = lambda_in;
         continue;
       }
-      if (!out.stopped) out.converged = true;
+      if (o.retry_step > h) {
+        h = o.retry_step;  // the same point, a wider Jacobian
+        have_j = false;
+        continue;
+      }
+      out.converged = true;
       break;
     }
     if (!o.adaptive) h = o.step;
   }
+  if (J.size() > 0 && J.size() == static_cast<Eigen::Index>(cur.residuals.size()) * p && J.allFinite())
+    out.jacobian.assign(J.data(), J.data() + J.size());
   out.u_returned = u;
   out.cost_returned = cur.cost;
   if (out.u_best.empty()) out.u_best = u0;

@@ -102,6 +102,41 @@ TEST(Optimizer, LevenbergMarquardtBatchedJacobianTakesTheSameStepsOnThreads) {
   EXPECT_EQ(a.cost_best, b.cost_best);
 }
 
+TEST(Optimizer, LevenbergMarquardtTakesItsFirstStepAlongAJacobianHint) {
+  // The diagnosis' profile points start from their neighbour's last Jacobian (LocalProblem::jacobian_hint).
+  // Here the hint is the residuals' analytic Jacobian at the start, [[1, 0], [0, 3], [u1, u0]]: the same
+  // zero residual with one finite-difference Jacobian (2 evaluations) fewer. A wrong hint (its sign
+  // flipped: every step along it climbs) costs the tries it takes, then a Jacobian is built at the start
+  // and the same zero is reached. The Jacobian handed back agrees with the analytic one near the zero.
+  LmSettings s;
+  s.max_iterations = 50;
+  s.ftol_abs = 1e-12;
+  const std::vector<double> u0{0.8, 0.2};
+  const LocalResult plain = LevenbergMarquardt(s).minimize(least_squares(), u0);
+  LocalProblem hinted = least_squares();
+  hinted.jacobian_hint = {1.0, 0.0, u0[1], 0.0, 3.0, u0[0]};  // column-major 3 x 2
+  const LocalResult h = LevenbergMarquardt(s).minimize(hinted, u0);
+  LocalProblem wrong = least_squares();
+  for (double v : hinted.jacobian_hint) wrong.jacobian_hint.push_back(-v);
+  const LocalResult w = LevenbergMarquardt(s).minimize(wrong, u0);
+  for (const LocalResult* r : {&plain, &h, &w}) {
+    EXPECT_NEAR(r->u_returned[0], 0.25, 1e-4);
+    EXPECT_NEAR(r->u_returned[1], 0.6, 1e-4);
+    EXPECT_LT(r->cost_returned, 1e-5);
+    EXPECT_TRUE(r->converged) << r->termination;
+  }
+  EXPECT_EQ(h.jacobians, plain.jacobians - 1) << "the first step needed no Jacobian of its own";
+  EXPECT_LT(h.evaluations, plain.evaluations);
+  EXPECT_EQ(w.jacobians, plain.jacobians) << "the wrong hint was replaced by one built at the start";
+  EXPECT_GT(w.evaluations, plain.evaluations) << "its failed tries are counted";
+  ASSERT_EQ(h.jacobian.size(), 6u);
+  const std::vector<double> at_zero{1.0, 0.0, 0.6, 0.0, 3.0, 0.25};
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(h.jacobian[i], at_zero[i], 2e-2) << "entry " << i;
+  LocalProblem sized = least_squares();
+  sized.jacobian_hint = {1.0, 0.0};  // not residuals x dimension: ignored
+  EXPECT_EQ(LevenbergMarquardt(s).minimize(sized, u0).evaluations, plain.evaluations);
+}
+
 TEST(Optimizer, StopEndsTheMinimisationAndKeepsTheBestPoint) {
   long count = 0;
   LocalProblem p = quadratic(&count);

@@ -30,6 +30,11 @@ struct LocalProblem {
   /// given; the result must not depend on how the points are shared among threads. Levenberg-Marquardt
   /// evaluates its Jacobian's columns through it.
   std::function<std::vector<Evaluation>(const std::vector<std::vector<double>>& us)> evaluate_batch;
+  /// Levenberg-Marquardt only (may be empty): a Jacobian of the residuals on the unit box, column-major
+  /// (residuals x dimension), to take the first step with instead of building one by finite
+  /// differences: a neighbouring problem's LocalResult::jacobian (the next point of a profile, whose
+  /// free coordinates are the same). Where no step along it lowers the cost, one is built at the start.
+  std::vector<double> jacobian_hint;
 };
 
 struct LocalResult {
@@ -42,6 +47,11 @@ struct LocalResult {
   bool converged = false;          ///< a tolerance was met (not a budget or a stop)
   bool stopped = false;            ///< LocalProblem::stop or the evaluation budget ended it
   std::string termination;         ///< e.g. "CONVERGENCE (xtol_rel reached)", "NO_CONVERGENCE (evaluation budget reached)"
+  /// Levenberg-Marquardt: the last Jacobian it stepped with (column-major, residuals x dimension; built
+  /// at u_returned, or at the point before the last accepted step), for LocalProblem::jacobian_hint of a
+  /// neighbouring problem; empty when none was built. Not for intervals: those take one built at the fit.
+  std::vector<double> jacobian;
+  int jacobians = 0;               ///< Levenberg-Marquardt: finite-difference Jacobians built
 };
 
 /// NLopt's local algorithms.
