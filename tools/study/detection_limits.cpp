@@ -223,6 +223,20 @@ int main(int argc, char** argv) {
           std::printf("  alternatives");
           for (const auto& a : r.verdict.alternatives) std::printf(" %s", a.c_str());
         }
+        {
+          // The flag statistic: the largest likelihood ratio among the candidates that would move a
+          // headline parameter by more than its interval (the flag needs LRT p < lrt_alpha / refitted
+          // candidates on it), to read the flag's power against its false alarms at other thresholds.
+          const CandidateResult* fs = nullptr;
+          int refitted = 0;
+          for (const auto& c : r.candidates) {
+            if (!c.note.empty() || !c.refit_ok) continue;
+            ++refitted;
+            if (c.max_shift_ratio > 1.0 && (!fs || c.lrt > fs->lrt)) fs = &c;
+          }
+          if (fs) std::printf("  flag LR %.2f (%s, shift %.2f, of %d)", fs->lrt, fs->name.c_str(), fs->max_shift_ratio, refitted);
+          else std::printf("  flag LR - (of %d)", refitted);
+        }
         std::printf("  %.1f s\n", r.wall_s);
         if (show_profile) {
           // The cost at the truth (the hidden entry at its magnitude, k 50, alpha 0.85), in the profile's units:
