@@ -61,16 +61,25 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   // Profile coordinate: u = value or log(value).
   auto to_u = [&](double v) { return x.log_scale ? std::log(v) : v; };
   auto from_u = [&](double u) { return x.log_scale ? std::exp(u) : u; };
-  /// A profile point; `tried` holds the warm starts (baseline parameters) it was polished from.
+  /// A profile point; `tried` holds the warm starts (baseline parameters; empty: the baseline fit) it was
+  /// polished from: the predicted ones where a prediction was made.
   /// `jacobian`: its polish's last Jacobian (free coordinates, which every profile point shares), the
   /// first Jacobian of a point polished from this one's values.
-  struct Point { double u, cost; std::vector<double> values; long evals; std::vector<std::vector<double>> tried; std::vector<double> jacobian; };
+  /// `failed`: its polish ended where the simulation fails (the cost a penalty): no line is drawn through it.
+  struct Point {
+    double u, cost;
+    std::vector<double> values;
+    long evals = 0;
+    std::vector<std::vector<double>> tried;
+    std::vector<double> jacobian;
+    bool failed = false;
+  };
   std::vector<Point> pts;
   const int inner_iterations = std::max(2, so_in.local_max_evals);
-  // Evaluate the profile at u values in parallel, each warm-started from the nearest known point (its
-  // Jacobian the first step's, its solution moved to the predicted start below), or from `starts[i]`
-  // (baseline-parameter values) where given. A result at a u already in the profile
-  // replaces that point when it is lower (another warm start reached a better basin).
+  // Evaluate the profile at u values in parallel, each warm-started from the predicted start below, else
+  // from the nearest known point (whose Jacobian is the first step's either way), or from `starts[i]`
+  // (baseline-parameter values) where given. A result at a u already in the profile replaces that
+  // point when it is lower (another warm start reached a better basin).
   auto evaluate = [&](const std::vector<double>& us, const std::vector<std::vector<double>>& starts = {}) {
     std::vector<Point> fresh(us.size());
     // The threads this refit may use now (more as the diagnosis' other refits finish): over the points,
@@ -94,6 +103,7 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
         const Point* lo = nullptr;
         const Point* hi = nullptr;
         for (const auto& p : pts) {
+          if (p.failed || p.values.size() != specs.size()) continue;
           if (p.u < us[i] && (!lo || p.u > lo->u)) lo = &p;
           if (p.u > us[i] && (!hi || p.u < hi->u)) hi = &p;
         }
@@ -104,34 +114,51 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
           f = (us[i] - a->u) / (b->u - a->u);
         } else if (a) {
           for (const auto& p : pts)
-            if (&p != a && (lo ? p.u < a->u : p.u > a->u) && (!b || std::abs(p.u - a->u) < std::abs(b->u - a->u))) b = &p;
+            if (&p != a && !p.failed && p.values.size() == specs.size() && (lo ? p.u < a->u : p.u > a->u) &&
+                (!b || std::abs(p.u - a->u) < std::abs(b->u - a->u)))
+              b = &p;
           if (b) f = -std::min(1.0, (us[i] - a->u) / (a->u - b->u));
         }
-        if (a && b && a->values.size() == specs.size() && b->values.size() == specs.size()) {
+        if (a && b) {
           predicted.resize(specs.size());
           for (std::size_t k = 0; k < predicted.size(); ++k)
             predicted[k] = std::clamp(a->values[k] + f * (b->values[k] - a->values[k]), specs[k].lower, specs[k].upper);
         }
       }
+      // The first Jacobian: that of the point whose solution the start is (the profile's free coordinates
+      // are the same at every point).
       const std::vector<double>* hint = nullptr;
-      if (start && !start->empty())
+      if (start && near && start == &near->values) {
+        if (!near->jacobian.empty()) hint = &near->jacobian;
+      } else if (start && !start->empty()) {
         for (const auto& p : pts)
           if (p.values == *start && !p.jacobian.empty()) { hint = &p.jacobian; break; }
-      if (start && !start->empty())
-        for (std::size_t k = 0; k + 1 < ps.size(); ++k) ps[k].initial = (*start)[k];
-      if (!predicted.empty())
-        for (std::size_t k = 0; k + 1 < ps.size(); ++k) ps[k].initial = predicted[k];
-      fresh[i].tried.push_back(start ? *start : std::vector<double>{});
+      }
       ps.back().initial = ps.back().lower = ps.back().upper = from_u(us[i]);
       ps.back().fixed = true;
       ps.back().log_scale = false;
-      const ParameterTransform tf(ps);
-      const Objective obj(fit, tf, oo);
-      const LocalResult r = polish_lm(obj, tf.initial_unit(), inner_iterations, cancel, per_point, hint);
-      fresh[i].cost = r.cost_returned;
-      fresh[i].values = tf.to_values(r.u_returned);
-      fresh[i].evals = r.evaluations;
-      fresh[i].jacobian = r.jacobian;
+      // Polished from `from` (baseline-parameter values; empty: the baseline fit's).
+      auto polish = [&](const std::vector<double>& from, const std::vector<double>* jac) {
+        for (std::size_t k = 0; k + 1 < ps.size(); ++k) ps[k].initial = from.empty() ? specs[k].initial : from[k];
+        const ParameterTransform tf(ps);
+        const Objective obj(fit, tf, oo);
+        const LocalResult r = polish_lm(obj, tf.initial_unit(), inner_iterations, cancel, per_point, jac);
+        fresh[i].tried.push_back(from);
+        fresh[i].evals += r.evaluations;
+        if (fresh[i].values.empty() || (fresh[i].failed && !r.failed_returned) ||
+            (fresh[i].failed == r.failed_returned && r.cost_returned < fresh[i].cost)) {
+          fresh[i].cost = r.cost_returned;
+          fresh[i].values = tf.to_values(r.u_returned);
+          fresh[i].jacobian = r.jacobian;
+          fresh[i].failed = r.failed_returned;
+        }
+      };
+      const std::vector<double> none;
+      const std::vector<double>& from = start ? *start : none;
+      polish(predicted.empty() ? from : predicted, hint);
+      // A predicted start whose polish ends in a failing simulation: polished again from the neighbour's
+      // solution itself (a line through two solutions can point out of the region that simulates).
+      if (!predicted.empty() && fresh[i].failed && !(cancel && cancel->load())) polish(from, hint);
     });
     for (auto& f : fresh) {
       out.evaluations += f.evals;
@@ -139,11 +166,12 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
       if (same == pts.end()) {
         pts.push_back(std::move(f));
       } else {
-        if (!f.tried.empty()) same->tried.push_back(f.tried.front());
+        same->tried.insert(same->tried.end(), f.tried.begin(), f.tried.end());
         if (f.cost < same->cost) {
           same->cost = f.cost;
           same->values = std::move(f.values);
           same->jacobian = std::move(f.jacobian);
+          same->failed = f.failed;
         }
       }
     }

@@ -37,10 +37,11 @@ LocalResult LevenbergMarquardt::minimize(const LocalProblem& problem, const std:
   Eigen::MatrixXd J;
   bool have_j = false;  // J is the Jacobian to step with at u: the hint, or built there
   bool fresh = false;   // ... built by finite differences at u
+  bool j_whole = false; // J is a whole Jacobian (the hint, or one whose build completed): LocalResult::jacobian
   if (p > 0 && !problem.jacobian_hint.empty() &&
       problem.jacobian_hint.size() == cur.residuals.size() * static_cast<std::size_t>(p) && !cur.failed) {
     J = Eigen::Map<const Eigen::MatrixXd>(problem.jacobian_hint.data(), static_cast<Eigen::Index>(cur.residuals.size()), p);
-    have_j = J.allFinite();
+    have_j = j_whole = J.allFinite();
   }
   for (int it = 0; it < o.max_iterations && p > 0; ++it) {
     if (halt()) break;
@@ -48,6 +49,7 @@ LocalResult LevenbergMarquardt::minimize(const LocalProblem& problem, const std:
     const Eigen::Map<const Eigen::VectorXd> r(cur.residuals.data(), n);
     if (have_j && J.rows() != n) have_j = false;
     if (!have_j) {
+      j_whole = false;
       J.resize(n, p);
       // The columns' points are independent: evaluated as one batch (in parallel where the problem can),
       // then, for a column whose simulation failed on its side (a penalty is no slope), the other side as
@@ -119,13 +121,14 @@ LocalResult LevenbergMarquardt::minimize(const LocalProblem& problem, const std:
         for (int i = 0; i < n; ++i) J(i, k) = (e.residuals[static_cast<std::size_t>(i)] - r(i)) / hk[static_cast<std::size_t>(k)];
       }
       if (!complete) break;
-      have_j = fresh = true;
+      have_j = fresh = j_whole = true;
       ++out.jacobians;
     }
     ++out.iterations;
     const Eigen::MatrixXd JtJ = J.transpose() * J;
     const Eigen::VectorXd g = J.transpose() * r;
-    const double lambda_in = lambda;
+    const double lambda_in = lambda, cap_in = cap;
+    const bool built_here = fresh;  // the step is along a Jacobian built at u (not the hint)
     bool improved = false;
     double gain = 0.0;
     for (int tries = 0; tries < 4 && !improved; ++tries) {
@@ -159,14 +162,19 @@ LocalResult LevenbergMarquardt::minimize(const LocalProblem& problem, const std:
       }
     }
     if (improved && gain < o.ftol_abs) {
-      out.converged = true;
-      break;
+      if (built_here) {
+        out.converged = true;
+        break;
+      }
+      continue;  // a small gain along the hint says nothing of the minimum: a Jacobian built at the new point decides
     }
     if (!improved) {
       if (out.stopped) break;
-      if (!fresh) {  // the hint found nothing: a Jacobian built at the same point
+      if (!built_here) {  // the hint found nothing: a Jacobian built at the same point, the iteration not counted
         have_j = false;
         lambda = lambda_in;
+        cap = cap_in;
+        --it;
         continue;
       }
       if (o.retry_step > h) {
@@ -179,8 +187,9 @@ LocalResult LevenbergMarquardt::minimize(const LocalProblem& problem, const std:
     }
     if (!o.adaptive) h = o.step;
   }
-  if (J.size() > 0 && J.size() == static_cast<Eigen::Index>(cur.residuals.size()) * p && J.allFinite())
+  if (j_whole && J.size() == static_cast<Eigen::Index>(cur.residuals.size()) * p && J.allFinite())
     out.jacobian.assign(J.data(), J.data() + J.size());
+  out.failed_returned = cur.failed;
   out.u_returned = u;
   out.cost_returned = cur.cost;
   if (out.u_best.empty()) out.u_best = u0;

@@ -135,6 +135,16 @@ TEST(Optimizer, LevenbergMarquardtTakesItsFirstStepAlongAJacobianHint) {
   LocalProblem sized = least_squares();
   sized.jacobian_hint = {1.0, 0.0};  // not residuals x dimension: ignored
   EXPECT_EQ(LevenbergMarquardt(s).minimize(sized, u0).evaluations, plain.evaluations);
+  // A hint that points downhill but 100 times too steep: its step is a hundredth of Gauss-Newton's and
+  // lowers the RMSE by less than ftol_abs. That says nothing of the minimum: a Jacobian is built at the
+  // new point and the polish goes on to the zero, where without the hint one tolerance-sized gain ends it.
+  LmSettings loose = s;
+  loose.ftol_abs = 1e-2;
+  LocalProblem steep = least_squares();
+  for (double v : hinted.jacobian_hint) steep.jacobian_hint.push_back(100.0 * v);
+  const LocalResult st = LevenbergMarquardt(loose).minimize(steep, u0);
+  EXPECT_GE(st.jacobians, 1) << st.termination;
+  EXPECT_LT(st.cost_returned, 1e-2) << "start " << least_squares().evaluate(u0).cost;
 }
 
 TEST(Optimizer, StopEndsTheMinimisationAndKeepsTheBestPoint) {

@@ -33,7 +33,8 @@ struct LocalProblem {
   /// Levenberg-Marquardt only (may be empty): a Jacobian of the residuals on the unit box, column-major
   /// (residuals x dimension), to take the first step with instead of building one by finite
   /// differences: a neighbouring problem's LocalResult::jacobian (the next point of a profile, whose
-  /// free coordinates are the same). Where no step along it lowers the cost, one is built at the start.
+  /// free coordinates are the same). Where no step along it lowers the cost, one is built at the start
+  /// (that iteration not counted against max_iterations); a step along it never ends the polish as converged.
   std::vector<double> jacobian_hint;
 };
 
@@ -47,11 +48,13 @@ struct LocalResult {
   bool converged = false;          ///< a tolerance was met (not a budget or a stop)
   bool stopped = false;            ///< LocalProblem::stop or the evaluation budget ended it
   std::string termination;         ///< e.g. "CONVERGENCE (xtol_rel reached)", "NO_CONVERGENCE (evaluation budget reached)"
-  /// Levenberg-Marquardt: the last Jacobian it stepped with (column-major, residuals x dimension; built
-  /// at u_returned, or at the point before the last accepted step), for LocalProblem::jacobian_hint of a
-  /// neighbouring problem; empty when none was built. Not for intervals: those take one built at the fit.
+  /// Levenberg-Marquardt: the last whole Jacobian it stepped with (column-major, residuals x dimension;
+  /// built at u_returned or at the point before the last accepted step, or the hint where it built none),
+  /// for LocalProblem::jacobian_hint of a neighbouring problem; empty when none. Not for intervals: those
+  /// take one built at the fit.
   std::vector<double> jacobian;
   int jacobians = 0;               ///< Levenberg-Marquardt: finite-difference Jacobians built
+  bool failed_returned = false;    ///< Levenberg-Marquardt: the returned point's simulation failed (its cost a penalty)
 };
 
 /// NLopt's local algorithms.
