@@ -225,8 +225,9 @@ int main(int argc, char** argv) {
         }
         {
           // The flag statistic: the largest likelihood ratio among the candidates that would move a
-          // headline parameter by more than its interval (the flag needs LRT p < lrt_alpha / refitted
-          // candidates on it), to read the flag's power against its false alarms at other thresholds.
+          // headline parameter by more than its interval (the fixed rule flags when its LRT p < lrt_alpha /
+          // refitted candidates, the bootstrap rule when it exceeds the calibrated flag threshold), to read
+          // the flag's power against its false alarms at other thresholds.
           const CandidateResult* fs = nullptr;
           int refitted = 0;
           for (const auto& c : r.candidates) {
