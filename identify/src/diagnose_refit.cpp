@@ -187,7 +187,7 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   {
     // Continuation: the off value first, then outward along each side, each point started where the
     // line through the two inner ones points (the two sides in parallel). Measured on
-    // configs/diagnose_orthosis.yaml: 5511 -> 4452 evaluations (with the Jacobian hint and the
+    // configs/diagnose_orthosis.yaml: 5511 -> 5012 evaluations (with the Jacobian hint and the
     // bisection points started on the chord), and lower profile values far from the minimum (afo_damping
     // at c = 10: RSS/n 1.0167^2 -> 0.9994^2), where every point polished from the baseline fit stopped
     // at the 8-iteration cap.

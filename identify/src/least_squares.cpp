@@ -34,101 +34,102 @@ LocalResult LevenbergMarquardt::minimize(const LocalProblem& problem, const std:
   double lambda = 1e-2;
   double h = o.step;
   double cap = 1.0;  // largest step (max norm on the unit box) after a failed simulation
+  // The columns' points are independent: evaluated as one batch (in parallel where the problem can),
+  // then, for a column whose simulation failed on its side (a penalty is no slope), the other side as a
+  // second batch. The evaluation budget caps each batch; a Jacobian it cuts short ends the polish, as the
+  // column-by-column loop did. Results are taken in column order, so the best point found and the counts
+  // do not depend on the batch's threads.
+  auto run_batch = [&](const std::vector<std::vector<double>>& us) {
+    std::vector<Evaluation> es;
+    if (problem.evaluate_batch && us.size() > 1) {
+      es = problem.evaluate_batch(us);
+      for (std::size_t i = 0; i < us.size(); ++i) count(us[i], es[i]);
+    } else {
+      for (const auto& x : us) es.push_back(eval(x));
+    }
+    return es;
+  };
+  auto room = [&](std::size_t want) {
+    if (o.max_evaluations <= 0) return want;
+    return static_cast<std::size_t>(std::clamp<long>(o.max_evaluations - out.evaluations, 0L, static_cast<long>(want)));
+  };
+  // J at u by forward differences of step h; false (J emptied) where the budget or a stop cut it short.
   Eigen::MatrixXd J;
-  bool have_j = false;  // J is the Jacobian to step with at u: the hint, or built there
-  bool fresh = false;   // ... built by finite differences at u
-  bool j_whole = false; // J is a whole Jacobian (the hint, or one whose build completed): LocalResult::jacobian
-  if (p > 0 && !problem.jacobian_hint.empty() &&
-      problem.jacobian_hint.size() == cur.residuals.size() * static_cast<std::size_t>(p) && !cur.failed) {
+  auto build_jacobian = [&](const Eigen::Map<const Eigen::VectorXd>& r) {
+    const auto n = r.size();
+    J.resize(n, p);
+    std::vector<double> hk(static_cast<std::size_t>(p));
+    std::vector<std::vector<double>> pts;
+    for (int k = 0; k < p; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      hk[kk] = u[kk] + h <= 1.0 ? h : -h;
+      pts.push_back(u);
+      pts.back()[kk] += hk[kk];
+    }
+    const std::size_t m = room(pts.size());
+    pts.resize(m);
+    std::vector<Evaluation> col = run_batch(pts);
+    bool complete = m == static_cast<std::size_t>(p);
+    if (complete) {
+      std::vector<int> retry;
+      std::vector<std::vector<double>> rpts;
+      for (int k = 0; k < p; ++k) {
+        const auto kk = static_cast<std::size_t>(k);
+        if (col[kk].failed && !cur.failed && u[kk] - hk[kk] >= 0.0 && u[kk] - hk[kk] <= 1.0) {
+          retry.push_back(k);
+          rpts.push_back(u);
+          rpts.back()[kk] = u[kk] - hk[kk];
+        }
+      }
+      if (!retry.empty()) {
+        if (problem.stop && problem.stop()) {
+          out.stopped = true;
+          complete = false;
+        } else {
+          const std::size_t mr = room(rpts.size());
+          rpts.resize(mr);
+          const std::vector<Evaluation> again = run_batch(rpts);
+          for (std::size_t i = 0; i < mr; ++i) {
+            const auto kk = static_cast<std::size_t>(retry[i]);
+            hk[kk] = -hk[kk];
+            col[kk] = again[i];
+          }
+          if (mr < retry.size()) {
+            out.stopped = true;
+            complete = false;
+          }
+        }
+      }
+    } else {
+      out.stopped = true;
+    }
+    for (int k = 0; k < p && complete; ++k) {
+      const Evaluation& e = col[static_cast<std::size_t>(k)];
+      if (e.residuals.size() != cur.residuals.size()) { complete = false; break; }
+      for (Eigen::Index i = 0; i < n; ++i) J(i, k) = (e.residuals[static_cast<std::size_t>(i)] - r(i)) / hk[static_cast<std::size_t>(k)];
+    }
+    if (!complete) J.resize(0, 0);
+    else ++out.jacobians;
+    return complete;
+  };
+  // The hint is the first iteration's Jacobian; every other iteration builds its own at u.
+  bool use_hint = p > 0 && problem.jacobian_hint.size() == cur.residuals.size() * static_cast<std::size_t>(p) && !cur.failed;
+  if (use_hint) {
     J = Eigen::Map<const Eigen::MatrixXd>(problem.jacobian_hint.data(), static_cast<Eigen::Index>(cur.residuals.size()), p);
-    have_j = j_whole = J.allFinite();
+    use_hint = J.allFinite();
+    if (!use_hint) J.resize(0, 0);
   }
   for (int it = 0; it < o.max_iterations && p > 0; ++it) {
     if (halt()) break;
     const int n = static_cast<int>(cur.residuals.size());
     const Eigen::Map<const Eigen::VectorXd> r(cur.residuals.data(), n);
-    if (have_j && J.rows() != n) have_j = false;
-    if (!have_j) {
-      j_whole = false;
-      J.resize(n, p);
-      // The columns' points are independent: evaluated as one batch (in parallel where the problem can),
-      // then, for a column whose simulation failed on its side (a penalty is no slope), the other side as
-      // a second batch. The evaluation budget caps each batch; a Jacobian it cuts short ends the polish, as
-      // the column-by-column loop did. Results are taken in column order, so the best point found and the
-      // counts do not depend on the batch's threads.
-      auto run_batch = [&](const std::vector<std::vector<double>>& us) {
-        std::vector<Evaluation> es;
-        if (problem.evaluate_batch && us.size() > 1) {
-          es = problem.evaluate_batch(us);
-          for (std::size_t i = 0; i < us.size(); ++i) count(us[i], es[i]);
-        } else {
-          for (const auto& x : us) es.push_back(eval(x));
-        }
-        return es;
-      };
-      auto room = [&](std::size_t want) {
-        if (o.max_evaluations <= 0) return want;
-        return static_cast<std::size_t>(std::clamp<long>(o.max_evaluations - out.evaluations, 0L, static_cast<long>(want)));
-      };
-      std::vector<double> hk(static_cast<std::size_t>(p));
-      std::vector<std::vector<double>> pts;
-      for (int k = 0; k < p; ++k) {
-        const auto kk = static_cast<std::size_t>(k);
-        hk[kk] = u[kk] + h <= 1.0 ? h : -h;
-        pts.push_back(u);
-        pts.back()[kk] += hk[kk];
-      }
-      const std::size_t m = room(pts.size());
-      pts.resize(m);
-      std::vector<Evaluation> col = run_batch(pts);
-      bool complete = m == static_cast<std::size_t>(p);
-      if (complete) {
-        std::vector<int> retry;
-        std::vector<std::vector<double>> rpts;
-        for (int k = 0; k < p; ++k) {
-          const auto kk = static_cast<std::size_t>(k);
-          if (col[kk].failed && !cur.failed && u[kk] - hk[kk] >= 0.0 && u[kk] - hk[kk] <= 1.0) {
-            retry.push_back(k);
-            rpts.push_back(u);
-            rpts.back()[kk] = u[kk] - hk[kk];
-          }
-        }
-        if (!retry.empty()) {
-          if (problem.stop && problem.stop()) {
-            out.stopped = true;
-            complete = false;
-          } else {
-            const std::size_t mr = room(rpts.size());
-            rpts.resize(mr);
-            const std::vector<Evaluation> again = run_batch(rpts);
-            for (std::size_t i = 0; i < mr; ++i) {
-              const auto kk = static_cast<std::size_t>(retry[i]);
-              hk[kk] = -hk[kk];
-              col[kk] = again[i];
-            }
-            if (mr < retry.size()) {
-              out.stopped = true;
-              complete = false;
-            }
-          }
-        }
-      } else {
-        out.stopped = true;
-      }
-      for (int k = 0; k < p && complete; ++k) {
-        const Evaluation& e = col[static_cast<std::size_t>(k)];
-        if (e.residuals.size() != cur.residuals.size()) { complete = false; break; }
-        for (int i = 0; i < n; ++i) J(i, k) = (e.residuals[static_cast<std::size_t>(i)] - r(i)) / hk[static_cast<std::size_t>(k)];
-      }
-      if (!complete) break;
-      have_j = fresh = j_whole = true;
-      ++out.jacobians;
-    }
+    const bool built_here = !use_hint;  // the step is along a Jacobian built at u (not the hint)
+    use_hint = false;
+    if (built_here && !build_jacobian(r)) break;
     ++out.iterations;
     const Eigen::MatrixXd JtJ = J.transpose() * J;
     const Eigen::VectorXd g = J.transpose() * r;
     const double lambda_in = lambda, cap_in = cap;
-    const bool built_here = fresh;  // the step is along a Jacobian built at u (not the hint)
     bool improved = false;
     double gain = 0.0;
     for (int tries = 0; tries < 4 && !improved; ++tries) {
@@ -149,7 +150,6 @@ LocalResult LevenbergMarquardt::minimize(const LocalProblem& problem, const std:
       Evaluation e = eval(un);
       if (e.cost < cur.cost) {
         gain = cur.cost - e.cost;
-        have_j = fresh = false;
         u = std::move(un);
         cur = std::move(e);
         lambda = std::max(1e-6, lambda / 3.0);
@@ -171,7 +171,6 @@ LocalResult LevenbergMarquardt::minimize(const LocalProblem& problem, const std:
     if (!improved) {
       if (out.stopped) break;
       if (!built_here) {  // the hint found nothing: a Jacobian built at the same point, the iteration not counted
-        have_j = false;
         lambda = lambda_in;
         cap = cap_in;
         --it;
@@ -179,7 +178,6 @@ LocalResult LevenbergMarquardt::minimize(const LocalProblem& problem, const std:
       }
       if (o.retry_step > h) {
         h = o.retry_step;  // the same point, a wider Jacobian
-        have_j = false;
         continue;
       }
       out.converged = true;
@@ -187,8 +185,7 @@ LocalResult LevenbergMarquardt::minimize(const LocalProblem& problem, const std:
     }
     if (!o.adaptive) h = o.step;
   }
-  if (j_whole && J.size() == static_cast<Eigen::Index>(cur.residuals.size()) * p && J.allFinite())
-    out.jacobian.assign(J.data(), J.data() + J.size());
+  if (J.size() > 0 && J.allFinite()) out.jacobian.assign(J.data(), J.data() + J.size());
   out.failed_returned = cur.failed;
   out.u_returned = u;
   out.cost_returned = cur.cost;
