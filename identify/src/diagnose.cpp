@@ -83,7 +83,7 @@ void widen_robust_ranges(Diagnosis& d, const Refit& rf, const CandidateResult& c
     m = std::min(m, rss.back());
   }
   if (!std::isfinite(m)) return;
-  const double rise = 3.841 * m / std::max(1.0, n - n_params_total);
+  const double rise = 3.841 * m / std::max(1.0, n - n_params_total) * rf.rise_inflation;
   rss.push_back(m + rise);
   rss.push_back(m + rise);
   for (RobustRange& rr : d.robust) {
@@ -236,6 +236,8 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   Diagnosis d;
   bool out_of_time = false;  // a candidate skipped for search.max_time_s
   validate(baseline);
+  if (opt.uncertainty != "auto" && opt.uncertainty != "white" && opt.uncertainty != "ar1")
+    throw std::invalid_argument("diagnose.uncertainty: expected auto, white or ar1, found '" + opt.uncertainty + "'");
   for (const auto& b : baseline) {
     int trial = -1;
     split_trial_suffix(b.name, &trial);
@@ -353,7 +355,12 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
         fmt(d.loop.null_hi_J, 3) + "] J" + (d.loop.outside ? " (outside)" : " (inside)") + ", equivalent damping " +
         fmt(d.loop.equivalent_damping, 3) + " N m s/rad");
 
-  // 3. Candidates: applicable catalogue entries not already in the model.
+  // 3. Candidates: applicable catalogue entries not already in the model. On measured trials (the
+  // residual model error, correlated in time) their profile intervals are sandwich-adjusted, as the
+  // baseline's are (make_report: uncertainty auto).
+  bool measured = false;
+  for (const auto& m : fit) measured = measured || !m->trial().synthetic;
+  const bool correlated = opt.uncertainty == "ar1" || (opt.uncertainty == "auto" && measured);
   const ModelOptions best_opts = fit.front()->options_with(names, vbest);
   std::vector<const Extension*> cands;
   if (opt.candidates.empty()) {
@@ -478,7 +485,8 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
     w.score_ss = sv.squaredNorm();
     w.score_rs = r0v.dot(sv);
     // Warm-started refit along the extension's profile.
-    w.rf = refit_candidate(fit, baseline, vbest, *e, w.off, oo, inner, opt.profile_points, d.baseline.n_free + 1, r0.size(), cancel, share);
+    w.rf = refit_candidate(fit, baseline, vbest, *e, w.off, oo, inner, opt.profile_points, d.baseline.n_free + 1, r0.size(), correlated ? &e0 : nullptr, cancel,
+                           share);
     if (!w.rf.values_best.empty()) w.ev = w.rf.objective->evaluate_values(w.rf.values_best);
     if (!heldout.empty() && !w.rf.values_best.empty())
       c.heldout_rmse_deg = ankle_rmse_deg(Objective(heldout, w.rf.objective->transform(), oo).evaluate_values(w.rf.values_best));
@@ -533,9 +541,15 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
     c.residual_deg.assign(ev.residuals.begin(), ev.residuals.begin() + std::min<std::ptrdiff_t>(ev.residuals.size(), d.n_residuals));
     for (double& x : c.residual_deg) x *= ankle_sigma;  // sigma units -> deg
     c.lrt = std::max(0.0, lr);
-    c.delta_bic = -c.lrt + std::log(n);
-    c.delta_aic = -c.lrt + 2.0;
-    c.lrt_p = chi2_1_sf(c.lrt);
+    // The fixed rule's statistic, adjusted as the interval is (c.lrt over the interval line's
+    // inflation, the sandwich-adjusted likelihood ratio): an interval that holds the off value is
+    // never called significant. 1 on white-noise trials. The bootstrap rule compares the raw c.lrt with
+    // null trials that carry the residual's own AR(1) noise.
+    c.interval_inflation = rf.rise_inflation;
+    const double lr_rule = c.lrt / c.interval_inflation;
+    c.delta_bic = -lr_rule + std::log(n);
+    c.delta_aic = -lr_rule + 2.0;
+    c.lrt_p = chi2_1_sf(lr_rule);
     const double tm = e->parameter.to_model;
     c.value = rf.value / tm;
     c.ci_lo = std::min(rf.ci_lo, rf.ci_hi) / tm;

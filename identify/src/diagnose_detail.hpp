@@ -39,7 +39,10 @@ inline std::string fmt(double v, int prec = 4) {
 LocalResult polish_lm(const Objective& obj, std::vector<double> u, int max_iter, const std::atomic<bool>* cancel, int threads = 1,
                       const std::vector<double>* hint = nullptr);
 
-/// One candidate refitted along its profile (diagnose_refit.cpp).
+/// One candidate refitted along its profile (diagnose_refit.cpp). `baseline_eval` (may be null): the
+/// baseline fit's evaluation where the trials' residual is correlated in time (measured trials: model
+/// error); the interval's line then rises by the AR(1) sandwich's variance inflation along the
+/// extension's effect (Refit::rise_inflation).
 struct Refit {
   std::shared_ptr<Objective> objective;  ///< baseline parameters + the extension, all free
   std::vector<double> values_best;       ///< at the best profile point
@@ -52,6 +55,9 @@ struct Refit {
   bool lo_at_bound = false, hi_at_bound = false;
   double lower = 0, upper = 0;           ///< the profile's range (model units)
   bool log_scale = false;
+  /// The interval line's rise over chi2(1, 0.95) s^2: 1 for white residuals, else the AR(1) sandwich
+  /// variance inflation along the extension's effect at the best point (residual_covariance.hpp).
+  double rise_inflation = 1.0;
   long evaluations = 0;
   double wall_s = 0;
 };
@@ -59,7 +65,7 @@ struct Refit {
 Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit, const std::vector<ParameterSpec>& base_specs,
                       const std::vector<double>& base_values, const Extension& e, double off_user,
                       const ObjectiveOptions& oo, const SearchOptions& so_in, int grid_points, int n_params_total,
-                      std::size_t n_residuals, const std::atomic<bool>* cancel,
+                      std::size_t n_residuals, const Evaluation* baseline_eval, const std::atomic<bool>* cancel,
                       const std::function<int()>& threads_now = {});
 
 /// Sum of squared residuals per channel (Channel order) and the number of residuals per channel.

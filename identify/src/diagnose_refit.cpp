@@ -8,6 +8,7 @@
 
 #include "diagnose_detail.hpp"
 #include "parallel.hpp"
+#include "residual_covariance.hpp"
 
 namespace gaitid::identify::detail {
 
@@ -40,7 +41,8 @@ LocalResult polish_lm(const Objective& obj, std::vector<double> u, int max_iter,
 Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit, const std::vector<ParameterSpec>& base_specs,
                       const std::vector<double>& base_values, const Extension& e, double off_user,
                       const ObjectiveOptions& oo, const SearchOptions& so_in, int grid_points, int n_params_total,
-                      std::size_t n_residuals, const std::atomic<bool>* cancel, const std::function<int()>& threads_now) {
+                      std::size_t n_residuals, const Evaluation* baseline_eval, const std::atomic<bool>* cancel,
+                      const std::function<int()>& threads_now) {
   const auto t0 = std::chrono::steady_clock::now();
   const ExtensionParameter& ep = e.parameter;
   std::vector<ParameterSpec> specs = base_specs;
@@ -244,11 +246,33 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
     if (us.empty()) break;
     evaluate(us, starts);
   }
+  // A residual correlated in time (`baseline_eval` given: a measured trial, whose residual is model
+  // error): the interval's line rises by the AR(1) sandwich variance along the extension's effect over
+  // its white-noise variance (the sandwich-adjusted profile likelihood, as the fit report adjusts its
+  // profiles). The effect is the residual's change from the baseline fit to the best profile point,
+  // the other parameters refitted at both: on a linear model the extension's sensitivity with theirs
+  // projected out. A local difference at the best point measured the jump of a contact event there
+  // instead (Moore strides 2-4, ground_offset at a cliff: factor 1 where the other candidates had
+  // 1.6-3.7). With the white-noise line, Moore strides 2-4 gave metatarsal_damping c 57.5 [57.4, 57.7].
+  if (baseline_eval && !(cancel && cancel->load())) {
+    const Point& pb = pts[best_index()];
+    if (!pb.failed && pb.values.size() == specs.size()) {
+      const int t = threads_now ? std::max(1, threads_now()) : so_in.threads;
+      const Evaluation eb = out.objective->evaluate_values(pb.values, t);
+      ++out.evaluations;
+      if (!eb.failed && eb.residuals.size() == baseline_eval->residuals.size()) {
+        Eigen::MatrixXd d(static_cast<Eigen::Index>(eb.residuals.size()), 1);
+        for (std::size_t i = 0; i < eb.residuals.size(); ++i) d(static_cast<Eigen::Index>(i), 0) = eb.residuals[i] - baseline_eval->residuals[i];
+        out.rise_inflation = ar1_variance_inflation(eb, d, 0);
+      }
+    }
+  }
   // Profile likelihood (RSS = n cost^2), s^2 = RSS_min / (n - p): the 95 % interval is where the
-  // profile lies below RSS_min + chi2(1, 0.95) s^2, its ends where the profile crosses that line.
+  // profile lies below RSS_min + chi2(1, 0.95) s^2 (times rise_inflation), its ends where the profile
+  // crosses that line.
   auto threshold = [&] {
     const double m = rss(best_index());
-    return m + 3.841 * m / std::max(1.0, n - n_params_total);
+    return m + 3.841 * m / std::max(1.0, n - n_params_total) * out.rise_inflation;
   };
   // Where the extension matters (the profile at its off value lies above the line), each end is
   // refined twice: the outer point of the crossing is polished again from the inner point's

@@ -1,4 +1,6 @@
 // diagnosis_text: the diagnosis' numbers (Diagnosis) as text; computes nothing.
+#include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "diagnose_detail.hpp"
@@ -65,6 +67,19 @@ std::string diagnosis_text(const Diagnosis& d) {
                     fmt(c.lrt_p, 3).c_str(), c.heldout_rmse_deg >= 0 ? fmt(c.heldout_rmse_deg).c_str() : "-");
     }
     o << b;
+  }
+  {
+    double lo = 1e300, hi = 0;
+    for (const auto& c : d.candidates)
+      if (c.note.empty() && c.interval_inflation > 1.0) {
+        lo = std::min(lo, std::sqrt(c.interval_inflation));
+        hi = std::max(hi, std::sqrt(c.interval_inflation));
+      }
+    if (hi > 0)
+      o << "  (measured trials: each candidate's interval and its dBIC, dAIC and LRT p are sandwich-adjusted for the residual's\n"
+           "   autocorrelation: the likelihood ratio divided by the AR(1) sandwich variance over the white-noise one, "
+        << fmt(lo * lo, 3) << "-" << fmt(hi * hi, 3) << ";\n   interval half-widths about " << fmt(lo, 2) << "-" << fmt(hi, 2)
+        << " times the white-noise ones)\n";
   }
   bool any_shift = false;
   for (const auto& c : d.candidates) any_shift = any_shift || !c.shifts.empty();

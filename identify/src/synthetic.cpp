@@ -508,4 +508,55 @@ MeasuredTruthBase measured_truth_base(const Trial& measured, const ModelOptions&
   return b;
 }
 
+Trial gait_pattern_for(const ModelOptions& truth) {
+  GaitPatternSpec sp;
+  sp.load_fraction = 0.6;
+  sp.heel = truth.heel;
+  sp.forefoot = truth.forefoot;
+  return make_gait_pattern(sp);
+}
+
+ModelOptions hidden_effect_truth() {
+  ModelOptions o = synthetic_reference_model();
+  o.afo = true;
+  o.afo_k = 50;
+  o.alpha = 0.85;
+  o.integrator.rtol = 1e-6;
+  o.integrator.atol = 1e-5;
+  return o;
+}
+
+ModelOptions hidden_effect_truth(const Extension& e, double magnitude) {
+  ModelOptions o = hidden_effect_truth();
+  enable_extension(o, e, magnitude);
+  return o;
+}
+
+ModelOptions hidden_effect_fit_model() {
+  ModelOptions o = synthetic_reference_model();
+  o.afo = true;
+  o.integrator.rtol = 1e-6;
+  o.integrator.atol = 1e-5;
+  o.end_trim = 0.03;
+  o.initial_window = 0.05;
+  return o;
+}
+
+std::vector<ParameterSpec> hidden_effect_baseline(bool initial_offsets) {
+  std::vector<ParameterSpec> v{{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}};
+  if (initial_offsets) v.insert(v.end(), {{"initial.ankle", 0.0, -0.05, 0.05, false, false}, {"initial.ankle_velocity", 0.0, -1.0, 1.0, false, false}});
+  return v;
+}
+
+SearchOptions hidden_effect_search(unsigned seed, int threads, const std::string& local) {
+  SearchOptions so;
+  so.starts = 4;
+  so.max_evals = 120;
+  so.local_max_evals = 60;
+  so.local = local;
+  so.seed = seed;
+  so.threads = threads;
+  return so;
+}
+
 }  // namespace gaitid::identify

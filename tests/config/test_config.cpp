@@ -193,6 +193,7 @@ TEST(Config, TheDiagnosisThresholdAndRoundsKeys) {
   EXPECT_EQ(d.diagnose.bootstrap_trials, 0) << "the fixed rule stays the default";
   EXPECT_EQ(d.diagnose.max_rounds, 1);
   EXPECT_ERROR_WITH(load(dir, "diagnose: {threshold: bayes}\n"), ConfigError, "diagnose.threshold: expected bic or bootstrap, found 'bayes'");
+  EXPECT_ERROR_WITH(load(dir, "diagnose: {uncertainty: robust}\n"), ConfigError, "diagnose.uncertainty: expected auto, white or ar1, found 'robust'");
   EXPECT_ERROR_WITH(load(dir, "diagnose: {threshold: bootstrap, bootstrap: {trials: 5}}\n"), ConfigError,
                     "diagnose.bootstrap.trials: expected at least 20");
   EXPECT_ERROR_WITH(load(dir, "diagnose: {bootstrap: {false_alarm: 1.5}}\n"), ConfigError, "diagnose.bootstrap.false_alarm");

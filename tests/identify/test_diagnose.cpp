@@ -32,17 +32,17 @@ struct Outcome {
 
 Outcome run_case(const std::string& ext, double truth_value, unsigned seed, std::vector<std::string> only = {},
                  std::shared_ptr<const StanceModel>* model_out = nullptr) {
-  ModelOptions truth = test::hidden_truth_options();
+  ModelOptions truth = hidden_effect_truth();
   if (!ext.empty()) enable_extension(truth, find_extension(ext), truth_value);
-  Trial trial = synthesize_trial(test::pattern_for(truth), truth, 0.3, seed, "hidden " + ext);
-  auto model = std::make_shared<StanceModel>(trial, test::hidden_fit_options());
-  const SearchOptions so = test::hidden_search_options(seed);
+  Trial trial = synthesize_trial(gait_pattern_for(truth), truth, 0.3, seed, "hidden " + ext);
+  auto model = std::make_shared<StanceModel>(trial, hidden_effect_fit_model());
+  const SearchOptions so = hidden_effect_search(seed);
   if (model_out) *model_out = model;
   DiagnoseOptions dopt;
   dopt.candidates = std::move(only);
   dopt.refit = so;
   dopt.refit.local_max_evals = 8;
-  const std::vector<ParameterSpec> specs = test::hidden_baseline_parameters();
+  const std::vector<ParameterSpec> specs = hidden_effect_baseline();
   Outcome out{diagnose({model}, {}, specs, so, ObjectiveOptions{}, dopt), truth_value};
   return out;
 }
@@ -96,7 +96,7 @@ TEST(HiddenEffect, VerdictNamesEveryCatalogueEntryAndItsIntervalsCoverTheTruth) 
   // ratio statistic at the truth stayed below chi2(1, 0.95) in 9 of 10 for both entries. The one
   // afo_neutral_angle outlier (23.5) was the heel-strike sample's noise carried into the initial
   // state; with initial.ankle and initial.ankle_velocity fitted as nuisance parameters, 10 of 10.
-  // The baseline now fits those two offsets (test::hidden_baseline_parameters, as
+  // The baseline now fits those two offsets (hidden_effect_baseline, as
   // configs/diagnose_orthosis.yaml): 7 of 7 named or flagged (afo_damping c 3.88 flagged inconclusive,
   // LRT p 0.0002), 6 of 7 covered (midfoot_contact 1.73e7 [1.52e7, 2.02e7] against 1.43e7 missed).
   int covered = 0;
@@ -218,7 +218,7 @@ TEST(DiagnoseProfile, IntervalEndsLieWhereAnIndependentFitCrossesTheChiSquareLin
   const double rise = 3.841 * c.rss / (n - (o.d.n_baseline_parameters + 1));
   for (double end_deg : {c.ci_lo, c.ci_hi}) {
     const double theta0 = end_deg * M_PI / 180.0;
-    std::vector<ParameterSpec> specs = test::hidden_baseline_parameters();  // the diagnosis' baseline, theta0 held
+    std::vector<ParameterSpec> specs = hidden_effect_baseline();  // the diagnosis' baseline, theta0 held
     specs.push_back({"afo.theta0", theta0, theta0 - 1, theta0 + 1, true, false});
     Objective obj({model}, ParameterTransform(specs));
     SearchOptions so;
@@ -233,6 +233,66 @@ TEST(DiagnoseProfile, IntervalEndsLieWhereAnIndependentFitCrossesTheChiSquareLin
     std::printf("interval end %.3f deg: independent fit RSS %.4f, profile minimum %.4f, rise %.4f (%.2f of it)\n", end_deg, rss,
                 c.rss, rise, (rss - c.rss) / rise);
     EXPECT_NEAR((rss - c.rss) / rise, 1.0, 0.2) << "end " << end_deg << " deg";
+  }
+}
+
+TEST(DiagnoseProfile, Ar1IntervalLineRisesByTheLongRunVarianceOfTheNoiseAlongTheEffectAndNotOnWhiteNoise) {
+  // Hidden AFO damping c = 6 (twice its detection limit), the candidate's interval and statistic
+  // sandwich-adjusted (uncertainty ar1, as on measured trials). With white noise the adjustment must
+  // leave the line where it is (the AR(1) sandwich of a white residual is the white-noise variance).
+  // With AR(1) noise of lag-1 0.9 (a real trial's residual: 0.87-0.94) the line must rise by the noise's
+  // long-run variance along the extension's effect, d' R d / d' d with R_ij = 0.9^|i-j| the TRUE noise
+  // correlation and d the residual's change from the baseline fit to the candidate's (both evaluated
+  // here), to within what a lag-1 estimated from one stance of 66 samples leaves (a factor 1.5: the
+  // code estimates the lag-1 from the residual). Measured: white 1.201; AR(1) 6.651 against 8.094 here.
+  // The interval with the white-noise line missed the truth ([7.17, 9.64] with the truth 6); adjusted
+  // [3.49, 10].
+  const Extension& e = find_extension("afo_damping");
+  for (double lag1 : {0.0, 0.9}) {
+    const ModelOptions truth = hidden_effect_truth(e, 6.0);
+    const Trial trial = synthesize_trial(gait_pattern_for(truth), truth, 0.3, 3000, "hidden afo_damping", lag1);
+    auto model = std::make_shared<StanceModel>(trial, hidden_effect_fit_model());
+    const SearchOptions so = hidden_effect_search(3000);
+    DiagnoseOptions dopt;
+    dopt.candidates = {"afo_damping"};
+    dopt.refit = so;
+    dopt.refit.local_max_evals = 8;
+    dopt.uncertainty = "ar1";
+    const Diagnosis d = diagnose({model}, {}, hidden_effect_baseline(), so, ObjectiveOptions{}, dopt);
+    ASSERT_EQ(d.candidates.size(), 1u);
+    const CandidateResult& c = d.candidates.front();
+    ASSERT_TRUE(c.note.empty()) << c.note;
+    std::printf("lag-1 %.1f: c = %.3f [%.3f, %.3f], inflation %.3f, LR %.2f, dBIC %.2f\n", lag1, c.value, c.ci_lo, c.ci_hi,
+                c.interval_inflation, c.lrt, c.delta_bic);
+    if (lag1 == 0.0) {
+      EXPECT_GE(c.interval_inflation, 1.0);
+      EXPECT_LT(c.interval_inflation, 1.3) << "white noise";
+      continue;
+    }
+    // The effect: the candidate's residual at its fit minus the baseline's at its fit.
+    std::vector<double> base_values, cand_values;
+    for (const auto& p : d.baseline.parameters) base_values.push_back(p.value);
+    for (const auto& p : c.parameters) cand_values.push_back(p.value);
+    std::vector<ParameterSpec> specs = hidden_effect_baseline();
+    specs.push_back({e.parameter.parameter, c.value, 0.0, e.parameter.upper, false, false});
+    ASSERT_EQ(cand_values.size(), specs.size());
+    const Evaluation r0 = Objective({model}, ParameterTransform(hidden_effect_baseline())).evaluate_values(base_values);
+    const Evaluation r1 = Objective({model}, ParameterTransform(specs)).evaluate_values(cand_values);
+    ASSERT_EQ(r0.residuals.size(), r1.residuals.size());
+    const std::size_t n = r0.residuals.size();
+    double num = 0, den = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double di = r1.residuals[i] - r0.residuals[i];
+      den += di * di;
+      for (std::size_t j = 0; j < n; ++j)
+        num += di * std::pow(lag1, std::abs(static_cast<double>(i) - static_cast<double>(j))) * (r1.residuals[j] - r0.residuals[j]);
+    }
+    const double expected = num / den;
+    std::printf("  long-run variance factor along the effect with the true lag-1: %.3f (%zu samples)\n", expected, n);
+    EXPECT_GT(expected, 2.5) << "the test must tell correlated noise from white";
+    EXPECT_GT(c.interval_inflation, expected / 1.5);
+    EXPECT_LT(c.interval_inflation, expected * 1.5);
+    EXPECT_TRUE(c.ci_lo <= 6.0 && 6.0 <= c.ci_hi) << "the adjusted interval covers the truth";
   }
 }
 

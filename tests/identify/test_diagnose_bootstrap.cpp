@@ -16,11 +16,11 @@ using namespace gaitid::identify;
 
 namespace {
 Diagnosis run(double afo_c, unsigned seed) {
-  ModelOptions truth = test::hidden_truth_options();
+  ModelOptions truth = hidden_effect_truth();
   if (afo_c > 0) enable_extension(truth, find_extension("afo_damping"), afo_c);
-  const Trial trial = synthesize_trial(test::pattern_for(truth), truth, 0.3, seed, "bootstrap");
-  const ModelOptions fit_opts = test::hidden_fit_options();
-  const SearchOptions so = test::hidden_search_options(seed);
+  const Trial trial = synthesize_trial(gait_pattern_for(truth), truth, 0.3, seed, "bootstrap");
+  const ModelOptions fit_opts = hidden_effect_fit_model();
+  const SearchOptions so = hidden_effect_search(seed);
   DiagnoseOptions dopt;
   // The entries that compete for a velocity- or timing-like residual (the whole catalogue: test_diagnose).
   dopt.candidates = {"afo_damping", "moment_delay", "afo_neutral_angle"};
@@ -28,7 +28,7 @@ Diagnosis run(double afo_c, unsigned seed) {
   dopt.refit.local_max_evals = 8;
   dopt.bootstrap_trials = 200;
   dopt.bootstrap_seed = seed;
-  const std::vector<ParameterSpec> specs = test::hidden_baseline_parameters();
+  const std::vector<ParameterSpec> specs = hidden_effect_baseline();
   Diagnosis d = diagnose({std::make_shared<StanceModel>(trial, fit_opts)}, {}, specs, so, ObjectiveOptions{}, dopt);
   std::printf("[afo c %.3g, seed %u] noise %.3f deg (lag-1 %.2f), threshold %.2f (flag %.2f), null alarms %.3f; verdict %s: %s\n", afo_c, seed,
               d.calibration.noise_sigma.empty() ? 0.0 : d.calibration.noise_sigma.front(),

@@ -16,7 +16,7 @@ using namespace gaitid::identify;
 namespace {
 /// The hidden-effect truth with AFO damping c (0: none).
 ModelOptions orthosis(double c) {
-  ModelOptions o = test::hidden_truth_options();
+  ModelOptions o = hidden_effect_truth();
   o.afo_c = c;
   return o;
 }
@@ -32,7 +32,7 @@ struct LoopCase {
 /// the damping as diagnose's baseline would be, and the loop at that fit.
 LoopCase run(double c, unsigned seed) {
   const ModelOptions truth = orthosis(c);
-  const Trial pat = test::pattern_for(truth);
+  const Trial pat = gait_pattern_for(truth);
   LoopCase out;
   {
     // The closed form along the true (noise-free) motion.
@@ -43,10 +43,10 @@ LoopCase run(double c, unsigned seed) {
       out.dissipated += c * 0.5 * (s.ankle_velocity[k] * s.ankle_velocity[k] + s.ankle_velocity[k + 1] * s.ankle_velocity[k + 1]) *
                         (s.t[k + 1] - s.t[k]);
   }
-  auto model = std::make_shared<StanceModel>(synthesize_trial(pat, truth, 0.3, seed, "hidden damping"), test::hidden_fit_options());
-  const std::vector<ParameterSpec> specs{{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}};
+  auto model = std::make_shared<StanceModel>(synthesize_trial(pat, truth, 0.3, seed, "hidden damping"), hidden_effect_fit_model());
+  const std::vector<ParameterSpec> specs = hidden_effect_baseline(false);
   const Objective obj({model}, ParameterTransform(specs));
-  const SearchResult r = run_search(obj, test::hidden_search_options(seed));
+  const SearchResult r = run_search(obj, hidden_effect_search(seed));
   out.k = r.values_best[0];
   out.alpha = r.values_best[1];
   out.loop = moment_loop(obj, r.values_best, 400, 1);

@@ -10,7 +10,6 @@
 using namespace gaitid;
 using namespace gaitid::identify;
 using gaitid::test::base_options;
-using gaitid::test::pattern_for;
 
 namespace {
 struct OrthosisFit {
@@ -76,7 +75,7 @@ TEST(FootGeometry, HiddenRockerOffsetsAreRecovered) {
   ModelOptions truth = base_options();
   truth.foot_heel_dx = -0.008;
   truth.foot_metatarsal_dx = 0.02;
-  Trial trial = synthesize_trial(pattern_for(base_options()), truth, 0.3, 12, "test");
+  Trial trial = synthesize_trial(gait_pattern_for(base_options()), truth, 0.3, 12, "test");
   FitSetup setup;
   setup.trials = {trial};
   setup.model = base_options();

@@ -12,13 +12,12 @@
 using namespace gaitid;
 using namespace gaitid::identify;
 using gaitid::test::base_options;
-using gaitid::test::pattern_for;
 
 TEST(InitialState, OffsetsMoveTheSimulatedHeelStrikeState) {
   // The first output sample is the initial state: initial.ankle shifts it by exactly its value, and
   // initial.ankle_velocity shifts the first reported angular velocity by exactly its value.
   ModelOptions truth = base_options();
-  Trial trial = synthesize_trial(pattern_for(truth), truth, 0.0, 1, "test");
+  Trial trial = synthesize_trial(gait_pattern_for(truth), truth, 0.0, 1, "test");
   StanceModel model(trial, base_options());
   const StanceSimulation a = model.simulate({}, {});
   const StanceSimulation b = model.simulate({"initial.ankle", "initial.ankle_velocity"}, {0.02, -0.3});
@@ -33,7 +32,7 @@ TEST(FootGeometry, OffsetsMoveTheStanceFootsSpheresAndJoint) {
   // value (the metatarsal joint with its sphere); foot.toe.dlength lengthens the toes; the other foot
   // keeps the trial's geometry.
   ModelOptions o = base_options();
-  Trial trial = synthesize_trial(pattern_for(o), o, 0.0, 1, "test");
+  Trial trial = synthesize_trial(gait_pattern_for(o), o, 0.0, 1, "test");
   StanceModel model(trial, o);
   const core::Model a = model.build_model(o);
   ModelOptions moved = o;
@@ -232,7 +231,7 @@ TEST(ContactState, FreeOffTheFloorSlideByTheFrictionLaw) {
   // level there, mu_sl F_N plus the Stribeck peak's tail) and creeps ("stick") below. Stick-slip's
   // state is the integrator's own (its contact events); both leave the foot sticking for part of stance.
   ModelOptions truth = base_options();
-  Trial trial = synthesize_trial(pattern_for(truth), truth, 0.0, 1, "test");
+  Trial trial = synthesize_trial(gait_pattern_for(truth), truth, 0.0, 1, "test");
   for (bool regularized : {false, true}) {
     ModelOptions o = base_options();
     if (regularized) {
@@ -265,7 +264,7 @@ TEST(ActivationLag, AppliedMomentIsTheDelayedMomentThroughAFirstOrderLag) {
   // activation_tau with moment_delay: the applied moment obeys tau dM_a/dt = alpha M(t - d) - M_a from
   // M_a(t0) = alpha M(t0 - d); reference: RK4 at 1e-5 s on the trial's moment samples splined.
   ModelOptions o = base_options();
-  Trial trial = synthesize_trial(pattern_for(o), o, 0.0, 1, "test");
+  Trial trial = synthesize_trial(gait_pattern_for(o), o, 0.0, 1, "test");
   StanceModel model(trial, o);
   const double tau = 0.03, d = 0.012, alpha = 0.9;
   const StanceSimulation s = model.simulate({"activation_tau", "moment_delay", "alpha"}, {tau, d, alpha});
@@ -297,7 +296,7 @@ TEST(HeelPad, ExponentKeepsTheHeelsForceAtTheReferenceDepth) {
   // contact.heel.pad_n = n: the heel spheres' law c_N' delta^n with c_N' d_ref^n = c_N d_ref^n_heel
   // (d_ref = model.contact.heel.pad_depth); the forefoot is untouched.
   ModelOptions o = base_options();
-  Trial trial = synthesize_trial(pattern_for(o), o, 0.0, 1, "test");
+  Trial trial = synthesize_trial(gait_pattern_for(o), o, 0.0, 1, "test");
   StanceModel model(trial, o);
   const core::Model a = model.build_model(o);
   ModelOptions p = o;
@@ -323,7 +322,7 @@ TEST(HeelDrop, LowersTheStanceHeelSphereOnly) {
   // foot.heel_drop = h: the stance heel sphere's centre h lower in the foot frame; the metatarsal and
   // toe spheres and the other foot keep theirs.
   ModelOptions o = base_options();
-  Trial trial = synthesize_trial(pattern_for(o), o, 0.0, 1, "test");
+  Trial trial = synthesize_trial(gait_pattern_for(o), o, 0.0, 1, "test");
   StanceModel model(trial, o);
   const core::Model a = model.build_model(o);
   ModelOptions p = o;

@@ -12,15 +12,14 @@
 using namespace gaitid;
 using namespace gaitid::identify;
 using gaitid::test::base_options;
-using gaitid::test::pattern_for;
 
 TEST(PerTrialParameters, ASuffixedParameterActsOnItsTrialOnly) {
   // initial.ankle@1 offsets the heel-strike angle of trial 1 alone: its first sample (the initial
   // state) moves by exactly the offset, trial 0 does not move at all; an index past the trials and a
   // malformed suffix are errors that name the parameter.
   ModelOptions o = base_options();
-  auto m0 = std::make_shared<StanceModel>(synthesize_trial(pattern_for(o), o, 0.0, 1, "test"), o);
-  auto m1 = std::make_shared<StanceModel>(synthesize_trial(pattern_for(o), o, 0.0, 2, "test"), o);
+  auto m0 = std::make_shared<StanceModel>(synthesize_trial(gait_pattern_for(o), o, 0.0, 1, "test"), o);
+  auto m1 = std::make_shared<StanceModel>(synthesize_trial(gait_pattern_for(o), o, 0.0, 2, "test"), o);
   Objective obj({m0, m1}, ParameterTransform({{"initial.ankle@1", 0.0, -0.05, 0.05, false, false}}));
   const Evaluation a = obj.evaluate_values({0.0}), b = obj.evaluate_values({0.02});
   ASSERT_FALSE(a.failed || b.failed);
@@ -67,7 +66,7 @@ TEST(PerTrialParameters, ASuffixedParameterActsOnItsTrialOnly) {
 
 TEST(Objective, FailedSimulationIsARejectedPointNotACrash) {
   ModelOptions truth = base_options();
-  Trial trial = synthesize_trial(pattern_for(truth), truth, 0.3, 7, "test");
+  Trial trial = synthesize_trial(gait_pattern_for(truth), truth, 0.3, 7, "test");
   ModelOptions o = base_options();
   o.integrator.max_steps = 20;  // cannot finish: every evaluation fails
   auto model = std::make_shared<StanceModel>(trial, o);
@@ -84,7 +83,7 @@ TEST(Objective, StridesSimulatedOnThreadsGiveEachStrideAloneInTrialOrder) {
   // each stride's own objective's residuals one after another, as the serial call gives them.
   ModelOptions o = base_options();
   std::vector<std::shared_ptr<const StanceModel>> ms;
-  for (unsigned s : {1u, 2u, 3u}) ms.push_back(std::make_shared<StanceModel>(synthesize_trial(pattern_for(o), o, 0.2, s, "test"), o));
+  for (unsigned s : {1u, 2u, 3u}) ms.push_back(std::make_shared<StanceModel>(synthesize_trial(gait_pattern_for(o), o, 0.2, s, "test"), o));
   const std::vector<ParameterSpec> specs{{"contact.heel.cN", 2e6, 1e5, 1e8, false, true}, {"initial.ankle", 0.01, -0.05, 0.05, false, false}};
   const Objective all(ms, ParameterTransform(specs));
   const std::vector<double> u = all.transform().initial_unit();

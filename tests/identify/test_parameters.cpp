@@ -9,7 +9,6 @@
 using namespace gaitid;
 using namespace gaitid::identify;
 using gaitid::test::base_options;
-using gaitid::test::pattern_for;
 
 TEST(Parameters, BadDeclarationsAreRejectedWithTheName) {
   auto msg = [](std::vector<ParameterSpec> s) {

@@ -11,7 +11,6 @@
 using namespace gaitid;
 using namespace gaitid::identify;
 using gaitid::test::base_options;
-using gaitid::test::pattern_for;
 
 TEST(ProfileInterval, EndsWhereTheCostCrossesTheChiSquareThresholdAndMatchesTheJacobianOnASmoothFit) {
   // One free parameter (k; alpha fixed at the truth): the profile is the cost itself, so at each end
@@ -22,7 +21,7 @@ TEST(ProfileInterval, EndsWhereTheCostCrossesTheChiSquareThresholdAndMatchesTheJ
   truth.afo = true;
   truth.afo_k = 60;
   truth.alpha = 0.8;
-  const Trial trial = synthesize_trial(pattern_for(truth), truth, 0.3, 7, "test");
+  const Trial trial = synthesize_trial(gait_pattern_for(truth), truth, 0.3, 7, "test");
   ModelOptions start = base_options();
   start.afo = true;
   start.alpha = 0.8;

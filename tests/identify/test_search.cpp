@@ -10,7 +10,6 @@
 using namespace gaitid;
 using namespace gaitid::identify;
 using gaitid::test::base_options;
-using gaitid::test::pattern_for;
 
 namespace {
 std::shared_ptr<StanceModel> orthosis_model(double k_true, double alpha_true, double noise_deg, unsigned seed) {

@@ -9,7 +9,6 @@
 using namespace gaitid;
 using namespace gaitid::identify;
 using gaitid::test::base_options;
-using gaitid::test::pattern_for;
 
 TEST(MeasuredTruthBase, StartsOnASampleAndReproducesItself) {
   // A "measured" trial whose stance window starts between samples (the pattern at 100 Hz, window
@@ -19,7 +18,7 @@ TEST(MeasuredTruthBase, StartsOnASampleAndReproducesItself) {
   truth.afo = true;
   truth.afo_k = 50;
   truth.alpha = 0.85;
-  Trial measured = pattern_for(truth);
+  Trial measured = gait_pattern_for(truth);
   const double dt = measured.time[1] - measured.time[0];
   measured.stance_start = measured.time[0] + 0.53 * dt;
   const MeasuredTruthBase b = measured_truth_base(measured, truth);

@@ -260,10 +260,10 @@ std::string to_yaml(const identify::Diagnosis& d, const config::Config& c, const
       y << YAML::Key << "delta_bic" << YAML::Value << k.delta_bic;
       y << YAML::Key << "delta_aic" << YAML::Value << k.delta_aic;
       y << YAML::Key << "lrt_p" << YAML::Value << k.lrt_p;
-      if (k.bootstrap_p >= 0) {
-        y << YAML::Key << "lr" << YAML::Value << k.lrt;
-        y << YAML::Key << "bootstrap_p" << YAML::Value << k.bootstrap_p;
-      }
+      y << YAML::Key << "lr" << YAML::Value << k.lrt;
+      // delta_bic, delta_aic and lrt_p come from lr / this (1: white residuals; measured trials: the AR(1) sandwich's)
+      y << YAML::Key << "lr_variance_inflation" << YAML::Value << k.interval_inflation;
+      if (k.bootstrap_p >= 0) y << YAML::Key << "bootstrap_p" << YAML::Value << k.bootstrap_p;
       if (k.heldout_rmse_deg >= 0) y << YAML::Key << "heldout_rmse_deg" << YAML::Value << k.heldout_rmse_deg;
       y << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
       y << YAML::Key << k.key << YAML::Value << YAML::BeginMap << YAML::Key << "value" << YAML::Value << k.value

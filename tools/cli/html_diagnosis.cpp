@@ -143,7 +143,13 @@ std::string candidates_section(const identify::Diagnosis& d, const identify::Dia
   o << "<section id=\"candidates\">\n<h2>Candidates</h2>\n<p class=\"note\">Ranked by the residual's share along each extension's sensitivity. A candidate "
        "earns its parameter when &Delta;BIC &lt; &minus;"
     << html::num(opt.min_delta_bic, 3) << " and the likelihood-ratio p &lt; " << html::num(opt.lrt_alpha, 3)
-    << (d.heldout_rmse_deg >= 0 ? " and it does no worse on the held-out trials" : "") << ".</p>\n";
+    << (d.heldout_rmse_deg >= 0 ? " and it does no worse on the held-out trials" : "") << "."
+    << (std::any_of(d.candidates.begin(), d.candidates.end(), [](const identify::CandidateResult& c) { return c.interval_inflation > 1.0; })
+            ? " Measured trials: each interval and its &Delta;BIC, &Delta;AIC and LRT p are sandwich-adjusted for the residual's "
+              "autocorrelation (the likelihood ratio divided by the AR(1) long-run variance factor along the candidate's effect; "
+              "&times;: the interval's half-width over the white-noise one)."
+            : "")
+    << "</p>\n";
   o << "<table>\n<tr><th>candidate</th><th>score</th><th>fitted</th><th>95 % interval</th><th>RMSE (deg)</th><th>&Delta;BIC</th><th>&Delta;AIC</th><th>LRT p</th>"
     << (d.heldout_rmse_deg >= 0 ? "<th>held-out RMSE (deg)</th>" : "") << "<th>largest shift of a headline parameter</th></tr>\n";
   for (const auto& c : d.candidates) {
@@ -155,7 +161,9 @@ std::string candidates_section(const identify::Diagnosis& d, const identify::Dia
     }
     o << html::td(c.score, 3) << html::td(html::num(c.value, 4) + " " + escape(c.unit) + (c.at_bound != "no" ? " " + html::badge("at " + c.at_bound + " bound", "warn") : ""))
       << "<td class=\"num\">[" << html::num(c.ci_lo, 4) << ", " << html::num(c.ci_hi, 4) << "]"
-      << (c.ci_open != "no" ? " " + html::badge(c.ci_open == "both" ? "both ends at the bounds" : c.ci_open + " end at the bound", "warn") : "") << "</td>"
+      << (c.ci_open != "no" ? " " + html::badge(c.ci_open == "both" ? "both ends at the bounds" : c.ci_open + " end at the bound", "warn") : "")
+      << (c.interval_inflation > 1.0 ? " <span class=\"note\">(&times;" + html::num(std::sqrt(c.interval_inflation), 3) + " for autocorrelation)</span>" : "")
+      << "</td>"
       << html::td(c.rmse_deg, 4) << html::td(c.delta_bic, 3)
       << html::td(c.delta_aic, 3) << html::td(c.lrt_p, 3);
     if (d.heldout_rmse_deg >= 0) o << html::td(c.heldout_rmse_deg, 4);
@@ -169,10 +177,12 @@ std::string candidates_section(const identify::Diagnosis& d, const identify::Dia
   const double n = static_cast<double>(d.n_residuals);
   const double r0 = d.baseline.cost_final;
   const double q = chi2_1_quantile(opt.lrt_alpha);
-  const double bic_line = n > 0 ? r0 * std::exp(-(opt.min_delta_bic + std::log(n)) / (2 * n)) : kNaN;
-  const double lrt_line = n > 0 ? r0 * std::exp(-q / (2 * n)) : kNaN;
   o << "<div class=\"grid\">\n";
   for (const auto& c : d.candidates) {
+    // The fixed rule reads the statistic over the candidate's interval inflation (1 on white-noise trials).
+    const double f = c.interval_inflation;
+    const double bic_line = n > 0 ? r0 * std::exp(-f * (opt.min_delta_bic + std::log(n)) / (2 * n)) : kNaN;
+    const double lrt_line = n > 0 ? r0 * std::exp(-f * q / (2 * n)) : kNaN;
     o << "<div id=\"cand-" << escape(c.name) << "\">";
     if (c.profile_values.empty()) {
       o << "<h3>" << escape(c.name) << "</h3><p class=\"note\">" << escape(c.note.empty() ? "no profile" : c.note) << "</p></div>\n";
@@ -240,8 +250,14 @@ std::string candidates_section(const identify::Diagnosis& d, const identify::Dia
     }
     o << html::figure(plot::render(ch), cap) << "</div>\n";
   }
-  o << "</div>\n<p class=\"note\">The lower panel of each profile is the upper one near the lines (points above its top left out). Below the grey lines the candidate earns its parameter by that test (&Delta;BIC line: RMSE " << html::num(bic_line, 4)
-    << ", likelihood-ratio line: " << html::num(lrt_line, 4) << ", from the baseline's " << html::num(r0, 4) << " over " << d.n_residuals << " residuals).</p>\n";
+  o << "</div>\n<p class=\"note\">The lower panel of each profile is the upper one near the lines (points above its top left out). Below the grey lines the candidate earns its parameter by that test (&Delta;BIC line: RMSE " << html::num(n > 0 ? r0 * std::exp(-(opt.min_delta_bic + std::log(n)) / (2 * n)) : kNaN, 4)
+    << ", likelihood-ratio line: " << html::num(n > 0 ? r0 * std::exp(-q / (2 * n)) : kNaN, 4) << ", from the baseline's " << html::num(r0, 4) << " over "
+    << d.n_residuals << " residuals"
+    << (std::any_of(d.candidates.begin(), d.candidates.end(), [](const identify::CandidateResult& c) { return c.interval_inflation > 1.0; })
+            ? "; on measured trials each candidate's lines lie lower by its autocorrelation factor, the likelihood ratio it must reach that "
+              "many times larger"
+            : "")
+    << ").</p>\n";
   o << "</section>\n";
   return o.str();
 }

@@ -181,7 +181,7 @@ void read_config(Config& c, const YamlReader& y) {
   if (R["diagnose"]) {
     const YAML::Node& D = R["diagnose"];
     y.keys(D, "diagnose", {"candidates", "min_delta_bic", "lrt_alpha", "noise_deg", "profile_points", "iterations", "heldout",
-                                   "threshold", "bootstrap", "rounds"});
+                                   "threshold", "bootstrap", "rounds", "uncertainty"});
     auto& d = c.diagnose;
     if (D["candidates"]) {
       if (!D["candidates"].IsSequence()) y.fail("diagnose.candidates", "expected a list of extension names, found '" + (D["candidates"].IsScalar() ? D["candidates"].Scalar() : std::string("a mapping")) + "'");
@@ -222,6 +222,11 @@ void read_config(Config& c, const YamlReader& y) {
     }
     if (rule == "bootstrap" && d.bootstrap_trials <= 0) d.bootstrap_trials = 400;
     if (rule == "bic") d.bootstrap_trials = 0;
+    if (D["uncertainty"]) {
+      d.uncertainty = y.str(D["uncertainty"], "diagnose.uncertainty");
+      if (d.uncertainty != "auto" && d.uncertainty != "white" && d.uncertainty != "ar1")
+        y.fail("diagnose.uncertainty", "expected auto, white or ar1, found '" + d.uncertainty + "'");
+    }
     if (D["rounds"]) d.max_rounds = static_cast<int>(y.count(D["rounds"], "diagnose.rounds", 1, 100));
     if (!(d.lrt_alpha > 0 && d.lrt_alpha < 1))
       y.fail("diagnose.lrt_alpha", "expected a number in (0, 1), found " + number_text(d.lrt_alpha));

@@ -14,6 +14,10 @@
 //   configs/diagnose_orthosis.yaml and the hidden-effect tests do.
 // --profile: after each line, every candidate's statistic, largest headline shift and profile (value:cost).
 // --null: trials without any effect (false alarms); magnitudes are ignored.
+// --noise-lag1 R: AR(1) noise of lag-1 autocorrelation R (the same 0.3 deg level) instead of white noise: the
+//   correlated model error of a real trial's residual (0.87-0.94 on Moore 2015 and subject01).
+// --uncertainty auto|white|ar1: the candidates' interval line (DiagnoseOptions::uncertainty; auto: white here).
+// --only-own: refit the hidden entry alone (its interval's coverage over seeds, a tenth of the time).
 // --multiples a,b: magnitudes a, b, ... times each entry's detection limit (the `limit` table below:
 //   the lower ends of the hidden-effect tests' ranges) instead of the ladders (issue 13's table: 1,2,4).
 // Each line also gives the baseline's afo.k and alpha with their 95 % intervals (truth 50, 0.85), whether
@@ -30,10 +34,8 @@
 
 #include "gaitid/identify/diagnose.hpp"
 #include "gaitid/identify/synthetic.hpp"
-#include "hidden_trial.hpp"
 
 using namespace gaitid::identify;
-using namespace gaitid::study;
 
 int main(int argc, char** argv) {
   std::vector<std::string> entries;
@@ -41,7 +43,9 @@ int main(int argc, char** argv) {
   int seeds = 1, threads = 2, top = 0, bootstrap = 0;
   bool null_trials = false, show_profile = false, free_initial = true;
   unsigned seed0 = 500;
-  std::string local = "lm";
+  std::string local = "lm", uncertainty = "auto";
+  double noise_lag1 = 0.0;
+  bool only_own = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--entries") && i + 1 < argc) {
       std::stringstream ss(argv[++i]);
@@ -71,12 +75,18 @@ int main(int argc, char** argv) {
       free_initial = true;
     } else if (!std::strcmp(argv[i], "--profile")) {
       show_profile = true;
+    } else if (!std::strcmp(argv[i], "--noise-lag1") && i + 1 < argc) {
+      noise_lag1 = std::atof(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--uncertainty") && i + 1 < argc) {
+      uncertainty = argv[++i];
+    } else if (!std::strcmp(argv[i], "--only-own")) {
+      only_own = true;
     } else if (!std::strcmp(argv[i], "--null")) {
       null_trials = true;
     } else if (!std::strcmp(argv[i], "--top") && i + 1 < argc) {
       top = std::atoi(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: gaitid_detection_limits [--entries a,b] [--seeds N] [--seed0 S] [--threads N] [--top N] [--magnitudes x,y] [--local lm|bobyqa] [--bootstrap B] [--multiples a,b] [--null] [--fixed-initial] [--profile]\n");
+      std::fprintf(stderr, "usage: gaitid_detection_limits [--entries a,b] [--seeds N] [--seed0 S] [--threads N] [--top N] [--magnitudes x,y] [--local lm|bobyqa] [--bootstrap B] [--multiples a,b] [--null] [--fixed-initial] [--profile] [--noise-lag1 R] [--uncertainty auto|white|ar1] [--only-own]\n");
       return 2;
     }
   }
@@ -127,36 +137,24 @@ int main(int argc, char** argv) {
       std::vector<double> k_shift, a_shift;
       for (int s = 0; s < seeds; ++s) {
         const unsigned seed = seed0 + static_cast<unsigned>(s);
-        const ModelOptions truth = null_trials ? [] {
-          ModelOptions t = hidden_base_options();
-          t.afo_k = 50;
-          t.alpha = 0.85;
-          return t;
-        }()
-                                               : hidden_truth(ext, mag);
+        const ModelOptions truth = null_trials ? hidden_effect_truth() : hidden_effect_truth(ext, mag);
         Trial trial;
         try {
-          trial = synthesize_trial(hidden_pattern(truth), truth, 0.3, seed, "detection limit " + name);
+          trial = synthesize_trial(gait_pattern_for(truth), truth, 0.3, seed, "detection limit " + name, noise_lag1);
         } catch (const std::exception& e) {
           std::printf("%-20s %10.4g %5u  truth simulation failed: %s\n", name.c_str(), mag, seed, e.what());
           continue;
         }
-        auto model = std::make_shared<StanceModel>(trial, hidden_fit_options());
-        SearchOptions so;
-        so.starts = 4;
-        so.max_evals = 120;
-        so.local_max_evals = 60;
-        so.local = local;
-        so.seed = seed;
-        so.threads = threads;
+        auto model = std::make_shared<StanceModel>(trial, hidden_effect_fit_model());
+        const SearchOptions so = hidden_effect_search(seed, threads, local);
         DiagnoseOptions d;
         d.refit.threads = threads;
         d.bootstrap_trials = bootstrap;
         d.bootstrap_seed = seed;
-        std::vector<ParameterSpec> base{{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}};
-        if (free_initial)  // the initial ankle state's offsets from the swing window: nuisance parameters of the baseline
-          base.insert(base.end(), {{"initial.ankle", 0, -0.05, 0.05, false, false}, {"initial.ankle_velocity", 0, -1, 1, false, false}});
-        const Diagnosis r = diagnose({model}, {}, base, so, ObjectiveOptions{}, d);
+        d.uncertainty = uncertainty;
+        if (only_own && !null_trials) d.candidates = {name};
+        // The initial ankle state's offsets from the swing window: nuisance parameters of the baseline (--fixed-initial: none).
+        const Diagnosis r = diagnose({model}, {}, hidden_effect_baseline(free_initial), so, ObjectiveOptions{}, d);
         const bool ok = !null_trials && r.verdict.cause == name;
         // The fixed rule's verdict from the same refits (Delta BIC below -min_delta_bic, LRT p < lrt_alpha,
         // flagged at lrt_alpha / candidates): decide_verdict on a copy without the calibration.

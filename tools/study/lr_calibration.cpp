@@ -17,10 +17,8 @@
 #include "gaitid/identify/diagnose.hpp"
 #include "gaitid/identify/search.hpp"
 #include "gaitid/identify/synthetic.hpp"
-#include "hidden_trial.hpp"
 
 using namespace gaitid::identify;
-using namespace gaitid::study;
 
 int main(int argc, char** argv) {
   std::string entry, local = "lm";
@@ -55,9 +53,9 @@ int main(int argc, char** argv) {
   try {
     const Extension& e = find_extension(entry);
     const ExtensionParameter& P = e.parameter;
-    const ModelOptions truth = hidden_truth(e, magnitude);
-    const Trial pattern = hidden_pattern(truth);
-    const ModelOptions fo = hidden_fit_options();
+    const ModelOptions truth = hidden_effect_truth(e, magnitude);
+    const Trial pattern = gait_pattern_for(truth);
+    const ModelOptions fo = hidden_effect_fit_model();
     const double lo = std::min(P.lower, P.upper) * P.to_model, hi = std::max(P.lower, P.upper) * P.to_model;
     std::printf("gaitid_lr_calibration: %s = %g %s, %d seeds from %u, %s, %s polish, %d starts, %d evaluations\n", entry.c_str(),
                 magnitude, P.unit.c_str(), seeds, seed0, nuisance ? "initial.ankle and initial.ankle_velocity free" : "no nuisance parameters",
@@ -68,11 +66,7 @@ int main(int argc, char** argv) {
       const Trial trial = synthesize_trial(pattern, truth, 0.3, seed, "gaitid_lr_calibration");
       auto model = std::make_shared<StanceModel>(trial, fo);
       auto specs_for = [&](bool held) {
-        std::vector<ParameterSpec> v{{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}};
-        if (nuisance) {
-          v.push_back({"initial.ankle", 0.0, -0.05, 0.05, false, false});
-          v.push_back({"initial.ankle_velocity", 0.0, -1.0, 1.0, false, false});
-        }
+        std::vector<ParameterSpec> v = hidden_effect_baseline(nuisance);
         const double mid = P.log_scale ? std::sqrt(lo * hi) : 0.5 * (lo + hi);
         v.push_back({P.parameter, held ? magnitude * P.to_model : mid, lo, hi, held, P.log_scale});
         return v;

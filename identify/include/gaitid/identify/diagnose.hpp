@@ -155,13 +155,19 @@ struct CandidateResult {
   bool refit_ok = false;
   std::string note;
   double value = 0, stderr_ = -1, ci_lo = 0, ci_hi = 0;  ///< fitted parameter, user units
+  /// The interval line's rise (chi2(1, 0.95) s^2) is multiplied by this, and delta_bic, delta_aic and
+  /// lrt_p are computed from lrt divided by it (the sandwich-adjusted likelihood ratio): 1 on synthetic
+  /// trials (white noise); on measured ones the AR(1) sandwich variance of the parameter over its
+  /// white-noise variance (the residual is model error, correlated over tens of samples), as the fit
+  /// report's intervals. `lrt` itself stays the raw statistic (the bootstrap rule's).
+  double interval_inflation = 1;
   std::string at_bound = "no";
   /// no | lower | upper | both: that end of the interval is the refit's bound, not a crossing of the
   /// interval's line (the data allow values beyond the catalogue's range).
   std::string ci_open = "no";
   std::vector<ParameterReport> parameters;  ///< all refit parameters (model units)
   double rmse_deg = 0, rss = 0;
-  double delta_bic = 0, delta_aic = 0, lrt = 0, lrt_p = 1;  ///< lrt: the likelihood-ratio statistic (2 Delta ln L)
+  double delta_bic = 0, delta_aic = 0, lrt = 0, lrt_p = 1;  ///< lrt: the likelihood-ratio statistic (2 Delta ln L); see interval_inflation
   /// Bootstrap p value of its statistic against the null trials' largest over the catalogue (family-wise); -1 not run.
   double bootstrap_p = -1;
   double heldout_rmse_deg = -1;   ///< < 0 when no held-out trials
@@ -221,6 +227,11 @@ struct DiagnoseOptions {
   /// Delta BIC (6: the upper end of Kass and Raftery's "positive" evidence; beyond it "strong").
   double alternative_delta_bic = 6.0;
   double noise_deg = 0.0;               ///< known angle noise; 0 = estimate from second differences
+  /// The candidates' profile intervals: "white" (chi2(1, 0.95) s^2 above the minimum), "ar1" (that rise
+  /// times the AR(1) sandwich's variance inflation of the candidate's parameter: a residual correlated
+  /// in time), or "auto": white on trials gaitid synthesised, ar1 where a fit trial is measured (as the
+  /// fit report's ReportOptions::uncertainty).
+  std::string uncertainty = "auto";
   /// The calibrated rule: null trials simulated from the baseline fit (Calibration); 0 = the fixed rule.
   int bootstrap_trials = 0;
   unsigned bootstrap_seed = 1;

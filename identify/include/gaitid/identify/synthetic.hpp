@@ -7,6 +7,9 @@
 #include <random>
 
 #include "gaitid/identify/forward_model.hpp"
+#include "gaitid/identify/parameter_registry.hpp"
+#include "gaitid/identify/parameters.hpp"
+#include "gaitid/identify/search.hpp"
 #include "gaitid/identify/trial.hpp"
 
 namespace gaitid::identify {
@@ -40,6 +43,30 @@ ModelOptions synthetic_reference_model();
 /// Kinematics, moment and belt of one stride, right stance window [0, stance_fraction * period].
 /// The stance ankle holds the pattern's angle (to be replaced by a simulation's).
 Trial make_gait_pattern(const GaitPatternSpec& spec);
+
+/// gaitid's gait pattern for `truth`'s contact: 60 % of the body weight on the stance foot, the pelvis
+/// placed with truth's heel and forefoot contact (the synthetic trials of the tests and studies).
+Trial gait_pattern_for(const ModelOptions& truth);
+
+/// The hidden-effect protocol of the diagnosis, one definition for its tests (tests/identify/test_diagnose*.cpp)
+/// and studies (gaitid_detection_limits, gaitid_lr_calibration), as configs/diagnose_orthosis.yaml fits:
+/// the truth is the synthetic reference model with the AFO worn, k = 50, alpha = 0.85, integrated at
+/// 1e-6 / 1e-5 (the diagnosis compares RMSEs a few thousandths of a degree apart), with `e` on at
+/// `magnitude` (user units; without `e`: a null trial). Noise 0.3 deg on gait_pattern_for(truth).
+ModelOptions hidden_effect_truth();
+ModelOptions hidden_effect_truth(const Extension& e, double magnitude);
+/// The model such a trial is fitted with: the AFO worn, integrated as the truth, trimmed 0.03 s before
+/// toe off, the initial state from the last 0.05 s of swing.
+ModelOptions hidden_effect_fit_model();
+/// The baseline's parameters: afo.k (log) in [1, 300] and alpha in [0.4, 1.2], and with `initial_offsets`
+/// the stance ankle's initial angle and rate offsets from the swing window as nuisances. With the
+/// initial state taken from the noisy last 50 ms of swing and not refitted, 3 of 20 null trials named
+/// an effect (heel_drop 2, heel_pad_exponent 1) that absorbed that error; with the offsets fitted, 0 of 20
+/// (gaitid_detection_limits --null --seeds 20 --seed0 2000).
+std::vector<ParameterSpec> hidden_effect_baseline(bool initial_offsets = true);
+/// The baseline's search: 4 LHS starts, 120 evaluations, polishes by `local` (Levenberg-Marquardt:
+/// BOBYQA's stalled in other basins of (k, alpha) on some of these trials) of at most 60, seeded.
+SearchOptions hidden_effect_search(unsigned seed, int threads = 2, const std::string& local = "lm");
 
 /// Noise seed of stride j of a multi-stride synthetic trial (stride 0 keeps `seed`): gaitid simulate
 /// and gaitid_coverage draw the same noise for the same seed.
