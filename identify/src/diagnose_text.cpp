@@ -77,7 +77,7 @@ std::string diagnosis_text(const Diagnosis& d) {
       }
     if (hi > 0)
       o << "  (measured trials: each candidate's interval and its dBIC, dAIC and LRT p are sandwich-adjusted for the residual's\n"
-           "   autocorrelation: the likelihood ratio divided by the AR(1) sandwich variance over the white-noise one, "
+           "   autocorrelation: the likelihood ratio divided by the AR(1) long-run variance factor along each one's effect, "
         << fmt(lo * lo, 3) << "-" << fmt(hi * hi, 3) << ";\n   interval half-widths about " << fmt(lo, 2) << "-" << fmt(hi, 2)
         << " times the white-noise ones)\n";
   }
