@@ -6,8 +6,7 @@
 
 namespace gaitid::identify::detail {
 
-// Newey-West: S = sum over the
-// (trial, channel) blocks of sum_{|l| <= L} (1 - |l| / (L + 1)) sum_t g_t g_{t-l}^T, g_t = J_t^T r_t.
+// Newey-West: S = sum over the (trial, channel) blocks of sum_{|l| <= L} (1 - |l| / (L + 1)) sum_t g_t g_{t-l}^T, g_t = J_t^T r_t.
 // The bandwidth is Andrews' (1991) plug-in for Bartlett weights and AR(1) residuals,
 // L = 1.1447 (a n)^(1/3), a = 4 rho^2 / ((1 - rho)^2 (1 + rho)^2), rho the pooled lag-1 autocorrelation.
 NeweyWest newey_west(const Evaluation& e, const Eigen::MatrixXd& J, bool sandwich, bool ar1) {

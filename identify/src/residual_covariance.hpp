@@ -27,7 +27,8 @@ NeweyWest newey_west(const Evaluation& e, const Eigen::MatrixXd& J, bool sandwic
 /// Variance of free parameter `k`'s estimate under the AR(1) sandwich over its white-noise variance
 /// s^2 [(J^T J)^-1]_kk (s^2 = RSS / (n - p)), at least 1: how much higher a profile's interval line
 /// must rise (chi2(1, 0.95) s^2 times it, the sandwich-adjusted profile likelihood) when the residual is
-/// correlated. 1 where J is empty, rank-deficient in k, or the residual white.
+/// correlated. With J one column d (a direction in residual space: the diagnosis passes a candidate's
+/// effect) it is d' Sigma d / (s^2 d'd). 1 where J is empty or rank-deficient, or the residual white.
 double ar1_variance_inflation(const Evaluation& e, const Eigen::MatrixXd& J, int k);
 
 }  // namespace gaitid::identify::detail

@@ -16,7 +16,8 @@
 // --null: trials without any effect (false alarms); magnitudes are ignored.
 // --noise-lag1 R: AR(1) noise of lag-1 autocorrelation R (the same 0.3 deg level) instead of white noise: the
 //   correlated model error of a real trial's residual (0.87-0.94 on Moore 2015 and subject01).
-// --uncertainty auto|white|ar1: the candidates' interval line (DiagnoseOptions::uncertainty; auto: white here).
+// --uncertainty auto|white|ar1: the candidates' interval line and the fixed rule's statistic (DiagnoseOptions::uncertainty;
+//   auto: white on these synthetic trials).
 // --only-own: refit the hidden entry alone (its interval's coverage over seeds, a tenth of the time).
 // --multiples a,b: magnitudes a, b, ... times each entry's detection limit (the `limit` table below:
 //   the lower ends of the hidden-effect tests' ranges) instead of the ladders (issue 13's table: 1,2,4).
