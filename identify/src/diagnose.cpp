@@ -1,6 +1,7 @@
 #include "gaitid/identify/diagnose.hpp"
 
 #include "diagnose_detail.hpp"
+#include "residual_covariance.hpp"
 #include "parallel.hpp"
 
 #include <Eigen/Dense>
@@ -358,9 +359,7 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   // 3. Candidates: applicable catalogue entries not already in the model. On measured trials (the
   // residual model error, correlated in time) their profile intervals are sandwich-adjusted, as the
   // baseline's are (make_report: uncertainty auto).
-  bool measured = false;
-  for (const auto& m : fit) measured = measured || !m->trial().synthetic;
-  const bool correlated = opt.uncertainty == "ar1" || (opt.uncertainty == "auto" && measured);
+  const bool correlated = opt.uncertainty == "ar1" || (opt.uncertainty == "auto" && detail::any_measured(fit));
   const ModelOptions best_opts = fit.front()->options_with(names, vbest);
   std::vector<const Extension*> cands;
   if (opt.candidates.empty()) {

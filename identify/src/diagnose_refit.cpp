@@ -77,6 +77,8 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
     bool failed = false;
   };
   std::vector<Point> pts;
+  // The threads this refit may use now (more as the diagnosis' other refits finish). No effect on the result.
+  auto threads = [&] { return threads_now ? std::max(1, threads_now()) : so_in.threads; };
   const int inner_iterations = std::max(2, so_in.local_max_evals);
   // Evaluate the profile at u values in parallel, each warm-started from the predicted start below, else
   // from the nearest known point (whose Jacobian is the first step's either way), or from `starts[i]`
@@ -84,9 +86,8 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   // point when it is lower (another warm start reached a better basin).
   auto evaluate = [&](const std::vector<double>& us, const std::vector<std::vector<double>>& starts = {}) {
     std::vector<Point> fresh(us.size());
-    // The threads this refit may use now (more as the diagnosis' other refits finish): over the points,
-    // and within a point's polish where there are fewer points than threads. No effect on the result.
-    const int t = threads_now ? std::max(1, threads_now()) : so_in.threads;
+    // Over the points, and within a point's polish where there are fewer points than threads.
+    const int t = threads();
     const int per_point = std::max(1, detail::thread_count(t) / std::max<int>(1, static_cast<int>(us.size())));
     detail::parallel_for(us.size(), t, [&](std::size_t i) {
       fresh[i].u = us[i];
@@ -257,8 +258,7 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   if (baseline_eval && !(cancel && cancel->load())) {
     const Point& pb = pts[best_index()];
     if (!pb.failed && pb.values.size() == specs.size()) {
-      const int t = threads_now ? std::max(1, threads_now()) : so_in.threads;
-      const Evaluation eb = out.objective->evaluate_values(pb.values, t);
+      const Evaluation eb = out.objective->evaluate_values(pb.values, threads());
       ++out.evaluations;
       if (!eb.failed && eb.residuals.size() == baseline_eval->residuals.size()) {
         Eigen::MatrixXd d(static_cast<Eigen::Index>(eb.residuals.size()), 1);

@@ -69,16 +69,16 @@ std::string diagnosis_text(const Diagnosis& d) {
     o << b;
   }
   {
-    double lo = 1e300, hi = 0;
+    double lo = 1e300, hi = 0;  // the candidates' factors F
     for (const auto& c : d.candidates)
       if (c.note.empty() && c.interval_inflation > 1.0) {
-        lo = std::min(lo, std::sqrt(c.interval_inflation));
-        hi = std::max(hi, std::sqrt(c.interval_inflation));
+        lo = std::min(lo, c.interval_inflation);
+        hi = std::max(hi, c.interval_inflation);
       }
     if (hi > 0)
       o << "  (measured trials: each candidate's interval and its dBIC, dAIC and LRT p are sandwich-adjusted for the residual's\n"
            "   autocorrelation: the likelihood ratio divided by the AR(1) long-run variance factor along each one's effect, "
-        << fmt(lo * lo, 3) << "-" << fmt(hi * hi, 3) << ";\n   interval half-widths about " << fmt(lo, 2) << "-" << fmt(hi, 2)
+        << fmt(lo, 3) << "-" << fmt(hi, 3) << ";\n   interval half-widths about " << fmt(std::sqrt(lo), 2) << "-" << fmt(std::sqrt(hi), 2)
         << " times the white-noise ones)\n";
   }
   bool any_shift = false;

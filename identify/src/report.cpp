@@ -184,9 +184,7 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
   }
   // Channels and the interval method.
   r.weighting = objective.options().weighting;
-  bool measured = false;
-  for (const auto& m : objective.models()) measured = measured || !m->trial().synthetic;
-  r.uncertainty_method = options.uncertainty == "auto" ? (measured ? "ar1" : "white") : options.uncertainty;
+  r.uncertainty_method = options.uncertainty == "auto" ? (detail::any_measured(objective.models()) ? "ar1" : "white") : options.uncertainty;
   if (r.uncertainty_method != "white" && r.uncertainty_method != "newey_west" && r.uncertainty_method != "ar1")
     throw std::invalid_argument("report.uncertainty: expected auto, white, newey_west or ar1, found '" + options.uncertainty + "'");
   const NeweyWest nw = newey_west(best, J_last.rows() == n ? J_last : Eigen::MatrixXd(), r.uncertainty_method != "white",

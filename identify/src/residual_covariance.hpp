@@ -2,8 +2,9 @@
 /// \file residual_covariance.hpp
 /// The long-run covariance of a fit's scores where the residual is correlated in time (measured trials:
 /// model error, lag-1 autocorrelation 0.87-0.94 on Moore 2015 and subject01): the meat of the sandwich
-/// (J^T J)^-1 S (J^T J)^-1 that the fit report's intervals use, and the variance inflation of one
-/// parameter that the diagnosis' profile intervals use. Internal to identify.
+/// (J^T J)^-1 S (J^T J)^-1 that the fit report's intervals use, and the variance inflation along a
+/// candidate's effect that the diagnosis' profile intervals use. Internal to identify.
+#include <memory>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -11,6 +12,14 @@
 #include "gaitid/identify/objective.hpp"
 
 namespace gaitid::identify::detail {
+
+/// Whether any of `models` fits a measured trial (not one gaitid synthesised, whose noise is white):
+/// the rule of uncertainty "auto" in the fit report and the diagnosis.
+inline bool any_measured(const std::vector<std::shared_ptr<const StanceModel>>& models) {
+  for (const auto& m : models)
+    if (!m->trial().synthetic) return true;
+  return false;
+}
 
 struct NeweyWest {
   Eigen::MatrixXd S;            ///< p x p: the score's long-run covariance

@@ -140,11 +140,14 @@ std::string residual_section(const identify::Diagnosis& d, const html::TimeAxis&
 
 std::string candidates_section(const identify::Diagnosis& d, const identify::DiagnoseOptions& opt) {
   std::ostringstream o;
+  // Measured trials: the candidates' intervals and statistics adjusted for the residual's autocorrelation.
+  const bool adjusted =
+      std::any_of(d.candidates.begin(), d.candidates.end(), [](const identify::CandidateResult& c) { return c.interval_inflation > 1.0; });
   o << "<section id=\"candidates\">\n<h2>Candidates</h2>\n<p class=\"note\">Ranked by the residual's share along each extension's sensitivity. A candidate "
        "earns its parameter when &Delta;BIC &lt; &minus;"
     << html::num(opt.min_delta_bic, 3) << " and the likelihood-ratio p &lt; " << html::num(opt.lrt_alpha, 3)
     << (d.heldout_rmse_deg >= 0 ? " and it does no worse on the held-out trials" : "") << "."
-    << (std::any_of(d.candidates.begin(), d.candidates.end(), [](const identify::CandidateResult& c) { return c.interval_inflation > 1.0; })
+    << (adjusted
             ? " Measured trials: each interval and its &Delta;BIC, &Delta;AIC and LRT p are sandwich-adjusted for the residual's "
               "autocorrelation (the likelihood ratio divided by the AR(1) long-run variance factor along the candidate's effect; "
               "&times;: the interval's half-width over the white-noise one)."
@@ -177,12 +180,13 @@ std::string candidates_section(const identify::Diagnosis& d, const identify::Dia
   const double n = static_cast<double>(d.n_residuals);
   const double r0 = d.baseline.cost_final;
   const double q = chi2_1_quantile(opt.lrt_alpha);
+  // The lines for a candidate whose statistic the fixed rule reads over f (its interval inflation; 1 on
+  // white-noise trials).
+  auto bic_line_at = [&](double f) { return n > 0 ? r0 * std::exp(-f * (opt.min_delta_bic + std::log(n)) / (2 * n)) : kNaN; };
+  auto lrt_line_at = [&](double f) { return n > 0 ? r0 * std::exp(-f * q / (2 * n)) : kNaN; };
   o << "<div class=\"grid\">\n";
   for (const auto& c : d.candidates) {
-    // The fixed rule reads the statistic over the candidate's interval inflation (1 on white-noise trials).
-    const double f = c.interval_inflation;
-    const double bic_line = n > 0 ? r0 * std::exp(-f * (opt.min_delta_bic + std::log(n)) / (2 * n)) : kNaN;
-    const double lrt_line = n > 0 ? r0 * std::exp(-f * q / (2 * n)) : kNaN;
+    const double bic_line = bic_line_at(c.interval_inflation), lrt_line = lrt_line_at(c.interval_inflation);
     o << "<div id=\"cand-" << escape(c.name) << "\">";
     if (c.profile_values.empty()) {
       o << "<h3>" << escape(c.name) << "</h3><p class=\"note\">" << escape(c.note.empty() ? "no profile" : c.note) << "</p></div>\n";
@@ -250,10 +254,10 @@ std::string candidates_section(const identify::Diagnosis& d, const identify::Dia
     }
     o << html::figure(plot::render(ch), cap) << "</div>\n";
   }
-  o << "</div>\n<p class=\"note\">The lower panel of each profile is the upper one near the lines (points above its top left out). Below the grey lines the candidate earns its parameter by that test (&Delta;BIC line: RMSE " << html::num(n > 0 ? r0 * std::exp(-(opt.min_delta_bic + std::log(n)) / (2 * n)) : kNaN, 4)
-    << ", likelihood-ratio line: " << html::num(n > 0 ? r0 * std::exp(-q / (2 * n)) : kNaN, 4) << ", from the baseline's " << html::num(r0, 4) << " over "
+  o << "</div>\n<p class=\"note\">The lower panel of each profile is the upper one near the lines (points above its top left out). Below the grey lines the candidate earns its parameter by that test (&Delta;BIC line: RMSE " << html::num(bic_line_at(1.0), 4)
+    << ", likelihood-ratio line: " << html::num(lrt_line_at(1.0), 4) << ", from the baseline's " << html::num(r0, 4) << " over "
     << d.n_residuals << " residuals"
-    << (std::any_of(d.candidates.begin(), d.candidates.end(), [](const identify::CandidateResult& c) { return c.interval_inflation > 1.0; })
+    << (adjusted
             ? "; on measured trials each candidate's lines lie lower by its autocorrelation factor, the likelihood ratio it must reach that "
               "many times larger"
             : "")

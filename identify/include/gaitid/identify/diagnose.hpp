@@ -157,9 +157,10 @@ struct CandidateResult {
   double value = 0, stderr_ = -1, ci_lo = 0, ci_hi = 0;  ///< fitted parameter, user units
   /// The interval line's rise (chi2(1, 0.95) s^2) is multiplied by this, and delta_bic, delta_aic and
   /// lrt_p are computed from lrt divided by it (the sandwich-adjusted likelihood ratio): 1 on synthetic
-  /// trials (white noise); on measured ones the AR(1) sandwich variance of the parameter over its
-  /// white-noise variance (the residual is model error, correlated over tens of samples), as the fit
-  /// report's intervals. `lrt` itself stays the raw statistic (the bootstrap rule's).
+  /// trials (white noise); on measured ones the AR(1) sandwich variance along the candidate's effect (the
+  /// residual's change from the baseline fit to its best profile point) over the white-noise variance
+  /// (the residual is model error, correlated over tens of samples), as the fit report's ar1 intervals.
+  /// `lrt` itself stays the raw statistic (the bootstrap rule's).
   double interval_inflation = 1;
   std::string at_bound = "no";
   /// no | lower | upper | both: that end of the interval is the refit's bound, not a crossing of the
@@ -227,10 +228,11 @@ struct DiagnoseOptions {
   /// Delta BIC (6: the upper end of Kass and Raftery's "positive" evidence; beyond it "strong").
   double alternative_delta_bic = 6.0;
   double noise_deg = 0.0;               ///< known angle noise; 0 = estimate from second differences
-  /// The candidates' profile intervals: "white" (chi2(1, 0.95) s^2 above the minimum), "ar1" (that rise
-  /// times the AR(1) sandwich's variance inflation of the candidate's parameter: a residual correlated
-  /// in time), or "auto": white on trials gaitid synthesised, ar1 where a fit trial is measured (as the
-  /// fit report's ReportOptions::uncertainty).
+  /// The candidates' profile intervals and the fixed rule's statistic: "white" (the line chi2(1, 0.95) s^2
+  /// above the minimum, the raw likelihood ratio), "ar1" (that rise times, and the ratio over, the AR(1)
+  /// sandwich's variance inflation along the candidate's effect: CandidateResult::interval_inflation; a
+  /// residual correlated in time), or "auto": white on trials gaitid synthesised, ar1 where a fit trial
+  /// is measured (as the fit report's ReportOptions::uncertainty).
   std::string uncertainty = "auto";
   /// The calibrated rule: null trials simulated from the baseline fit (Calibration); 0 = the fixed rule.
   int bootstrap_trials = 0;
