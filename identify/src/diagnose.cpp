@@ -151,19 +151,39 @@ void decide_verdict(Diagnosis& d, const DiagnoseOptions& opt, bool have_heldout)
     v.lrt = c.lrt;
     v.heldout_after_deg = c.heldout_rmse_deg;
   };
-  // A candidate earns its parameter: by the calibrated or the fixed criterion, and no worse held out.
-  auto earns = [&](const CandidateResult& c) {
+  // A candidate earns its parameter on the fit trials together: by the calibrated or the fixed
+  // criterion, and no worse held out.
+  auto earns_together = [&](const CandidateResult& c) {
     if (!c.note.empty()) return false;
     const bool better_held = !have_heldout || c.heldout_rmse_deg < d.heldout_rmse_deg;
     return boot ? c.refit_ok && c.lrt > cal.threshold && better_held
                 : c.delta_bic < -opt.min_delta_bic && c.lrt_p < opt.lrt_alpha && better_held;
   };
+  // ... and the strides agree that it is there (where the leave-one-stride-out check ran).
+  auto earns = [&](const CandidateResult& c) { return earns_together(c) && !(c.strides.done && c.strides.holds_off); };
+  for (const auto& c : d.candidates)
+    if (earns_together(c) && !earns(c)) v.stride_rejected.push_back(c.name);
+  auto stride_text = [&](const CandidateResult& c) {
+    const StrideCheck& s = c.strides;
+    std::string t = "leaving out one of the " + std::to_string(s.value.size()) + " strides at a time it is ";
+    for (std::size_t j = 0; j < s.value.size(); ++j) t += (j ? ", " : "") + fmt(s.value[j], 3);
+    return t + " " + c.unit + ", jackknife 95 % [" + fmt(s.lo, 3) + ", " + fmt(s.hi, 3) + "]";
+  };
+  std::string rejected_text;
+  for (const auto& c : d.candidates)
+    if (std::find(v.stride_rejected.begin(), v.stride_rejected.end(), c.name) != v.stride_rejected.end())
+      rejected_text += "; " + c.name + " earns its parameter on the strides together (dBIC " + fmt(c.delta_bic, 1) +
+                       ") but not across them: " + stride_text(c) + ", which holds its off value " + fmt(c.strides.off, 3);
   const CandidateResult* win = nullptr;
   for (const auto& c : d.candidates)
     if (earns(c) && (!win || c.delta_bic < win->delta_bic)) win = &c;
   if (win) {
     v.cause = win->name;
     take(*win);
+    if (win->strides.done) {
+      v.ci_lo = std::min(v.ci_lo, win->strides.lo);
+      v.ci_hi = std::max(v.ci_hi, win->strides.hi);
+    }
     // The others that earn their parameter too, within alternative_delta_bic of the named one.
     std::vector<const CandidateResult*> alt;
     for (const auto& c : d.candidates)
@@ -184,11 +204,13 @@ void decide_verdict(Diagnosis& d, const DiagnoseOptions& opt, bool have_heldout)
         v.statement += (i ? ", " : "") + alt[i]->name + " (dBIC " + fmt(alt[i]->delta_bic, 1) + ")";
       v.statement += ", within " + fmt(opt.alternative_delta_bic, 1) + " of it";
     }
+    if (win->strides.done) v.statement += "; " + stride_text(*win);
     if (v.systematic_left) v.statement += "; a systematic residual remains";
+    v.statement += rejected_text;
     return;
   }
   v.systematic_left = d.residual.systematic;
-  v.statement = d.residual.systematic ? "systematic residual left that no catalogue entry explains" : kNone;
+  v.statement = (d.residual.systematic ? "systematic residual left that no catalogue entry explains" : kNone) + rejected_text;
   // Not a clean "none" when a candidate the data favour would move a headline parameter by more
   // than its own interval: the one that moves one most. Family-wise: with the fixed rule the
   // likelihood-ratio level is shared among the candidates refitted (Bonferroni); with the calibrated
@@ -214,9 +236,13 @@ void decide_verdict(Diagnosis& d, const DiagnoseOptions& opt, bool have_heldout)
                  " candidates; dBIC " + fmt(flag->delta_bic, 1) + ", short of the -" + fmt(opt.min_delta_bic, 1) + " a verdict needs";
   // What kept it from the verdict: the fit's criterion, or (held-out trials given) a worse held-out RMSE.
   const bool fit_earned = boot ? flag->lrt > cal.threshold : flag->delta_bic < -opt.min_delta_bic && flag->lrt_p < opt.lrt_alpha;
-  const std::string favoured = !fit_earned ? favoured_short
-                                           : favoured_short.substr(0, favoured_short.find("; ")) + "; it would earn its parameter on the fitted trials, but " +
-                                                 "held out it is worse: RMSE " + fmt(d.heldout_rmse_deg) + " -> " + fmt(flag->heldout_rmse_deg) + " deg";
+  // ... or the strides' disagreement (the leave-one-stride-out check; said below).
+  const bool worse_held = have_heldout && !(flag->heldout_rmse_deg < d.heldout_rmse_deg);
+  const std::string favoured =
+      !fit_earned ? favoured_short
+                  : favoured_short.substr(0, favoured_short.find("; ")) + "; it would earn its parameter on the fitted trials, but " +
+                        (worse_held ? "held out it is worse: RMSE " + fmt(d.heldout_rmse_deg) + " -> " + fmt(flag->heldout_rmse_deg) + " deg"
+                                    : std::string("not across the strides (below)"));
   v.statement = "inconclusive: " + flag->name + " (" + flag->description + "), " + flag->key + " = " + fmt(flag->value, 3) + " " +
                 flag->unit + " " + interval_text(*flag) + ", is favoured by the data (" + favoured +
                 ") and would move " +
@@ -224,6 +250,13 @@ void decide_verdict(Diagnosis& d, const DiagnoseOptions& opt, bool have_heldout)
                           " times its interval"
                     : std::string("a headline parameter")) +
                 ": do not read the baseline's value as it stands; fit with the extension, or with more data";
+  if (flag->strides.done) {
+    v.ci_lo = std::min(v.ci_lo, flag->strides.lo);
+    v.ci_hi = std::max(v.ci_hi, flag->strides.hi);
+    if (std::find(v.stride_rejected.begin(), v.stride_rejected.end(), flag->name) == v.stride_rejected.end())
+      v.statement += "; " + stride_text(*flag);
+  }
+  v.statement += rejected_text;
 }
 
 Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
@@ -239,6 +272,10 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   validate(baseline);
   if (opt.uncertainty != "auto" && opt.uncertainty != "white" && opt.uncertainty != "ar1")
     throw std::invalid_argument("diagnose.uncertainty: expected auto, white or ar1, found '" + opt.uncertainty + "'");
+  if (opt.stride_check != "auto" && opt.stride_check != "on" && opt.stride_check != "off")
+    throw std::invalid_argument("diagnose.stride_check: expected auto, on or off, found '" + opt.stride_check + "'");
+  if (opt.stride_check == "on" && fit.size() < 3)
+    throw std::invalid_argument("diagnose.stride_check: on needs at least 3 fit trials (strides), found " + std::to_string(fit.size()));
   for (const auto& b : baseline) {
     int trial = -1;
     split_trial_suffix(b.name, &trial);
@@ -360,6 +397,7 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   // residual model error, correlated in time) their profile intervals are sandwich-adjusted, as the
   // baseline's are (make_report: uncertainty auto).
   const bool correlated = opt.uncertainty == "ar1" || (opt.uncertainty == "auto" && detail::any_measured(fit));
+  const bool check_strides = opt.stride_check == "on" || (opt.stride_check == "auto" && fit.size() >= 3 && detail::any_measured(fit));
   const ModelOptions best_opts = fit.front()->options_with(names, vbest);
   std::vector<const Extension*> cands;
   if (opt.candidates.empty()) {
@@ -444,6 +482,8 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   const int outer = std::max(1, std::min<int>(threads, static_cast<int>(runnable.size())));
   SearchOptions inner = opt.refit;
   inner.threads = std::max(1, threads / outer);
+  SearchOptions inner_all = opt.refit;  // the stride check's: every thread, shared among its subsets
+  inner_all.threads = threads;
   std::atomic<bool> time_out{false};
   // As refits finish, those still running share the freed threads (the last of ten candidates on two
   // cores ran alone on one).
@@ -625,8 +665,33 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
     c.bootstrap_p = bootstrap_p_value(d.calibration, c.lrt);
   }
 
-  // 5. Verdict.
+  // 5. Verdict; where the strides are checked, the candidate it takes is refitted with each stride left
+  // out, and the verdict decided again (a candidate the strides do not agree on is not named).
   decide_verdict(d, opt, !heldout.empty());
+  if (check_strides) {
+    for (int k = 0; k < std::max(0, opt.stride_check_max) && !(cancel && cancel->load()); ++k) {
+      const std::string taken = d.verdict.cause == "inconclusive" ? d.verdict.flagged : d.verdict.cause;
+      auto c = std::find_if(d.candidates.begin(), d.candidates.end(), [&](const CandidateResult& x) { return x.name == taken; });
+      if (c == d.candidates.end() || c->strides.done) break;
+      const auto w = std::find_if(work.begin(), work.end(), [&](const Work& x) { return x.e->name == taken; });
+      c->strides = detail::stride_check(fit, baseline, vbest, *w->e, w->off, w->rf.value, oo, inner_all, opt.profile_points,
+                                        d.baseline.n_free + 1, correlated, cancel);
+      d.evaluations += c->strides.evaluations;
+      if (c->strides.done)
+        say("strides: " + c->name + " with one of " + std::to_string(fit.size()) + " strides left out: " + [&] {
+              std::string t;
+              for (std::size_t j = 0; j < c->strides.value.size(); ++j) t += (j ? ", " : "") + fmt(c->strides.value[j], 4);
+              return t;
+            }() + " " + c->unit + "; jackknife 95 % [" + fmt(c->strides.lo, 4) + ", " + fmt(c->strides.hi, 4) + "]" +
+            (c->strides.holds_off ? ", holds the off value " : ", excludes the off value ") + fmt(c->strides.off, 4) + ", " +
+            std::to_string(c->strides.evaluations) + " evaluations, " + fmt(c->strides.wall_s, 1) + " s");
+      decide_verdict(d, opt, !heldout.empty());
+    }
+    const std::string taken = d.verdict.cause == "inconclusive" ? d.verdict.flagged : d.verdict.cause;
+    const auto c = std::find_if(d.candidates.begin(), d.candidates.end(), [&](const CandidateResult& x) { return x.name == taken; });
+    if (c != d.candidates.end() && !c->strides.done)
+      d.verdict.statement += "; not checked across strides (the check's cap of " + std::to_string(opt.stride_check_max) + " candidates was reached)";
+  }
   if ((cancel && cancel->load()) || out_of_time) {
     // Candidates not run are not evidence against them: no verdict, whatever the finished ones say.
     Verdict& v = d.verdict;

@@ -68,6 +68,16 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
                       std::size_t n_residuals, const Evaluation* baseline_eval, const std::atomic<bool>* cancel,
                       const std::function<int()>& threads_now = {});
 
+/// The leave-one-stride-out check of one candidate (diagnose_strides.cpp): refit_candidate on each
+/// subset of the fit trials with one left out, warm-started at the full baseline fit `base_values`;
+/// `value_model` the full refit's estimate (model units), `correlated` as refit_candidate's
+/// baseline_eval (each subset's own baseline evaluation then). Throws std::invalid_argument with fewer
+/// than 3 fit trials.
+StrideCheck stride_check(const std::vector<std::shared_ptr<const StanceModel>>& fit, const std::vector<ParameterSpec>& base_specs,
+                         const std::vector<double>& base_values, const Extension& e, double off_user, double value_model,
+                         const ObjectiveOptions& oo, const SearchOptions& so, int grid_points, int n_params_total,
+                         bool correlated, const std::atomic<bool>* cancel);
+
 /// Sum of squared residuals per channel (Channel order) and the number of residuals per channel.
 std::array<double, 3> channel_rss(const std::vector<double>& residuals, const std::vector<ResidualBlock>& blocks);
 std::array<double, 3> channel_counts(const std::vector<ResidualBlock>& blocks);

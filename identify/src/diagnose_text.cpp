@@ -81,6 +81,22 @@ std::string diagnosis_text(const Diagnosis& d) {
         << fmt(lo, 3) << "-" << fmt(hi, 3) << ";\n   interval half-widths about " << fmt(std::sqrt(lo), 2) << "-" << fmt(std::sqrt(hi), 2)
         << " times the white-noise ones)\n";
   }
+  bool any_strides = false;
+  for (const auto& c : d.candidates) any_strides = any_strides || c.strides.done;
+  if (any_strides) {
+    o << "\nAcross strides: the candidate a verdict takes, refitted with each stride left out (the spread between strides,\n"
+         "which no residual model within a stride sees; jackknife 95 % interval, Student's t)\n";
+    for (const auto& c : d.candidates) {
+      if (!c.strides.done) continue;
+      const StrideCheck& s = c.strides;
+      o << "  " << c.name << ", " << c.key << " with fit trial j left out (j = 1.." << s.value.size() << "):";
+      for (std::size_t j = 0; j < s.value.size(); ++j)
+        o << (j ? "," : "") << " " << fmt(s.value[j], 3) << " [" << fmt(s.ci_lo[j], 3) << ", " << fmt(s.ci_hi[j], 3) << "] (dBIC "
+          << fmt(s.delta_bic[j], 1) << ")";
+      o << " " << c.unit << "; jackknife [" << fmt(s.lo, 3) << ", " << fmt(s.hi, 3) << "] "
+        << (s.holds_off ? "holds" : "excludes") << " the off value " << fmt(s.off, 3) << "; " << s.evaluations << " evaluations\n";
+    }
+  }
   bool any_shift = false;
   for (const auto& c : d.candidates) any_shift = any_shift || !c.shifts.empty();
   if (any_shift) {

@@ -194,6 +194,9 @@ TEST(Config, TheDiagnosisThresholdAndRoundsKeys) {
   EXPECT_EQ(d.diagnose.max_rounds, 1);
   EXPECT_ERROR_WITH(load(dir, "diagnose: {threshold: bayes}\n"), ConfigError, "diagnose.threshold: expected bic or bootstrap, found 'bayes'");
   EXPECT_ERROR_WITH(load(dir, "diagnose: {uncertainty: robust}\n"), ConfigError, "diagnose.uncertainty: expected auto, white or ar1, found 'robust'");
+  EXPECT_EQ(load(dir, "diagnose: {stride_check: off}\n").diagnose.stride_check, "off");
+  EXPECT_EQ(d.diagnose.stride_check, "auto") << "the documented default";
+  EXPECT_ERROR_WITH(load(dir, "diagnose: {stride_check: yes}\n"), ConfigError, "diagnose.stride_check: expected auto, on or off, found 'yes'");
   EXPECT_ERROR_WITH(load(dir, "diagnose: {threshold: bootstrap, bootstrap: {trials: 5}}\n"), ConfigError,
                     "diagnose.bootstrap.trials: expected at least 20");
   EXPECT_ERROR_WITH(load(dir, "diagnose: {bootstrap: {false_alarm: 1.5}}\n"), ConfigError, "diagnose.bootstrap.false_alarm");

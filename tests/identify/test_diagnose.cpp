@@ -296,6 +296,65 @@ TEST(DiagnoseProfile, Ar1IntervalLineRisesByTheLongRunVarianceOfTheNoiseAlongThe
   }
 }
 
+TEST(DiagnoseStrides, AnEffectInOneOfThreeStridesIsNotNamedWhereAnEffectInAllThreeIs) {
+  // Hidden effects with known truth per stride: three strides of the hidden-effect protocol (seed
+  // 5000, each its own noise). AFO damping c = 6 N m s/rad (twice its detection limit) in all three:
+  // named, and the interval widened by the leave-one-stride-out check still covers the truth
+  // (measured: pooled 5.89 [3.82, 7.89]; left out 6.06, 6.18, 5.29; jackknife [3.49, 8.29]). A midfoot
+  // sphere (cN 2.5e7, the value the hidden-effect test names) under the first stride only, none under
+  // the other two (strides that differ, the case the real-data verdicts raise: Moore 2015's single
+  // strides gave metatarsal damping c 5 to 46 N m s/rad): pooled, the sphere earns its parameter (dBIC
+  // -39.3); the check must see that the strides disagree (left out 2.6e4, 1.16e7, 1.15e7: its jackknife
+  // interval holds the off value) and keep the name from it. With the check's result removed, the same
+  // diagnosis names it. (A +30 ms moment delay or a -8 mm floor in one stride of three did not earn its
+  // parameter pooled: dBIC +3.7 and -7.1.)
+  struct Case {
+    std::string entry;
+    std::vector<double> magnitude;  ///< per stride (user units); 0 = off
+    bool named;
+  };
+  for (const Case& k : {Case{"afo_damping", {6.0, 6.0, 6.0}, true}, Case{"midfoot_contact", {2.5e7, 0.0, 0.0}, false}}) {
+    const Extension& e = find_extension(k.entry);
+    std::vector<std::shared_ptr<const StanceModel>> fit;
+    for (std::size_t j = 0; j < 3; ++j) {
+      const ModelOptions truth = k.magnitude[j] != 0.0 ? hidden_effect_truth(e, k.magnitude[j]) : hidden_effect_truth();
+      const Trial trial = synthesize_trial(gait_pattern_for(truth), truth, 0.3, stride_seed(5000, j), "hidden " + k.entry + ", stride " + std::to_string(j));
+      fit.push_back(std::make_shared<StanceModel>(trial, hidden_effect_fit_model()));
+    }
+    const SearchOptions so = hidden_effect_search(5000);
+    DiagnoseOptions dopt;
+    dopt.candidates = {k.entry};
+    dopt.refit = so;
+    dopt.refit.local_max_evals = 8;
+    dopt.stride_check = "on";
+    const Diagnosis d = diagnose(fit, {}, hidden_effect_baseline(), so, ObjectiveOptions{}, dopt);
+    ASSERT_EQ(d.candidates.size(), 1u);
+    const CandidateResult& c = d.candidates.front();
+    ASSERT_TRUE(c.note.empty()) << c.note;
+    std::printf("%s %g, %g, %g: pooled %.3f [%.3f, %.3f], dBIC %.2f; verdict %s\n  %s\n", k.entry.c_str(), k.magnitude[0], k.magnitude[1],
+                k.magnitude[2], c.value, c.ci_lo, c.ci_hi, c.delta_bic, d.verdict.cause.c_str(), d.verdict.statement.c_str());
+    ASSERT_TRUE(c.strides.done) << "the check runs on the candidate the verdict takes";
+    for (std::size_t j = 0; j < c.strides.value.size(); ++j)
+      std::printf("  stride %zu left out: %.3f [%.3f, %.3f], dBIC %.2f\n", j, c.strides.value[j], c.strides.ci_lo[j], c.strides.ci_hi[j],
+                  c.strides.delta_bic[j]);
+    std::printf("  jackknife [%.3f, %.3f], %ld evaluations\n", c.strides.lo, c.strides.hi, c.strides.evaluations);
+    EXPECT_LT(c.delta_bic, -dopt.min_delta_bic) << "pooled, the candidate earns its parameter";
+    if (k.named) {
+      EXPECT_FALSE(c.strides.holds_off);
+      EXPECT_EQ(d.verdict.cause, k.entry) << d.verdict.statement;
+      EXPECT_TRUE(d.verdict.ci_lo <= k.magnitude[0] && k.magnitude[0] <= d.verdict.ci_hi) << "[" << d.verdict.ci_lo << ", " << d.verdict.ci_hi << "]";
+    } else {
+      EXPECT_TRUE(c.strides.holds_off) << "[" << c.strides.lo << ", " << c.strides.hi << "]";
+      EXPECT_NE(d.verdict.cause, k.entry) << d.verdict.statement;
+      EXPECT_EQ(d.verdict.stride_rejected, std::vector<std::string>{k.entry});
+      Diagnosis unchecked = d;
+      for (auto& x : unchecked.candidates) x.strides = StrideCheck{};
+      decide_verdict(unchecked, dopt, false);
+      EXPECT_EQ(unchecked.verdict.cause, k.entry) << unchecked.verdict.statement;
+    }
+  }
+}
+
 class NullTrial : public ::testing::TestWithParam<unsigned> {};
 
 TEST_P(NullTrial, VerdictIsNone) {

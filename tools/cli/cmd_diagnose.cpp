@@ -118,6 +118,7 @@ std::string to_yaml(const identify::Diagnosis& d, const config::Config& c, const
   y << YAML::Key << "statement" << YAML::Value << d.verdict.statement;
   if (!d.verdict.flagged.empty()) y << YAML::Key << "flagged" << YAML::Value << d.verdict.flagged;
   if (!d.verdict.alternatives.empty()) y << YAML::Key << "alternatives" << YAML::Value << YAML::Flow << d.verdict.alternatives;
+  if (!d.verdict.stride_rejected.empty()) y << YAML::Key << "stride_rejected" << YAML::Value << YAML::Flow << d.verdict.stride_rejected;
   y << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
   if (d.verdict.cause != "none" && d.verdict.cause != "interrupted") {
     y << YAML::Key << d.verdict.key << YAML::Value << YAML::BeginMap;
@@ -265,6 +266,22 @@ std::string to_yaml(const identify::Diagnosis& d, const config::Config& c, const
       y << YAML::Key << "lr_variance_inflation" << YAML::Value << k.interval_inflation;
       if (k.bootstrap_p >= 0) y << YAML::Key << "bootstrap_p" << YAML::Value << k.bootstrap_p;
       if (k.heldout_rmse_deg >= 0) y << YAML::Key << "heldout_rmse_deg" << YAML::Value << k.heldout_rmse_deg;
+      if (k.strides.done) {
+        // The leave-one-stride-out check (diagnose.stride_check): per left-out stride the refit on the others.
+        const auto& s = k.strides;
+        y << YAML::Key << "stride_check" << YAML::Value << YAML::BeginMap;
+        y << YAML::Key << "value_left_out" << YAML::Value << YAML::Flow << s.value;
+        y << YAML::Key << "ci95_left_out" << YAML::Value << YAML::BeginSeq;
+        for (std::size_t j = 0; j < s.value.size(); ++j) y << YAML::Flow << YAML::BeginSeq << s.ci_lo[j] << s.ci_hi[j] << YAML::EndSeq;
+        y << YAML::EndSeq;
+        y << YAML::Key << "lr_left_out" << YAML::Value << YAML::Flow << s.lrt;
+        y << YAML::Key << "delta_bic_left_out" << YAML::Value << YAML::Flow << s.delta_bic;
+        y << YAML::Key << "jackknife_ci95" << YAML::Value << YAML::Flow << YAML::BeginSeq << s.lo << s.hi << YAML::EndSeq;
+        y << YAML::Key << "off_value" << YAML::Value << s.off;
+        y << YAML::Key << "holds_off" << YAML::Value << s.holds_off;
+        y << YAML::Key << "evaluations" << YAML::Value << s.evaluations;
+        y << YAML::EndMap;
+      }
       y << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
       y << YAML::Key << k.key << YAML::Value << YAML::BeginMap << YAML::Key << "value" << YAML::Value << k.value
         << YAML::Key << "ci95" << YAML::Value << YAML::Flow << YAML::BeginSeq << k.ci_lo << k.ci_hi << YAML::EndSeq

@@ -152,6 +152,10 @@ std::string candidates_section(const identify::Diagnosis& d, const identify::Dia
               "autocorrelation (the likelihood ratio divided by the AR(1) long-run variance factor along the candidate's effect; "
               "&times;: the interval's half-width over the white-noise one)."
             : "")
+    << (std::any_of(d.candidates.begin(), d.candidates.end(), [](const identify::CandidateResult& c) { return c.strides.done; })
+            ? " Across strides: the candidate the verdict takes, refitted with each stride left out, and the jackknife 95 % interval of "
+              "its value from their spread; where it holds the off value the strides disagree and the candidate is not named."
+            : "")
     << "</p>\n";
   o << "<table>\n<tr><th>candidate</th><th>score</th><th>fitted</th><th>95 % interval</th><th>RMSE (deg)</th><th>&Delta;BIC</th><th>&Delta;AIC</th><th>LRT p</th>"
     << (d.heldout_rmse_deg >= 0 ? "<th>held-out RMSE (deg)</th>" : "") << "<th>largest shift of a headline parameter</th></tr>\n";
@@ -166,6 +170,9 @@ std::string candidates_section(const identify::Diagnosis& d, const identify::Dia
       << "<td class=\"num\">[" << html::num(c.ci_lo, 4) << ", " << html::num(c.ci_hi, 4) << "]"
       << (c.ci_open != "no" ? " " + html::badge(c.ci_open == "both" ? "both ends at the bounds" : c.ci_open + " end at the bound", "warn") : "")
       << (c.interval_inflation > 1.0 ? " <span class=\"note\">(&times;" + html::num(std::sqrt(c.interval_inflation), 3) + " for autocorrelation)</span>" : "")
+      << (c.strides.done ? "<br>across strides [" + html::num(c.strides.lo, 4) + ", " + html::num(c.strides.hi, 4) + "]" +
+                               (c.strides.holds_off ? " " + html::badge("strides disagree", "warn") : std::string())
+                         : std::string())
       << "</td>"
       << html::td(c.rmse_deg, 4) << html::td(c.delta_bic, 3)
       << html::td(c.delta_aic, 3) << html::td(c.lrt_p, 3);

@@ -147,6 +147,27 @@ struct MomentLoop {
   double noise_sigma_deg = 0, noise_lag1 = 0;
 };
 
+/// A candidate refitted with each fit trial (stride) left out in turn (DiagnoseOptions::stride_check):
+/// the stride-to-stride scatter of its value, which no model of the residual within a stride sees (on
+/// Moore 2015, single strides 4-7 gave metatarsal damping c 11.9 [5.6, 22.2], 5.0 [2.8, 5.8], 45.5
+/// [42.0, 47.1] and 42.9 [38.5, 47.2] N m s/rad, each interval AR(1)-adjusted). Each left-out refit is
+/// the candidate's profile on the other strides, warm-started from the full baseline fit. Tukey's
+/// jackknife standard error in the profile's coordinate (log space for a log-scaled parameter), and
+/// the interval value +- t(n - 1) SE there: where it holds the extension's off value, the strides do
+/// not agree that the effect is there, and the candidate does not earn its parameter.
+struct StrideCheck {
+  bool done = false;
+  std::vector<double> value, ci_lo, ci_hi;  ///< per left-out stride: the refit on the others (user units)
+  std::vector<double> lrt, delta_bic;       ///< ... its likelihood-ratio statistic (raw) and the fixed rule's Delta BIC there
+  double se_u = 0;                          ///< jackknife standard error, profile coordinate
+  double t_quantile = 0;                    ///< t(n - 1) at 0.975
+  double lo = 0, hi = 0;                    ///< the full fit's value +- t SE (user units), within the catalogue's range
+  double off = 0;                           ///< the extension's off value (user units)
+  bool holds_off = false;                   ///< [lo, hi] holds it
+  long evaluations = 0;
+  double wall_s = 0;
+};
+
 struct CandidateResult {
   std::string name, description;
   std::string key, unit;    ///< the fitted parameter (user units)
@@ -182,6 +203,7 @@ struct CandidateResult {
   std::vector<ParameterShift> shifts;
   double max_shift_ratio = 0;
   std::string max_shift_parameter;
+  StrideCheck strides;  ///< run for the candidate a verdict takes (DiagnoseOptions::stride_check)
 };
 
 struct Verdict {
@@ -206,6 +228,10 @@ struct Verdict {
   /// Delta BIC lies within DiagnoseOptions::alternative_delta_bic of the named one's (the data do not tell
   /// them apart; best first).
   std::vector<std::string> alternatives;
+  /// Candidates that earn their parameter on the fit trials together but whose leave-one-stride-out
+  /// interval holds their off value (StrideCheck): not named. Where the verdict's own candidate was
+  /// checked, value and interval above are widened to hold its jackknife interval too.
+  std::vector<std::string> stride_rejected;
   /// The verdict names `entry`, or is inconclusive flagging it: either way not a clean none about it.
   bool names_or_flags(const std::string& entry) const { return cause == entry || (cause == "inconclusive" && flagged == entry); }
   /// ... or lists it among the alternatives the data do not tell from the named one.
@@ -234,6 +260,13 @@ struct DiagnoseOptions {
   /// residual correlated in time), or "auto": white on trials gaitid synthesised, ar1 where a fit trial
   /// is measured (as the fit report's ReportOptions::uncertainty).
   std::string uncertainty = "auto";
+  /// The leave-one-stride-out check of the candidate a verdict names or flags (StrideCheck): "auto"
+  /// (where a fit trial is measured and there are at least 3 fit trials), "on" (at least 3 fit
+  /// trials, else std::invalid_argument) or "off". A named candidate whose jackknife interval holds its
+  /// off value is not named; the verdict then falls to the next (each checked in turn, at most
+  /// stride_check_max of them).
+  std::string stride_check = "auto";
+  int stride_check_max = 3;
   /// The calibrated rule: null trials simulated from the baseline fit (Calibration); 0 = the fixed rule.
   int bootstrap_trials = 0;
   unsigned bootstrap_seed = 1;
