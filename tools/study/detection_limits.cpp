@@ -19,6 +19,9 @@
 // --uncertainty auto|white|ar1: the candidates' interval line and the fixed rule's statistic (DiagnoseOptions::uncertainty;
 //   auto: white on these synthetic trials).
 // --only-own: refit the hidden entry alone (its interval's coverage over seeds, a tenth of the time).
+// --strides N: N strides per trial (the same gait pattern and truth, stride j's noise seeded stride_seed(seed, j)),
+//   diagnosed together; --stride-check auto|on|off: DiagnoseOptions::stride_check (auto: off on these synthetic
+//   trials). Where the check ran, the line also says what the verdict would have been without it.
 // --multiples a,b: magnitudes a, b, ... times each entry's detection limit (the `limit` table below:
 //   the lower ends of the hidden-effect tests' ranges) instead of the ladders (issue 13's table: 1,2,4).
 // Each line also gives the baseline's afo.k and alpha with their 95 % intervals (truth 50, 0.85), whether
@@ -47,6 +50,8 @@ int main(int argc, char** argv) {
   std::string local = "lm", uncertainty = "auto";
   double noise_lag1 = 0.0;
   bool only_own = false;
+  int strides = 1;
+  std::string stride_check = "auto";
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--entries") && i + 1 < argc) {
       std::stringstream ss(argv[++i]);
@@ -80,6 +85,10 @@ int main(int argc, char** argv) {
       noise_lag1 = std::atof(argv[++i]);
     } else if (!std::strcmp(argv[i], "--uncertainty") && i + 1 < argc) {
       uncertainty = argv[++i];
+    } else if (!std::strcmp(argv[i], "--strides") && i + 1 < argc) {
+      strides = std::max(1, std::atoi(argv[++i]));
+    } else if (!std::strcmp(argv[i], "--stride-check") && i + 1 < argc) {
+      stride_check = argv[++i];
     } else if (!std::strcmp(argv[i], "--only-own")) {
       only_own = true;
     } else if (!std::strcmp(argv[i], "--null")) {
@@ -87,7 +96,7 @@ int main(int argc, char** argv) {
     } else if (!std::strcmp(argv[i], "--top") && i + 1 < argc) {
       top = std::atoi(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: gaitid_detection_limits [--entries a,b] [--seeds N] [--seed0 S] [--threads N] [--top N] [--magnitudes x,y] [--local lm|bobyqa] [--bootstrap B] [--multiples a,b] [--null] [--fixed-initial] [--profile] [--noise-lag1 R] [--uncertainty auto|white|ar1] [--only-own]\n");
+      std::fprintf(stderr, "usage: gaitid_detection_limits [--entries a,b] [--seeds N] [--seed0 S] [--threads N] [--top N] [--magnitudes x,y] [--local lm|bobyqa] [--bootstrap B] [--multiples a,b] [--null] [--fixed-initial] [--profile] [--noise-lag1 R] [--uncertainty auto|white|ar1] [--only-own] [--strides N] [--stride-check auto|on|off]\n");
       return 2;
     }
   }
@@ -139,23 +148,27 @@ int main(int argc, char** argv) {
       for (int s = 0; s < seeds; ++s) {
         const unsigned seed = seed0 + static_cast<unsigned>(s);
         const ModelOptions truth = null_trials ? hidden_effect_truth() : hidden_effect_truth(ext, mag);
-        Trial trial;
+        std::vector<std::shared_ptr<const StanceModel>> fit;
         try {
-          trial = synthesize_trial(gait_pattern_for(truth), truth, 0.3, seed, "detection limit " + name, noise_lag1);
+          for (int j = 0; j < strides; ++j)
+            fit.push_back(std::make_shared<StanceModel>(
+                synthesize_trial(gait_pattern_for(truth), truth, 0.3, stride_seed(seed, static_cast<std::size_t>(j)), "detection limit " + name, noise_lag1),
+                hidden_effect_fit_model()));
         } catch (const std::exception& e) {
           std::printf("%-20s %10.4g %5u  truth simulation failed: %s\n", name.c_str(), mag, seed, e.what());
           continue;
         }
-        auto model = std::make_shared<StanceModel>(trial, hidden_effect_fit_model());
+        const std::shared_ptr<const StanceModel>& model = fit.front();
         const SearchOptions so = hidden_effect_search(seed, threads, local);
         DiagnoseOptions d;
         d.refit.threads = threads;
         d.bootstrap_trials = bootstrap;
         d.bootstrap_seed = seed;
         d.uncertainty = uncertainty;
+        d.stride_check = stride_check;
         if (only_own && !null_trials) d.candidates = {name};
         // The initial ankle state's offsets from the swing window: nuisance parameters of the baseline (--fixed-initial: none).
-        const Diagnosis r = diagnose({model}, {}, hidden_effect_baseline(free_initial), so, ObjectiveOptions{}, d);
+        const Diagnosis r = diagnose(fit, {}, hidden_effect_baseline(free_initial), so, ObjectiveOptions{}, d);
         const bool ok = !null_trials && r.verdict.cause == name;
         // The fixed rule's verdict from the same refits (Delta BIC below -min_delta_bic, LRT p < lrt_alpha,
         // flagged at lrt_alpha / candidates): decide_verdict on a copy without the calibration.
@@ -218,6 +231,16 @@ int main(int argc, char** argv) {
         std::printf("  baseline k %.2f [%.2f, %.2f]%s alpha %.3f [%.3f, %.3f]%s", kb, klo, khi, kx ? " (truth out)" : "", ab, alo,
                     ahi, ax ? " (truth out)" : "");
         std::printf("  not ruled out: k [%.2f, %.2f]%s alpha [%.3f, %.3f]%s", krl, krh, krin ? "" : " (truth out)", arl, arh, arin ? "" : " (truth out)");
+        if (std::any_of(r.candidates.begin(), r.candidates.end(), [](const CandidateResult& c) { return c.strides.done; })) {
+          // The verdict from the same refits without the stride check's results.
+          Diagnosis unchecked = r;
+          for (auto& c : unchecked.candidates) c.strides = StrideCheck{};
+          decide_verdict(unchecked, d, false);
+          std::printf("  without the stride check: %s%s", unchecked.verdict.cause.c_str(),
+                      unchecked.verdict.flagged.empty() ? "" : ("(" + unchecked.verdict.flagged + ")").c_str());
+          for (const auto& c : r.candidates)
+            if (c.strides.done) std::printf("  %s across strides [%.4g, %.4g]%s", c.name.c_str(), c.strides.lo, c.strides.hi, c.strides.holds_off ? " holds off" : "");
+        }
         if (!r.verdict.alternatives.empty()) {
           std::printf("  alternatives");
           for (const auto& a : r.verdict.alternatives) std::printf(" %s", a.c_str());

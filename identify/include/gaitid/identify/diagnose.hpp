@@ -263,10 +263,11 @@ struct DiagnoseOptions {
   /// The leave-one-stride-out check of the candidate a verdict names or flags (StrideCheck): "auto"
   /// (where a fit trial is measured and there are at least 3 fit trials), "on" (at least 3 fit
   /// trials, else std::invalid_argument) or "off". A named candidate whose jackknife interval holds its
-  /// off value is not named; the verdict then falls to the next (each checked in turn, at most
-  /// stride_check_max of them).
+  /// off value is not named; the verdict then falls to the next, checked in turn, until one passes or
+  /// none is left (at most stride_check_max checks: the catalogue's size, so every candidate a verdict
+  /// could take; each costs about n - 1 of its refits on n strides).
   std::string stride_check = "auto";
-  int stride_check_max = 3;
+  int stride_check_max = 10;
   /// The calibrated rule: null trials simulated from the baseline fit (Calibration); 0 = the fixed rule.
   int bootstrap_trials = 0;
   unsigned bootstrap_seed = 1;
