@@ -159,15 +159,18 @@ void decide_verdict(Diagnosis& d, const DiagnoseOptions& opt, bool have_heldout)
     return boot ? c.refit_ok && c.lrt > cal.threshold && better_held
                 : c.delta_bic < -opt.min_delta_bic && c.lrt_p < opt.lrt_alpha && better_held;
   };
-  // ... and the strides agree that it is there (where the leave-one-stride-out check ran).
-  auto earns = [&](const CandidateResult& c) { return earns_together(c) && !(c.strides.done && c.strides.holds_off); };
+  // ... and the strides do not disagree about it (where the leave-one-stride-out check ran: StrideCheck::rejects).
+  auto earns = [&](const CandidateResult& c) { return earns_together(c) && !c.strides.rejects(); };
   for (const auto& c : d.candidates)
     if (earns_together(c) && !earns(c)) v.stride_rejected.push_back(c.name);
   auto stride_text = [&](const CandidateResult& c) {
     const StrideCheck& s = c.strides;
     std::string t = "leaving out one of the " + std::to_string(s.value.size()) + " strides at a time it is ";
     for (std::size_t j = 0; j < s.value.size(); ++j) t += (j ? ", " : "") + fmt(s.value[j], 3);
-    return t + " " + c.unit + ", jackknife 95 % [" + fmt(s.lo, 3) + ", " + fmt(s.hi, 3) + "]";
+    t += " " + c.unit + ", ";
+    return t + (s.disagree ? "more spread than its interval allows (heterogeneity Q " + fmt(s.q, 3) + " > " + fmt(s.q_threshold, 3) +
+                                 "), jackknife 95 % [" + fmt(s.lo, 3) + ", " + fmt(s.hi, 3) + "]"
+                           : "as its interval allows (heterogeneity Q " + fmt(s.q, 3) + " <= " + fmt(s.q_threshold, 3) + ")");
   };
   std::string rejected_text;
   for (const auto& c : d.candidates)
@@ -180,7 +183,7 @@ void decide_verdict(Diagnosis& d, const DiagnoseOptions& opt, bool have_heldout)
   if (win) {
     v.cause = win->name;
     take(*win);
-    if (win->strides.done) {
+    if (win->strides.done && win->strides.disagree) {
       v.ci_lo = std::min(v.ci_lo, win->strides.lo);
       v.ci_hi = std::max(v.ci_hi, win->strides.hi);
     }
@@ -251,8 +254,10 @@ void decide_verdict(Diagnosis& d, const DiagnoseOptions& opt, bool have_heldout)
                     : std::string("a headline parameter")) +
                 ": do not read the baseline's value as it stands; fit with the extension, or with more data";
   if (flag->strides.done) {
-    v.ci_lo = std::min(v.ci_lo, flag->strides.lo);
-    v.ci_hi = std::max(v.ci_hi, flag->strides.hi);
+    if (flag->strides.disagree) {
+      v.ci_lo = std::min(v.ci_lo, flag->strides.lo);
+      v.ci_hi = std::max(v.ci_hi, flag->strides.hi);
+    }
     if (std::find(v.stride_rejected.begin(), v.stride_rejected.end(), flag->name) == v.stride_rejected.end())
       v.statement += "; " + stride_text(*flag);
   }
@@ -674,7 +679,7 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
       auto c = std::find_if(d.candidates.begin(), d.candidates.end(), [&](const CandidateResult& x) { return x.name == taken; });
       if (c == d.candidates.end() || c->strides.done) break;
       const auto w = std::find_if(work.begin(), work.end(), [&](const Work& x) { return x.e->name == taken; });
-      c->strides = detail::stride_check(fit, baseline, vbest, *w->e, w->off, w->rf.value, oo, inner_all, opt.profile_points,
+      c->strides = detail::stride_check(fit, baseline, vbest, *w->e, w->off, w->rf, oo, inner_all, opt.profile_points,
                                         d.baseline.n_free + 1, correlated, cancel);
       d.evaluations += c->strides.evaluations;
       if (c->strides.done)
@@ -683,7 +688,8 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
               for (std::size_t j = 0; j < c->strides.value.size(); ++j) t += (j ? ", " : "") + fmt(c->strides.value[j], 4);
               return t;
             }() + " " + c->unit + "; jackknife 95 % [" + fmt(c->strides.lo, 4) + ", " + fmt(c->strides.hi, 4) + "]" +
-            (c->strides.holds_off ? ", holds the off value " : ", excludes the off value ") + fmt(c->strides.off, 4) + ", " +
+            (c->strides.holds_off ? ", holds the off value " : ", excludes the off value ") + fmt(c->strides.off, 4) + "; Q " +
+            fmt(c->strides.q, 3) + (c->strides.disagree ? " > " : " <= ") + fmt(c->strides.q_threshold, 3) + ", " +
             std::to_string(c->strides.evaluations) + " evaluations, " + fmt(c->strides.wall_s, 1) + " s");
       decide_verdict(d, opt, !heldout.empty());
     }

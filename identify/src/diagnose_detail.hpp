@@ -70,11 +70,11 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
 
 /// The leave-one-stride-out check of one candidate (diagnose_strides.cpp): refit_candidate on each
 /// subset of the fit trials with one left out, warm-started at the full baseline fit `base_values`;
-/// `value_model` the full refit's estimate (model units), `correlated` as refit_candidate's
+/// `full` the candidate's refit on all of them, `correlated` as refit_candidate's
 /// baseline_eval (each subset's own baseline evaluation then). Throws std::invalid_argument with fewer
 /// than 3 fit trials.
 StrideCheck stride_check(const std::vector<std::shared_ptr<const StanceModel>>& fit, const std::vector<ParameterSpec>& base_specs,
-                         const std::vector<double>& base_values, const Extension& e, double off_user, double value_model,
+                         const std::vector<double>& base_values, const Extension& e, double off_user, const Refit& full,
                          const ObjectiveOptions& oo, const SearchOptions& so, int grid_points, int n_params_total,
                          bool correlated, const std::atomic<bool>* cancel);
 

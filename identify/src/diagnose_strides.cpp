@@ -13,7 +13,7 @@
 namespace gaitid::identify::detail {
 
 StrideCheck stride_check(const std::vector<std::shared_ptr<const StanceModel>>& fit, const std::vector<ParameterSpec>& base_specs,
-                         const std::vector<double>& base_values, const Extension& e, double off_user, double value_model,
+                         const std::vector<double>& base_values, const Extension& e, double off_user, const Refit& full,
                          const ObjectiveOptions& oo, const SearchOptions& so, int grid_points, int n_params_total,
                          bool correlated, const std::atomic<bool>* cancel) {
   const std::size_t n = fit.size();
@@ -92,7 +92,14 @@ StrideCheck stride_check(const std::vector<std::shared_ptr<const StanceModel>>& 
   for (double x : u) ss += (x - mean) * (x - mean);
   out.se_u = std::sqrt(static_cast<double>(n - 1) / static_cast<double>(n) * ss);
   out.t_quantile = student_t975(static_cast<int>(n) - 1);
-  const double uc = to_u(value_model);
+  const double uc = to_u(full.value);
+  // Heterogeneity: the jackknife's variance against the full profile interval's (Q ~ chi2(n - 1) where
+  // the strides are alike).
+  out.se_profile_u = (to_u(std::max(full.ci_lo, full.ci_hi)) - to_u(std::min(full.ci_lo, full.ci_hi))) / (2.0 * 1.96);
+  out.q_threshold = chi2_95(static_cast<int>(n) - 1);
+  out.q = out.se_profile_u > 0 ? static_cast<double>(n - 1) * out.se_u * out.se_u / (out.se_profile_u * out.se_profile_u)
+                               : std::numeric_limits<double>::infinity();
+  out.disagree = out.q > out.q_threshold;
   const double ulo = std::max(uc - out.t_quantile * out.se_u, to_u(lo_model));
   const double uhi = std::min(uc + out.t_quantile * out.se_u, to_u(hi_model));
   const double a = from_u(ulo) / ep.to_model, b = from_u(uhi) / ep.to_model;

@@ -84,8 +84,9 @@ std::string diagnosis_text(const Diagnosis& d) {
   bool any_strides = false;
   for (const auto& c : d.candidates) any_strides = any_strides || c.strides.done;
   if (any_strides) {
-    o << "\nAcross strides: the candidate a verdict takes, refitted with each stride left out (the spread between strides,\n"
-         "which no residual model within a stride sees; jackknife 95 % interval, Student's t)\n";
+    o << "\nAcross strides: each candidate a verdict could take, refitted with each stride left out (the spread between strides,\n"
+         "which no residual model within a stride sees; jackknife 95 % interval, Student's t; Q = (n - 1) SE_jackknife^2 / SE_profile^2,\n"
+         "chi2(n - 1) where the strides are alike)\n";
     for (const auto& c : d.candidates) {
       if (!c.strides.done) continue;
       const StrideCheck& s = c.strides;
@@ -94,7 +95,9 @@ std::string diagnosis_text(const Diagnosis& d) {
         o << (j ? "," : "") << " " << fmt(s.value[j], 3) << " [" << fmt(s.ci_lo[j], 3) << ", " << fmt(s.ci_hi[j], 3) << "] (dBIC "
           << fmt(s.delta_bic[j], 1) << ")";
       o << " " << c.unit << "; jackknife [" << fmt(s.lo, 3) << ", " << fmt(s.hi, 3) << "] "
-        << (s.holds_off ? "holds" : "excludes") << " the off value " << fmt(s.off, 3) << "; " << s.evaluations << " evaluations\n";
+        << (s.holds_off ? "holds" : "excludes") << " the off value " << fmt(s.off, 3) << "; heterogeneity Q " << fmt(s.q, 3)
+        << (s.disagree ? " > " : " <= ") << fmt(s.q_threshold, 3) << (s.disagree ? " (the strides disagree)" : " (alike: the profile interval stands)")
+        << (s.rejects() ? ": not named" : "") << "; " << s.evaluations << " evaluations\n";
     }
   }
   bool any_shift = false;

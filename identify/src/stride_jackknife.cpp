@@ -19,6 +19,16 @@ double student_t975(int dof) {
   return dof <= 30 ? t[dof - 1] : 1.96;
 }
 
+double chi2_95(int dof) {
+  static const double q[] = {3.841,  5.991,  7.815,  9.488,  11.070, 12.592, 14.067, 15.507, 16.919, 18.307,
+                             19.675, 21.026, 22.362, 23.685, 24.996, 26.296, 27.587, 28.869, 30.144, 31.410,
+                             32.671, 33.924, 35.172, 36.415, 37.652, 38.885, 40.113, 41.337, 42.557, 43.773};
+  if (dof < 1) return std::numeric_limits<double>::infinity();
+  if (dof <= 30) return q[dof - 1];
+  const double k = dof, a = 2.0 / (9.0 * k);
+  return k * std::pow(1.0 - a + 1.6449 * std::sqrt(a), 3);
+}
+
 StrideJackknife stride_jackknife(const std::vector<std::shared_ptr<const StanceModel>>& models,
                                  const ParameterTransform& transform, const ObjectiveOptions& objective,
                                  const SearchResult& full, const SearchOptions& search, const std::atomic<bool>* cancel) {

@@ -337,13 +337,15 @@ TEST(DiagnoseStrides, AnEffectInOneOfThreeStridesIsNotNamedWhereAnEffectInAllThr
     for (std::size_t j = 0; j < c.strides.value.size(); ++j)
       std::printf("  stride %zu left out: %.3f [%.3f, %.3f], dBIC %.2f\n", j, c.strides.value[j], c.strides.ci_lo[j], c.strides.ci_hi[j],
                   c.strides.delta_bic[j]);
-    std::printf("  jackknife [%.3f, %.3f], %ld evaluations\n", c.strides.lo, c.strides.hi, c.strides.evaluations);
+    std::printf("  jackknife [%.3f, %.3f], Q %.3f (threshold %.3f), %ld evaluations\n", c.strides.lo, c.strides.hi, c.strides.q, c.strides.q_threshold,
+                c.strides.evaluations);
     EXPECT_LT(c.delta_bic, -dopt.min_delta_bic) << "pooled, the candidate earns its parameter";
     if (k.named) {
-      EXPECT_FALSE(c.strides.holds_off);
+      EXPECT_FALSE(c.strides.rejects());
       EXPECT_EQ(d.verdict.cause, k.entry) << d.verdict.statement;
       EXPECT_TRUE(d.verdict.ci_lo <= k.magnitude[0] && k.magnitude[0] <= d.verdict.ci_hi) << "[" << d.verdict.ci_lo << ", " << d.verdict.ci_hi << "]";
     } else {
+      EXPECT_TRUE(c.strides.disagree) << "Q " << c.strides.q;
       EXPECT_TRUE(c.strides.holds_off) << "[" << c.strides.lo << ", " << c.strides.hi << "]";
       EXPECT_NE(d.verdict.cause, k.entry) << d.verdict.statement;
       EXPECT_EQ(d.verdict.stride_rejected, std::vector<std::string>{k.entry});

@@ -10,6 +10,7 @@
 #include "gaitid/identify/fit.hpp"
 #include "gaitid/identify/report.hpp"
 #include "gaitid/identify/search.hpp"
+#include "gaitid/identify/stride_jackknife.hpp"
 #include "gaitid/identify/synthetic.hpp"
 
 using namespace gaitid;
@@ -152,4 +153,17 @@ TEST(Uncertainty, StrideJackknifeSeesTheScatterBetweenStridesThatNoWithinStrideI
   FitSetup two = setup;
   two.trials.resize(2);
   EXPECT_THROW(identify::Fit{two}, std::invalid_argument);
+}
+
+TEST(Uncertainty, QuantilesOfTheJackknifeAndHeterogeneityTestsMatchAnalyticAndPublishedValues) {
+  // chi2(1): the square of the normal's 0.975 quantile; chi2(2): exponential with mean 2, -2 ln 0.05;
+  // past the table (Wilson-Hilferty): published 0.95 quantiles 55.758 (40) and 124.342 (100).
+  EXPECT_NEAR(chi2_95(1), 1.959964 * 1.959964, 1e-3);
+  EXPECT_NEAR(chi2_95(2), -2.0 * std::log(0.05), 1e-3);
+  EXPECT_NEAR(chi2_95(40), 55.758, 0.05);
+  EXPECT_NEAR(chi2_95(100), 124.342, 0.05);
+  // t(1): tan(0.475 pi), the Cauchy's quantile; t(2): sqrt(2) q / sqrt(1 - q^2) with q = 2 * 0.975 - 1.
+  EXPECT_NEAR(student_t975(1), std::tan(0.475 * M_PI), 1e-3);
+  const double q = 0.95;
+  EXPECT_NEAR(student_t975(2), q * std::sqrt(2.0 / (1.0 - q * q)), 1e-3);
 }

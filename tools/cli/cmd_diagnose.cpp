@@ -279,6 +279,10 @@ std::string to_yaml(const identify::Diagnosis& d, const config::Config& c, const
         y << YAML::Key << "jackknife_ci95" << YAML::Value << YAML::Flow << YAML::BeginSeq << s.lo << s.hi << YAML::EndSeq;
         y << YAML::Key << "off_value" << YAML::Value << s.off;
         y << YAML::Key << "holds_off" << YAML::Value << s.holds_off;
+        y << YAML::Key << "heterogeneity_q" << YAML::Value << s.q;
+        y << YAML::Key << "q_threshold" << YAML::Value << s.q_threshold;
+        y << YAML::Key << "disagree" << YAML::Value << s.disagree;
+        y << YAML::Key << "rejects" << YAML::Value << s.rejects();
         y << YAML::Key << "evaluations" << YAML::Value << s.evaluations;
         y << YAML::EndMap;
       }

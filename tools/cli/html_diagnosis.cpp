@@ -153,8 +153,9 @@ std::string candidates_section(const identify::Diagnosis& d, const identify::Dia
               "&times;: the interval's half-width over the white-noise one)."
             : "")
     << (std::any_of(d.candidates.begin(), d.candidates.end(), [](const identify::CandidateResult& c) { return c.strides.done; })
-            ? " Across strides: the candidate the verdict takes, refitted with each stride left out, and the jackknife 95 % interval of "
-              "its value from their spread; where it holds the off value the strides disagree and the candidate is not named."
+            ? " Across strides: each candidate a verdict could take, refitted with each stride left out, and the jackknife 95 % interval of "
+              "its value from their spread; where they spread more than the candidate's interval allows and that interval holds the off "
+              "value, the candidate is not named."
             : "")
     << "</p>\n";
   o << "<table>\n<tr><th>candidate</th><th>score</th><th>fitted</th><th>95 % interval</th><th>RMSE (deg)</th><th>&Delta;BIC</th><th>&Delta;AIC</th><th>LRT p</th>"
@@ -171,7 +172,8 @@ std::string candidates_section(const identify::Diagnosis& d, const identify::Dia
       << (c.ci_open != "no" ? " " + html::badge(c.ci_open == "both" ? "both ends at the bounds" : c.ci_open + " end at the bound", "warn") : "")
       << (c.interval_inflation > 1.0 ? " <span class=\"note\">(&times;" + html::num(std::sqrt(c.interval_inflation), 3) + " for autocorrelation)</span>" : "")
       << (c.strides.done ? "<br>across strides [" + html::num(c.strides.lo, 4) + ", " + html::num(c.strides.hi, 4) + "]" +
-                               (c.strides.holds_off ? " " + html::badge("strides disagree", "warn") : std::string())
+                               (c.strides.disagree ? " " + html::badge(c.strides.rejects() ? "strides disagree: not named" : "strides disagree", "warn")
+                                                   : " <span class=\"note\">(strides alike)</span>")
                          : std::string())
       << "</td>"
       << html::td(c.rmse_deg, 4) << html::td(c.delta_bic, 3)

@@ -239,7 +239,9 @@ int main(int argc, char** argv) {
           std::printf("  without the stride check: %s%s", unchecked.verdict.cause.c_str(),
                       unchecked.verdict.flagged.empty() ? "" : ("(" + unchecked.verdict.flagged + ")").c_str());
           for (const auto& c : r.candidates)
-            if (c.strides.done) std::printf("  %s across strides [%.4g, %.4g]%s", c.name.c_str(), c.strides.lo, c.strides.hi, c.strides.holds_off ? " holds off" : "");
+            if (c.strides.done)
+              std::printf("  %s across strides [%.4g, %.4g]%s Q %.3g%s", c.name.c_str(), c.strides.lo, c.strides.hi, c.strides.holds_off ? " holds off" : "",
+                          c.strides.q, c.strides.rejects() ? " rejected" : "");
         }
         if (!r.verdict.alternatives.empty()) {
           std::printf("  alternatives");

@@ -151,21 +151,31 @@ struct MomentLoop {
 /// the stride-to-stride scatter of its value, which no model of the residual within a stride sees (on
 /// Moore 2015, single strides 4-7 gave metatarsal damping c 11.9 [5.6, 22.2], 5.0 [2.8, 5.8], 45.5
 /// [42.0, 47.1] and 42.9 [38.5, 47.2] N m s/rad, each interval AR(1)-adjusted). Each left-out refit is
-/// the candidate's profile on the other strides, warm-started from the full baseline fit. Tukey's
-/// jackknife standard error in the profile's coordinate (log space for a log-scaled parameter), and
-/// the interval value +- t(n - 1) SE there: where it holds the extension's off value, the strides do
-/// not agree that the effect is there, and the candidate does not earn its parameter.
+/// the candidate's profile on the other strides, warm-started from the full baseline fit. In the
+/// profile's coordinate (log space for a log-scaled parameter): Tukey's jackknife standard error
+/// se_jk, and the heterogeneity statistic Q = (n - 1) se_jk^2 / se_profile^2, se_profile the full
+/// profile interval's half-width over 1.96: if the strides are alike, se_jk^2 estimates se_profile^2
+/// with n - 1 degrees of freedom and Q is a chi2(n - 1) variable. Where Q exceeds its 95 % quantile the
+/// strides disagree, the candidate's interval is the jackknife's (value +- t(n - 1) se_jk), and where
+/// that holds the extension's off value the candidate does not earn its parameter. Where Q does not,
+/// the profile interval stands: with three alike strides the jackknife alone (t(2) = 4.3 on two degrees
+/// of freedom) held the off value of a damper twice its detection limit in 6 of 10 seeds.
 struct StrideCheck {
   bool done = false;
   std::vector<double> value, ci_lo, ci_hi;  ///< per left-out stride: the refit on the others (user units)
   std::vector<double> lrt, delta_bic;       ///< ... its likelihood-ratio statistic (raw) and the fixed rule's Delta BIC there
   double se_u = 0;                          ///< jackknife standard error, profile coordinate
+  double se_profile_u = 0;                  ///< the full profile interval's half-width / 1.96, same coordinate
+  double q = 0, q_threshold = 0;            ///< heterogeneity statistic and chi2(n - 1) 0.95 quantile
+  bool disagree = false;                    ///< q > q_threshold: the strides disagree beyond the profile's interval
   double t_quantile = 0;                    ///< t(n - 1) at 0.975
-  double lo = 0, hi = 0;                    ///< the full fit's value +- t SE (user units), within the catalogue's range
+  double lo = 0, hi = 0;                    ///< the full fit's value +- t se_jk (user units), within the catalogue's range
   double off = 0;                           ///< the extension's off value (user units)
   bool holds_off = false;                   ///< [lo, hi] holds it
   long evaluations = 0;
   double wall_s = 0;
+  /// The candidate does not earn its parameter: the strides disagree and the jackknife interval holds the off value.
+  bool rejects() const { return done && disagree && holds_off; }
 };
 
 struct CandidateResult {

@@ -30,6 +30,8 @@ struct StrideJackknife {
 
 /// Student's t distribution's 0.975 quantile for `dof` degrees of freedom (1.96 past 30).
 double student_t975(int dof);
+/// The chi-square distribution's 0.95 quantile for `dof` degrees of freedom (Wilson-Hilferty past 30).
+double chi2_95(int dof);
 
 /// The n leave-one-out refits. Throws std::invalid_argument with fewer than 3 trials. `cancel` stops it
 /// (interrupted = true, done = false).
