@@ -49,6 +49,34 @@ std::string interval_text(const CandidateResult& c) {
   return s + " (" + which + " the catalogue's refit bound: the data allow values beyond it)";
 }
 
+/// A stride-checked candidate's left-out values and how they compare with its interval, for a sentence.
+std::string stride_text(const CandidateResult& c) {
+  const StrideCheck& s = c.strides;
+  std::string t = "leaving out one of the " + std::to_string(s.value.size()) + " strides at a time it is ";
+  for (std::size_t j = 0; j < s.value.size(); ++j) t += (j ? ", " : "") + fmt(s.value[j], 3);
+  t += " " + c.unit + ", ";
+  return t + (s.disagree ? "more spread than its interval allows (heterogeneity Q " + fmt(s.q, 3) + " > " + fmt(s.q_threshold, 3) +
+                               "), jackknife 95 % [" + fmt(s.lo, 3) + ", " + fmt(s.hi, 3) + "]"
+                         : "as its interval allows (heterogeneity Q " + fmt(s.q, 3) + " <= " + fmt(s.q_threshold, 3) + ")");
+}
+
+/// The clause for the candidates the stride check kept from the verdict ("" where none).
+std::string stride_rejected_text(const std::vector<CandidateResult>& cands, const std::vector<std::string>& rejected) {
+  std::string t;
+  for (const auto& c : cands) {
+    if (std::find(rejected.begin(), rejected.end(), c.name) == rejected.end()) continue;
+    const StrideCheck& s = c.strides;
+    t += t.empty() ? "; not named, earning their parameter on the strides together but not across them (leaving out one of the " +
+                         std::to_string(s.value.size()) + " strides at a time, the values spread more than their interval allows: heterogeneity Q > " +
+                         fmt(s.q_threshold, 3) + "; and the jackknife interval holds the off value):"
+                   : ";";
+    t += " " + c.name + " (dBIC " + fmt(c.delta_bic, 1) + "; left out";
+    for (std::size_t j = 0; j < s.value.size(); ++j) t += (j ? ", " : " ") + fmt(s.value[j], 3);
+    t += " " + c.unit + "; Q " + fmt(s.q, 1) + "; [" + fmt(s.lo, 3) + ", " + fmt(s.hi, 3) + "], off " + fmt(s.off, 3) + ")";
+  }
+  return t;
+}
+
 /// Upper tail of chi-square with one degree of freedom.
 double chi2_1_sf(double x) { return x <= 0 ? 1.0 : std::erfc(std::sqrt(0.5 * x)); }
 
@@ -163,30 +191,20 @@ void decide_verdict(Diagnosis& d, const DiagnoseOptions& opt, bool have_heldout)
   auto earns = [&](const CandidateResult& c) { return earns_together(c) && !c.strides.rejects(); };
   for (const auto& c : d.candidates)
     if (earns_together(c) && !earns(c)) v.stride_rejected.push_back(c.name);
-  auto stride_text = [&](const CandidateResult& c) {
-    const StrideCheck& s = c.strides;
-    std::string t = "leaving out one of the " + std::to_string(s.value.size()) + " strides at a time it is ";
-    for (std::size_t j = 0; j < s.value.size(); ++j) t += (j ? ", " : "") + fmt(s.value[j], 3);
-    t += " " + c.unit + ", ";
-    return t + (s.disagree ? "more spread than its interval allows (heterogeneity Q " + fmt(s.q, 3) + " > " + fmt(s.q_threshold, 3) +
-                                 "), jackknife 95 % [" + fmt(s.lo, 3) + ", " + fmt(s.hi, 3) + "]"
-                           : "as its interval allows (heterogeneity Q " + fmt(s.q, 3) + " <= " + fmt(s.q_threshold, 3) + ")");
+  const std::string rejected_text = stride_rejected_text(d.candidates, v.stride_rejected);
+  // Where the strides disagree (the check ran), the verdict's interval holds the jackknife's too.
+  auto widen_by_strides = [&](const CandidateResult& c) {
+    if (!c.strides.done || !c.strides.disagree) return;
+    v.ci_lo = std::min(v.ci_lo, c.strides.lo);
+    v.ci_hi = std::max(v.ci_hi, c.strides.hi);
   };
-  std::string rejected_text;
-  for (const auto& c : d.candidates)
-    if (std::find(v.stride_rejected.begin(), v.stride_rejected.end(), c.name) != v.stride_rejected.end())
-      rejected_text += "; " + c.name + " earns its parameter on the strides together (dBIC " + fmt(c.delta_bic, 1) +
-                       ") but not across them: " + stride_text(c) + ", which holds its off value " + fmt(c.strides.off, 3);
   const CandidateResult* win = nullptr;
   for (const auto& c : d.candidates)
     if (earns(c) && (!win || c.delta_bic < win->delta_bic)) win = &c;
   if (win) {
     v.cause = win->name;
     take(*win);
-    if (win->strides.done && win->strides.disagree) {
-      v.ci_lo = std::min(v.ci_lo, win->strides.lo);
-      v.ci_hi = std::max(v.ci_hi, win->strides.hi);
-    }
+    widen_by_strides(*win);
     // The others that earn their parameter too, within alternative_delta_bic of the named one.
     std::vector<const CandidateResult*> alt;
     for (const auto& c : d.candidates)
@@ -253,14 +271,9 @@ void decide_verdict(Diagnosis& d, const DiagnoseOptions& opt, bool have_heldout)
                           " times its interval"
                     : std::string("a headline parameter")) +
                 ": do not read the baseline's value as it stands; fit with the extension, or with more data";
-  if (flag->strides.done) {
-    if (flag->strides.disagree) {
-      v.ci_lo = std::min(v.ci_lo, flag->strides.lo);
-      v.ci_hi = std::max(v.ci_hi, flag->strides.hi);
-    }
-    if (std::find(v.stride_rejected.begin(), v.stride_rejected.end(), flag->name) == v.stride_rejected.end())
-      v.statement += "; " + stride_text(*flag);
-  }
+  widen_by_strides(*flag);
+  if (flag->strides.done && std::find(v.stride_rejected.begin(), v.stride_rejected.end(), flag->name) == v.stride_rejected.end())
+    v.statement += "; " + stride_text(*flag);  // (a rejected one is in rejected_text)
   v.statement += rejected_text;
 }
 
@@ -683,13 +696,7 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
                                         d.baseline.n_free + 1, correlated, cancel);
       d.evaluations += c->strides.evaluations;
       if (c->strides.done)
-        say("strides: " + c->name + " with one of " + std::to_string(fit.size()) + " strides left out: " + [&] {
-              std::string t;
-              for (std::size_t j = 0; j < c->strides.value.size(); ++j) t += (j ? ", " : "") + fmt(c->strides.value[j], 4);
-              return t;
-            }() + " " + c->unit + "; jackknife 95 % [" + fmt(c->strides.lo, 4) + ", " + fmt(c->strides.hi, 4) + "]" +
-            (c->strides.holds_off ? ", holds the off value " : ", excludes the off value ") + fmt(c->strides.off, 4) + "; Q " +
-            fmt(c->strides.q, 3) + (c->strides.disagree ? " > " : " <= ") + fmt(c->strides.q_threshold, 3) + ", " +
+        say("strides: " + c->name + ": " + stride_text(*c) + (c->strides.rejects() ? ", holding its off value: not named" : "") + "; " +
             std::to_string(c->strides.evaluations) + " evaluations, " + fmt(c->strides.wall_s, 1) + " s");
       decide_verdict(d, opt, !heldout.empty());
     }

@@ -83,16 +83,16 @@ StrideCheck stride_check(const std::vector<std::shared_ptr<const StanceModel>>& 
     out.lrt.push_back(l.lrt);
     out.delta_bic.push_back(l.delta_bic);
   }
-  // Tukey's jackknife in the profile's coordinate: var = (n - 1)/n sum (u_(j) - mean)^2; the interval
-  // about the full fit's value with Student's t(n - 1), within the profile's range.
-  double mean = 0.0;
-  for (double x : u) mean += x;
-  mean /= static_cast<double>(n);
+  // The jackknife variance in the profile's coordinate about the full fit's value, (n - 1)/n sum
+  // (u_(j) - u)^2: Tukey's about the left-out values' mean plus (n - 1) times the squared shift of that
+  // mean from the full fit (the same where the estimate is smooth in the data; larger where it is not:
+  // Moore strides 2-4 gave the floor -12.5 mm on all three and +13.8 to +14.7 mm on every pair, a
+  // profile with two basins, whose Tukey interval [-14.9, -10.1] mm sat around a value no pair gave).
+  const double uc = to_u(full.value);
   double ss = 0.0;
-  for (double x : u) ss += (x - mean) * (x - mean);
+  for (double x : u) ss += (x - uc) * (x - uc);
   out.se_u = std::sqrt(static_cast<double>(n - 1) / static_cast<double>(n) * ss);
   out.t_quantile = student_t975(static_cast<int>(n) - 1);
-  const double uc = to_u(full.value);
   // Heterogeneity: the jackknife's variance against the full profile interval's (Q ~ chi2(n - 1) where
   // the strides are alike).
   out.se_profile_u = (to_u(std::max(full.ci_lo, full.ci_hi)) - to_u(std::min(full.ci_lo, full.ci_hi))) / (2.0 * 1.96);

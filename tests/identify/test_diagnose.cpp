@@ -299,15 +299,15 @@ TEST(DiagnoseProfile, Ar1IntervalLineRisesByTheLongRunVarianceOfTheNoiseAlongThe
 TEST(DiagnoseStrides, AnEffectInOneOfThreeStridesIsNotNamedWhereAnEffectInAllThreeIs) {
   // Hidden effects with known truth per stride: three strides of the hidden-effect protocol (seed
   // 5000, each its own noise). AFO damping c = 6 N m s/rad (twice its detection limit) in all three:
-  // named, and the interval widened by the leave-one-stride-out check still covers the truth
-  // (measured: pooled 5.89 [3.82, 7.89]; left out 6.06, 6.18, 5.29; jackknife [3.49, 8.29]). A midfoot
-  // sphere (cN 2.5e7, the value the hidden-effect test names) under the first stride only, none under
-  // the other two (strides that differ, the case the real-data verdicts raise: Moore 2015's single
-  // strides gave metatarsal damping c 5 to 46 N m s/rad): pooled, the sphere earns its parameter (dBIC
-  // -39.3); the check must see that the strides disagree (left out 2.6e4, 1.16e7, 1.15e7: its jackknife
-  // interval holds the off value) and keep the name from it. With the check's result removed, the same
-  // diagnosis names it. (A +30 ms moment delay or a -8 mm floor in one stride of three did not earn its
-  // parameter pooled: dBIC +3.7 and -7.1.)
+  // the leave-one-stride-out check must find the strides alike and let the name stand, its interval
+  // covering the truth (measured: pooled 5.89 [3.82, 7.89]; left out 6.06, 6.18, 5.29; heterogeneity
+  // Q 0.58 against chi2(2, 0.95) 5.99). A midfoot sphere (cN 2.5e7, the value the hidden-effect test
+  // names) under the first stride only, none under the other two (strides that differ, the case the
+  // real-data verdicts raise: Moore 2015's single strides gave metatarsal damping c 5 to 46 N m s/rad):
+  // pooled, the sphere earns its parameter (dBIC -39.3); the check must see that the strides disagree
+  // (left out 2.6e4, 1.16e7, 1.15e7: Q 1923, the jackknife interval holds the off value) and keep the
+  // name from it. With the check's result removed, the same diagnosis names it. (A +30 ms moment delay
+  // or a -8 mm floor in one stride of three did not earn its parameter pooled: dBIC +3.7 and -7.1.)
   struct Case {
     std::string entry;
     std::vector<double> magnitude;  ///< per stride (user units); 0 = off

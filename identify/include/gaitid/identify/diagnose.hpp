@@ -152,8 +152,9 @@ struct MomentLoop {
 /// Moore 2015, single strides 4-7 gave metatarsal damping c 11.9 [5.6, 22.2], 5.0 [2.8, 5.8], 45.5
 /// [42.0, 47.1] and 42.9 [38.5, 47.2] N m s/rad, each interval AR(1)-adjusted). Each left-out refit is
 /// the candidate's profile on the other strides, warm-started from the full baseline fit. In the
-/// profile's coordinate (log space for a log-scaled parameter): Tukey's jackknife standard error
-/// se_jk, and the heterogeneity statistic Q = (n - 1) se_jk^2 / se_profile^2, se_profile the full
+/// profile's coordinate (log space for a log-scaled parameter): the jackknife standard error se_jk
+/// about the full fit's value (sqrt((n - 1)/n sum (u_(j) - u)^2): Tukey's where the estimate is smooth in
+/// the data, larger where leaving out any stride moves it to another basin), and the heterogeneity statistic Q = (n - 1) se_jk^2 / se_profile^2, se_profile the full
 /// profile interval's half-width over 1.96: if the strides are alike, se_jk^2 estimates se_profile^2
 /// with n - 1 degrees of freedom and Q is a chi2(n - 1) variable. Where Q exceeds its 95 % quantile the
 /// strides disagree, the candidate's interval is the jackknife's (value +- t(n - 1) se_jk), and where
@@ -164,7 +165,7 @@ struct StrideCheck {
   bool done = false;
   std::vector<double> value, ci_lo, ci_hi;  ///< per left-out stride: the refit on the others (user units)
   std::vector<double> lrt, delta_bic;       ///< ... its likelihood-ratio statistic (raw) and the fixed rule's Delta BIC there
-  double se_u = 0;                          ///< jackknife standard error, profile coordinate
+  double se_u = 0;                          ///< jackknife standard error about the full fit's value, profile coordinate
   double se_profile_u = 0;                  ///< the full profile interval's half-width / 1.96, same coordinate
   double q = 0, q_threshold = 0;            ///< heterogeneity statistic and chi2(n - 1) 0.95 quantile
   bool disagree = false;                    ///< q > q_threshold: the strides disagree beyond the profile's interval
