@@ -305,7 +305,7 @@ TEST(DiagnoseStrides, AnEffectInOneOfThreeStridesIsNotNamedWhereAnEffectInAllThr
   // names) under the first stride only, none under the other two (strides that differ, the case the
   // real-data verdicts raise: Moore 2015's single strides gave metatarsal damping c 5 to 46 N m s/rad):
   // pooled, the sphere earns its parameter (dBIC -39.3); the check must see that the strides disagree
-  // (left out 2.6e4, 1.16e7, 1.15e7: Q 1923, the jackknife interval holds the off value) and keep the
+  // (left out 2.6e4, 1.16e7, 1.15e7: Q 2426, the jackknife interval holds the off value) and keep the
   // name from it. With the check's result removed, the same diagnosis names it. (A +30 ms moment delay
   // or a -8 mm floor in one stride of three did not earn its parameter pooled: dBIC +3.7 and -7.1.)
   struct Case {
