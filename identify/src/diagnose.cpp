@@ -192,11 +192,15 @@ void decide_verdict(Diagnosis& d, const DiagnoseOptions& opt, bool have_heldout)
   for (const auto& c : d.candidates)
     if (earns_together(c) && !earns(c)) v.stride_rejected.push_back(c.name);
   const std::string rejected_text = stride_rejected_text(d.candidates, v.stride_rejected);
-  // Where the strides disagree (the check ran), the verdict's interval holds the jackknife's too.
+  // Where the strides disagree (the check ran), the verdict's interval takes in the jackknife's, and
+  // an end moved to the catalogue's bound says so.
   auto widen_by_strides = [&](const CandidateResult& c) {
-    if (!c.strides.done || !c.strides.disagree) return;
-    v.ci_lo = std::min(v.ci_lo, c.strides.lo);
-    v.ci_hi = std::max(v.ci_hi, c.strides.hi);
+    const StrideCheck& s = c.strides;
+    if (!s.done || !s.disagree) return;
+    bool lo_open = v.ci_open == "lower" || v.ci_open == "both", hi_open = v.ci_open == "upper" || v.ci_open == "both";
+    if (s.lo < v.ci_lo) v.ci_lo = s.lo, lo_open = s.lo_at_bound;
+    if (s.hi > v.ci_hi) v.ci_hi = s.hi, hi_open = s.hi_at_bound;
+    v.ci_open = lo_open && hi_open ? "both" : lo_open ? "lower" : hi_open ? "upper" : "no";
   };
   const CandidateResult* win = nullptr;
   for (const auto& c : d.candidates)
@@ -270,7 +274,9 @@ void decide_verdict(Diagnosis& d, const DiagnoseOptions& opt, bool have_heldout)
                 (sh ? sh->name + " from " + fmt(sh->baseline, 4) + " to " + fmt(sh->with_candidate, 4) + ", " + fmt(flag->max_shift_ratio, 3) +
                           " times its interval"
                     : std::string("a headline parameter")) +
-                ": do not read the baseline's value as it stands; fit with the extension, or with more data";
+                (flag->strides.rejects() ? ": do not read the baseline's value as it stands; the strides disagree about the extension (below), "
+                                           "so fitting it would not settle the value either: look for what differs between the strides"
+                                         : ": do not read the baseline's value as it stands; fit with the extension, or with more data");
   widen_by_strides(*flag);
   if (flag->strides.done && std::find(v.stride_rejected.begin(), v.stride_rejected.end(), flag->name) == v.stride_rejected.end())
     v.statement += "; " + stride_text(*flag);  // (a rejected one is in rejected_text)
@@ -687,11 +693,20 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   // out, and the verdict decided again (a candidate the strides do not agree on is not named).
   decide_verdict(d, opt, !heldout.empty());
   if (check_strides) {
-    for (int k = 0; k < std::max(0, opt.stride_check_max) && !(cancel && cancel->load()); ++k) {
-      const std::string taken = d.verdict.cause == "inconclusive" ? d.verdict.flagged : d.verdict.cause;
-      auto c = std::find_if(d.candidates.begin(), d.candidates.end(), [&](const CandidateResult& x) { return x.name == taken; });
-      if (c == d.candidates.end() || c->strides.done) break;
-      const auto w = std::find_if(work.begin(), work.end(), [&](const Work& x) { return x.e->name == taken; });
+    // The candidate the verdict takes, named or flagged; each is checked once.
+    auto taken = [&] {
+      const std::string& name = d.verdict.cause == "inconclusive" ? d.verdict.flagged : d.verdict.cause;
+      return std::find_if(d.candidates.begin(), d.candidates.end(), [&](const CandidateResult& x) { return x.name == name; });
+    };
+    std::vector<std::string> tried;
+    for (auto c = taken(); c != d.candidates.end() && std::find(tried.begin(), tried.end(), c->name) == tried.end(); c = taken()) {
+      if (cancel && cancel->load()) break;
+      if (baseline_search.max_time_s > 0.0 && since_start() > baseline_search.max_time_s) {
+        out_of_time = true;
+        break;
+      }
+      tried.push_back(c->name);
+      const auto w = std::find_if(work.begin(), work.end(), [&](const Work& x) { return x.e->name == c->name; });
       c->strides = detail::stride_check(fit, baseline, vbest, *w->e, w->off, w->rf, oo, inner_all, opt.profile_points,
                                         d.baseline.n_free + 1, correlated, cancel);
       d.evaluations += c->strides.evaluations;
@@ -700,10 +715,6 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
             std::to_string(c->strides.evaluations) + " evaluations, " + fmt(c->strides.wall_s, 1) + " s");
       decide_verdict(d, opt, !heldout.empty());
     }
-    const std::string taken = d.verdict.cause == "inconclusive" ? d.verdict.flagged : d.verdict.cause;
-    const auto c = std::find_if(d.candidates.begin(), d.candidates.end(), [&](const CandidateResult& x) { return x.name == taken; });
-    if (c != d.candidates.end() && !c->strides.done)
-      d.verdict.statement += "; not checked across strides (the check's cap of " + std::to_string(opt.stride_check_max) + " candidates was reached)";
   }
   if ((cancel && cancel->load()) || out_of_time) {
     // Candidates not run are not evidence against them: no verdict, whatever the finished ones say.

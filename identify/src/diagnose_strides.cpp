@@ -22,16 +22,12 @@ StrideCheck stride_check(const std::vector<std::shared_ptr<const StanceModel>>& 
                                 std::to_string(n));
   const auto t0 = std::chrono::steady_clock::now();
   const ExtensionParameter& ep = e.parameter;
-  const bool log_scale = ep.log_scale;
-  auto to_u = [&](double v_model) { return log_scale ? std::log(v_model) : v_model; };
-  auto from_u = [&](double u) { return log_scale ? std::exp(u) : u; };
+  auto to_u = [&](double v_model) { return ep.log_scale ? std::log(v_model) : v_model; };
   const double off_model = off_user * ep.to_model;
-  const double lo_model = std::min({ep.lower * ep.to_model, ep.upper * ep.to_model, off_model});
-  const double hi_model = std::max({ep.lower * ep.to_model, ep.upper * ep.to_model, off_model});
 
   struct Left {
     Refit rf;
-    double lrt = 0, delta_bic = 0;
+    double lrt = std::numeric_limits<double>::quiet_NaN(), delta_bic = std::numeric_limits<double>::quiet_NaN();  // NaN: an evaluation failed
     long evals = 0;
   };
   std::vector<Left> left(n);
@@ -72,10 +68,8 @@ StrideCheck stride_check(const std::vector<std::shared_ptr<const StanceModel>>& 
   for (const Left& l : left) out.evaluations += l.evals;
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (cancel && cancel->load()) return out;
-  std::vector<double> u;
   for (const Left& l : left) {
     if (l.rf.values_best.empty()) return out;  // interrupted
-    u.push_back(to_u(l.rf.value));
     const double a = l.rf.ci_lo / ep.to_model, b = l.rf.ci_hi / ep.to_model;
     out.value.push_back(l.rf.value / ep.to_model);
     out.ci_lo.push_back(std::min(a, b));
@@ -83,34 +77,65 @@ StrideCheck stride_check(const std::vector<std::shared_ptr<const StanceModel>>& 
     out.lrt.push_back(l.lrt);
     out.delta_bic.push_back(l.delta_bic);
   }
-  // The jackknife variance in the profile's coordinate about the full fit's value, (n - 1)/n sum
-  // (u_(j) - u)^2: Tukey's about the left-out values' mean plus (n - 1) times the squared shift of that
-  // mean from the full fit (the same where the estimate is smooth in the data; larger where it is not:
-  // Moore strides 2-4 gave the floor -12.5 mm on all three and +13.8 to +14.7 mm on every pair, a
-  // profile with two basins, whose Tukey interval [-14.9, -10.1] mm sat around a value no pair gave).
-  const double uc = to_u(full.value);
-  double ss = 0.0;
-  for (double x : u) ss += (x - uc) * (x - uc);
-  out.se_u = std::sqrt(static_cast<double>(n - 1) / static_cast<double>(n) * ss);
-  out.t_quantile = student_t975(static_cast<int>(n) - 1);
-  // Heterogeneity: the jackknife's variance against the full profile interval's (Q ~ chi2(n - 1) where
-  // the strides are alike).
-  out.se_profile_u = (to_u(std::max(full.ci_lo, full.ci_hi)) - to_u(std::min(full.ci_lo, full.ci_hi))) / (2.0 * 1.96);
-  out.q_threshold = chi2_95(static_cast<int>(n) - 1);
-  out.q = out.se_profile_u > 0 ? static_cast<double>(n - 1) * out.se_u * out.se_u / (out.se_profile_u * out.se_profile_u)
-                               : std::numeric_limits<double>::infinity();
-  out.disagree = out.q > out.q_threshold;
-  const double ulo = std::max(uc - out.t_quantile * out.se_u, to_u(lo_model));
-  const double uhi = std::min(uc + out.t_quantile * out.se_u, to_u(hi_model));
-  const double a = from_u(ulo) / ep.to_model, b = from_u(uhi) / ep.to_model;
-  out.lo = std::min(a, b);
-  out.hi = std::max(a, b);
-  // The off value inside the interval; an off value at the range's end (a softest sphere) counts
-  // where the interval reaches that end.
-  const double uoff = to_u(off_model), tol = 1e-12 * std::max(1.0, std::abs(uc));
-  out.holds_off = ulo <= uoff + tol && uoff - tol <= uhi;
-  out.done = true;
+  // The full refit's interval in user units, and which of its ends is the refit's bound.
+  const double a = full.ci_lo / ep.to_model, b = full.ci_hi / ep.to_model;
+  const bool lo_open = ep.to_model < 0 ? full.hi_at_bound : full.lo_at_bound, hi_open = ep.to_model < 0 ? full.lo_at_bound : full.hi_at_bound;
+  stride_statistics(out, full.value / ep.to_model, std::min(a, b), std::max(a, b), lo_open, hi_open, e);
   return out;
 }
 
 }  // namespace gaitid::identify::detail
+
+namespace gaitid::identify {
+
+void stride_statistics(StrideCheck& s, double value, double ci_lo, double ci_hi, bool lo_open, bool hi_open, const Extension& e) {
+  const ExtensionParameter& ep = e.parameter;
+  const double tm = ep.to_model;
+  // The profile's coordinate: model units, or their log for a log-scaled parameter.
+  auto to_u = [&](double user) { return ep.log_scale ? std::log(user * tm) : user * tm; };
+  auto from_u = [&](double u) { return (ep.log_scale ? std::exp(u) : u) / tm; };
+  const std::size_t n = s.value.size();
+  const double uc = to_u(value);
+  // The jackknife variance about the full fit's value, (n - 1)/n sum (u_(j) - u)^2: Tukey's about the
+  // left-out values' mean plus (n - 1) times the squared shift of that mean from the full fit (the same
+  // where the estimate is smooth in the data; larger where it is not: Moore strides 2-4 gave the floor
+  // -12.5 mm on all three and +13.8 to +14.7 mm on every pair, a profile with two basins, whose Tukey
+  // interval [-14.9, -10.1] mm sat around a value no pair gave).
+  double ss = 0.0;
+  for (double v : s.value) ss += (to_u(v) - uc) * (to_u(v) - uc);
+  s.se_u = n > 1 ? std::sqrt(static_cast<double>(n - 1) / static_cast<double>(n) * ss) : std::numeric_limits<double>::quiet_NaN();
+  s.t_quantile = student_t975(static_cast<int>(n) - 1);
+  // The full profile interval's standard error: its half-width over 1.96, from the closed side where
+  // one end is the refit's bound (a cut interval is too narrow there).
+  const double ua = to_u(ci_lo), ub = to_u(ci_hi);
+  const double lo_u = std::min(ua, ub), hi_u = std::max(ua, ub);
+  const bool lo_open_u = tm > 0 ? lo_open : hi_open, hi_open_u = tm > 0 ? hi_open : lo_open;
+  s.se_profile_u = lo_open_u && !hi_open_u   ? (hi_u - uc) / 1.96
+                   : hi_open_u && !lo_open_u ? (uc - lo_u) / 1.96
+                                             : (hi_u - lo_u) / (2.0 * 1.96);
+  // Heterogeneity: Q ~ chi2(n - 1) where the strides are alike. Not finite (a failed value): disagree.
+  s.q_threshold = chi2_95(static_cast<int>(n) - 1);
+  s.q = s.se_profile_u > 0 ? static_cast<double>(n - 1) * s.se_u * s.se_u / (s.se_profile_u * s.se_profile_u)
+                           : std::numeric_limits<double>::infinity();
+  s.disagree = !(s.q <= s.q_threshold);
+  // The jackknife interval within the catalogue's range (which holds the off value).
+  const double off_u = to_u(s.off);
+  const double range_lo = std::min({to_u(ep.lower), to_u(ep.upper), off_u}), range_hi = std::max({to_u(ep.lower), to_u(ep.upper), off_u});
+  double ulo = uc - s.t_quantile * s.se_u, uhi = uc + s.t_quantile * s.se_u;
+  if (!(ulo > range_lo)) ulo = range_lo;  // NaN too: the whole range
+  if (!(uhi < range_hi)) uhi = range_hi;
+  const double va = from_u(ulo), vb = from_u(uhi);
+  s.lo = std::min(va, vb);
+  s.hi = std::max(va, vb);
+  // An end at the range's bound that is not the off value: the data allow values beyond it.
+  const double tol = 1e-12 * std::max(1.0, std::abs(uc));
+  const bool ulo_bound = ulo == range_lo && std::abs(range_lo - off_u) > tol, uhi_bound = uhi == range_hi && std::abs(range_hi - off_u) > tol;
+  s.lo_at_bound = tm > 0 ? ulo_bound : uhi_bound;
+  s.hi_at_bound = tm > 0 ? uhi_bound : ulo_bound;
+  // The off value inside the interval; an off value at the range's end (a softest sphere) counts where
+  // the interval reaches that end.
+  s.holds_off = !(ulo > off_u + tol || uhi < off_u - tol);
+  s.done = true;
+}
+
+}  // namespace gaitid::identify

@@ -341,7 +341,7 @@ TEST(DiagnoseStrides, AnEffectInOneOfThreeStridesIsNotNamedWhereAnEffectInAllThr
                 c.strides.evaluations);
     EXPECT_LT(c.delta_bic, -dopt.min_delta_bic) << "pooled, the candidate earns its parameter";
     if (k.named) {
-      EXPECT_FALSE(c.strides.rejects());
+      EXPECT_FALSE(c.strides.disagree) << "Q " << c.strides.q << ": alike strides";
       EXPECT_EQ(d.verdict.cause, k.entry) << d.verdict.statement;
       EXPECT_TRUE(d.verdict.ci_lo <= k.magnitude[0] && k.magnitude[0] <= d.verdict.ci_hi) << "[" << d.verdict.ci_lo << ", " << d.verdict.ci_hi << "]";
     } else {
@@ -355,6 +355,53 @@ TEST(DiagnoseStrides, AnEffectInOneOfThreeStridesIsNotNamedWhereAnEffectInAllThr
       EXPECT_EQ(unchecked.verdict.cause, k.entry) << unchecked.verdict.statement;
     }
   }
+}
+
+TEST(DiagnoseStrides, StatisticsInTheProfilesCoordinateAgainstHandComputedValues) {
+  // The check's arithmetic on made-up left-out values, against the formulas worked by hand here: the
+  // floor offset (mm, to_model 1e-3: the interval must come back in mm), and the midfoot sphere (log
+  // scale, its off value the range's lower bound 1e3).
+  const Extension& g = find_extension("ground_offset");
+  StrideCheck s;
+  s.value = {-5.0, -7.0, -3.0};
+  s.off = 0.0;
+  stride_statistics(s, -5.0, -6.0, -4.0, false, false, g);
+  // se^2 = 2/3 (0 + 4 + 4) (1e-3 m)^2; se_profile = 1e-3 / 1.96 m; Q = 2 se^2 / se_profile^2.
+  const double se = std::sqrt(2.0 / 3.0 * 8.0) * 1e-3, sp = 1e-3 / 1.96;
+  EXPECT_NEAR(s.se_u, se, 1e-12);
+  EXPECT_NEAR(s.se_profile_u, sp, 1e-12);
+  EXPECT_NEAR(s.q, 2.0 * se * se / (sp * sp), 1e-9);
+  EXPECT_TRUE(s.disagree) << "Q " << s.q << " > 5.99";
+  EXPECT_NEAR(s.lo, -5.0 - 4.303 * se * 1e3, 1e-3);
+  EXPECT_NEAR(s.hi, -5.0 + 4.303 * se * 1e3, 1e-3);
+  EXPECT_TRUE(s.holds_off) << "[" << s.lo << ", " << s.hi << "] mm";
+  EXPECT_TRUE(s.rejects());
+  // The same spread with a profile interval as wide as the scatter: alike.
+  stride_statistics(s, -5.0, -9.0, -1.0, false, false, g);
+  EXPECT_NEAR(s.q, 2.0 * se * se / std::pow(4e-3 / 1.96, 2), 1e-9);
+  EXPECT_FALSE(s.disagree);
+  EXPECT_FALSE(s.rejects());
+  // An interval whose lower end is the refit's bound: its half-width from the closed (upper) side.
+  stride_statistics(s, -5.0, -15.0, -4.0, true, false, g);
+  EXPECT_NEAR(s.se_profile_u, 1e-3 / 1.96, 1e-12);
+  // Log scale: values 1e6, 1e7, 1e5 about 1e6; the off value 1e3 is the range's lower bound.
+  const Extension& m = find_extension("midfoot_contact");
+  StrideCheck t;
+  t.value = {1e6, 1e7, 1e5};
+  t.off = m.parameter.lower;
+  stride_statistics(t, 1e6, 5e5, 2e6, false, false, m);
+  const double l10 = std::log(10.0), se_log = std::sqrt(2.0 / 3.0 * 2.0) * l10;
+  EXPECT_NEAR(t.se_u, se_log, 1e-9);
+  EXPECT_NEAR(t.se_profile_u, std::log(4.0) / (2 * 1.96), 1e-9);
+  EXPECT_NEAR(t.hi, 1e6 * std::exp(4.303 * se_log) > 1e9 ? 1e9 : 1e6 * std::exp(4.303 * se_log), 1e-3 * t.hi);
+  EXPECT_DOUBLE_EQ(t.lo, 1e3) << "clipped at the range's lower end";
+  EXPECT_FALSE(t.lo_at_bound) << "that end is the off value";
+  EXPECT_TRUE(t.holds_off);
+  // A value that is not finite: the strides disagree and the check rejects.
+  t.value = {1e6, std::nan(""), 1e5};
+  stride_statistics(t, 1e6, 5e5, 2e6, false, false, m);
+  EXPECT_TRUE(t.disagree);
+  EXPECT_TRUE(t.rejects());
 }
 
 class NullTrial : public ::testing::TestWithParam<unsigned> {};

@@ -158,7 +158,6 @@ int main(int argc, char** argv) {
           std::printf("%-20s %10.4g %5u  truth simulation failed: %s\n", name.c_str(), mag, seed, e.what());
           continue;
         }
-        const std::shared_ptr<const StanceModel>& model = fit.front();
         const SearchOptions so = hidden_effect_search(seed, threads, local);
         DiagnoseOptions d;
         d.refit.threads = threads;
@@ -171,7 +170,9 @@ int main(int argc, char** argv) {
         const Diagnosis r = diagnose(fit, {}, hidden_effect_baseline(free_initial), so, ObjectiveOptions{}, d);
         const bool ok = !null_trials && r.verdict.cause == name;
         // The fixed rule's verdict from the same refits (Delta BIC below -min_delta_bic, LRT p < lrt_alpha,
-        // flagged at lrt_alpha / candidates): decide_verdict on a copy without the calibration.
+        // flagged at lrt_alpha / candidates): decide_verdict on a copy without the calibration. With the
+        // stride check on, it reads the checks the calibrated rule's verdict ran (a candidate only the
+        // fixed rule would take may be unchecked there).
         Diagnosis fixed_d = r;
         fixed_d.calibration = Calibration{};
         decide_verdict(fixed_d, d, false);
@@ -273,7 +274,7 @@ int main(int argc, char** argv) {
           }
           std::vector<double> tv;
           for (const auto& t : ts) tv.push_back(t.initial);
-          const Evaluation te = Objective({model}, ParameterTransform(ts), ObjectiveOptions{}).evaluate_values(tv);
+          const Evaluation te = Objective(fit, ParameterTransform(ts), ObjectiveOptions{}).evaluate_values(tv);
           std::printf("    cost at the truth %.4f (baseline %.4f)\n", te.cost, r.baseline_search.cost_final);
         }
         if (show_profile)

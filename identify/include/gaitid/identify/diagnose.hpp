@@ -156,11 +156,15 @@ struct MomentLoop {
 /// about the full fit's value (sqrt((n - 1)/n sum (u_(j) - u)^2): Tukey's where the estimate is smooth in
 /// the data, larger where leaving out any stride moves it to another basin), and the heterogeneity statistic Q = (n - 1) se_jk^2 / se_profile^2, se_profile the full
 /// profile interval's half-width over 1.96: if the strides are alike, se_jk^2 estimates se_profile^2
-/// with n - 1 degrees of freedom and Q is a chi2(n - 1) variable. Where Q exceeds its 95 % quantile the
-/// strides disagree, the candidate's interval is the jackknife's (value +- t(n - 1) se_jk), and where
-/// that holds the extension's off value the candidate does not earn its parameter. Where Q does not,
-/// the profile interval stands: with three alike strides the jackknife alone (t(2) = 4.3 on two degrees
-/// of freedom) held the off value of a damper twice its detection limit in 6 of 10 seeds.
+/// with n - 1 degrees of freedom and Q is a chi2(n - 1) variable (exactly so for equally informative
+/// strides and an estimate smooth in the data; the subsets' refits' own numerical scatter adds to se_jk,
+/// so Q tests the profile interval's residual model as much as the strides). Where Q exceeds its 95 %
+/// quantile the strides disagree, the verdict's interval takes in the jackknife's (value +- t(n - 1)
+/// se_jk), and where that holds the extension's off value the candidate does not earn its parameter.
+/// Where Q does not, the profile interval stands: with three alike strides the jackknife alone (t(2) =
+/// 4.3 on two degrees of freedom) held the off value of a damper twice its detection limit in 6 of 10
+/// seeds. (The fit report's stride_jackknife centres on the left-out values' mean, Tukey's; here the
+/// shift of that mean from the full fit is part of the disagreement.)
 struct StrideCheck {
   bool done = false;
   std::vector<double> value, ci_lo, ci_hi;  ///< per left-out stride: the refit on the others (user units)
@@ -171,6 +175,7 @@ struct StrideCheck {
   bool disagree = false;                    ///< q > q_threshold: the strides disagree beyond the profile's interval
   double t_quantile = 0;                    ///< t(n - 1) at 0.975
   double lo = 0, hi = 0;                    ///< the full fit's value +- t se_jk (user units), within the catalogue's range
+  bool lo_at_bound = false, hi_at_bound = false;  ///< that end is the range's bound (not the off value): the data allow more
   double off = 0;                           ///< the extension's off value (user units)
   bool holds_off = false;                   ///< [lo, hi] holds it
   long evaluations = 0;
@@ -178,6 +183,12 @@ struct StrideCheck {
   /// The candidate does not earn its parameter: the strides disagree and the jackknife interval holds the off value.
   bool rejects() const { return done && disagree && holds_off; }
 };
+
+/// The check's statistics of `s` from its left-out values `s.value` and off value `s.off`: se_u,
+/// se_profile_u, q, disagree, the jackknife interval and holds_off. `value`, `ci_lo`, `ci_hi` are the
+/// full refit's (user units) and `lo_open`/`hi_open` say which of its ends is the refit's bound (its
+/// half-width is then taken from the other side). A value that is not finite makes the strides disagree.
+void stride_statistics(StrideCheck& s, double value, double ci_lo, double ci_hi, bool lo_open, bool hi_open, const Extension& e);
 
 struct CandidateResult {
   std::string name, description;
@@ -239,9 +250,9 @@ struct Verdict {
   /// Delta BIC lies within DiagnoseOptions::alternative_delta_bic of the named one's (the data do not tell
   /// them apart; best first).
   std::vector<std::string> alternatives;
-  /// Candidates that earn their parameter on the fit trials together but whose leave-one-stride-out
-  /// interval holds their off value (StrideCheck): not named. Where the verdict's own candidate was
-  /// checked, value and interval above are widened to hold its jackknife interval too.
+  /// Candidates that earn their parameter on the fit trials together but not across strides
+  /// (StrideCheck::rejects): not named. Where the verdict's own candidate was checked and its strides
+  /// disagree, the interval above takes in its jackknife interval (ci_open too).
   std::vector<std::string> stride_rejected;
   /// The verdict names `entry`, or is inconclusive flagging it: either way not a clean none about it.
   bool names_or_flags(const std::string& entry) const { return cause == entry || (cause == "inconclusive" && flagged == entry); }
@@ -273,12 +284,11 @@ struct DiagnoseOptions {
   std::string uncertainty = "auto";
   /// The leave-one-stride-out check of the candidate a verdict names or flags (StrideCheck): "auto"
   /// (where a fit trial is measured and there are at least 3 fit trials), "on" (at least 3 fit
-  /// trials, else std::invalid_argument) or "off". A named candidate whose jackknife interval holds its
-  /// off value is not named; the verdict then falls to the next, checked in turn, until one passes or
-  /// none is left (at most stride_check_max checks: the catalogue's size, so every candidate a verdict
-  /// could take; each costs about n - 1 of its refits on n strides).
+  /// trials, else std::invalid_argument) or "off". A candidate the check rejects (its strides disagree
+  /// and its jackknife interval holds its off value) is not named; the verdict then falls to the next,
+  /// checked in turn, until one passes or none is left (each check costs about n - 1 of its refits on n
+  /// strides; search.max_time_s counts them).
   std::string stride_check = "auto";
-  int stride_check_max = 10;
   /// The calibrated rule: null trials simulated from the baseline fit (Calibration); 0 = the fixed rule.
   int bootstrap_trials = 0;
   unsigned bootstrap_seed = 1;
