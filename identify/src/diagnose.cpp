@@ -300,13 +300,6 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
     throw std::invalid_argument("diagnose.stride_check: expected auto, on or off, found '" + opt.stride_check + "'");
   if (opt.stride_check == "on" && fit.size() < 3)
     throw std::invalid_argument("diagnose.stride_check: on needs at least 3 fit trials (strides), found " + std::to_string(fit.size()));
-  for (const auto& b : baseline) {
-    int trial = -1;
-    split_trial_suffix(b.name, &trial);
-    if (trial >= 0)
-      throw std::invalid_argument("parameters." + b.name + ": diagnose does not take per-trial parameters (name@j): its held-out "
-                                  "trials and candidate refits share every parameter");
-  }
   // 1. Baseline fit. With weighting "likelihood" (each channel's noise variance unknown) the channels'
   // sigmas are settled as `gaitid fit` settles them (fit_channels), and every later objective of the
   // diagnosis (candidate refits, held-out trials, bootstrap) divides by the baseline's settled sigmas:
@@ -364,7 +357,7 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   };
   for (std::size_t ti = 0; ti < fit.size(); ++ti) {
     const StanceModel& m = *fit[ti];
-    const StanceSimulation sim = m.simulate(names, vbest);
+    const StanceSimulation sim = base_obj.simulate_trial(ti, vbest);
     const auto& meas = m.measured_ankle();
     const auto& mom = m.measured_moment();
     const auto& tt = m.output_times();
@@ -405,7 +398,13 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   }
   std::stable_sort(d.regressors.begin(), d.regressors.end(),
                    [](const RegressorCorrelation& a, const RegressorCorrelation& b) { return std::abs(a.r) > std::abs(b.r); });
-  if (!heldout.empty()) d.heldout_rmse_deg = ankle_rmse_deg(Objective(heldout, ParameterTransform(baseline), oo).evaluate_values(vbest));
+  // Held-out trials share the shared parameters; each per-trial one (name@j, a fit stride's own
+  // nuisance) keeps the model's value there.
+  auto heldout_rmse = [&](const std::vector<ParameterSpec>& specs, const std::vector<double>& values) {
+    const TrialSubset hs = shared_parameters(specs);
+    return ankle_rmse_deg(Objective(heldout, ParameterTransform(hs.specs), oo).evaluate_values(hs.values(values)));
+  };
+  if (!heldout.empty()) d.heldout_rmse_deg = heldout_rmse(baseline, vbest);
   say("residual: RMSE " + fmt(d.residual.rmse_deg) + " deg, bias " + fmt(d.residual.bias_deg) + ", runs " +
       std::to_string(d.residual.runs) + " (expected " + fmt(d.residual.runs_expected, 1) + ", p " + fmt(d.residual.runs_p, 3) +
       "), " + (d.residual.systematic ? "systematic" : "consistent with noise"));
@@ -422,7 +421,7 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   // baseline's are (make_report: uncertainty auto).
   const bool correlated = opt.uncertainty == "ar1" || (opt.uncertainty == "auto" && detail::any_measured(fit));
   const bool check_strides = opt.stride_check == "on" || (opt.stride_check == "auto" && fit.size() >= 3 && detail::any_measured(fit));
-  const ModelOptions best_opts = fit.front()->options_with(names, vbest);
+  const ModelOptions best_opts = base_obj.trial_options(0, vbest);
   std::vector<const Extension*> cands;
   if (opt.candidates.empty()) {
     for (const auto& e : extension_catalogue()) cands.push_back(&e);
@@ -492,7 +491,8 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
     c.key = e->parameter.key;
     c.unit = e->parameter.unit;
     if (e->needs_afo && !best_opts.afo) c.note = "not applicable: no AFO in this model";
-    else if (extension_enabled(best_opts, *e) || std::find(names.begin(), names.end(), e->parameter.parameter) != names.end())
+    else if (extension_enabled(best_opts, *e) ||
+             std::any_of(names.begin(), names.end(), [&](const std::string& nm) { return split_trial_suffix(nm) == e->parameter.parameter; }))
       c.note = "already in the model";
     else w.run = true;
     w.off = extension_off_value(*e, best_opts);
@@ -552,7 +552,7 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
                            share);
     if (!w.rf.values_best.empty()) w.ev = w.rf.objective->evaluate_values(w.rf.values_best);
     if (!heldout.empty() && !w.rf.values_best.empty())
-      c.heldout_rmse_deg = ankle_rmse_deg(Objective(heldout, w.rf.objective->transform(), oo).evaluate_values(w.rf.values_best));
+      c.heldout_rmse_deg = heldout_rmse(w.rf.objective->transform().specs(), w.rf.values_best);
   });
   out_of_time = time_out.load();
   for (Work& w : work) {

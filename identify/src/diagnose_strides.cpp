@@ -40,12 +40,18 @@ StrideCheck stride_check(const std::vector<std::shared_ptr<const StanceModel>>& 
     std::vector<std::shared_ptr<const StanceModel>> sub;
     for (std::size_t i = 0; i < n; ++i)
       if (i != j) sub.push_back(fit[i]);
-    // The subset's baseline evaluation at the full fit (the AR(1) adjustment's reference, as for the
-    // full refit), and its residual count.
-    const Evaluation e0 = Objective(sub, ParameterTransform(base_specs), oo).evaluate_values(base_values);
+    // The subset's parameters (the left-out stride's own nuisances, name@j, dropped; later strides'
+    // renumbered), its baseline evaluation at the full fit (the AR(1) adjustment's reference, as for
+    // the full refit), and its residual count.
+    const TrialSubset ts = leave_trial_out(base_specs, j);
+    const std::vector<double> sub_values = ts.values(base_values);
+    int dropped_free = 0;
+    for (std::size_t i = 0; i < base_specs.size(); ++i)
+      dropped_free += !base_specs[i].fixed && std::find(ts.kept.begin(), ts.kept.end(), i) == ts.kept.end();
+    const Evaluation e0 = Objective(sub, ParameterTransform(ts.specs), oo).evaluate_values(sub_values);
     Left& l = left[j];
     ++l.evals;
-    l.rf = refit_candidate(sub, base_specs, base_values, e, off_user, oo, inner, grid_points, n_params_total, e0.residuals.size(),
+    l.rf = refit_candidate(sub, ts.specs, sub_values, e, off_user, oo, inner, grid_points, n_params_total - dropped_free, e0.residuals.size(),
                            correlated ? &e0 : nullptr, cancel);
     l.evals += l.rf.evaluations;
     if (l.rf.values_best.empty() || (cancel && cancel->load())) return;

@@ -69,6 +69,39 @@ std::string closest_name(const std::string& name, const std::vector<std::string>
   return best;
 }
 
+std::vector<double> TrialSubset::values(const std::vector<double>& full) const {
+  std::vector<double> v;
+  v.reserve(kept.size());
+  for (std::size_t i : kept) v.push_back(full.at(i));
+  return v;
+}
+
+TrialSubset leave_trial_out(const std::vector<ParameterSpec>& specs, std::size_t left_out) {
+  TrialSubset out;
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    int trial = -1;
+    const std::string base = split_trial_suffix(specs[i].name, &trial);
+    if (trial >= 0 && static_cast<std::size_t>(trial) == left_out) continue;
+    ParameterSpec s = specs[i];
+    if (trial >= 0 && static_cast<std::size_t>(trial) > left_out) s.name = base + "@" + std::to_string(trial - 1);
+    out.specs.push_back(std::move(s));
+    out.kept.push_back(i);
+  }
+  return out;
+}
+
+TrialSubset shared_parameters(const std::vector<ParameterSpec>& specs) {
+  TrialSubset out;
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    int trial = -1;
+    split_trial_suffix(specs[i].name, &trial);
+    if (trial >= 0) continue;
+    out.specs.push_back(specs[i]);
+    out.kept.push_back(i);
+  }
+  return out;
+}
+
 void validate(const std::vector<ParameterSpec>& specs) {
   for (const auto& s : specs) {
     const std::string who = "parameters." + s.name;

@@ -51,21 +51,12 @@ StrideJackknife stride_jackknife(const std::vector<std::shared_ptr<const StanceM
     std::vector<std::shared_ptr<const StanceModel>> sub;
     for (std::size_t i = 0; i < n; ++i)
       if (i != j) sub.push_back(models[i]);
-    // Specs of the n - 1 trials: the shared ones from the full fit's best point; a per-trial one of the
-    // left-out stride fixed there (it acts on nothing), those of later strides renumbered.
-    std::vector<ParameterSpec> s2 = specs;
-    for (std::size_t i = 0; i < s2.size(); ++i) {
-      ParameterSpec& sp = s2[i];
-      sp.initial = full.values_best[i];
-      int trial = -1;
-      const std::string base = split_trial_suffix(sp.name, &trial);
-      if (trial < 0) continue;
-      if (static_cast<std::size_t>(trial) == j) {
-        sp.fixed = true;
-      } else if (static_cast<std::size_t>(trial) > j) {
-        sp.name = base + "@" + std::to_string(trial - 1);
-      }
-    }
+    // Specs of the n - 1 trials, started at the full fit's best point: the shared ones and the
+    // per-trial ones of the other strides (renumbered); the left-out stride's keep the full fit's value.
+    std::vector<ParameterSpec> started = specs;
+    for (std::size_t i = 0; i < started.size(); ++i) started[i].initial = full.values_best[i];
+    const TrialSubset ts = leave_trial_out(started, j);
+    const std::vector<ParameterSpec>& s2 = ts.specs;
     const ParameterTransform t2(s2);
     const Objective obj(sub, t2, fixed_weights);
     // The same search as the fit's (its starts, seeded from the full fit's best point as the initial one):
@@ -80,9 +71,12 @@ StrideJackknife stride_jackknife(const std::vector<std::shared_ptr<const StanceM
       out.interrupted = true;
       return out;
     }
-    // Back to the full fit's unit coordinates (log space for log-scaled parameters).
-    out.u_left_out.push_back(transform.to_unit(r.values_best));
-    out.values_left_out.push_back(r.values_best);
+    // Back to the full fit's parameters (the left-out stride's own at the full fit) and its unit
+    // coordinates (log space for log-scaled parameters).
+    std::vector<double> v = full.values_best;
+    for (std::size_t k = 0; k < ts.kept.size(); ++k) v[ts.kept[k]] = r.values_best[k];
+    out.u_left_out.push_back(transform.to_unit(v));
+    out.values_left_out.push_back(v);
   }
   // Tukey's jackknife: var = (n - 1) / n sum (u_(j) - mean)^2, per free parameter in unit space.
   out.se_u.assign(static_cast<std::size_t>(p), 0.0);

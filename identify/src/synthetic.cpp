@@ -548,6 +548,14 @@ std::vector<ParameterSpec> hidden_effect_baseline(bool initial_offsets) {
   return v;
 }
 
+std::vector<ParameterSpec> hidden_effect_baseline_per_stride(int strides) {
+  std::vector<ParameterSpec> v = hidden_effect_baseline(false);
+  for (const ParameterSpec& p : hidden_effect_baseline(true))
+    if (p.name.rfind("initial.", 0) == 0)
+      for (int j = 0; j < strides; ++j) v.push_back({p.name + "@" + std::to_string(j), p.initial, p.lower, p.upper, p.fixed, p.log_scale});
+  return v;
+}
+
 SearchOptions hidden_effect_search(unsigned seed, int threads, const std::string& local) {
   SearchOptions so;
   so.starts = 4;

@@ -64,6 +64,11 @@ expect max_time_negative 2 "search.max_time_s" ">= 0" "found -1" -- "$G" "${F[@]
 expect penalty_zero 2 "objective.failure_penalty_deg" "> 0" "found 0" -- "$G" "${F[@]}" --set objective.failure_penalty_deg=0
 expect profile_evals_zero 2 "report.profile_inner_evals" "found 0" -- "$G" "${F[@]}" --set report.profile_inner_evals=0
 expect lrt_alpha_two 2 "diagnose.lrt_alpha" "(0, 1)" "found 2" -- "$G" diagnose "$W/o.yaml" --out "$W/x" --quiet --set diagnose.lrt_alpha=2
+# --- a per-trial parameter (name@j) in a diagnosis: a fit trial's own, numbered as the diagnosis numbers them ---
+sed -e "s#^  file: $W/trial.csv#  files: [$W/trial.csv, $W/trial.csv]#" -e '/^parameters:/a\  initial.ankle_velocity@1: {initial: 0.0, lower: -1.0, upper: 1.0}' \
+  -e '/^  initial.ankle_velocity:/d' "$W/o.yaml" > "$W/o2.yaml"
+expect per_trial_of_heldout 2 "o2.yaml: parameters.initial.ankle_velocity@1" "trial 1 is held out" -- "$G" diagnose "$W/o2.yaml" --out "$W/x" --quiet --set 'diagnose.heldout=[1]'
+expect per_trial_after_heldout 2 "parameters.initial.ankle_velocity@1" "trial 0 is held out before trial 1" "list the held-out trials last" -- "$G" diagnose "$W/o2.yaml" --out "$W/x" --quiet --set 'diagnose.heldout=[0]'
 # --- parameters: bounds inside the physical range ---
 expect param_lower_unphysical 2 "parameters.alpha.lower" ">= 0" "found -1" -- "$G" "${F[@]}" --set parameters.alpha.lower=-1
 expect param_upper_inf 2 "parameters.afo.k" "finite" -- "$G" "${F[@]}" --set parameters.afo.k.upper=.inf

@@ -300,26 +300,31 @@ TEST(DiagnoseStrides, AnEffectInOneOfThreeStridesIsNotNamedWhereAnEffectInAllThr
   // Hidden effects with known truth per stride: three strides of the hidden-effect protocol (seed
   // 5000, each its own noise). AFO damping c = 6 N m s/rad (twice its detection limit) in all three:
   // the leave-one-stride-out check must find the strides alike and let the name stand, its interval
-  // covering the truth (measured: pooled 5.89 [3.82, 7.89]; left out 6.06, 6.18, 5.29; heterogeneity
-  // Q 0.58 against chi2(2, 0.95) 5.99). A midfoot sphere (cN 2.5e7, the value the hidden-effect test
+  // covering the truth (measured with each stride's own heel-strike offsets: pooled 5.76 [3.71, 7.96];
+  // left out 5.94, 6.19, 5.30; heterogeneity Q 0.48 against chi2(2, 0.95) 5.99; a fourth stride held
+  // out 0.332 -> 0.296 deg with the damping). A midfoot sphere (cN 2.5e7, the value the hidden-effect test
   // names) under the first stride only, none under the other two (strides that differ, the case the
   // real-data verdicts raise: Moore 2015's single strides gave metatarsal damping c 5 to 46 N m s/rad):
   // pooled, the sphere earns its parameter (dBIC -39.3); the check must see that the strides disagree
   // (left out 2.6e4, 1.16e7, 1.15e7: Q 2426, the jackknife interval holds the off value) and keep the
   // name from it. With the check's result removed, the same diagnosis names it. (A +30 ms moment delay
   // or a -8 mm floor in one stride of three did not earn its parameter pooled: dBIC +3.7 and -7.1.)
+  // The alike case fits each stride's own heel-strike offsets (initial.ankle@j, initial.ankle_velocity@j:
+  // every left-out refit drops one stride's and renumbers the later ones) and holds a fourth stride
+  // out (the shared parameters alone act on it).
   struct Case {
     std::string entry;
-    std::vector<double> magnitude;  ///< per stride (user units); 0 = off
+    std::vector<double> magnitude;  ///< per stride (user units); 0 = off; a fourth: held out
     bool named;
+    bool per_stride_offsets;
   };
-  for (const Case& k : {Case{"afo_damping", {6.0, 6.0, 6.0}, true}, Case{"midfoot_contact", {2.5e7, 0.0, 0.0}, false}}) {
+  for (const Case& k : {Case{"afo_damping", {6.0, 6.0, 6.0, 6.0}, true, true}, Case{"midfoot_contact", {2.5e7, 0.0, 0.0}, false, false}}) {
     const Extension& e = find_extension(k.entry);
-    std::vector<std::shared_ptr<const StanceModel>> fit;
-    for (std::size_t j = 0; j < 3; ++j) {
+    std::vector<std::shared_ptr<const StanceModel>> fit, held;
+    for (std::size_t j = 0; j < k.magnitude.size(); ++j) {
       const ModelOptions truth = k.magnitude[j] != 0.0 ? hidden_effect_truth(e, k.magnitude[j]) : hidden_effect_truth();
       const Trial trial = synthesize_trial(gait_pattern_for(truth), truth, 0.3, stride_seed(5000, j), "hidden " + k.entry + ", stride " + std::to_string(j));
-      fit.push_back(std::make_shared<StanceModel>(trial, hidden_effect_fit_model()));
+      (j < 3 ? fit : held).push_back(std::make_shared<StanceModel>(trial, hidden_effect_fit_model()));
     }
     const SearchOptions so = hidden_effect_search(5000);
     DiagnoseOptions dopt;
@@ -327,7 +332,8 @@ TEST(DiagnoseStrides, AnEffectInOneOfThreeStridesIsNotNamedWhereAnEffectInAllThr
     dopt.refit = so;
     dopt.refit.local_max_evals = 8;
     dopt.stride_check = "on";
-    const Diagnosis d = diagnose(fit, {}, hidden_effect_baseline(), so, ObjectiveOptions{}, dopt);
+    const std::vector<ParameterSpec> specs = k.per_stride_offsets ? hidden_effect_baseline_per_stride(3) : hidden_effect_baseline();
+    const Diagnosis d = diagnose(fit, held, specs, so, ObjectiveOptions{}, dopt);
     ASSERT_EQ(d.candidates.size(), 1u);
     const CandidateResult& c = d.candidates.front();
     ASSERT_TRUE(c.note.empty()) << c.note;
@@ -340,6 +346,10 @@ TEST(DiagnoseStrides, AnEffectInOneOfThreeStridesIsNotNamedWhereAnEffectInAllThr
     std::printf("  jackknife [%.3f, %.3f], Q %.3f (threshold %.3f), %ld evaluations\n", c.strides.lo, c.strides.hi, c.strides.q, c.strides.q_threshold,
                 c.strides.evaluations);
     EXPECT_LT(c.delta_bic, -dopt.min_delta_bic) << "pooled, the candidate earns its parameter";
+    if (!held.empty()) {
+      std::printf("  held out: baseline %.4f deg, with the candidate %.4f deg\n", d.heldout_rmse_deg, c.heldout_rmse_deg);
+      EXPECT_LT(c.heldout_rmse_deg, d.heldout_rmse_deg) << "the damping is in the held-out stride too";
+    }
     if (k.named) {
       EXPECT_FALSE(c.strides.disagree) << "Q " << c.strides.q << ": alike strides";
       EXPECT_EQ(d.verdict.cause, k.entry) << d.verdict.statement;

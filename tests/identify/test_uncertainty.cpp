@@ -149,6 +149,18 @@ TEST(Uncertainty, StrideJackknifeSeesTheScatterBetweenStridesThatNoWithinStrideI
   EXPECT_GT(kj.stderr_, 3.0 * kw.stderr_) << "the within-stride interval sees only the noise";
   // The interval uses Student's t with 3 degrees of freedom (3.182), not 1.96.
   EXPECT_NEAR((kj.ci_hi - kj.ci_lo) / (2.0 * kj.stderr_), 3.182, 1e-3);
+  // With each stride's own heel-strike offset (initial.ankle@j, truth 0) every left-out refit drops the
+  // left-out stride's and renumbers the later ones: the shared k's interval is the between-stride one
+  // still, and the per-stride offsets keep the sandwich's.
+  FitSetup nuis = setup;
+  for (int j = 0; j < 4; ++j) nuis.parameters.push_back({"initial.ankle@" + std::to_string(j), 0.0, -0.05, 0.05, false, false});
+  const FitOutcome c = identify::Fit(nuis).run();
+  ASSERT_EQ(c.report.uncertainty_method, "stride_jackknife");
+  const ParameterReport& kn = c.report.parameters[0];
+  std::printf("with per-stride offsets: k %.3f, SE %.3f\n", kn.value, kn.stderr_);
+  EXPECT_NEAR(kn.value, 50.0, 6.0);
+  EXPECT_GT(kn.stderr_, 0.6 * 6.45);
+  EXPECT_LT(kn.stderr_, 1.6 * 6.45);
   // Fewer than three strides is an error before anything runs.
   FitSetup two = setup;
   two.trials.resize(2);

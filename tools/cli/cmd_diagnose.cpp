@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -334,6 +335,24 @@ int cmd_diagnose(const config::Config& c, const RunOptions& o, const std::atomic
       throw std::runtime_error(c.path + ": diagnose.heldout: trial index " + std::to_string(i) + " outside 0.." +
                                std::to_string(trials.size() - 1));
   if (fit.empty()) throw std::runtime_error(c.path + ": diagnose.heldout: every trial is held out, none left to fit");
+  // A per-trial parameter (name@j) is a fit trial's own: j numbers the config's trials, and the
+  // diagnosis numbers its fit trials, so the two must agree (held-out trials after the fit ones).
+  for (const auto& p : c.parameters) {
+    int j = -1;
+    identify::split_trial_suffix(p.name, &j);
+    if (j < 0) continue;
+    if (j >= static_cast<int>(trials.size()))
+      throw std::runtime_error(c.path + ": parameters." + p.name + ": trial index " + std::to_string(j) + ", but the config has " +
+                               std::to_string(trials.size()) + " trial(s), numbered from 0");
+    if (std::find(c.diagnose_heldout.begin(), c.diagnose_heldout.end(), j) != c.diagnose_heldout.end())
+      throw std::runtime_error(c.path + ": parameters." + p.name + ": trial " + std::to_string(j) +
+                               " is held out (diagnose.heldout), so nothing fits its own parameter; held-out trials take the model's value");
+    for (int h : c.diagnose_heldout)
+      if (h < j)
+        throw std::runtime_error(c.path + ": parameters." + p.name + ": trial " + std::to_string(h) + " is held out before trial " +
+                                 std::to_string(j) + ", so the diagnosis would number trial " + std::to_string(j) + " as " +
+                                 std::to_string(j - 1) + "; list the held-out trials last in the trials (trial.strides or trial.files)");
+  }
   const identify::SearchOptions so = o.search(c.search);
   identify::DiagnoseOptions dopt = c.diagnose;
   dopt.refit.threads = so.threads;
@@ -372,7 +391,11 @@ int cmd_diagnose(const config::Config& c, const RunOptions& o, const std::atomic
   if (!c.diagnose_heldout.empty() && !(cancel && cancel->load())) {
     config::Config hc = c;
     hc.parameters.clear();
-    for (const auto& p : d.baseline.parameters) hc.parameters.push_back({p.name, p.value, p.value, p.value, true, false});
+    for (const auto& p : d.baseline.parameters) {
+      int j = -1;
+      identify::split_trial_suffix(p.name, &j);
+      if (j < 0) hc.parameters.push_back({p.name, p.value, p.value, p.value, true, false});  // a fit trial's own: not here
+    }
     std::vector<identify::Trial> ht;
     for (int i : c.diagnose_heldout) ht.push_back(trials[static_cast<std::size_t>(i)]);
     identify::FitSetup hs = config::fit_setup(hc, std::move(ht));

@@ -22,6 +22,10 @@
 // --strides N: N strides per trial (the same gait pattern and truth, stride j's noise seeded stride_seed(seed, j)),
 //   diagnosed together; --stride-check auto|on|off: DiagnoseOptions::stride_check (auto: off on these synthetic
 //   trials). Where the check ran, the line also says what the verdict would have been without it.
+// --per-stride-offsets: the baseline's heel-strike offsets per stride (initial.ankle@j, initial.ankle_velocity@j)
+//   instead of shared; --stride-rate-offsets a,b,... / --stride-angle-offsets a,b,...: stride j's truth starts
+//   its stance at an ankle rate (rad/s) / angle (rad) that far from what its swing window gives (element j,
+//   cycled): a per-stride heel-strike error with known truth.
 // --multiples a,b: magnitudes a, b, ... times each entry's detection limit (the `limit` table below:
 //   the lower ends of the hidden-effect tests' ranges) instead of the ladders (issue 13's table: 1,2,4).
 // Each line also gives the baseline's afo.k and alpha with their 95 % intervals (truth 50, 0.85), whether
@@ -51,6 +55,8 @@ int main(int argc, char** argv) {
   double noise_lag1 = 0.0;
   bool only_own = false;
   int strides = 1;
+  bool per_stride_offsets = false;
+  std::vector<double> stride_rate_offsets, stride_angle_offsets;
   std::string stride_check = "auto";
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--entries") && i + 1 < argc) {
@@ -87,6 +93,12 @@ int main(int argc, char** argv) {
       uncertainty = argv[++i];
     } else if (!std::strcmp(argv[i], "--strides") && i + 1 < argc) {
       strides = std::max(1, std::atoi(argv[++i]));
+    } else if (!std::strcmp(argv[i], "--per-stride-offsets")) {
+      per_stride_offsets = true;
+    } else if ((!std::strcmp(argv[i], "--stride-rate-offsets") || !std::strcmp(argv[i], "--stride-angle-offsets")) && i + 1 < argc) {
+      std::vector<double>& v = !std::strcmp(argv[i], "--stride-rate-offsets") ? stride_rate_offsets : stride_angle_offsets;
+      std::stringstream ss(argv[++i]);
+      for (std::string x; std::getline(ss, x, ',');) v.push_back(std::atof(x.c_str()));
     } else if (!std::strcmp(argv[i], "--stride-check") && i + 1 < argc) {
       stride_check = argv[++i];
     } else if (!std::strcmp(argv[i], "--only-own")) {
@@ -96,7 +108,7 @@ int main(int argc, char** argv) {
     } else if (!std::strcmp(argv[i], "--top") && i + 1 < argc) {
       top = std::atoi(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: gaitid_detection_limits [--entries a,b] [--seeds N] [--seed0 S] [--threads N] [--top N] [--magnitudes x,y] [--local lm|bobyqa] [--bootstrap B] [--multiples a,b] [--null] [--fixed-initial] [--profile] [--noise-lag1 R] [--uncertainty auto|white|ar1] [--only-own] [--strides N] [--stride-check auto|on|off]\n");
+      std::fprintf(stderr, "usage: gaitid_detection_limits [--entries a,b] [--seeds N] [--seed0 S] [--threads N] [--top N] [--magnitudes x,y] [--local lm|bobyqa] [--bootstrap B] [--multiples a,b] [--null] [--fixed-initial] [--profile] [--noise-lag1 R] [--uncertainty auto|white|ar1] [--only-own] [--strides N] [--stride-check auto|on|off] [--per-stride-offsets] [--stride-rate-offsets a,b] [--stride-angle-offsets a,b]\n");
       return 2;
     }
   }
@@ -150,10 +162,15 @@ int main(int argc, char** argv) {
         const ModelOptions truth = null_trials ? hidden_effect_truth() : hidden_effect_truth(ext, mag);
         std::vector<std::shared_ptr<const StanceModel>> fit;
         try {
-          for (int j = 0; j < strides; ++j)
+          for (int j = 0; j < strides; ++j) {
+            ModelOptions tj = truth;
+            const auto sj = static_cast<std::size_t>(j);
+            if (!stride_rate_offsets.empty()) tj.initial_ankle_velocity_offset = stride_rate_offsets[sj % stride_rate_offsets.size()];
+            if (!stride_angle_offsets.empty()) tj.initial_ankle_offset = stride_angle_offsets[sj % stride_angle_offsets.size()];
             fit.push_back(std::make_shared<StanceModel>(
-                synthesize_trial(gait_pattern_for(truth), truth, 0.3, stride_seed(seed, static_cast<std::size_t>(j)), "detection limit " + name, noise_lag1),
+                synthesize_trial(gait_pattern_for(tj), tj, 0.3, stride_seed(seed, sj), "detection limit " + name, noise_lag1),
                 hidden_effect_fit_model()));
+          }
         } catch (const std::exception& e) {
           std::printf("%-20s %10.4g %5u  truth simulation failed: %s\n", name.c_str(), mag, seed, e.what());
           continue;
@@ -167,7 +184,8 @@ int main(int argc, char** argv) {
         d.stride_check = stride_check;
         if (only_own && !null_trials) d.candidates = {name};
         // The initial ankle state's offsets from the swing window: nuisance parameters of the baseline (--fixed-initial: none).
-        const Diagnosis r = diagnose(fit, {}, hidden_effect_baseline(free_initial), so, ObjectiveOptions{}, d);
+        const Diagnosis r = diagnose(fit, {}, per_stride_offsets ? hidden_effect_baseline_per_stride(strides) : hidden_effect_baseline(free_initial), so,
+                                     ObjectiveOptions{}, d);
         const bool ok = !null_trials && r.verdict.cause == name;
         // The fixed rule's verdict from the same refits (Delta BIC below -min_delta_bic, LRT p < lrt_alpha,
         // flagged at lrt_alpha / candidates): decide_verdict on a copy without the calibration. With the

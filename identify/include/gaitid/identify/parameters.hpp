@@ -1,6 +1,7 @@
 #pragma once
 /// \file parameters.hpp
 /// Declared parameters and the transformation to the optimizer's space (log for stiffnesses).
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,21 @@ std::string parameter_name_error(const std::string& name);
 std::string closest_name(const std::string& name, const std::vector<std::string>& candidates);
 /// Throws std::invalid_argument naming the parameter and the problem (bounds, initial, log <= 0, unknown name).
 void validate(const std::vector<ParameterSpec>& specs);
+
+/// The parameters of a multi-trial fit that act on a subset of its trials, each per-trial one
+/// (name@j) renumbered to its trial's place in the subset; kept[k] is the index in the full list of
+/// specs[k]. values() picks the subset's entries of a full value vector.
+struct TrialSubset {
+  std::vector<ParameterSpec> specs;
+  std::vector<std::size_t> kept;
+  std::vector<double> values(const std::vector<double>& full) const;
+};
+/// The fit without its trial `left_out`: the shared parameters and the per-trial ones of the other
+/// trials, those of later trials renumbered (name@i, i > left_out, becomes name@(i-1)).
+TrialSubset leave_trial_out(const std::vector<ParameterSpec>& specs, std::size_t left_out);
+/// The shared parameters alone (no name@j): what applies to trials outside the fit (held-out trials
+/// take the model's own value of every per-trial parameter).
+TrialSubset shared_parameters(const std::vector<ParameterSpec>& specs);
 
 /// Maps the free parameters to and from the unit box the optimizer searches: u in [0,1] per
 /// free parameter, linear or logarithmic between the bounds.

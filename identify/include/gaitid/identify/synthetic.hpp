@@ -64,6 +64,9 @@ ModelOptions hidden_effect_fit_model();
 /// an effect (heel_drop 2, heel_pad_exponent 1) that absorbed that error; with the offsets fitted, 0 of 20
 /// (gaitid_detection_limits --null --seeds 20 --seed0 2000).
 std::vector<ParameterSpec> hidden_effect_baseline(bool initial_offsets = true);
+/// The same over `strides` strides with each stride's own offsets (initial.ankle@j, initial.ankle_velocity@j):
+/// the nuisances of strides whose heel-strike states err independently.
+std::vector<ParameterSpec> hidden_effect_baseline_per_stride(int strides);
 /// The baseline's search: 4 LHS starts, 120 evaluations, polishes by `local` (Levenberg-Marquardt:
 /// BOBYQA's stalled in other basins of (k, alpha) on some of these trials) of at most 60, seeded.
 SearchOptions hidden_effect_search(unsigned seed, int threads = 2, const std::string& local = "lm");
