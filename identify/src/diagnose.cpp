@@ -116,7 +116,7 @@ void widen_robust_ranges(Diagnosis& d, const Refit& rf, const CandidateResult& c
   rss.push_back(m + rise);
   rss.push_back(m + rise);
   for (RobustRange& rr : d.robust) {
-    if (rr.name == e.redefines) continue;  // another quantity under the same name there
+    if (split_trial_suffix(rr.name) == e.redefines) continue;  // another quantity under the same name there
     const auto it = std::find_if(c.parameters.begin(), c.parameters.end(), [&](const ParameterReport& q) { return q.name == rr.name; });
     if (it == c.parameters.end()) continue;
     const std::size_t idx = static_cast<std::size_t>(it - c.parameters.begin());
@@ -421,7 +421,11 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   // baseline's are (make_report: uncertainty auto).
   const bool correlated = opt.uncertainty == "ar1" || (opt.uncertainty == "auto" && detail::any_measured(fit));
   const bool check_strides = opt.stride_check == "on" || (opt.stride_check == "auto" && fit.size() >= 3 && detail::any_measured(fit));
-  const ModelOptions best_opts = base_obj.trial_options(0, vbest);
+  // Each fit trial's model at the baseline fit (per-trial parameters, name@j, may differ between them);
+  // a candidate's parameter is shared by all.
+  std::vector<ModelOptions> trial_opts;
+  for (std::size_t j = 0; j < fit.size(); ++j) trial_opts.push_back(base_obj.trial_options(j, vbest));
+  const ModelOptions& best_opts = trial_opts.front();
   std::vector<const Extension*> cands;
   if (opt.candidates.empty()) {
     for (const auto& e : extension_catalogue()) cands.push_back(&e);
@@ -490,12 +494,17 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
     c.description = e->description;
     c.key = e->parameter.key;
     c.unit = e->parameter.unit;
-    if (e->needs_afo && !best_opts.afo) c.note = "not applicable: no AFO in this model";
-    else if (extension_enabled(best_opts, *e) ||
+    w.off = extension_off_value(*e, best_opts);
+    const bool any_afo = std::any_of(trial_opts.begin(), trial_opts.end(), [](const ModelOptions& o) { return o.afo; });
+    const bool same_off = std::all_of(trial_opts.begin(), trial_opts.end(), [&](const ModelOptions& o) { return extension_off_value(*e, o) == w.off; });
+    if (e->needs_afo && !any_afo) c.note = "not applicable: no AFO in this model";
+    else if (std::any_of(trial_opts.begin(), trial_opts.end(), [&](const ModelOptions& o) { return extension_enabled(o, *e); }) ||
              std::any_of(names.begin(), names.end(), [&](const std::string& nm) { return split_trial_suffix(nm) == e->parameter.parameter; }))
       c.note = "already in the model";
+    else if (!same_off)
+      c.note = "not run: its off value differs between the fit trials (a per-trial parameter, name@j, sets it), so one shared value "
+               "cannot start at the baseline";
     else w.run = true;
-    w.off = extension_off_value(*e, best_opts);
     work.push_back(std::move(w));
   }
   std::vector<std::size_t> runnable;

@@ -90,7 +90,7 @@ std::string diagnosis_text(const Diagnosis& d) {
     for (const auto& c : d.candidates) {
       if (!c.strides.done) continue;
       const StrideCheck& s = c.strides;
-      o << "  " << c.name << ", " << c.key << " with fit trial j left out (j = 1.." << s.value.size() << "):";
+      o << "  " << c.name << ", " << c.key << " with fit trial j left out (j = 0.." << s.value.size() - 1 << "):";
       for (std::size_t j = 0; j < s.value.size(); ++j)
         o << (j ? "," : "") << " " << fmt(s.value[j], 3) << " [" << fmt(s.ci_lo[j], 3) << ", " << fmt(s.ci_hi[j], 3) << "] (dBIC "
           << fmt(s.delta_bic[j], 1) << ")";

@@ -367,6 +367,40 @@ TEST(DiagnoseStrides, AnEffectInOneOfThreeStridesIsNotNamedWhereAnEffectInAllThr
   }
 }
 
+TEST(DiagnoseStrides, ACandidateWhoseOffValueAPerStrideParameterSetsIsNotRefittedAsShared) {
+  // Two strides whose AFO stiffness is fitted per stride (afo.k@0, afo.k@1): the bilinear AFO's
+  // plantarflexion stiffness is off where it equals each stride's own k, which one shared value cannot
+  // be, so the candidate must not run (a refit started there would not contain the baseline); AFO damping,
+  // off at 0 on both, runs. A small search: only the candidates' gating is checked here.
+  std::vector<std::shared_ptr<const StanceModel>> fit;
+  for (std::size_t j = 0; j < 2; ++j) {
+    const ModelOptions truth = hidden_effect_truth();
+    fit.push_back(std::make_shared<StanceModel>(synthesize_trial(gait_pattern_for(truth), truth, 0.3, stride_seed(5200, j), "two strides"),
+                                                hidden_effect_fit_model()));
+  }
+  SearchOptions so = hidden_effect_search(5200);
+  so.starts = 1;
+  so.max_evals = 20;
+  so.local_max_evals = 10;
+  DiagnoseOptions dopt;
+  dopt.candidates = {"afo_bilinear", "afo_damping"};
+  dopt.refit = so;
+  dopt.refit.local_max_evals = 2;
+  dopt.profile_points = 3;
+  const std::vector<ParameterSpec> specs = {{"afo.k@0", 40, 1, 300, false, true}, {"afo.k@1", 60, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false}};
+  const Diagnosis d = diagnose(fit, {}, specs, so, ObjectiveOptions{}, dopt);
+  auto cand = [&](const std::string& n) {
+    const auto it = std::find_if(d.candidates.begin(), d.candidates.end(), [&](const CandidateResult& c) { return c.name == n; });
+    EXPECT_NE(it, d.candidates.end()) << n;
+    return *it;
+  };
+  const CandidateResult bilinear = cand("afo_bilinear"), damping = cand("afo_damping");
+  EXPECT_NE(bilinear.note.find("off value differs between the fit trials"), std::string::npos) << bilinear.note;
+  EXPECT_TRUE(bilinear.profile_values.empty());
+  EXPECT_TRUE(damping.note.empty()) << damping.note;
+  EXPECT_FALSE(damping.profile_values.empty()) << "AFO damping was refitted";
+}
+
 TEST(DiagnoseStrides, StatisticsInTheProfilesCoordinateAgainstHandComputedValues) {
   // The check's arithmetic on made-up left-out values, against the formulas worked by hand here: the
   // floor offset (mm, to_model 1e-3: the interval must come back in mm), and the midfoot sphere (log

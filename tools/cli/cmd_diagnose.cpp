@@ -347,11 +347,11 @@ int cmd_diagnose(const config::Config& c, const RunOptions& o, const std::atomic
     if (std::find(c.diagnose_heldout.begin(), c.diagnose_heldout.end(), j) != c.diagnose_heldout.end())
       throw std::runtime_error(c.path + ": parameters." + p.name + ": trial " + std::to_string(j) +
                                " is held out (diagnose.heldout), so nothing fits its own parameter; held-out trials take the model's value");
-    for (int h : c.diagnose_heldout)
-      if (h < j)
-        throw std::runtime_error(c.path + ": parameters." + p.name + ": trial " + std::to_string(h) + " is held out before trial " +
-                                 std::to_string(j) + ", so the diagnosis would number trial " + std::to_string(j) + " as " +
-                                 std::to_string(j - 1) + "; list the held-out trials last in the trials (trial.strides or trial.files)");
+    const long before = std::count_if(c.diagnose_heldout.begin(), c.diagnose_heldout.end(), [j](int h) { return h < j; });
+    if (before > 0)
+      throw std::runtime_error(c.path + ": parameters." + p.name + ": trial " + std::to_string(*std::min_element(c.diagnose_heldout.begin(), c.diagnose_heldout.end())) +
+                               " is held out before trial " + std::to_string(j) + ", so the diagnosis would number trial " + std::to_string(j) + " as " +
+                               std::to_string(j - before) + "; list the held-out trials last in the trials (trial.strides or trial.files)");
   }
   const identify::SearchOptions so = o.search(c.search);
   identify::DiagnoseOptions dopt = c.diagnose;

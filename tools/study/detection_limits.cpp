@@ -112,6 +112,10 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  if (per_stride_offsets && !free_initial) {
+    std::fprintf(stderr, "gaitid_detection_limits: --per-stride-offsets fits the heel-strike offsets per stride; --fixed-initial fits none\n");
+    return 2;
+  }
   // Magnitude ladders (user units), from below to above the hidden-effect tests' ranges.
   const std::map<std::string, std::vector<double>> ladder = {
       {"afo_damping", {0.5, 1.0, 2.0, 4.0}},        {"afo_neutral_angle", {1.0, 2.0, 3.0, 5.0}},
