@@ -25,6 +25,19 @@ void composite_inertias(const Model& model, Workspace& ws) {
     if (p >= 0) ws.Ic[static_cast<std::size_t>(p)] += ws.Ic[static_cast<std::size_t>(i)];
   }
 }
+// The same for the force bodies alone (the split's free subtrees, closed under children): M_ff reads
+// the composite inertias of free coordinates only. The same sums in the same order as above.
+void force_composite_inertias(const Model& model, Workspace& ws) {
+  force_body_inertias(model, ws);
+  const int n = model.nq();
+  for (int i = 0; i < n; ++i)
+    if (ws.force_body[static_cast<std::size_t>(i)]) ws.Ic[static_cast<std::size_t>(i)] = ws.I_WB[static_cast<std::size_t>(i)];
+  for (int i = n - 1; i >= 0; --i) {
+    if (!ws.force_body[static_cast<std::size_t>(i)]) continue;
+    const int p = model.bodies[static_cast<std::size_t>(i)].parent;
+    if (p >= 0 && ws.force_body[static_cast<std::size_t>(p)]) ws.Ic[static_cast<std::size_t>(p)] += ws.Ic[static_cast<std::size_t>(i)];
+  }
+}
 // The free coordinates of `driven`, each one's nearest free ancestor: the tree of M_ff.
 void build_split(const Model& model, Workspace& ws, const std::vector<bool>& driven) {
   const int n = model.nq();
@@ -45,7 +58,50 @@ void build_split(const Model& model, Workspace& ws, const std::vector<bool>& dri
     while (p >= 0 && driven[static_cast<std::size_t>(p)]) p = model.bodies[static_cast<std::size_t>(p)].parent;
     ws.free_parent[static_cast<std::size_t>(a)] = p < 0 ? -1 : ws.free_pos[static_cast<std::size_t>(p)];
   }
+  // Force bodies: a free coordinate's body and everything below it; motion bodies: those and their
+  // ancestors (bodies are ordered parent before child).
+  for (int i = 0; i < n; ++i) {
+    const auto si = static_cast<std::size_t>(i);
+    const int p = model.bodies[si].parent;
+    ws.force_body[si] = (!driven[si] || (p >= 0 && ws.force_body[static_cast<std::size_t>(p)])) ? 1 : 0;
+    ws.motion_body[si] = ws.force_body[si];
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    const int p = model.bodies[static_cast<std::size_t>(i)].parent;
+    if (p >= 0 && ws.motion_body[static_cast<std::size_t>(i)]) ws.motion_body[static_cast<std::size_t>(p)] = 1;
+  }
+  ws.force_inertias_current = false;
   ws.mff_factored = false;
+}
+// Inverse dynamics for the free rows: the generalized forces of the free coordinates (ws.tau at
+// them; the other entries are not written), from the motion bodies' accelerations and the force
+// bodies' forces only. The same operations in the same order as inverse_dynamics for those rows.
+void inverse_dynamics_free_rows(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& qdd) {
+  force_body_inertias(model, ws);
+  const int n = model.nq();
+  const Vec3 a0(0.0, -model.gravity.x(), -model.gravity.y());
+  for (int i = 0; i < n; ++i) {
+    const auto si = static_cast<std::size_t>(i);
+    if (!ws.motion_body[si]) continue;
+    const int p = model.bodies[si].parent;
+    if (p < 0) {
+      ws.A[si] = a0 + ws.S[si] * qdd(i);
+    } else {
+      const auto sp = static_cast<std::size_t>(p);
+      ws.A[si] = ws.A[sp] + crm(ws.V[sp], ws.V[si]) + ws.S[si] * qdd(i);
+    }
+    if (!ws.force_body[si]) continue;
+    const SpatialInertia& I = ws.I_WB[si];
+    if (I.is_zero()) ws.F[si] = -ws.f_ext[si];
+    else ws.F[si] = I * ws.A[si] + crf(ws.V[si], I * ws.V[si]) - ws.f_ext[si];
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    const auto si = static_cast<std::size_t>(i);
+    if (!ws.force_body[si]) continue;
+    ws.tau(i) = ws.S[si].dot(ws.F[si]);
+    const int p = model.bodies[si].parent;
+    if (p >= 0 && ws.force_body[static_cast<std::size_t>(p)]) ws.F[static_cast<std::size_t>(p)] += ws.F[si];
+  }
 }
 }  // namespace
 
@@ -100,7 +156,7 @@ const Eigen::VectorXd& inverse_dynamics(const Model& model, Workspace& ws,
 
 bool factor_free_mass_matrix(const Model& model, Workspace& ws, const std::vector<bool>& driven) {
   build_split(model, ws, driven);
-  composite_inertias(model, ws);
+  force_composite_inertias(model, ws);
   ws.mff_factored = false;
   const int nf = ws.nf;
   Eigen::MatrixXd& H = ws.Mff;  // lower triangle: H(a, b) with b = a or b a free ancestor of a
@@ -142,7 +198,7 @@ void solve_free_accelerations(const Model& model, Workspace& ws, const Eigen::Re
                               const Eigen::Ref<const Eigen::VectorXd>& qdd_driven) {
   const int n = model.nq(), nf = ws.nf;
   for (int i = 0; i < n; ++i) ws.qdd_tmp(i) = ws.free_pos[static_cast<std::size_t>(i)] < 0 ? qdd_driven(i) : 0.0;
-  inverse_dynamics(model, ws, ws.qdd_tmp);  // bias + driven inertia - external
+  inverse_dynamics_free_rows(model, ws, ws.qdd_tmp);  // bias + driven inertia - external, at the free rows
   for (int a = 0; a < nf; ++a) {
     const int i = ws.free_idx[static_cast<std::size_t>(a)];
     ws.rhs_f(a) = tau(i) - ws.tau(i);

@@ -55,24 +55,34 @@ void forward_kinematics(const Model& model, Workspace& ws, const Eigen::Ref<cons
     ws.sin_theta[si] = s;
   }
   ws.inertias_current = false;  // body_inertias() computes them when dynamics asks
+  ws.force_inertias_current = false;
 }
+
+namespace {
+void body_inertia(const Model& model, Workspace& ws, std::size_t si) {
+  const Body& b = model.bodies[si];
+  const double c = ws.cos_theta[si], s = ws.sin_theta[si];
+  const Vec2& p = ws.p_WB[si];
+  const double cx = p.x() + c * b.com.x() - s * b.com.y(), cy = p.y() + s * b.com.x() + c * b.com.y();
+  SpatialInertia& I = ws.I_WB[si];
+  I.m = b.mass;
+  I.hx = b.mass * cx;
+  I.hy = b.mass * cy;
+  I.Io = b.inertia + b.mass * (cx * cx + cy * cy);
+}
+}  // namespace
 
 void body_inertias(const Model& model, Workspace& ws) {
   if (ws.inertias_current) return;
-  const int n = model.nq();
-  for (int i = 0; i < n; ++i) {
-    const auto si = static_cast<std::size_t>(i);
-    const Body& b = model.bodies[si];
-    const double c = ws.cos_theta[si], s = ws.sin_theta[si];
-    const Vec2& p = ws.p_WB[si];
-    const double cx = p.x() + c * b.com.x() - s * b.com.y(), cy = p.y() + s * b.com.x() + c * b.com.y();
-    SpatialInertia& I = ws.I_WB[si];
-    I.m = b.mass;
-    I.hx = b.mass * cx;
-    I.hy = b.mass * cy;
-    I.Io = b.inertia + b.mass * (cx * cx + cy * cy);
-  }
-  ws.inertias_current = true;
+  for (int i = 0; i < model.nq(); ++i) body_inertia(model, ws, static_cast<std::size_t>(i));
+  ws.inertias_current = ws.force_inertias_current = true;
+}
+
+void force_body_inertias(const Model& model, Workspace& ws) {
+  if (ws.inertias_current || ws.force_inertias_current) return;
+  for (int i = 0; i < model.nq(); ++i)
+    if (ws.force_body[static_cast<std::size_t>(i)]) body_inertia(model, ws, static_cast<std::size_t>(i));
+  ws.force_inertias_current = true;
 }
 
 void body_velocities(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& qd) {

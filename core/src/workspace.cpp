@@ -28,6 +28,8 @@ Workspace::Workspace(const Model& model)
       free_parent(static_cast<std::size_t>(nq), -1),
       free_pos(static_cast<std::size_t>(nq), -1),
       split_driven(),
+      force_body(static_cast<std::size_t>(nq), 1),
+      motion_body(static_cast<std::size_t>(nq), 1),
       qdd_tmp(Eigen::VectorXd::Zero(nq)),
       rhs_f(Eigen::VectorXd::Zero(nq)) {
   split_driven.reserve(static_cast<std::size_t>(nq));

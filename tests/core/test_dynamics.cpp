@@ -137,19 +137,36 @@ TEST(InverseDynamics, ExternalForceEntersAsJacobianTranspose) {
 
 TEST(DrivenSplit, FreeAccelerationsSatisfyTheFullEquations) {
   // With some coordinates driven, (qdd_free, qdd_driven) must satisfy the free rows of
-  // M qdd + h = tau, and the driven rows give the actuation needed to follow the drive.
+  // M qdd + h = tau, and the driven rows give the actuation needed to follow the drive. Splits: the
+  // source's (pelvis free), the orthosis fits' (pelvis and both legs driven but the stance ankle and
+  // toes: the free rows see only the stance foot's subtree and its ancestors' motion), one stance
+  // ankle alone, and random ones; external point forces on random bodies, inside and outside the
+  // free subtrees, the same split kept for several states and changed between them.
   Model m = gait_model();
   Workspace ws(m);
   std::mt19937 rng(8);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::vector<bool> driven(12, false);
-  for (int i : {3, 4, 5, 8, 9, 10}) driven[static_cast<std::size_t>(i)] = true;
-  for (int k = 0; k < 50; ++k) {
+  std::bernoulli_distribution coin(0.5);
+  std::uniform_int_distribution<int> body(0, 11);
+  std::vector<std::vector<bool>> splits(3, std::vector<bool>(12, true));
+  for (int i = 0; i < 12; ++i) splits[0][static_cast<std::size_t>(i)] = false;
+  for (int i : {3, 4, 5, 8, 9, 10}) splits[0][static_cast<std::size_t>(i)] = true;
+  splits[1][6] = splits[1][7] = false;
+  splits[2][6] = false;
+  for (int k = 0; k < 4; ++k) {
+    std::vector<bool> d(12);
+    for (int i = 0; i < 12; ++i) d[static_cast<std::size_t>(i)] = coin(rng);
+    d[6] = false;
+    splits.push_back(d);
+  }
+  for (int k = 0; k < 70; ++k) {
+    const std::vector<bool>& driven = splits[static_cast<std::size_t>(k / 10)];
     RandomState s = random_state(rng);
     Eigen::VectorXd tau(12), qdd_d(12);
     for (int i = 0; i < 12; ++i) { tau(i) = 20.0 * u(rng); qdd_d(i) = 5.0 * u(rng); }
     forward_kinematics(m, ws, s.q, s.qd);
     clear_external_forces(ws);
+    for (int f = 0; f < 3; ++f) add_point_force(ws, body(rng), Vec2(u(rng), u(rng)), Vec2(100.0 * u(rng), 300.0 * u(rng)));
     ASSERT_TRUE(forward_dynamics(m, ws, tau, driven, qdd_d));
     const Eigen::VectorXd qdd = ws.qdd;
     for (int i = 0; i < 12; ++i)

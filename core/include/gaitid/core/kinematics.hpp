@@ -16,6 +16,8 @@ void forward_kinematics(const Model& model, Workspace& ws, const Eigen::Ref<cons
 /// Body spatial inertias about the world origin (ws.I_WB) at the positions of the last
 /// forward_kinematics, unless already current. The dynamics functions call it themselves.
 void body_inertias(const Model& model, Workspace& ws);
+/// The same for the bodies of Workspace::force_body alone (what the free rows of the dynamics read).
+void force_body_inertias(const Model& model, Workspace& ws);
 
 /// Velocity stage: body twists from qd (nq) at the positions of the last forward_kinematics(q).
 /// Writes ws.V only, so a new qd at the same q costs no trigonometry.

@@ -49,6 +49,7 @@ struct Workspace {
   std::vector<Vec3> S;            ///< joint motion subspace in world coordinates about the origin
   std::vector<SpatialInertia> I_WB;  ///< body spatial inertia about the world origin (body_inertias())
   bool inertias_current = false;     ///< I_WB belongs to the last forward_kinematics
+  bool force_inertias_current = false;  ///< I_WB of the force bodies (force_body) belongs to it
   // position dependent, written by mass_matrix() / factor_free_mass_matrix()
   std::vector<SpatialInertia> Ic;    ///< composite (subtree) spatial inertia about the world origin
   Eigen::MatrixXd M;           ///< mass matrix (nq x nq), written by mass_matrix() only
@@ -67,6 +68,10 @@ struct Workspace {
   std::vector<int> free_parent;  ///< nearest free ancestor of free_idx[a], as a free index; -1 = none
   std::vector<int> free_pos;   ///< position of coordinate i in free_idx, -1 when driven (nq)
   std::vector<char> split_driven;  ///< the driven flags the split was built for (empty: none yet)
+  /// Bodies the free rows of the dynamics see (with the split): `force_body`, in the subtree of a free
+  /// coordinate (their inertias and forces enter M_ff and the free generalized forces); `motion_body`,
+  /// those and their ancestors (their accelerations). The free accelerations never read the others.
+  std::vector<char> force_body, motion_body;
   // scratch
   Eigen::VectorXd qdd_tmp;     ///< nq
   Eigen::VectorXd rhs_f;       ///< nq
