@@ -65,6 +65,14 @@ CubicSpline::CubicSpline(std::vector<double> t, std::vector<double> x)
     : t_(std::move(t)), x_(std::move(x)) {
   check_knots(t_, x_.size(), "CubicSpline");
   const std::size_t n = t_.size();
+  // Evenly spaced knots (to 1e-6 of a step): interval() starts from the index the step gives and
+  // corrects it against the knots, so it returns what the binary search returns.
+  if (n >= 2) {
+    const double step = (t_.back() - t_.front()) / static_cast<double>(n - 1);
+    bool even = step > 0.0;
+    for (std::size_t i = 0; even && i < n; ++i) even = std::abs(t_[i] - (t_.front() + static_cast<double>(i) * step)) <= 1e-6 * step;
+    if (even) inv_step_ = 1.0 / step;
+  }
   m_.assign(n, 0.0);
   if (n < 4) {
     if (n == 3) {  // natural spline with one interior knot
@@ -109,6 +117,16 @@ CubicSpline::CubicSpline(std::vector<double> t, std::vector<double> x)
 }
 
 std::size_t CubicSpline::interval(double t) const {
+  // The largest i <= n - 2 with t_[i] <= t (0 before the first knot).
+  const std::size_t last = t_.size() - 2;
+  if (inv_step_ > 0.0 && !std::isnan(t)) {
+    const double g = (t - t_.front()) * inv_step_;
+    if (!(g > 0.0)) return 0;  // at or before the first knot
+    std::size_t i = g >= static_cast<double>(last) ? last : static_cast<std::size_t>(g);
+    while (i > 0 && t_[i] > t) --i;
+    while (i < last && t_[i + 1] <= t) ++i;
+    return i;
+  }
   auto it = std::upper_bound(t_.begin(), t_.end(), t);
   std::size_t i = static_cast<std::size_t>(it - t_.begin());
   if (i == 0) return 0;

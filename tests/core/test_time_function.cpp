@@ -1,9 +1,11 @@
 // Time functions (core/time_function.hpp): the first-order lag against the closed-form responses of
-// tau y' = u - y to a ramp and a step, and against a fine Runge-Kutta integration for a smooth input.
+// tau y' = u - y to a ramp and a step, and against a fine Runge-Kutta integration for a smooth input;
+// the cubic spline's interval lookup on evenly spaced knots against the binary search.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <memory>
+#include <random>
 #include <vector>
 
 #include "gaitid/core/time_function.hpp"
@@ -81,4 +83,37 @@ TEST(FirstOrderLag, ShiftedSplineMatchesARungeKuttaIntegration) {
   }
   EXPECT_LT(worst, 1e-8) << "N m, on an input of about 50 N m";
   EXPECT_GT(std::abs(y.value(0.6) - u->value(0.6)), 0.5) << "and the lag does something";
+}
+
+TEST(CubicSpline, EvenKnotsFindTheIntervalTheBinarySearchFinds) {
+  // Evenly spaced knots take the step's index (corrected against the knots); the same knots with the
+  // last one moved by a thousandth of a step take the binary search. Far from that end the two splines
+  // are the same function (the end condition's influence decays by about 0.27 per knot), so at random
+  // times, at the knots and a rounding error either side of them, they must agree; an interval off by
+  // one evaluates a neighbouring piece, a different cubic (the data's third derivative jumps at every knot).
+  const std::size_t n = 201;
+  const double h = 0.01, t0 = 1.7;
+  std::vector<double> t(n), x(n);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    t[i] = t0 + static_cast<double>(i) * h;
+    x[i] = std::sin(3.0 * t[i]) + 0.05 * u(rng);
+  }
+  std::vector<double> t_moved = t;
+  t_moved.back() += 1e-3 * h;
+  const CubicSpline even(t, x), searched(t_moved, x);
+  std::vector<double> at;
+  for (int k = 0; k < 2000; ++k) at.push_back(t0 - 0.05 + (100.0 * h + 0.05) * 0.5 * (1.0 + u(rng)));
+  for (std::size_t i = 0; i <= 100; ++i)
+    for (double e : {-1e-15, 0.0, 1e-15}) at.push_back(t[i] + e);
+  for (double s : at) {
+    const TimeSample a = even.eval(s), b = searched.eval(s);
+    ASSERT_NEAR(a.x, b.x, 1e-9) << "t " << s;
+    ASSERT_NEAR(a.xd, b.xd, 1e-7) << "t " << s;
+    ASSERT_NEAR(a.xdd, b.xdd, 1e-5) << "t " << s;
+  }
+  // The far end and past it: the last piece, then linear extrapolation.
+  EXPECT_NEAR(even.eval(t.back()).x, x.back(), 1e-12);
+  EXPECT_NEAR(even.eval(t.back() + 0.1).x, x.back() + 0.1 * even.eval(t.back()).xd, 1e-9);
 }

@@ -56,6 +56,7 @@ class CubicSpline final : public TimeFunction {
  private:
   std::size_t interval(double t) const;
   std::vector<double> t_, x_, m_;  // m_: second derivatives at the knots
+  double inv_step_ = 0.0;  ///< 1 / knot spacing where the knots are evenly spaced (a lab's sampling); 0: not
 };
 
 /// Smoothing spline (Reinsch): minimises sum w_i (x_i - s(t_i))^2 + lambda * int s''^2.
