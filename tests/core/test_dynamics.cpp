@@ -168,7 +168,15 @@ TEST(DrivenSplit, FreeAccelerationsSatisfyTheFullEquations) {
     clear_external_forces(ws);
     for (int f = 0; f < 3; ++f) add_point_force(ws, body(rng), Vec2(u(rng), u(rng)), Vec2(100.0 * u(rng), 300.0 * u(rng)));
     ASSERT_TRUE(forward_dynamics(m, ws, tau, driven, qdd_d));
-    const Eigen::VectorXd qdd = ws.qdd;
+    const Eigen::VectorXd qdd = ws.qdd, tau_free_rows = ws.tau;
+    // The free rows' bias is the full inverse dynamics' there, bit for bit (the same operations on the
+    // bodies those rows see).
+    Eigen::VectorXd qdd0 = qdd_d;
+    for (int i = 0; i < 12; ++i)
+      if (!driven[static_cast<std::size_t>(i)]) qdd0(i) = 0.0;
+    const Eigen::VectorXd full = inverse_dynamics(m, ws, qdd0);
+    for (int i = 0; i < 12; ++i)
+      if (!driven[static_cast<std::size_t>(i)]) { EXPECT_EQ(tau_free_rows(i), full(i)) << "coordinate " << i; }
     for (int i = 0; i < 12; ++i)
       if (driven[static_cast<std::size_t>(i)]) { EXPECT_EQ(qdd(i), qdd_d(i)); }
     // Independent check: full M and bias h from the mass matrix and a zero-acceleration RNEA.

@@ -28,9 +28,10 @@ void clear_external_forces(Workspace& ws);
 /// Position stage of forward dynamics: the split for `driven` (nq; rebuilt only when the flags
 /// change), composite inertias, the free block M_ff of the mass matrix and its tree-sparse
 /// factorisation M_ff = L^T D L (Featherstone's LTDL on the tree that the free coordinates form
-/// among themselves, so no fill-in). Requires forward_kinematics(q). Writes ws.Ic, ws.Mff and the
-/// split fields (ws.nf, ws.free_idx, ws.free_parent, ws.free_pos). Returns false when M_ff is not
-/// positive definite.
+/// among themselves, so no fill-in). Requires forward_kinematics(q). Writes ws.Ic of the force bodies
+/// (ws.force_body: the free coordinates' subtrees; the others' entries are left as they were), ws.Mff and
+/// the split fields (ws.nf, ws.free_idx, ws.free_parent, ws.free_pos, ws.force_body, ws.motion_body).
+/// Returns false when M_ff is not positive definite.
 bool factor_free_mass_matrix(const Model& model, Workspace& ws, const std::vector<bool>& driven);
 
 /// Solve M_ff x = b in place (x: ws.nf entries, in free order) with the factors of
@@ -40,7 +41,8 @@ void solve_free_block(const Workspace& ws, double* x);
 /// Velocity stage of forward dynamics: after factor_free_mass_matrix (same positions and split),
 /// body_velocities(qd) and ws.f_ext, the free accelerations from applied generalized forces `tau`
 /// (nq) with the driven ones prescribed by `qdd_driven` (nq, entries of free coordinates ignored).
-/// Writes ws.qdd (free entries solved, driven entries copied) and ws.tau (the bias of RNEA).
+/// Writes ws.qdd (free entries solved, driven entries copied) and the free entries of ws.tau (the bias
+/// of RNEA there); ws.A of the motion bodies and ws.F of the force bodies (the others' are not written).
 void solve_free_accelerations(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& tau,
                               const Eigen::Ref<const Eigen::VectorXd>& qdd_driven);
 

@@ -51,7 +51,7 @@ struct Workspace {
   bool inertias_current = false;     ///< I_WB belongs to the last forward_kinematics
   bool force_inertias_current = false;  ///< I_WB of the force bodies (force_body) belongs to it
   // position dependent, written by mass_matrix() / factor_free_mass_matrix()
-  std::vector<SpatialInertia> Ic;    ///< composite (subtree) spatial inertia about the world origin
+  std::vector<SpatialInertia> Ic;    ///< composite (subtree) spatial inertia about the world origin (factor_free_mass_matrix: force bodies only)
   Eigen::MatrixXd M;           ///< mass matrix (nq x nq), written by mass_matrix() only
   Eigen::MatrixXd Mff;         ///< nq x nq: the free block's L^T D L factors (top-left nf x nf used)
   bool mff_factored = false;   ///< Mff holds the factors of the current positions and split
