@@ -73,34 +73,36 @@ void build_split(const Model& model, Workspace& ws, const std::vector<bool>& dri
   ws.force_inertias_current = false;
   ws.mff_factored = false;
 }
-// Inverse dynamics for the free rows: the generalized forces of the free coordinates (ws.tau at
-// them; the other entries are not written), from the motion bodies' accelerations and the force
-// bodies' forces only. The same operations in the same order as inverse_dynamics for those rows.
-void inverse_dynamics_free_rows(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& qdd) {
-  force_body_inertias(model, ws);
+// RNEA (Featherstone's recursive Newton-Euler): every body (All), or for the free rows alone the
+// motion bodies' accelerations and the force bodies' forces (ws.tau written at the force bodies'
+// coordinates only). The kept bodies see the same operations in the same order either way.
+template <bool All>
+void rnea(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& qdd) {
   const int n = model.nq();
   const Vec3 a0(0.0, -model.gravity.x(), -model.gravity.y());
+  auto force = [&](std::size_t b) { return All || ws.force_body[b]; };
   for (int i = 0; i < n; ++i) {
     const auto si = static_cast<std::size_t>(i);
-    if (!ws.motion_body[si]) continue;
+    if (!All && !ws.motion_body[si]) continue;
     const int p = model.bodies[si].parent;
+    // Sdot qd = V_parent x (S qd) = V_parent x V_i, since S x S = 0.
     if (p < 0) {
       ws.A[si] = a0 + ws.S[si] * qdd(i);
     } else {
       const auto sp = static_cast<std::size_t>(p);
       ws.A[si] = ws.A[sp] + crm(ws.V[sp], ws.V[si]) + ws.S[si] * qdd(i);
     }
-    if (!ws.force_body[si]) continue;
+    if (!force(si)) continue;
     const SpatialInertia& I = ws.I_WB[si];
-    if (I.is_zero()) ws.F[si] = -ws.f_ext[si];
+    if (I.is_zero()) ws.F[si] = -ws.f_ext[si];  // massless frame (pelvis sliders)
     else ws.F[si] = I * ws.A[si] + crf(ws.V[si], I * ws.V[si]) - ws.f_ext[si];
   }
   for (int i = n - 1; i >= 0; --i) {
     const auto si = static_cast<std::size_t>(i);
-    if (!ws.force_body[si]) continue;
+    if (!force(si)) continue;
     ws.tau(i) = ws.S[si].dot(ws.F[si]);
     const int p = model.bodies[si].parent;
-    if (p >= 0 && ws.force_body[static_cast<std::size_t>(p)]) ws.F[static_cast<std::size_t>(p)] += ws.F[si];
+    if (p >= 0 && force(static_cast<std::size_t>(p))) ws.F[static_cast<std::size_t>(p)] += ws.F[si];
   }
 }
 }  // namespace
@@ -129,28 +131,7 @@ void clear_external_forces(Workspace& ws) {
 const Eigen::VectorXd& inverse_dynamics(const Model& model, Workspace& ws,
                                         const Eigen::Ref<const Eigen::VectorXd>& qdd) {
   body_inertias(model, ws);
-  const int n = model.nq();
-  const Vec3 a0(0.0, -model.gravity.x(), -model.gravity.y());
-  for (int i = 0; i < n; ++i) {
-    const auto si = static_cast<std::size_t>(i);
-    const int p = model.bodies[si].parent;
-    // Sdot qd = V_parent x (S qd) = V_parent x V_i, since S x S = 0.
-    if (p < 0) {
-      ws.A[si] = a0 + ws.S[si] * qdd(i);
-    } else {
-      const auto sp = static_cast<std::size_t>(p);
-      ws.A[si] = ws.A[sp] + crm(ws.V[sp], ws.V[si]) + ws.S[si] * qdd(i);
-    }
-    const SpatialInertia& I = ws.I_WB[si];
-    if (I.is_zero()) ws.F[si] = -ws.f_ext[si];  // massless frame (pelvis sliders)
-    else ws.F[si] = I * ws.A[si] + crf(ws.V[si], I * ws.V[si]) - ws.f_ext[si];
-  }
-  for (int i = n - 1; i >= 0; --i) {
-    const auto si = static_cast<std::size_t>(i);
-    ws.tau(i) = ws.S[si].dot(ws.F[si]);
-    const int p = model.bodies[si].parent;
-    if (p >= 0) ws.F[static_cast<std::size_t>(p)] += ws.F[si];
-  }
+  rnea<true>(model, ws, qdd);
   return ws.tau;
 }
 
@@ -198,7 +179,8 @@ void solve_free_accelerations(const Model& model, Workspace& ws, const Eigen::Re
                               const Eigen::Ref<const Eigen::VectorXd>& qdd_driven) {
   const int n = model.nq(), nf = ws.nf;
   for (int i = 0; i < n; ++i) ws.qdd_tmp(i) = ws.free_pos[static_cast<std::size_t>(i)] < 0 ? qdd_driven(i) : 0.0;
-  inverse_dynamics_free_rows(model, ws, ws.qdd_tmp);  // bias + driven inertia - external, at the free rows
+  force_body_inertias(model, ws);
+  rnea<false>(model, ws, ws.qdd_tmp);  // bias + driven inertia - external, at the free rows
   for (int a = 0; a < nf; ++a) {
     const int i = ws.free_idx[static_cast<std::size_t>(a)];
     ws.rhs_f(a) = tau(i) - ws.tau(i);
