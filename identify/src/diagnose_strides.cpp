@@ -45,9 +45,10 @@ StrideCheck stride_check(const std::vector<std::shared_ptr<const StanceModel>>& 
     // the full refit), and its residual count.
     const TrialSubset ts = leave_trial_out(base_specs, j);
     const std::vector<double> sub_values = ts.values(base_values);
-    int dropped_free = 0;
-    for (std::size_t i = 0; i < base_specs.size(); ++i)
-      dropped_free += !base_specs[i].fixed && std::find(ts.kept.begin(), ts.kept.end(), i) == ts.kept.end();
+    auto n_free = [](const std::vector<ParameterSpec>& v) {
+      return static_cast<int>(std::count_if(v.begin(), v.end(), [](const ParameterSpec& p) { return !p.fixed; }));
+    };
+    const int dropped_free = n_free(base_specs) - n_free(ts.specs);
     const Evaluation e0 = Objective(sub, ParameterTransform(ts.specs), oo).evaluate_values(sub_values);
     Left& l = left[j];
     ++l.evals;

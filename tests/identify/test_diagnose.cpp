@@ -391,8 +391,9 @@ TEST(DiagnoseStrides, ACandidateWhoseOffValueAPerStrideParameterSetsIsNotRefitte
   const Diagnosis d = diagnose(fit, {}, specs, so, ObjectiveOptions{}, dopt);
   auto cand = [&](const std::string& n) {
     const auto it = std::find_if(d.candidates.begin(), d.candidates.end(), [&](const CandidateResult& c) { return c.name == n; });
-    EXPECT_NE(it, d.candidates.end()) << n;
-    return *it;
+    if (it != d.candidates.end()) return *it;
+    ADD_FAILURE() << n << " is not among the candidates";
+    return CandidateResult{};
   };
   const CandidateResult bilinear = cand("afo_bilinear"), damping = cand("afo_damping");
   EXPECT_NE(bilinear.note.find("off value differs between the fit trials"), std::string::npos) << bilinear.note;
