@@ -65,6 +65,7 @@ struct OdeSystem::Impl {
   Eigen::VectorXd g_tmp;         ///< scratch generalized force (nq)
   StructuredNewtonMatrix newton; ///< the corrector's I - gamma J, with the Jacobian rows
   double newton_gamma = 0.0;     ///< gamma of the last linear-system setup
+  void* sensitivity = nullptr;   ///< simulate_sensitivities' perturbed systems (SimulationRun)
 
   Impl(const Model& m, const SimulationInputs& in)
       : model(m), inputs(in), ws(m), nq(m.nq()), nc(static_cast<int>(m.contacts.size())),
@@ -243,6 +244,71 @@ struct OdeSystem::Impl {
     }
   }
 
+  /// A perturbed system's discrete contact state at the start: the nominal's flags (`like`), with the
+  /// impact and reference velocities of its own geometry at (t, y).
+  void init_contacts_like(double t, const double* y, const std::vector<ContactState>& like) {
+    for (auto& s : cstate) s = ContactState{};
+    kinematics_and_contacts(t, y);
+    for (int c = 0; c < nc; ++c) {
+      const auto sc = static_cast<std::size_t>(c);
+      if (!like[sc].active) continue;
+      const auto& p = model.contacts[sc].params;
+      cstate[sc].active = true;
+      cstate[sc].v_impact = std::max(std::abs(ceval[sc].depth_rate), p.v_impact_min);
+      cstate[sc].vT_ref = std::max(std::abs(ceval[sc].v_slip), p.vT_ref_min);
+    }
+  }
+
+  /// Contact c's event at (t, y), after kinematics_and_contacts(t, y) with the old discrete state:
+  /// the new discrete state and the deflection's reset. `slide_sign` is the sliding direction a
+  /// StickToSlide event takes (the nominal system decides it; a perturbed system takes the same).
+  void apply_event(int c, ContactEventKind kind, double slide_sign, double* y) {
+    const auto sc = static_cast<std::size_t>(c);
+    ContactState& cs = cstate[sc];
+    const ContactEval& e = ceval[sc];
+    const ContactParams& p = model.contacts[sc].params;
+    switch (kind) {
+      case ContactEventKind::Onset:
+        cs = ContactState{};
+        cs.active = true;
+        cs.v_impact = std::max(std::abs(e.depth_rate), p.v_impact_min);
+        cs.vT_ref = std::max(std::abs(e.v_slip), p.vT_ref_min);
+        y[2 * nf + c] = 0.0;
+        break;
+      case ContactEventKind::Release:
+        cs = ContactState{};
+        y[2 * nf + c] = 0.0;
+        break;
+      case ContactEventKind::StickToSlide:
+        cs.sliding = true;
+        cs.slide_sign = slide_sign;
+        break;
+      case ContactEventKind::SlideToStick: {
+        cs.sliding = false;
+        // Keep the friction force continuous: the deflection that gives mu_sl F_N. A fit may
+        // try mu_st below mu_sl; the stick then starts just inside the static cone (0.98 mu_st
+        // F_N), not outside or on it, which would break it at once and chatter to the event budget.
+        const double mu_restick = p.mu_sl < p.mu_st ? p.mu_sl : 0.98 * p.mu_st;
+        y[2 * nf + c] = cs.slide_sign * std::pow(mu_restick * e.FN / p.cT, 1.0 / p.nT);
+        cs.vT_ref = p.vT_ref_min;
+        break;
+      }
+    }
+  }
+
+  /// Kinetic friction's direction at breakaway of contact c (after kinematics_and_contacts): the slip
+  /// velocity's where there is one (above 1 mm/s), else opposite to the sticking force. The
+  /// deflection's sign alone is wrong when the damping term broke the stick: just after a re-stick the
+  /// slip reverses with z still pointing the old way, and friction taken from z then pushes the
+  /// sliding sphere along, which the slide-to-stick root never stops.
+  double breakaway_sign(int c, const double* y) const {
+    const ContactEval& e = ceval[static_cast<std::size_t>(c)];
+    const double z = y[2 * nf + c];
+    if (std::abs(e.v_slip) > 1e-3) return e.v_slip > 0.0 ? 1.0 : -1.0;
+    if (e.FT_stick != 0.0) return e.FT_stick < 0.0 ? 1.0 : -1.0;
+    return z != 0.0 ? (z > 0.0 ? 1.0 : -1.0) : (e.v_slip >= 0.0 ? 1.0 : -1.0);
+  }
+
   void roots(double t, const double* y, double* g) {
     if (!kinematics_and_contacts(t, y)) {
       for (int i = 0; i < 2 * nc; ++i) g[i] = 1.0;
@@ -385,71 +451,67 @@ struct CvodeHandles {
 
 }  // namespace
 
-SimulationResult simulate(const Model& model, const SimulationInputs& inputs, const std::vector<double>& t_out,
-                          const IntegratorOptions& opt) {
-  SimulationResult res;
-  if (t_out.size() < 2) throw std::invalid_argument("simulate: need at least 2 output times");
-  for (std::size_t i = 1; i < t_out.size(); ++i)
-    if (!(t_out[i] > t_out[i - 1]))
-      throw std::invalid_argument("simulate: output times must increase strictly (index " + std::to_string(i) + ")");
-  OdeSystem sys(model, inputs);
-  OdeSystem::Impl& s = *sys.impl_;
-  const int n = s.n, nq = s.nq, nc = s.nc;
-  const std::size_t nt = t_out.size();
-  res.q.setZero(static_cast<Eigen::Index>(nt), nq);
-  res.qd = res.q;
-  res.qdd = res.q;
-  res.contact_fn.setZero(static_cast<Eigen::Index>(nt), nc);
-  res.contact_ft = res.contact_fn;
-  res.contact_depth = res.contact_fn;
-  res.contact_slip = res.contact_fn;
-  res.contact_px = res.contact_fn;
-  res.energy.setZero(static_cast<Eigen::Index>(nt));
-  res.t.reserve(nt);
+namespace {
+/// The sensitivities' perturbed systems, reached from the nominal system's user data.
+struct SensitivityContext {
+  std::vector<OdeSystem::Impl*> systems;
+  std::vector<double> eps;
+  long rhs_evals = 0;
+};
+}  // namespace
 
-  CvodeHandles h;
-  std::string cv_msg;
-  auto fail = [&](SimStatus st, double t, const std::string& why) {
-    res.status = st;
-    res.t_stop = t;
-    res.message = why;
-    res.q.conservativeResize(static_cast<Eigen::Index>(res.t.size()), nq);
-    res.qd.conservativeResize(static_cast<Eigen::Index>(res.t.size()), nq);
-    res.qdd.conservativeResize(static_cast<Eigen::Index>(res.t.size()), nq);
-    res.contact_fn.conservativeResize(static_cast<Eigen::Index>(res.t.size()), nc);
-    res.contact_ft.conservativeResize(static_cast<Eigen::Index>(res.t.size()), nc);
-    res.contact_depth.conservativeResize(static_cast<Eigen::Index>(res.t.size()), nc);
-    res.contact_slip.conservativeResize(static_cast<Eigen::Index>(res.t.size()), nc);
-    res.contact_px.conservativeResize(static_cast<Eigen::Index>(res.t.size()), nc);
-    res.energy.conservativeResize(static_cast<Eigen::Index>(res.t.size()));
-    return res;
-  };
-  if (SUNContext_Create(nullptr, &h.ctx) != 0) return fail(SimStatus::StepFailure, t_out[0], "SUNContext_Create failed");
-  h.y = N_VNew_Serial(n, h.ctx);
-  h.atol = N_VNew_Serial(n, h.ctx);
-  if (!h.y || !h.atol) return fail(SimStatus::StepFailure, t_out[0], "N_VNew_Serial failed");
-  detail::use_fast_serial_ops(h.y);  // CVODES clones its work vectors from y
-  double* y = N_VGetArrayPointer(h.y);
-  double* at = N_VGetArrayPointer(h.atol);
-  {
-    Eigen::VectorXd y0 = sys.initial_state();
-    for (int i = 0; i < n; ++i) {
-      y[i] = y0(i);
-      at[i] = i < 2 * s.nf ? opt.atol : opt.atol_tangential;
-    }
+struct SimulationRun {
+  static int sens_rhs(int, realtype t, N_Vector y, N_Vector ydot, int iS, N_Vector yS, N_Vector ySdot, void* ud,
+                      N_Vector tmp1, N_Vector) {
+    auto* s = static_cast<OdeSystem::Impl*>(ud);
+    auto* ctx = static_cast<SensitivityContext*>(s->sensitivity);
+    const auto i = static_cast<std::size_t>(iS);
+    const double eps = ctx->eps[i];
+    const double* yv = N_VGetArrayPointer(y);
+    const double* sv = N_VGetArrayPointer(yS);
+    const double* f0 = N_VGetArrayPointer(ydot);
+    double* yp = N_VGetArrayPointer(tmp1);
+    double* out = N_VGetArrayPointer(ySdot);
+    for (int k = 0; k < s->n; ++k) yp[k] = yv[k] + eps * sv[k];
+    ++ctx->rhs_evals;
+    if (ctx->systems[i]->rhs(t, yp, out) != 0) return 1;
+    for (int k = 0; k < s->n; ++k) out[k] = (out[k] - f0[k]) / eps;
+    return 0;
   }
-  s.init_contacts(t_out[0], y);
 
-  std::vector<double> ydot(static_cast<std::size_t>(n));
-  auto record = [&](double t) {
-    const int r = s.rhs(t, y, ydot.data());
-    const auto row = static_cast<Eigen::Index>(res.t.size());
-    res.t.push_back(t);
+  static void allocate(SimulationResult& res, std::size_t nt, int nq, int nc) {
+    res.q.setZero(static_cast<Eigen::Index>(nt), nq);
+    res.qd = res.q;
+    res.qdd = res.q;
+    res.contact_fn.setZero(static_cast<Eigen::Index>(nt), nc);
+    res.contact_ft = res.contact_fn;
+    res.contact_depth = res.contact_fn;
+    res.contact_slip = res.contact_fn;
+    res.contact_px = res.contact_fn;
+    res.energy.setZero(static_cast<Eigen::Index>(nt));
+  }
+
+  static void truncate(SimulationResult& res, Eigen::Index rows, int nq, int nc) {
+    res.q.conservativeResize(rows, nq);
+    res.qd.conservativeResize(rows, nq);
+    res.qdd.conservativeResize(rows, nq);
+    res.contact_fn.conservativeResize(rows, nc);
+    res.contact_ft.conservativeResize(rows, nc);
+    res.contact_depth.conservativeResize(rows, nc);
+    res.contact_slip.conservativeResize(rows, nc);
+    res.contact_px.conservativeResize(rows, nc);
+    res.energy.conservativeResize(rows);
+  }
+
+  /// Row `row` of `res` from system s at (t, y); returns the right-hand side's code.
+  static int write_row(OdeSystem::Impl& s, double t, const double* y, double* ydot, SimulationResult& res, Eigen::Index row) {
+    const Model& model = s.model;
+    const int r = s.rhs(t, y, ydot);
     res.q.row(row) = s.q.transpose();
     res.qd.row(row) = s.qd.transpose();
     res.qdd.row(row) = s.ws.qdd.transpose();
     double E = kinetic_energy(model, s.ws) + potential_energy(model, s.ws) + spring_energy(model, s.q);
-    for (int c = 0; c < nc; ++c) {
+    for (int c = 0; c < s.nc; ++c) {
       const auto sc = static_cast<std::size_t>(c);
       res.contact_fn(row, c) = s.ceval[sc].FN;
       res.contact_ft(row, c) = s.ceval[sc].FT;
@@ -460,147 +522,314 @@ SimulationResult simulate(const Model& model, const SimulationInputs& inputs, co
     }
     res.energy(row) = E;
     return r;
-  };
-  if (record(t_out[0]) != 0) return fail(s.singular ? SimStatus::SingularMassMatrix : SimStatus::NonFinite, t_out[0],
-                                         "initial state gives a non-finite or singular right-hand side");
-  if (n == 0) {  // everything driven: nothing to integrate
-    for (std::size_t k = 1; k < nt; ++k) record(t_out[k]);
-    res.status = SimStatus::Success;
-    res.t_stop = t_out.back();
-    return res;
   }
 
-  h.mem = CVodeCreate(CV_BDF, h.ctx);
-  if (!h.mem) return fail(SimStatus::StepFailure, t_out[0], "CVodeCreate failed");
-  CVodeSetErrHandlerFn(h.mem, &CvodeCallbacks::silent, &cv_msg);
-  CVodeInit(h.mem, &CvodeCallbacks::rhs, t_out[0], h.y);
-  CVodeSVtolerances(h.mem, opt.rtol, h.atol);
-  CVodeSetUserData(h.mem, &s);
-  if (opt.analytic_structure_jacobian) {
-    // The nf x nf reduced Newton system instead of SUNDIALS' dense (2 nf + nc)^2 LU.
-    h.A = SUNMatNewEmpty(h.ctx);
-    h.LS = SUNLinSolNewEmpty(h.ctx);
-    if (!h.A || !h.LS) return fail(SimStatus::StepFailure, t_out[0], "could not create the linear solver");
-    h.A->ops->getid = &CvodeCallbacks::mat_id;
-    h.A->ops->destroy = &CvodeCallbacks::mat_destroy;
-    h.LS->content = &s;
-    h.LS->ops->gettype = &CvodeCallbacks::ls_type;
-    h.LS->ops->getid = &CvodeCallbacks::ls_id;
-    h.LS->ops->initialize = &CvodeCallbacks::ls_initialize;
-    h.LS->ops->setup = &CvodeCallbacks::ls_setup;
-    h.LS->ops->solve = &CvodeCallbacks::ls_solve;
-    h.LS->ops->free = &CvodeCallbacks::ls_free;
-    CVodeSetLinearSolver(h.mem, h.LS, h.A);
-    CVodeSetLinSysFn(h.mem, &CvodeCallbacks::linsys);
-  } else {
-    h.A = SUNDenseMatrix(n, n, h.ctx);
-    h.LS = SUNLinSol_Dense(h.y, h.A, h.ctx);
-    CVodeSetLinearSolver(h.mem, h.LS, h.A);
-  }
-  if (nc > 0) CVodeRootInit(h.mem, 2 * nc, &CvodeCallbacks::roots);
-  if (opt.max_step > 0.0) CVodeSetMaxStep(h.mem, opt.max_step);
-  CVodeSetMaxNumSteps(h.mem, opt.max_steps);
+  static SensitivityResult run(const Model& model, const SimulationInputs& inputs, const std::vector<Perturbation>& perturbations,
+                               const std::vector<double>& t_out, const IntegratorOptions& opt) {
+    SensitivityResult out;
+    SimulationResult& res = out.nominal;
+    if (t_out.size() < 2) throw std::invalid_argument("simulate: need at least 2 output times");
+    for (std::size_t i = 1; i < t_out.size(); ++i)
+      if (!(t_out[i] > t_out[i - 1]))
+        throw std::invalid_argument("simulate: output times must increase strictly (index " + std::to_string(i) + ")");
+    OdeSystem sys(model, inputs);
+    OdeSystem::Impl& s = *sys.impl_;
+    const int n = s.n, nq = s.nq, nc = s.nc;
+    const int Ns = static_cast<int>(perturbations.size());
+    const auto nS = perturbations.size();
+    // The perturbed systems: the same state layout.
+    std::vector<std::unique_ptr<OdeSystem>> psys;
+    SensitivityContext ctx;
+    for (std::size_t i = 0; i < nS; ++i) {
+      const Perturbation& pt = perturbations[i];
+      if (!pt.model || !pt.inputs || !(pt.eps != 0.0) || !std::isfinite(pt.eps))
+        throw std::invalid_argument("simulate_sensitivities: perturbation " + std::to_string(i) + " has no model, no inputs or a zero step");
+      if (pt.model->nq() != nq || static_cast<int>(pt.model->contacts.size()) != nc)
+        throw std::invalid_argument("simulate_sensitivities: perturbation " + std::to_string(i) + " has " + std::to_string(pt.model->nq()) +
+                                    " coordinates and " + std::to_string(pt.model->contacts.size()) + " contacts, the nominal system " +
+                                    std::to_string(nq) + " and " + std::to_string(nc));
+      psys.push_back(std::make_unique<OdeSystem>(*pt.model, *pt.inputs));
+      if (psys.back()->impl_->free_idx != s.free_idx)
+        throw std::invalid_argument("simulate_sensitivities: perturbation " + std::to_string(i) + " frees other coordinates than the nominal system");
+      ctx.systems.push_back(psys.back()->impl_.get());
+      ctx.eps.push_back(pt.eps);
+    }
+    s.sensitivity = &ctx;
+    const std::size_t nt = t_out.size();
+    allocate(res, nt, nq, nc);
+    res.t.reserve(nt);
+    std::vector<SimulationResult> praw(nS);  // the perturbed systems' outputs along y + eps s
+    for (auto& r : praw) allocate(r, nt, nq, nc);
 
-  // CVodeReInit resets CVODES' counters: accumulate them before each re-initialisation.
-  auto add_stats = [&]() {
-    res.stats.rhs_evals_jacobian = s.njac_rhs;
-    long v = 0;
-    CVodeGetNumSteps(h.mem, &v); res.stats.steps += v;
-    CVodeGetNumRhsEvals(h.mem, &v); res.stats.rhs_evals += v;
-    CVodeGetNumJacEvals(h.mem, &v); res.stats.jac_evals += v;
-    CVodeGetNumLinSolvSetups(h.mem, &v); res.stats.lin_setups += v;
-    CVodeGetNumErrTestFails(h.mem, &v); res.stats.err_test_fails += v;
-    CVodeGetNumNonlinSolvConvFails(h.mem, &v); res.stats.nonlin_conv_fails += v;
-    CVodeGetNumGEvals(h.mem, &v); res.stats.root_evals += v;
-  };
-  std::vector<int> rootsfound(static_cast<std::size_t>(2 * nc), 0);
-  int n_events = 0;
-  double t = t_out[0];
-  for (std::size_t k = 1; k < nt; ++k) {
-    const double tout = t_out[k];
-    while (true) {
-      const int flag = CVode(h.mem, tout, h.y, &t, CV_NORMAL);
-      if (flag == CV_ROOT_RETURN) {
-        CVodeGetRootInfo(h.mem, rootsfound.data());
-        // Re-evaluate the contacts exactly at the root with the old discrete state.
-        s.kinematics_and_contacts(t, y);
-        for (int c = 0; c < nc; ++c) {
-          const auto sc = static_cast<std::size_t>(c);
-          ContactState& cs = s.cstate[sc];
-          const ContactEval& e = s.ceval[sc];
-          const ContactParams& p = model.contacts[sc].params;
-          if (rootsfound[static_cast<std::size_t>(2 * c)] < 0 && !cs.active) {  // gap decreasing: onset
-            cs = ContactState{};
-            cs.active = true;
-            cs.v_impact = std::max(std::abs(e.depth_rate), p.v_impact_min);
-            cs.vT_ref = std::max(std::abs(e.v_slip), p.vT_ref_min);
-            y[2 * s.nf + c] = 0.0;
-            res.events.push_back({t, c, ContactEventKind::Onset});
-          } else if (rootsfound[static_cast<std::size_t>(2 * c)] > 0 && cs.active) {  // release
-            cs = ContactState{};
-            y[2 * s.nf + c] = 0.0;
-            res.events.push_back({t, c, ContactEventKind::Release});
-          } else if (rootsfound[static_cast<std::size_t>(2 * c + 1)] != 0 && cs.active) {
-            if (!cs.sliding) {
-              cs.sliding = true;
-              // Kinetic friction opposes the slip: the direction is the slip velocity's where there is
-              // one (above 1 mm/s), else opposite to the sticking force at breakaway. The
-              // deflection's sign alone is wrong when the damping term broke the stick: just after a
-              // re-stick the slip reverses with z still pointing the old way, and friction taken from
-              // z then pushes the sliding sphere along, which the slide-to-stick root never stops.
-              const double z = y[2 * s.nf + c];
-              if (std::abs(e.v_slip) > 1e-3) cs.slide_sign = e.v_slip > 0.0 ? 1.0 : -1.0;
-              else if (e.FT_stick != 0.0) cs.slide_sign = e.FT_stick < 0.0 ? 1.0 : -1.0;
-              else cs.slide_sign = z != 0.0 ? (z > 0.0 ? 1.0 : -1.0) : (e.v_slip >= 0.0 ? 1.0 : -1.0);
-              res.events.push_back({t, c, ContactEventKind::StickToSlide});
-            } else {
-              cs.sliding = false;
-              // Keep the friction force continuous: the deflection that gives mu_sl F_N. A fit may
-              // try mu_st below mu_sl; the stick then starts just inside the static cone (0.98 mu_st
-              // F_N), not outside or on it, which would break it at once and chatter to the event budget.
-              const double mu_restick = p.mu_sl < p.mu_st ? p.mu_sl : 0.98 * p.mu_st;
-              y[2 * s.nf + c] = cs.slide_sign * std::pow(mu_restick * e.FN / p.cT, 1.0 / p.nT);
-              cs.vT_ref = p.vT_ref_min;
-              res.events.push_back({t, c, ContactEventKind::SlideToStick});
+    CvodeHandles h;
+    N_Vector* yS = nullptr;
+    struct SensFree {
+      N_Vector** v; int n;
+      ~SensFree() { if (*v) N_VDestroyVectorArray(*v, n); }
+    } sens_free{&yS, Ns};
+    std::string cv_msg;
+    auto finish = [&]() {
+      out.sensitivity_rhs_evals = ctx.rhs_evals;
+      const auto rows = static_cast<Eigen::Index>(res.t.size());
+      out.derivative.assign(nS, SimulationResult{});
+      for (std::size_t i = 0; i < nS; ++i) {
+        SimulationResult& d = out.derivative[i];
+        SimulationResult& p = praw[i];
+        truncate(p, rows, nq, nc);
+        const double e = ctx.eps[i];
+        d.status = res.status;
+        d.t_stop = res.t_stop;
+        d.message = res.message;
+        d.t = res.t;
+        d.q = (p.q - res.q) / e;
+        d.qd = (p.qd - res.qd) / e;
+        d.qdd = (p.qdd - res.qdd) / e;
+        d.contact_fn = (p.contact_fn - res.contact_fn) / e;
+        d.contact_ft = (p.contact_ft - res.contact_ft) / e;
+        d.contact_depth = (p.contact_depth - res.contact_depth) / e;
+        d.contact_slip = (p.contact_slip - res.contact_slip) / e;
+        d.contact_px = (p.contact_px - res.contact_px) / e;
+        d.energy = (p.energy - res.energy) / e;
+      }
+      return out;
+    };
+    auto fail = [&](SimStatus st, double t, const std::string& why) {
+      res.status = st;
+      res.t_stop = t;
+      res.message = why;
+      truncate(res, static_cast<Eigen::Index>(res.t.size()), nq, nc);
+      return finish();
+    };
+    if (SUNContext_Create(nullptr, &h.ctx) != 0) return fail(SimStatus::StepFailure, t_out[0], "SUNContext_Create failed");
+    h.y = N_VNew_Serial(n, h.ctx);
+    h.atol = N_VNew_Serial(n, h.ctx);
+    if (!h.y || !h.atol) return fail(SimStatus::StepFailure, t_out[0], "N_VNew_Serial failed");
+    detail::use_fast_serial_ops(h.y);  // CVODES clones its work vectors from y
+    double* y = N_VGetArrayPointer(h.y);
+    double* at = N_VGetArrayPointer(h.atol);
+    {
+      Eigen::VectorXd y0 = sys.initial_state();
+      for (int i = 0; i < n; ++i) {
+        y[i] = y0(i);
+        at[i] = i < 2 * s.nf ? opt.atol : opt.atol_tangential;
+      }
+    }
+    s.init_contacts(t_out[0], y);
+    std::vector<Eigen::VectorXd> yp(nS, Eigen::VectorXd::Zero(n));  // perturbed states, scratch
+    if (Ns > 0) {
+      yS = N_VCloneVectorArray(Ns, h.y);
+      if (!yS) return fail(SimStatus::StepFailure, t_out[0], "N_VCloneVectorArray failed");
+      for (std::size_t i = 0; i < nS; ++i) {
+        const Eigen::VectorXd y0 = psys[i]->initial_state();
+        double* si = N_VGetArrayPointer(yS[i]);
+        for (int k = 0; k < n; ++k) si[k] = (y0(k) - y[k]) / ctx.eps[i];
+        ctx.systems[i]->init_contacts_like(t_out[0], y0.data(), s.cstate);
+      }
+    }
+    std::vector<double> ydot(static_cast<std::size_t>(n)), ydot_p(static_cast<std::size_t>(n));
+    auto record = [&](double t) {
+      const auto row = static_cast<Eigen::Index>(res.t.size());
+      res.t.push_back(t);
+      const int r = write_row(s, t, y, ydot.data(), res, row);
+      for (std::size_t i = 0; i < nS; ++i) {
+        const double* si = N_VGetArrayPointer(yS[i]);
+        for (int k = 0; k < n; ++k) yp[i](k) = y[k] + ctx.eps[i] * si[k];
+        write_row(*ctx.systems[i], t, yp[i].data(), ydot_p.data(), praw[i], row);
+      }
+      return r;
+    };
+    if (record(t_out[0]) != 0) return fail(s.singular ? SimStatus::SingularMassMatrix : SimStatus::NonFinite, t_out[0],
+                                           "initial state gives a non-finite or singular right-hand side");
+    if (n == 0) {  // everything driven: nothing to integrate
+      for (std::size_t k = 1; k < nt; ++k) record(t_out[k]);
+      res.status = SimStatus::Success;
+      res.t_stop = t_out.back();
+      return finish();
+    }
+
+    h.mem = CVodeCreate(CV_BDF, h.ctx);
+    if (!h.mem) return fail(SimStatus::StepFailure, t_out[0], "CVodeCreate failed");
+    CVodeSetErrHandlerFn(h.mem, &CvodeCallbacks::silent, &cv_msg);
+    CVodeInit(h.mem, &CvodeCallbacks::rhs, t_out[0], h.y);
+    CVodeSVtolerances(h.mem, opt.rtol, h.atol);
+    CVodeSetUserData(h.mem, &s);
+    if (opt.analytic_structure_jacobian) {
+      // The nf x nf reduced Newton system instead of SUNDIALS' dense (2 nf + nc)^2 LU.
+      h.A = SUNMatNewEmpty(h.ctx);
+      h.LS = SUNLinSolNewEmpty(h.ctx);
+      if (!h.A || !h.LS) return fail(SimStatus::StepFailure, t_out[0], "could not create the linear solver");
+      h.A->ops->getid = &CvodeCallbacks::mat_id;
+      h.A->ops->destroy = &CvodeCallbacks::mat_destroy;
+      h.LS->content = &s;
+      h.LS->ops->gettype = &CvodeCallbacks::ls_type;
+      h.LS->ops->getid = &CvodeCallbacks::ls_id;
+      h.LS->ops->initialize = &CvodeCallbacks::ls_initialize;
+      h.LS->ops->setup = &CvodeCallbacks::ls_setup;
+      h.LS->ops->solve = &CvodeCallbacks::ls_solve;
+      h.LS->ops->free = &CvodeCallbacks::ls_free;
+      CVodeSetLinearSolver(h.mem, h.LS, h.A);
+      CVodeSetLinSysFn(h.mem, &CvodeCallbacks::linsys);
+    } else {
+      h.A = SUNDenseMatrix(n, n, h.ctx);
+      h.LS = SUNLinSol_Dense(h.y, h.A, h.ctx);
+      CVodeSetLinearSolver(h.mem, h.LS, h.A);
+    }
+    if (nc > 0) CVodeRootInit(h.mem, 2 * nc, &CvodeCallbacks::roots);
+    if (opt.max_step > 0.0) CVodeSetMaxStep(h.mem, opt.max_step);
+    CVodeSetMaxNumSteps(h.mem, opt.max_steps);
+    if (Ns > 0) {
+      // Steps and their error test stay the state's own: the sensitivities ride along (staggered
+      // corrector, same Newton matrix), so the nominal trajectory is the one simulate() gives.
+      if (CVodeSensInit1(h.mem, Ns, CV_STAGGERED, &SimulationRun::sens_rhs, yS) != CV_SUCCESS ||
+          CVodeSensEEtolerances(h.mem) != CV_SUCCESS || CVodeSetSensErrCon(h.mem, SUNFALSE) != CV_SUCCESS)
+        return fail(SimStatus::StepFailure, t_out[0], "could not set up the sensitivities" + (cv_msg.empty() ? "" : ": " + cv_msg));
+    }
+
+    // CVodeReInit resets CVODES' counters: accumulate them before each re-initialisation.
+    auto add_stats = [&]() {
+      res.stats.rhs_evals_jacobian = s.njac_rhs;
+      long v = 0;
+      CVodeGetNumSteps(h.mem, &v); res.stats.steps += v;
+      CVodeGetNumRhsEvals(h.mem, &v); res.stats.rhs_evals += v;
+      CVodeGetNumJacEvals(h.mem, &v); res.stats.jac_evals += v;
+      CVodeGetNumLinSolvSetups(h.mem, &v); res.stats.lin_setups += v;
+      CVodeGetNumErrTestFails(h.mem, &v); res.stats.err_test_fails += v;
+      CVodeGetNumNonlinSolvConvFails(h.mem, &v); res.stats.nonlin_conv_fails += v;
+      CVodeGetNumGEvals(h.mem, &v); res.stats.root_evals += v;
+    };
+    struct Action {
+      int c;
+      ContactEventKind kind;
+      double sign;
+    };
+    std::vector<Action> actions;
+    std::vector<int> rootsfound(static_cast<std::size_t>(2 * nc), 0);
+    std::vector<double> g0(static_cast<std::size_t>(2 * nc)), g1(g0), gp(g0), dtau(nS, 0.0);
+    Eigen::VectorXd fm(n), fp(n), ytmp(n);
+    int n_events = 0;
+    double t = t_out[0];
+    for (std::size_t k = 1; k < nt; ++k) {
+      const double tout = t_out[k];
+      while (true) {
+        const int flag = CVode(h.mem, tout, h.y, &t, CV_NORMAL);
+        if (flag == CV_ROOT_RETURN) {
+          CVodeGetRootInfo(h.mem, rootsfound.data());
+          // Re-evaluate the contacts exactly at the root with the old discrete state.
+          s.kinematics_and_contacts(t, y);
+          actions.clear();
+          for (int c = 0; c < nc; ++c) {
+            const auto sc = static_cast<std::size_t>(c);
+            const ContactState& cs = s.cstate[sc];
+            if (rootsfound[static_cast<std::size_t>(2 * c)] < 0 && !cs.active) actions.push_back({c, ContactEventKind::Onset, 1.0});
+            else if (rootsfound[static_cast<std::size_t>(2 * c)] > 0 && cs.active) actions.push_back({c, ContactEventKind::Release, 1.0});
+            else if (rootsfound[static_cast<std::size_t>(2 * c + 1)] != 0 && cs.active) {
+              if (!cs.sliding) actions.push_back({c, ContactEventKind::StickToSlide, s.breakaway_sign(c, y)});
+              else actions.push_back({c, ContactEventKind::SlideToStick, 1.0});
             }
           }
-        }
-        if (++n_events > opt.max_events) {
+          if (Ns > 0 && !actions.empty()) {
+            // The event time's derivative along each perturbation, from the first event's root function
+            // g: dtau = -(dg/dp) / (dg/dt), dg/dt along the nominal trajectory just before the event.
+            double tret = t;
+            CVodeGetSens(h.mem, &tret, yS);
+            const Action& a0 = actions.front();
+            const std::size_t gi = static_cast<std::size_t>(a0.kind == ContactEventKind::Onset || a0.kind == ContactEventKind::Release ? 2 * a0.c
+                                                                                                                                     : 2 * a0.c + 1);
+            s.rhs(t, y, fm.data());
+            s.roots(t, y, g0.data());
+            const double dt = 1e-7;
+            for (int i = 0; i < n; ++i) ytmp(i) = y[i] + dt * fm(i);
+            s.roots(t + dt, ytmp.data(), g1.data());
+            const double gdot = (g1[gi] - g0[gi]) / dt;
+            for (std::size_t i = 0; i < nS; ++i) {
+              OdeSystem::Impl& pi = *ctx.systems[i];
+              const double e = ctx.eps[i];
+              const double* si = N_VGetArrayPointer(yS[i]);
+              for (int q = 0; q < n; ++q) yp[i](q) = y[q] + e * si[q];
+              pi.roots(t, yp[i].data(), gp.data());
+              dtau[i] = std::abs(gdot) > 0.0 ? -((gp[gi] - g0[gi]) / e) / gdot : 0.0;
+              if (!std::isfinite(dtau[i])) dtau[i] = 0.0;
+              // The perturbed system at its own event time, and its own jump there.
+              for (int q = 0; q < n; ++q) yp[i](q) = y[q] + e * (si[q] + dtau[i] * fm(q));
+              const double tp = t + e * dtau[i];
+              pi.kinematics_and_contacts(tp, yp[i].data());
+              for (const Action& a : actions) pi.apply_event(a.c, a.kind, a.sign, yp[i].data());
+            }
+            s.kinematics_and_contacts(t, y);
+          }
+          for (const Action& a : actions) {
+            s.apply_event(a.c, a.kind, a.sign, y);
+            res.events.push_back({t, a.c, a.kind});
+          }
+          if (Ns > 0 && !actions.empty()) {
+            // Back from each perturbed event time to the nominal one along the new right-hand side.
+            s.rhs(t, y, fp.data());
+            for (std::size_t i = 0; i < nS; ++i) {
+              const double e = ctx.eps[i];
+              double* si = N_VGetArrayPointer(yS[i]);
+              for (int q = 0; q < n; ++q) si[q] = (yp[i](q) - e * dtau[i] * fp(q) - y[q]) / e;
+              for (int c = 0; c < nc; ++c) {  // the nominal's discrete state (a grazing difference is not a derivative)
+                ContactState& pc = ctx.systems[i]->cstate[static_cast<std::size_t>(c)];
+                const ContactState& nc_ = s.cstate[static_cast<std::size_t>(c)];
+                pc.active = nc_.active;
+                pc.sliding = nc_.sliding;
+                pc.slide_sign = nc_.slide_sign;
+              }
+            }
+          }
+          if (++n_events > opt.max_events) {
+            add_stats();
+            return fail(SimStatus::TooManyEvents, t, "more than " + std::to_string(opt.max_events) + " contact events");
+          }
           add_stats();
-          return fail(SimStatus::TooManyEvents, t, "more than " + std::to_string(opt.max_events) + " contact events");
+          CVodeReInit(h.mem, t, h.y);
+          if (Ns > 0) CVodeSensReInit(h.mem, CV_STAGGERED, yS);
+          ++res.stats.reinits;
+          if (res.stats.steps >= opt.max_steps)
+            return fail(SimStatus::TooManySteps, t, "step budget of " + std::to_string(opt.max_steps) + " exhausted");
+          CVodeSetMaxNumSteps(h.mem, opt.max_steps - res.stats.steps);
+          continue;
         }
-        add_stats();
-        CVodeReInit(h.mem, t, h.y);
-        ++res.stats.reinits;
-        if (res.stats.steps >= opt.max_steps)
-          return fail(SimStatus::TooManySteps, t, "step budget of " + std::to_string(opt.max_steps) + " exhausted");
-        CVodeSetMaxNumSteps(h.mem, opt.max_steps - res.stats.steps);
-        continue;
+        if (flag < 0) {
+          add_stats();
+          SimStatus st = SimStatus::StepFailure;
+          if (flag == CV_TOO_MUCH_WORK) st = SimStatus::TooManySteps;
+          else if (s.singular) st = SimStatus::SingularMassMatrix;
+          else if (flag == CV_RHSFUNC_FAIL || flag == CV_REPTD_RHSFUNC_ERR || flag == CV_UNREC_RHSFUNC_ERR)
+            st = SimStatus::NonFinite;
+          // CVodeGetReturnFlagName returns a malloc'd string that the caller frees.
+          char* name = CVodeGetReturnFlagName(flag);
+          std::string why = name ? name : "CVODE failure";
+          std::free(name);
+          return fail(st, t, why + (cv_msg.empty() ? "" : ": " + cv_msg));
+        }
+        break;
       }
-      if (flag < 0) {
-        add_stats();
-        SimStatus st = SimStatus::StepFailure;
-        if (flag == CV_TOO_MUCH_WORK) st = SimStatus::TooManySteps;
-        else if (s.singular) st = SimStatus::SingularMassMatrix;
-        else if (flag == CV_RHSFUNC_FAIL || flag == CV_REPTD_RHSFUNC_ERR || flag == CV_UNREC_RHSFUNC_ERR)
-          st = SimStatus::NonFinite;
-        // CVodeGetReturnFlagName returns a malloc'd string that the caller frees.
-        char* name = CVodeGetReturnFlagName(flag);
-        std::string why = name ? name : "CVODE failure";
-        std::free(name);
-        return fail(st, t, why + (cv_msg.empty() ? "" : ": " + cv_msg));
+      if (Ns > 0) {
+        double tret = t;
+        CVodeGetSens(h.mem, &tret, yS);
       }
-      break;
+      if (record(tout) != 0) {
+        add_stats();
+        return fail(SimStatus::NonFinite, tout, "non-finite state at an output time");
+      }
     }
-    if (record(tout) != 0) {
-      add_stats();
-      return fail(SimStatus::NonFinite, tout, "non-finite state at an output time");
-    }
+    add_stats();
+    res.status = SimStatus::Success;
+    res.t_stop = t_out.back();
+    return finish();
   }
-  add_stats();
-  res.status = SimStatus::Success;
-  res.t_stop = t_out.back();
-  return res;
+};
+
+SimulationResult simulate(const Model& model, const SimulationInputs& inputs, const std::vector<double>& t_out,
+                          const IntegratorOptions& opt) {
+  return SimulationRun::run(model, inputs, {}, t_out, opt).nominal;
+}
+
+SensitivityResult simulate_sensitivities(const Model& model, const SimulationInputs& inputs,
+                                         const std::vector<Perturbation>& perturbations, const std::vector<double>& t_out,
+                                         const IntegratorOptions& opt) {
+  return SimulationRun::run(model, inputs, perturbations, t_out, opt);
 }
 
 }  // namespace gaitid::core

@@ -222,17 +222,16 @@ StanceSimulation StanceModel::simulate(const std::vector<std::string>& names, co
   return simulate(options_with(names, values));
 }
 
-StanceSimulation StanceModel::simulate(const ModelOptions& o) const {
-  StanceSimulation out;
-  core::Model model;
+bool StanceModel::prepare(const ModelOptions& o, core::Model& model, core::SimulationInputs& in,
+                          std::shared_ptr<const core::TimeFunction>& moment, StanceSimulation& out) const {
   try {
     model = build_model(o);
   } catch (const std::invalid_argument& e) {
     out.status = core::SimStatus::BadInput;
     out.message = e.what();
-    return out;
+    return false;
   }
-  core::SimulationInputs in;
+  in = core::SimulationInputs{};
   in.driven.assign(kNumCoords, nullptr);
   std::vector<bool> is_free(kNumCoords, false);
   for (std::string name : o.free_coordinates) {
@@ -250,7 +249,7 @@ StanceSimulation StanceModel::simulate(const ModelOptions& o) const {
         out.status = core::SimStatus::BadInput;
         out.message = std::string("coordinate '") + core::gait::kCoordinateNames[static_cast<std::size_t>(i)] +
                       "' is driven but the trial does not measure it";
-        return out;
+        return false;
       }
       const auto& c = o.kinematic_correction[static_cast<std::size_t>(i)];
       if (c[0] != 0.0 || c[1] != 0.0 || c[2] != 0.0)
@@ -281,7 +280,7 @@ StanceSimulation StanceModel::simulate(const ModelOptions& o) const {
       if (c.body == foot_b || c.body == toes_b) low = std::min(low, core::point_position(ws, c.body, c.center).y() - c.radius);
     if (std::isfinite(low)) in.q0(core::gait::kPelvisTy) -= low - model.floor_height;
   }
-  std::shared_ptr<const core::TimeFunction> moment = moment_fn_;
+  moment = moment_fn_;
   if (o.moment_delay != 0.0) moment = std::make_shared<core::ShiftedFunction>(moment_fn_, o.moment_delay);
   if (o.activation_tau > 0.0) {
     // The lag's pieces: the (shifted) spline's knots after the start, up to the first past the last output.
@@ -300,17 +299,84 @@ StanceSimulation StanceModel::simulate(const ModelOptions& o) const {
     in.moments.push_back({core::gait::kPelvisTy, other_fy_fn_, 1.0});
   }
   in.belt_speed = belt_fn_;
-  core::SimulationResult r = core::simulate(model, in, t_out_, o.integrator);
+  return true;
+}
+
+StanceSimulation StanceModel::simulate(const ModelOptions& o) const {
+  StanceSimulation out;
+  core::Model model;
+  core::SimulationInputs in;
+  std::shared_ptr<const core::TimeFunction> moment;
+  if (!prepare(o, model, in, moment, out)) return out;
+  const core::SimulationResult r = core::simulate(model, in, t_out_, o.integrator);
+  convert(r, model, o, *moment, out);
+  return out;
+}
+
+std::vector<int> StanceModel::stance_spheres(const core::Model& model, const ModelOptions& o) const {
+  // The stance foot's spheres: model order (heel, metatarsal, toe per side), or the first three once
+  // the other foot's were removed (other_foot: measured).
+  const int first_sphere = o.other_foot == "measured" ? 0 : (trial_.stance_side == "r" ? core::gait::kHeelR : core::gait::kHeelL);
+  std::vector<int> spheres{first_sphere, first_sphere + 1, first_sphere + 2};
+  if (o.midfoot) spheres.push_back(static_cast<int>(model.contacts.size()) - 1);
+  return spheres;
+}
+
+StanceSimulation StanceModel::simulate_sensitivities(const ModelOptions& o, const std::vector<ModelOptions>& directions,
+                                                     const std::vector<double>& eps, StanceDerivatives& d) const {
+  if (directions.size() != eps.size()) throw std::invalid_argument("StanceModel::simulate_sensitivities: one step per direction expected");
+  StanceSimulation out;
+  core::Model model;
+  core::SimulationInputs in;
+  std::shared_ptr<const core::TimeFunction> moment;
+  d = StanceDerivatives{};
+  if (!prepare(o, model, in, moment, out)) return out;
+  const std::size_t m = directions.size();
+  std::vector<core::Model> pm(m);
+  std::vector<core::SimulationInputs> pin(m);
+  std::vector<core::Perturbation> pert(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    StanceSimulation bad;
+    std::shared_ptr<const core::TimeFunction> pmoment;
+    if (!prepare(directions[i], pm[i], pin[i], pmoment, bad)) {
+      out.status = bad.status;
+      out.message = "a perturbed model: " + bad.message;
+      return out;
+    }
+    pert[i] = {&pm[i], &pin[i], eps[i]};
+  }
+  const core::SensitivityResult r = core::simulate_sensitivities(model, in, pert, t_out_, o.integrator);
+  convert(r.nominal, model, o, *moment, out);
+  const std::vector<int> spheres = stance_spheres(model, o);
+  d.ankle.assign(m, {});
+  d.grf_y.assign(m, {});
+  d.grf_x.assign(m, {});
+  for (std::size_t i = 0; i < m; ++i) {
+    const core::SimulationResult& di = r.derivative[i];
+    for (Eigen::Index k = 0; k < di.q.rows(); ++k) {
+      d.ankle[i].push_back(di.q(k, ankle_index_));
+      double fy = 0.0, fx = 0.0;
+      for (int c : spheres) {
+        fy += di.contact_fn(k, c);
+        fx += di.contact_ft(k, c);
+      }
+      d.grf_y[i].push_back(fy);
+      d.grf_x[i].push_back(fx);
+    }
+  }
+  d.sensitivity_rhs_evals = r.sensitivity_rhs_evals;
+  return out;
+}
+
+void StanceModel::convert(const core::SimulationResult& r, const core::Model& model, const ModelOptions& o,
+                          const core::TimeFunction& moment_fn, StanceSimulation& out) const {
+  const core::TimeFunction* moment = &moment_fn;
   out.status = r.status;
   out.message = r.message;
   out.t = r.t;
   out.stats = r.stats;
-  // The stance foot's spheres: model order (heel, metatarsal, toe per side), or the first three once
-  // the other foot's were removed (other_foot: measured).
-  const int first_sphere = o.other_foot == "measured" ? 0 : (trial_.stance_side == "r" ? core::gait::kHeelR : core::gait::kHeelL);
   const double half = 0.5 * (t_out_.front() + t_out_.back());
-  std::vector<int> spheres{first_sphere, first_sphere + 1, first_sphere + 2};
-  if (o.midfoot) spheres.push_back(static_cast<int>(model.contacts.size()) - 1);
+  const std::vector<int> spheres = stance_spheres(model, o);
   for (int c : spheres) out.sphere_names.push_back(model.contacts[static_cast<std::size_t>(c)].name);
   out.sphere_fn.assign(spheres.size(), {});
   out.sphere_slip.assign(spheres.size(), {});
@@ -360,7 +426,6 @@ StanceSimulation StanceModel::simulate(const ModelOptions& o) const {
     if (fy >= 20.0) last_loaded = r.t[k];
     if (out.toe_off < 0.0 && r.t[k] > half && last_loaded > 0.0 && fy < 20.0) out.toe_off = r.t[k];
   }
-  return out;
 }
 
 const char* to_string(SphereContact c) {

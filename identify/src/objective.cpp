@@ -89,12 +89,56 @@ std::vector<double> channel_rmse(const Evaluation& e) {
 
 Evaluation Objective::evaluate_values(const std::vector<double>& values, int threads) const {
   ++evals_;
-  Evaluation ev;
   std::vector<StanceSimulation> sims(models_.size());
   if (threads > 1 && models_.size() > 1)
     detail::parallel_for(models_.size(), threads, [&](std::size_t j) { sims[j] = simulate_trial(j, values); });
   else
     for (std::size_t j = 0; j < models_.size(); ++j) sims[j] = simulate_trial(j, values);
+  return assemble(sims, nullptr, nullptr, 0, nullptr);
+}
+
+Evaluation Objective::evaluate_unit_jacobian(const std::vector<double>& u, Eigen::MatrixXd& J, int threads, double eps) const {
+  ++evals_;
+  const int p = transform_.n_free();
+  if (static_cast<int>(u.size()) != p) throw std::invalid_argument("Objective::evaluate_unit_jacobian: expected " + std::to_string(p) + " unit coordinates");
+  const std::vector<double> values = transform_.to_values(u);
+  std::vector<double> step(static_cast<std::size_t>(p));
+  std::vector<std::vector<double>> moved(static_cast<std::size_t>(p));
+  for (int k = 0; k < p; ++k) {
+    const auto kk = static_cast<std::size_t>(k);
+    step[kk] = u[kk] + eps <= 1.0 ? eps : -eps;
+    std::vector<double> uk = u;
+    uk[kk] += step[kk];
+    moved[kk] = transform_.to_values(uk);
+  }
+  // Per trial, the directions that move its parameters (a stride's own parameter moves no other).
+  std::vector<std::vector<int>> cols(models_.size());
+  std::vector<StanceSimulation> sims(models_.size());
+  std::vector<StanceDerivatives> ds(models_.size());
+  auto run = [&](std::size_t j) {
+    const std::vector<double> v0 = trial_values(j, values);
+    std::vector<ModelOptions> dirs;
+    std::vector<double> steps;
+    for (int k = 0; k < p; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      const std::vector<double> vk = trial_values(j, moved[kk]);
+      if (vk == v0) continue;
+      cols[j].push_back(k);
+      dirs.push_back(models_[j]->options_with(trial_bindings_[j], vk));
+      steps.push_back(step[kk]);
+    }
+    sims[j] = models_[j]->simulate_sensitivities(models_[j]->options_with(trial_bindings_[j], v0), dirs, steps, ds[j]);
+  };
+  if (threads > 1 && models_.size() > 1) detail::parallel_for(models_.size(), threads, run);
+  else
+    for (std::size_t j = 0; j < models_.size(); ++j) run(j);
+  return assemble(sims, &ds, &cols, p, &J);
+}
+
+Evaluation Objective::assemble(const std::vector<StanceSimulation>& sims, const std::vector<StanceDerivatives>* ds,
+                               const std::vector<std::vector<int>>* cols, int p, Eigen::MatrixXd* J) const {
+  Evaluation ev;
+  std::vector<std::vector<double>> jac;  // per residual row: p derivatives (only with ds)
   for (const auto& sim : sims)
     if (!sim.ok()) ev.failed = true;
   const double penalty = options_.failure_penalty_deg;
@@ -124,9 +168,24 @@ Evaluation Objective::evaluate_values(const std::vector<double>& values, int thr
       b.scale = ch == Channel::Ankle ? co.sigma : co.sigma * model->trial().subject.mass * 9.81;
       for (std::size_t k = 0; k < meas.size(); ++k) {
         double r = penalty;
+        bool live = false;  // the residual moves with the simulation (not a penalty, not clamped)
         // (sim - meas) * 180 / pi as before the force channels: the same rounding, the same fits.
-        if (k < simv.size() && std::isfinite(simv[k])) r = clamp((simv[k] - meas[k]) * unit_num / unit_den / b.scale);
+        if (k < simv.size() && std::isfinite(simv[k])) {
+          const double raw = (simv[k] - meas[k]) * unit_num / unit_den / b.scale;
+          r = clamp(raw);
+          live = r == raw;
+        }
         ev.residuals.push_back(r);
+        if (ds) {
+          std::vector<double> row(static_cast<std::size_t>(p), 0.0);
+          const StanceDerivatives& d = (*ds)[j];
+          const std::vector<std::vector<double>>& dv = ch == Channel::Ankle ? d.ankle : ch == Channel::GrfY ? d.grf_y : d.grf_x;
+          const std::vector<int>& cj = (*cols)[j];
+          if (live && sim.ok())
+            for (std::size_t i = 0; i < cj.size() && i < dv.size(); ++i)
+              if (k < dv[i].size()) row[static_cast<std::size_t>(cj[i])] = dv[i][k] * unit_num / unit_den / b.scale;
+          jac.push_back(std::move(row));
+        }
       }
       ev.blocks.push_back(b);
     }
@@ -153,6 +212,11 @@ Evaluation Objective::evaluate_values(const std::vector<double>& values, int thr
         n += cn[static_cast<std::size_t>(c)];
       }
     ev.cost = std::exp(lg / n);
+  }
+  if (J) {
+    J->setZero(static_cast<Eigen::Index>(ev.residuals.size()), p);
+    for (std::size_t i = 0; i < jac.size(); ++i)
+      for (int k = 0; k < p; ++k) (*J)(static_cast<Eigen::Index>(i), k) = jac[i][static_cast<std::size_t>(k)];
   }
   return ev;
 }

@@ -102,3 +102,62 @@ TEST(Objective, StridesSimulatedOnThreadsGiveEachStrideAloneInTrialOrder) {
   EXPECT_EQ(threaded.cost, serial.cost);
   EXPECT_EQ(threaded.blocks.size(), 3u);
 }
+
+TEST(Objective, SensitivityJacobianMatchesCentralDifferencesOfTheResiduals) {
+  // The Jacobian from one simulation per stride with forward sensitivities against central
+  // differences of whole evaluations (step 1e-4 on the unit box, no contact event gained or lost over
+  // it on these points): two strides of the hidden-effect orthosis trial (0.3 deg noise), the baseline
+  // (afo.k, alpha and the heel-strike offsets, stride 1's own), the floor offset (its events' times
+  // move with it) and the AFO damper; the ankle angle and the vertical force.
+  const ModelOptions truth = hidden_effect_truth();
+  ModelOptions fit = hidden_effect_fit_model();
+  fit.integrator.rtol = 1e-8;  // both sides tight: at the default 1e-5 the differences' own noise is
+  fit.integrator.atol = 1e-9;  // about 2 (ankle) and 25 (force) per unit coordinate at this step
+  fit.integrator.atol_tangential = 1e-11;
+  std::vector<std::shared_ptr<const StanceModel>> ms;
+  for (unsigned s : {11u, 12u}) ms.push_back(std::make_shared<StanceModel>(synthesize_trial(gait_pattern_for(truth), truth, 0.3, s, "test"), fit));
+  std::vector<ParameterSpec> specs = hidden_effect_baseline(false);
+  specs.push_back({"initial.ankle@0", -0.005, -0.05, 0.05, false, false});
+  specs.push_back({"initial.ankle@1", 0.01, -0.05, 0.05, false, false});
+  specs.push_back({"initial.ankle_velocity", 0.1, -1.0, 1.0, false, false});
+  specs.push_back({"ground_offset", -0.002, -0.02, 0.02, false, false});
+  specs.push_back({"afo.c", 1.0, 0.0, 10.0, false, false});
+  ObjectiveOptions oo;
+  oo.grf_y = {true, 0.05};
+  oo.grf_x = {true, 0.05};
+  Objective obj(ms, ParameterTransform(specs), oo);
+  const std::vector<double> u = obj.transform().initial_unit();
+  Eigen::MatrixXd J;
+  const Evaluation e = obj.evaluate_unit_jacobian(u, J, 2);
+  const Evaluation plain = obj.evaluate_unit(u);
+  ASSERT_FALSE(e.failed || plain.failed);
+  ASSERT_EQ(e.residuals.size(), plain.residuals.size());
+  ASSERT_EQ(J.rows(), static_cast<Eigen::Index>(plain.residuals.size()));
+  ASSERT_EQ(J.cols(), obj.transform().n_free());
+  bool grf = false;
+  for (const auto& b : e.blocks) grf = grf || b.channel != Channel::Ankle;
+  EXPECT_TRUE(grf) << "the synthetic strides measure the forces";
+  double dr = 0;
+  for (std::size_t i = 0; i < e.residuals.size(); ++i) dr = std::max(dr, std::abs(e.residuals[i] - plain.residuals[i]));
+  std::printf("sensitivity run against a plain one: max |residual difference| %.3g sigma\n", dr);
+  EXPECT_LT(dr, 1e-3);
+  const double h = 1e-4;
+  for (int k = 0; k < J.cols(); ++k) {
+    std::vector<double> up = u, um = u;
+    up[static_cast<std::size_t>(k)] += h;
+    um[static_cast<std::size_t>(k)] -= h;
+    const Evaluation a = obj.evaluate_unit(up), b = obj.evaluate_unit(um);
+    Eigen::VectorXd fd(J.rows());
+    for (Eigen::Index i = 0; i < J.rows(); ++i) fd(i) = (a.residuals[static_cast<std::size_t>(i)] - b.residuals[static_cast<std::size_t>(i)]) / (2 * h);
+    const double err = (J.col(k) - fd).norm() / fd.norm();
+    std::printf("%-22s |J| %.4g  relative difference %.3g\n", specs[static_cast<std::size_t>(obj.transform().free_indices()[static_cast<std::size_t>(k)])].name.c_str(),
+                fd.norm(), err);
+    // Measured: 3e-4 to 1e-3 where the column is large; the differences' own noise in the force
+    // channel (about 0.1 to 0.2 per stride at rtol 1e-8) dominates the small ones (initial.ankle_velocity
+    // |J| 2.7: 0.15).
+    EXPECT_LT((J.col(k) - fd).norm(), 1e-2 * fd.norm() + 0.3) << "column " << k << ", relative difference " << err;
+  }
+  // A stride's own offset moves its own residuals only (free parameters 2 and 3: initial.ankle@0, @1).
+  for (const auto& b : e.blocks)
+    for (std::size_t i = b.begin; i < b.begin + b.count; ++i) EXPECT_EQ(J(static_cast<Eigen::Index>(i), b.trial == 0 ? 3 : 2), 0.0);
+}

@@ -84,6 +84,41 @@ struct SimulationResult {
 SimulationResult simulate(const Model& model, const SimulationInputs& inputs, const std::vector<double>& t_out,
                           const IntegratorOptions& options = {});
 
+/// A neighbouring system for forward sensitivities: the simulated system with one parameter moved by
+/// `eps` (the caller's choice of parameter and step, small enough for a forward difference of one
+/// right-hand side: about 1e-7 relative). It must have the nominal system's coordinates, free
+/// coordinates and contacts; anything else may differ (springs, contact laws, initial state, driven
+/// functions, applied moments, floor). Model and inputs must outlive the call.
+struct Perturbation {
+  const Model* model = nullptr;
+  const SimulationInputs* inputs = nullptr;
+  double eps = 1e-7;
+};
+
+/// A simulation and its outputs' derivatives along each Perturbation, from one integration: the
+/// forward sensitivity equations (CVODES, staggered corrector, steps controlled by the state alone)
+/// with each sensitivity's right-hand side a directional difference of the perturbed system,
+/// (f_i(t, y + eps s_i) - f(t, y)) / eps, so that no parameter needs to be known to the kernel. At a
+/// contact event the sensitivities jump (the event time moves with the parameter, and the events
+/// reset the deflection states): s+ = (y_i+ - eps dtau f+ - y+) / eps, with the perturbed system's own
+/// jump applied at its own event time tau + eps dtau, dtau = -(dg/dp) / (dg/dt) of the event's root
+/// function. The outputs' derivatives come from the perturbed system's outputs at y + eps s.
+/// A grazing event (one the perturbed system would have or miss) is not a derivative: the
+/// derivative returned is that of the nominal sequence of events.
+struct SensitivityResult {
+  SimulationResult nominal;
+  /// Per perturbation: d output / d parameter (q, qd, qdd, contact_*, energy; rows as nominal's); t
+  /// and status are nominal's, events empty.
+  std::vector<SimulationResult> derivative;
+  long sensitivity_rhs_evals = 0;  ///< perturbed right-hand sides over all sensitivities
+};
+
+/// Simulate with forward sensitivities along `perturbations` (see SensitivityResult). Throws
+/// std::invalid_argument where a perturbed system's sizes differ from the nominal's.
+SensitivityResult simulate_sensitivities(const Model& model, const SimulationInputs& inputs,
+                                         const std::vector<Perturbation>& perturbations, const std::vector<double>& t_out,
+                                         const IntegratorOptions& options = {});
+
 /// Right-hand side of the ODE as the integrator sees it, for benchmarks and tests: state layout
 /// y = [q_free, qd_free, z (one per contact)]. Build once, evaluate many times without allocation.
 /// Results of the last call's time, positions and velocities are reused while they repeat, so the
@@ -116,8 +151,7 @@ class OdeSystem {
   struct Impl;
  private:
   std::unique_ptr<Impl> impl_;
-  friend SimulationResult simulate(const Model&, const SimulationInputs&, const std::vector<double>&,
-                                   const IntegratorOptions&);
+  friend struct SimulationRun;
 };
 
 }  // namespace gaitid::core

@@ -152,12 +152,26 @@ struct StanceSimulation {
 };
 
 /// Builds the driven time functions once; `simulate` is const and safe to call from many threads.
+/// Derivatives of a stance simulation's fitted outputs along some directions in the options (see
+/// StanceModel::simulate_sensitivities), at the output times the simulation reached.
+struct StanceDerivatives {
+  std::vector<std::vector<double>> ankle, grf_y, grf_x;  ///< per direction: rad, N per unit of the direction
+  long sensitivity_rhs_evals = 0;
+};
+
 class StanceModel {
  public:
   StanceModel(const Trial& trial, ModelOptions base);
   /// Simulate with the named parameters set on a copy of the base options.
   StanceSimulation simulate(const std::vector<std::string>& names, const std::vector<double>& values) const;
   StanceSimulation simulate(const ModelOptions& options) const;
+  /// The simulation at `options` and, from the same integration (forward sensitivities, core::
+  /// simulate_sensitivities), the derivatives of its ankle angle and stance-foot forces along each
+  /// direction: `directions[i]` are the options with one parameter moved so that its unit coordinate
+  /// moves by eps[i] (a step of about 1e-7 relative: a forward difference of one right-hand side). The
+  /// nominal trajectory agrees with simulate()'s within the integrator's tolerance, not bit for bit.
+  StanceSimulation simulate_sensitivities(const ModelOptions& options, const std::vector<ModelOptions>& directions,
+                                          const std::vector<double>& eps, StanceDerivatives& derivatives) const;
   /// The base options with the named parameters set (each name looked up in the registry).
   ModelOptions options_with(const std::vector<std::string>& names, const std::vector<double>& values) const;
   /// The same with the names resolved once (Objective: per trial, at construction).
@@ -178,6 +192,12 @@ class StanceModel {
   core::Model build_model(const ModelOptions& options) const;
  private:
   void local_quadratic(int coordinate, double t0, double w, double& q, double& qd) const;
+  /// The core model and inputs for `options` (false: out's status and message say why).
+  bool prepare(const ModelOptions& options, core::Model& model, core::SimulationInputs& in,
+               std::shared_ptr<const core::TimeFunction>& moment, StanceSimulation& out) const;
+  void convert(const core::SimulationResult& r, const core::Model& model, const ModelOptions& options,
+               const core::TimeFunction& moment, StanceSimulation& out) const;
+  std::vector<int> stance_spheres(const core::Model& model, const ModelOptions& options) const;
   Trial trial_;
   ModelOptions base_;
   std::vector<double> t_out_, measured_ankle_, measured_moment_, measured_grf_, measured_grf_x_, measured_cop_x_;

@@ -72,6 +72,13 @@ class Objective {
   /// Evaluate at each of `us` (unit coordinates), in the order given, the points on up to `threads`
   /// threads (<= 0: all cores; 1: one after another; a single point simulates its strides on them).
   std::vector<Evaluation> evaluate_units(const std::vector<std::vector<double>>& us, int threads) const;
+  /// Evaluate at unit coordinates u and the residuals' Jacobian there (J: residuals x free
+  /// parameters, d residual / d unit coordinate) from one simulation per trial with forward
+  /// sensitivities (StanceModel::simulate_sensitivities) along each unit coordinate, moved by eps (or
+  /// -eps at the upper bound) in the right-hand sides' differences. A penalised or clamped residual has
+  /// a zero row. The evaluation is the sensitivity run's own (within the integrator's tolerance of
+  /// evaluate_unit's). `threads` as evaluate_unit.
+  Evaluation evaluate_unit_jacobian(const std::vector<double>& u, Eigen::MatrixXd& J, int threads = 1, double eps = 1e-7) const;
   /// Evaluate at full parameter values (all specs).
   Evaluation evaluate_values(const std::vector<double>& values, int threads = 1) const;
   const ParameterTransform& transform() const { return transform_; }
@@ -96,6 +103,10 @@ class Objective {
   std::vector<std::vector<std::string>> trial_names_;
   std::vector<ParameterBinding> trial_bindings_;
   std::vector<double> trial_values(std::size_t j, const std::vector<double>& values) const;
+  /// Residuals and cost from the trials' simulations; with `ds` (their derivatives along the unit
+  /// coordinates `cols[j]` of trial j) also the Jacobian J (p columns).
+  Evaluation assemble(const std::vector<StanceSimulation>& sims, const std::vector<StanceDerivatives>* ds,
+                      const std::vector<std::vector<int>>* cols, int p, Eigen::MatrixXd* J) const;
   mutable std::atomic<long> evals_{0}, failures_{0};
 };
 

@@ -1,0 +1,133 @@
+// Forward sensitivities (simulate_sensitivities) against independent references: the closed-form
+// derivatives of a linear spring pendulum, and central differences of pairs of tight-tolerance
+// simulations of the 0.7 s stance (14 contact events: onsets, releases, stick-slip changes), where
+// the events' jump conditions decide the answer.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gait_scenarios.hpp"
+#include "gaitid/core/simulate.hpp"
+#include "test_helpers.hpp"
+
+using namespace gaitid::bench;
+using gaitid::test::pendulum_chain;
+
+namespace {
+core::IntegratorOptions tight(double rtol = 1e-9) {
+  core::IntegratorOptions o;
+  o.rtol = rtol;
+  o.atol = 0.1 * rtol;
+  o.atol_tangential = 1e-3 * rtol;
+  o.max_steps = 2000000;
+  return o;
+}
+}  // namespace
+
+TEST(Sensitivity, SpringPendulumMatchesTheClosedForm) {
+  // A point mass m on a massless link L with a joint spring k, released from theta0 = 1e-3 rad at
+  // rest: theta'' = -w^2 theta (linear to O(theta0^2)), w^2 = g/L + k/(m L^2), theta = theta0 cos(w t).
+  // d theta / d theta0 = cos(w t); d theta / d k = -theta0 t sin(w t) dw/dk, dw/dk = 1 / (2 w m L^2).
+  const double L = 0.9, m = 2.0, k = 30.0, g = 9.81, th0 = 1e-3;
+  core::Model model = pendulum_chain(1, L, m);
+  model.springs.push_back({"spring", 0, k, -1.0, 0.0, 0.0});
+  core::SimulationInputs in = gaitid::test::free_inputs(model);
+  in.q0(0) = th0;
+  core::Model model_k = model;
+  const double dk = 1e-6 * k;
+  model_k.springs[0].k += dk;
+  core::SimulationInputs in_th = in;
+  const double dth = 1e-9;
+  in_th.q0(0) += dth;
+  const std::vector<double> t = gaitid::test::linspace(0.0, 3.0, 61);
+  const core::SensitivityResult r =
+      core::simulate_sensitivities(model, in, {{&model_k, &in, dk}, {&model, &in_th, dth}}, t, tight());
+  ASSERT_TRUE(r.nominal.ok()) << r.nominal.message;
+  ASSERT_EQ(r.derivative.size(), 2u);
+  const double w = std::sqrt(g / L + k / (m * L * L)), dw = 1.0 / (2 * w * m * L * L);
+  double err_k = 0, err_th = 0, norm_k = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const auto row = static_cast<Eigen::Index>(i);
+    const double dk_exact = -th0 * t[i] * std::sin(w * t[i]) * dw;
+    const double dth_exact = std::cos(w * t[i]);
+    err_k = std::max(err_k, std::abs(r.derivative[0].q(row, 0) - dk_exact));
+    err_th = std::max(err_th, std::abs(r.derivative[1].q(row, 0) - dth_exact));
+    norm_k = std::max(norm_k, std::abs(dk_exact));
+    // The velocity's derivative too: d theta_dot / d theta0 = -w sin(w t).
+    EXPECT_NEAR(r.derivative[1].qd(row, 0), -w * std::sin(w * t[i]), 1e-4 * w) << "t " << t[i];
+  }
+  std::printf("max error: d theta/dk %.3g (of %.3g), d theta/d theta0 %.3g\n", err_k, norm_k, err_th);
+  EXPECT_LT(err_k, 1e-4 * norm_k);
+  EXPECT_LT(err_th, 1e-4);
+  EXPECT_GT(r.sensitivity_rhs_evals, 0);
+}
+
+namespace {
+struct Perturbed {
+  core::Model model;
+  core::SimulationInputs inputs;
+};
+
+/// The stance scenario with parameter `which` moved by `h` (absolute, in its own unit).
+Perturbed perturb(const core::Model& base, const StanceScenario& s, int which, double h) {
+  Perturbed p{base, s.inputs};
+  switch (which) {
+    case 0: p.inputs.moments[0].scale += h; break;                           // ankle moment scale
+    case 1: for (auto& c : p.model.contacts) c.params.cN += h; break;         // every sphere's stiffness
+    case 2: p.inputs.qd0(core::gait::kAnkleR) += h; break;                   // initial ankle rate
+    case 3: p.model.floor_height += h; break;                                 // the floor
+    case 4: for (auto& c : p.model.contacts) c.params.mu_st += h; break;      // static friction
+    default: break;
+  }
+  return p;
+}
+}  // namespace
+
+TEST(Sensitivity, StanceWithContactEventsMatchesCentralDifferencesOfTightSimulations) {
+  // Each parameter's derivative of the ankle angle, pelvis x and the summed normal force over the
+  // 0.7 s stance against (x(p + h) - x(p - h)) / 2h from two simulations at rtol 1e-8 (the same
+  // event sequence on both sides; the sensitivities at the same tolerance). Measured: relative errors
+  // 1e-5 to 8e-4 in the angle, 5e-6 to 1.3e-3 in pelvis x, 1e-6 to 5e-4 in the force. Without the jump conditions at the events (the sensitivities
+  // carried through unchanged) the deflection's reset and the moved event times are missed.
+  const double rt = 1e-8;
+  static const core::Model m = core::build_gait_model(core::Anthropometry{}, core::ContactParams{}, core::ContactParams{});
+  const StanceScenario s = stance(m, false);
+  const char* names[] = {"moment scale", "contact cN", "initial ankle rate", "floor height", "mu_st"};
+  const double steps[] = {1e-3, 650.0, 1e-2, 1e-6, 1e-3};  // central-difference steps (own units)
+  std::vector<Perturbed> eps_sys;
+  for (int w = 0; w < 5; ++w) eps_sys.push_back(perturb(m, s, w, steps[w] * 1e-3));
+  std::vector<core::Perturbation> pert;
+  for (int w = 0; w < 5; ++w) pert.push_back({&eps_sys[static_cast<std::size_t>(w)].model, &eps_sys[static_cast<std::size_t>(w)].inputs, steps[w] * 1e-3});
+  const core::SensitivityResult r = core::simulate_sensitivities(m, s.inputs, pert, s.t_out, tight(rt));
+  ASSERT_TRUE(r.nominal.ok()) << r.nominal.message;
+  const core::SimulationResult plain = core::simulate(m, s.inputs, s.t_out, tight(rt));
+  ASSERT_TRUE(plain.ok());
+  ASSERT_EQ(r.nominal.q.rows(), plain.q.rows());
+  const double dq = (r.nominal.q - plain.q).cwiseAbs().maxCoeff();
+  std::printf("nominal against a plain simulation: max |dq| %.3g\n", dq);
+  std::printf("events %zu, steps %ld, sensitivity right-hand sides %ld (state %ld)\n", r.nominal.events.size(), r.nominal.stats.steps,
+              r.sensitivity_rhs_evals, r.nominal.stats.rhs_evals);
+  for (int w = 0; w < 5; ++w) {
+    const auto sw = static_cast<std::size_t>(w);
+    const Perturbed up = perturb(m, s, w, steps[w]), dn = perturb(m, s, w, -steps[w]);
+    const core::SimulationResult a = core::simulate(up.model, up.inputs, s.t_out, tight(rt));
+    const core::SimulationResult b = core::simulate(dn.model, dn.inputs, s.t_out, tight(rt));
+    ASSERT_TRUE(a.ok() && b.ok());
+    ASSERT_EQ(a.events.size(), r.nominal.events.size()) << names[w];
+    ASSERT_EQ(b.events.size(), r.nominal.events.size()) << names[w];
+    for (std::size_t e = 0; e < a.events.size(); ++e) ASSERT_EQ(a.events[e].kind, b.events[e].kind) << names[w];
+    const Eigen::VectorXd fd_ankle = (a.q.col(core::gait::kAnkleR) - b.q.col(core::gait::kAnkleR)) / (2 * steps[w]);
+    const Eigen::VectorXd fd_px = (a.q.col(core::gait::kPelvisTx) - b.q.col(core::gait::kPelvisTx)) / (2 * steps[w]);
+    const Eigen::VectorXd fd_fn = (a.contact_fn.rowwise().sum() - b.contact_fn.rowwise().sum()) / (2 * steps[w]);
+    const Eigen::VectorXd se_ankle = r.derivative[sw].q.col(core::gait::kAnkleR);
+    const Eigen::VectorXd se_px = r.derivative[sw].q.col(core::gait::kPelvisTx);
+    const Eigen::VectorXd se_fn = r.derivative[sw].contact_fn.rowwise().sum();
+    const double ea = (se_ankle - fd_ankle).norm() / fd_ankle.norm(), ep = (se_px - fd_px).norm() / fd_px.norm(),
+                 ef = (se_fn - fd_fn).norm() / fd_fn.norm();
+    std::printf("%-20s ankle %.3g (|d| %.3g)  pelvis x %.3g (|d| %.3g)  sum F_N %.3g (|d| %.3g)\n", names[w], ea, fd_ankle.norm(), ep,
+                fd_px.norm(), ef, fd_fn.norm());
+    EXPECT_LT(ea, 3e-3) << names[w];
+    EXPECT_LT(ep, 3e-3) << names[w];
+    EXPECT_LT(ef, 1e-2) << names[w];
+  }
+}
