@@ -316,7 +316,8 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   {
     // Converge the baseline fully: every candidate is compared with it, and a baseline stopped a
     // little short would hand each candidate a spurious gain.
-    const LocalResult lm = polish_lm(base_obj, d.baseline_search.u_best, 10, cancel, thread_count(baseline_search.threads));
+    const LocalResult lm = polish_lm(base_obj, d.baseline_search.u_best, 10, cancel, thread_count(baseline_search.threads), nullptr,
+                                     baseline_search.jacobian == "sensitivities");
     if (lm.cost_returned < d.baseline_search.cost_final) {
       d.baseline_search.u_best = lm.u_returned;
       d.baseline_search.values_best = base_obj.transform().to_values(lm.u_returned);

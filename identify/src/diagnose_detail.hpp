@@ -37,7 +37,7 @@ inline std::string fmt(double v, int prec = 4) {
 /// `threads` > 1: the Jacobian's columns in parallel, and a single evaluation's strides (no effect on the result).
 /// `hint` (may be null): the first Jacobian, a neighbouring profile point's LocalResult::jacobian.
 LocalResult polish_lm(const Objective& obj, std::vector<double> u, int max_iter, const std::atomic<bool>* cancel, int threads = 1,
-                      const std::vector<double>* hint = nullptr);
+                      const std::vector<double>* hint = nullptr, bool sensitivities = false);
 
 /// One candidate refitted along its profile (diagnose_refit.cpp). `baseline_eval` (may be null): the
 /// baseline fit's evaluation where the trials' residual is correlated in time (measured trials: model

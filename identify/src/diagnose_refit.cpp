@@ -18,7 +18,7 @@ namespace gaitid::identify::detail {
 /// these warm-started polishes worse: afo_neutral_angle, hidden-effect seed 22, RSS 7.12 against
 /// 6.96 at 5 deg.)
 LocalResult polish_lm(const Objective& obj, std::vector<double> u, int max_iter, const std::atomic<bool>* cancel, int threads,
-                      const std::vector<double>* hint) {
+                      const std::vector<double>* hint, bool sensitivities) {
   LmSettings o;
   o.max_iterations = max_iter;
   o.retry_step = 1e-2;
@@ -29,6 +29,8 @@ LocalResult polish_lm(const Objective& obj, std::vector<double> u, int max_iter,
   if (threads > 1)
     problem.evaluate_batch = [&obj, threads](const std::vector<std::vector<double>>& us) { return obj.evaluate_units(us, threads); };
   problem.stop = [cancel] { return cancel && cancel->load(); };
+  if (sensitivities)
+    problem.jacobian = [&obj, threads](const std::vector<double>& x, Eigen::MatrixXd& J) { return obj.evaluate_unit_jacobian(x, J, threads); };
   return LevenbergMarquardt(o).minimize(problem, u);
 }
 
@@ -145,7 +147,7 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
         for (std::size_t k = 0; k + 1 < ps.size(); ++k) ps[k].initial = from.empty() ? specs[k].initial : from[k];
         const ParameterTransform tf(ps);
         const Objective obj(fit, tf, oo);
-        const LocalResult r = polish_lm(obj, tf.initial_unit(), inner_iterations, cancel, per_point, jac);
+        const LocalResult r = polish_lm(obj, tf.initial_unit(), inner_iterations, cancel, per_point, jac, so_in.jacobian == "sensitivities");
         fresh[i].tried.push_back(from);
         fresh[i].evals += r.evaluations;
         if (fresh[i].values.empty() || (fresh[i].failed && !r.failed_returned) ||

@@ -55,8 +55,21 @@ LocalResult LevenbergMarquardt::minimize(const LocalProblem& problem, const std:
   };
   // J at u by forward differences of step h; false (J emptied) where the budget or a stop cut it short.
   Eigen::MatrixXd J;
+  bool wide = false;  // the next Jacobian by differences although problem.jacobian is given
   auto build_jacobian = [&](const Eigen::Map<const Eigen::VectorXd>& r) {
     const auto n = r.size();
+    if (problem.jacobian && !wide) {
+      if (halt()) return false;
+      Eigen::MatrixXd Js;
+      const Evaluation e = problem.jacobian(u, Js);
+      count(u, e);
+      if (!e.failed && Js.rows() == n && Js.cols() == p && Js.allFinite()) {
+        J = std::move(Js);
+        ++out.jacobians;
+        ++out.sensitivity_jacobians;
+        return true;
+      }
+    }
     J.resize(n, p);
     std::vector<double> hk(static_cast<std::size_t>(p));
     std::vector<std::vector<double>> pts;
@@ -155,6 +168,7 @@ LocalResult LevenbergMarquardt::minimize(const LocalProblem& problem, const std:
         lambda = std::max(1e-6, lambda / 3.0);
         cap = std::min(1.0, 2.0 * cap);
         improved = true;
+        wide = false;
         if (o.adaptive) h = std::clamp(moved, o.min_step, o.step);
       } else {
         if (e.failed && !cur.failed) cap = 0.5 * std::max(moved, 1e-6);
@@ -174,6 +188,11 @@ LocalResult LevenbergMarquardt::minimize(const LocalProblem& problem, const std:
         lambda = lambda_in;
         cap = cap_in;
         --it;
+        continue;
+      }
+      if (problem.jacobian && !wide) {
+        wide = true;  // the same point, a Jacobian by differences (across the jumps the derivative does not see)
+        h = std::max(h, o.retry_step);
         continue;
       }
       if (o.retry_step > h) {

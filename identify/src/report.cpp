@@ -134,6 +134,7 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
                 {"time budget (s)", o.max_time_s > 0 ? fmt(o.max_time_s) : "none"},
                 {"xtol_rel", fmt(o.xtol_rel)}, {"seed", std::to_string(o.seed)},
                 {"threads", o.threads > 0 ? std::to_string(o.threads) : "all cores"}};
+  if (o.local == "lm") r.settings.push_back({"Jacobian", o.jacobian});
 
   // Residual Jacobian in the unit box. The cost of a stance simulation with stick-slip contact is
   // not smooth: a touch-down or a re-stick that happens or not (a grazing event) changes the rest of

@@ -84,6 +84,12 @@ StartResult polish(Shared& sh, const std::vector<double>& u0, int budget, const 
     for (const auto& e : es) sh.note(e.cost);
     return es;
   };
+  if (sh.opt.jacobian == "sensitivities")
+    problem.jacobian = [&sh, &threads](const std::vector<double>& u, Eigen::MatrixXd& J) {
+      Evaluation e = sh.objective.evaluate_unit_jacobian(u, J, threads());
+      sh.note(e.cost);
+      return e;
+    };
   LocalSettings settings;
   settings.nlopt.max_evaluations = budget;
   settings.nlopt.xtol_rel = sh.opt.xtol_rel;

@@ -149,6 +149,40 @@ BENCHMARK(BM_FitBarefoot8)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::
 void BM_FitBarefoot8FreePelvis(benchmark::State& state) { run_fit(state, barefoot8_free_pelvis()); }
 BENCHMARK(BM_FitBarefoot8FreePelvis)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
+// One residual Jacobian at the problem's start, one thread: Levenberg-Marquardt's forward differences
+// (p evaluations; the residuals at the point are known) against one simulation with p forward
+// sensitivities (Objective::evaluate_unit_jacobian).
+void run_jacobian(benchmark::State& state, const Problem& p, bool sensitivities) {
+  Objective obj({p.model}, ParameterTransform(p.specs));
+  const std::vector<double> u = obj.transform().initial_unit();
+  const int d = obj.transform().n_free();
+  for (auto _ : state) {
+    if (sensitivities) {
+      Eigen::MatrixXd J;
+      benchmark::DoNotOptimize(obj.evaluate_unit_jacobian(u, J));
+    } else {
+      for (int k = 0; k < d; ++k) {
+        std::vector<double> uk = u;
+        uk[static_cast<std::size_t>(k)] += 1e-3;
+        benchmark::DoNotOptimize(obj.evaluate_unit(uk));
+      }
+    }
+  }
+  state.counters["free_params"] = d;
+}
+void BM_JacobianDifferencesOrthosis(benchmark::State& state) { run_jacobian(state, orthosis_nuisance(), false); }
+BENCHMARK(BM_JacobianDifferencesOrthosis)->Unit(benchmark::kMillisecond);
+void BM_JacobianSensitivitiesOrthosis(benchmark::State& state) { run_jacobian(state, orthosis_nuisance(), true); }
+BENCHMARK(BM_JacobianSensitivitiesOrthosis)->Unit(benchmark::kMillisecond);
+void BM_JacobianDifferencesBarefoot8(benchmark::State& state) { run_jacobian(state, barefoot8(), false); }
+BENCHMARK(BM_JacobianDifferencesBarefoot8)->Unit(benchmark::kMillisecond);
+void BM_JacobianSensitivitiesBarefoot8(benchmark::State& state) { run_jacobian(state, barefoot8(), true); }
+BENCHMARK(BM_JacobianSensitivitiesBarefoot8)->Unit(benchmark::kMillisecond);
+void BM_JacobianDifferencesBarefoot8FreePelvis(benchmark::State& state) { run_jacobian(state, barefoot8_free_pelvis(), false); }
+BENCHMARK(BM_JacobianDifferencesBarefoot8FreePelvis)->Unit(benchmark::kMillisecond);
+void BM_JacobianSensitivitiesBarefoot8FreePelvis(benchmark::State& state) { run_jacobian(state, barefoot8_free_pelvis(), true); }
+BENCHMARK(BM_JacobianSensitivitiesBarefoot8FreePelvis)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

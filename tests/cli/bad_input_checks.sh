@@ -57,6 +57,7 @@ expect starts_nan 2 "search.starts" "found nan" -- "$G" "${F[@]}" --set search.s
 expect starts_fraction 2 "search.starts" "found 2.5" -- "$G" "${F[@]}" --set search.starts=2.5
 expect max_evals_negative 2 "search.max_evals" "found -5" -- "$G" "${F[@]}" --set search.max_evals=-5
 expect local_evals_zero 2 "search.local_max_evals" "found 0" -- "$G" "${F[@]}" --set search.local_max_evals=0
+expect jacobian_unknown 2 "search.jacobian" "expected differences or sensitivities, found 'analytic'" -- "$G" "${F[@]}" --set search.jacobian=analytic
 expect seed_negative 2 "search.seed" "[0, 4294967295]" "found -1" -- "$G" "${F[@]}" --set search.seed=-1
 expect seed_too_big 2 "search.seed" "found 4294967296" -- "$G" "${F[@]}" --set search.seed=4294967296
 expect threads_huge 2 "search.threads" "found 10000" -- "$G" "${F[@]}" --set search.threads=10000

@@ -163,3 +163,33 @@ TEST(Fit, ADrivenStanceAnkleIsRejectedBeforeAnySimulation) {
     EXPECT_NE(std::string(e.what()).find("[ankle_l, mtp_r]"), std::string::npos) << e.what();
   }
 }
+
+TEST(OrthosisFit, LevenbergMarquardtOnSensitivityJacobiansReachesTheMinimumTheDifferencesReach) {
+  // search.jacobian: sensitivities against differences on the same trial (k 50, alpha 0.85, 0.3 deg
+  // noise, the heel-strike offsets as nuisance): both must recover the truth, and land on the same
+  // minimum (measured: RMSE 0.29514 against 0.29516 deg on configs/orthosis.yaml).
+  double rmse[2], k[2], a[2];
+  for (int s = 0; s < 2; ++s) {
+    FitSetup setup;
+    setup.trials = {test::orthosis_trial(50, 0.85, 0.3, 4)};
+    setup.model = test::orthosis_fit_model();
+    setup.parameters = {{"afo.k", 20, 1, 300, false, true}, {"alpha", 1.0, 0.4, 1.2, false, false},
+                        {"initial.ankle", 0.0, -0.05, 0.05, false, false}, {"initial.ankle_velocity", 0.0, -1.0, 1.0, false, false}};
+    setup.search.local = "lm";
+    setup.search.starts = 4;
+    setup.search.max_evals = 160;
+    setup.search.local_max_evals = 60;
+    setup.search.seed = 4;
+    setup.search.threads = 2;
+    setup.search.jacobian = s == 0 ? "differences" : "sensitivities";
+    const FitOutcome r = Fit(setup).run();
+    rmse[s] = r.report.cost_final;
+    k[s] = r.report.parameters[0].value;
+    a[s] = r.report.parameters[1].value;
+    std::printf("%s: k %.3f alpha %.4f RMSE %.5f deg, %ld evaluations\n", setup.search.jacobian.c_str(), k[s], a[s], rmse[s], r.search.evaluations);
+    EXPECT_NEAR(k[s] / 50.0, 1.0, 0.10) << setup.search.jacobian;
+    EXPECT_NEAR(a[s], 0.85, 0.03) << setup.search.jacobian;
+  }
+  EXPECT_NEAR(rmse[1], rmse[0], 2e-3);
+  EXPECT_NEAR(k[1], k[0], 0.02 * k[0]);
+}

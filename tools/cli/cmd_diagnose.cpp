@@ -356,6 +356,7 @@ int cmd_diagnose(const config::Config& c, const RunOptions& o, const std::atomic
   const identify::SearchOptions so = o.search(c.search);
   identify::DiagnoseOptions dopt = c.diagnose;
   dopt.refit.threads = so.threads;
+  dopt.refit.jacobian = so.jacobian;  // search.jacobian: the refits' Levenberg-Marquardt too
   auto log = [&](const std::string& s) { if (!quiet) std::cerr << "  " << s << "\n"; };
   // The first round is the diagnosis of the config's model (diagnosis.yaml, diagnosis.txt); later
   // rounds (diagnose.rounds) include what it named and diagnose again.

@@ -123,7 +123,7 @@ void read_config(Config& c, const YamlReader& y) {
   check_model(c, y);
   if (R["search"]) {
     const YAML::Node& S = R["search"];
-    y.keys(S, "search", {"global", "local", "starts", "max_evals", "local_max_evals", "max_time_s", "xtol_rel", "ftol_abs", "seed", "threads"});
+    y.keys(S, "search", {"global", "local", "starts", "max_evals", "local_max_evals", "max_time_s", "xtol_rel", "ftol_abs", "seed", "threads", "jacobian"});
     auto& s = c.search;
     if (S["global"]) s.global = y.str(S["global"], "search.global");
     if (S["local"]) s.local = y.str(S["local"], "search.local");
@@ -135,6 +135,11 @@ void read_config(Config& c, const YamlReader& y) {
     if (S["ftol_abs"]) s.ftol_abs = y.num_in(S["ftol_abs"], "search.ftol_abs", 0.0, kInf);
     if (S["seed"]) s.seed = static_cast<unsigned>(y.count(S["seed"], "search.seed", 0, kMaxSeed));
     if (S["threads"]) s.threads = static_cast<int>(y.count(S["threads"], "search.threads", 0, kMaxThreads));
+    if (S["jacobian"]) {
+      s.jacobian = y.str(S["jacobian"], "search.jacobian");
+      if (s.jacobian != "differences" && s.jacobian != "sensitivities")
+        y.fail("search.jacobian", "expected differences or sensitivities, found '" + s.jacobian + "'");
+    }
     const auto& globals = identify::global_search_names();
     const auto& locals = identify::local_optimizer_names();
     if (std::find(globals.begin(), globals.end(), s.global) == globals.end())

@@ -36,6 +36,11 @@ struct LocalProblem {
   /// free coordinates are the same). Where no step along it lowers the cost, one is built at the start
   /// (that iteration not counted against max_iterations); a step along it never ends the polish as converged.
   std::vector<double> jacobian_hint;
+  /// Levenberg-Marquardt only (may be empty): the evaluation at u and the residuals' Jacobian there
+  /// (residuals x dimension) from one call (forward sensitivities, Objective::evaluate_unit_jacobian),
+  /// used instead of forward differences; where it fails, or no step along it lowers the cost, one
+  /// Jacobian by differences (the step, at least LmSettings::retry_step) is built at the same point.
+  std::function<Evaluation(const std::vector<double>& u, Eigen::MatrixXd& J)> jacobian;
 };
 
 struct LocalResult {
@@ -53,7 +58,8 @@ struct LocalResult {
   /// for LocalProblem::jacobian_hint of a neighbouring problem; empty when none. Not for intervals: those
   /// take one built at the fit.
   std::vector<double> jacobian;
-  int jacobians = 0;               ///< Levenberg-Marquardt: finite-difference Jacobians built
+  int jacobians = 0;               ///< Levenberg-Marquardt: Jacobians built (differences or sensitivities)
+  int sensitivity_jacobians = 0;   ///< ... of them by LocalProblem::jacobian
   bool failed_returned = false;    ///< Levenberg-Marquardt: the returned point's simulation failed (its cost a penalty)
 };
 

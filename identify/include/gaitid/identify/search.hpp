@@ -22,6 +22,10 @@ struct SearchOptions {
   double ftol_abs = 1e-6;         ///< deg
   unsigned seed = 1;
   int threads = 0;                ///< 0 = hardware concurrency
+  /// Levenberg-Marquardt's Jacobian (the search's polishes with local lm, the diagnosis' refits):
+  /// "differences" (forward differences, one simulation per free parameter) or "sensitivities" (one
+  /// simulation with forward sensitivities, Objective::evaluate_unit_jacobian).
+  std::string jacobian = "differences";
 };
 
 struct StartResult {
