@@ -16,3 +16,6 @@ target_link_libraries(gaitid_moment_timing PRIVATE gaitid_config gaitid_lab)
 # gaitid_metatarsal_moments: a config's metatarsal spring and damper moments and the damper's work over stance.
 add_executable(gaitid_metatarsal_moments metatarsal_moments.cpp)
 target_link_libraries(gaitid_metatarsal_moments PRIVATE gaitid_config gaitid_lab)
+# gaitid_jacobian_cost: Levenberg-Marquardt's Jacobian by differences and by sensitivities, timed and against a tight reference.
+add_executable(gaitid_jacobian_cost jacobian_cost.cpp)
+target_link_libraries(gaitid_jacobian_cost PRIVATE gaitid_config gaitid_lab)
