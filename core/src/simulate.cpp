@@ -590,6 +590,12 @@ struct SimulationRun {
         d.contact_slip = (p.contact_slip - res.contact_slip) / e;
         d.contact_px = (p.contact_px - res.contact_px) / e;
         d.energy = (p.energy - res.energy) / e;
+        if (out.grazing_events > 0) {  // no derivative: say so in every output rather than give a wrong one
+          const double nan = std::numeric_limits<double>::quiet_NaN();
+          for (Eigen::MatrixXd* m : {&d.q, &d.qd, &d.qdd, &d.contact_fn, &d.contact_ft, &d.contact_depth, &d.contact_slip, &d.contact_px})
+            m->setConstant(nan);
+          d.energy.setConstant(nan);
+        }
       }
       return out;
     };
@@ -679,7 +685,8 @@ struct SimulationRun {
     CVodeSetMaxNumSteps(h.mem, opt.max_steps);
     if (Ns > 0) {
       // Steps and their error test stay the state's own: the sensitivities ride along (staggered
-      // corrector, same Newton matrix), so the nominal trajectory is the one simulate() gives.
+      // corrector, same Newton matrix). A sensitivity corrector that fails to converge still shrinks
+      // the step, so the nominal trajectory is simulate()'s within the tolerance, not bit for bit.
       if (CVodeSensInit1(h.mem, Ns, CV_STAGGERED, &SimulationRun::sens_rhs, yS) != CV_SUCCESS ||
           CVodeSensEEtolerances(h.mem) != CV_SUCCESS || CVodeSetSensErrCon(h.mem, SUNFALSE) != CV_SUCCESS)
         return fail(SimStatus::StepFailure, t_out[0], "could not set up the sensitivities" + (cv_msg.empty() ? "" : ": " + cv_msg));
@@ -714,6 +721,10 @@ struct SimulationRun {
         const int flag = CVode(h.mem, tout, h.y, &t, CV_NORMAL);
         if (flag == CV_ROOT_RETURN) {
           CVodeGetRootInfo(h.mem, rootsfound.data());
+          if (Ns > 0) {  // at the root: CVodeSensReInit below restarts from these
+            double tret = t;
+            CVodeGetSens(h.mem, &tret, yS);
+          }
           // Re-evaluate the contacts exactly at the root with the old discrete state.
           s.kinematics_and_contacts(t, y);
           actions.clear();
@@ -730,8 +741,6 @@ struct SimulationRun {
           if (Ns > 0 && !actions.empty()) {
             // The event time's derivative along each perturbation, from the first event's root function
             // g: dtau = -(dg/dp) / (dg/dt), dg/dt along the nominal trajectory just before the event.
-            double tret = t;
-            CVodeGetSens(h.mem, &tret, yS);
             const Action& a0 = actions.front();
             const std::size_t gi = static_cast<std::size_t>(a0.kind == ContactEventKind::Onset || a0.kind == ContactEventKind::Release ? 2 * a0.c
                                                                                                                                      : 2 * a0.c + 1);
@@ -747,8 +756,13 @@ struct SimulationRun {
               const double* si = N_VGetArrayPointer(yS[i]);
               for (int q = 0; q < n; ++q) yp[i](q) = y[q] + e * si[q];
               pi.roots(t, yp[i].data(), gp.data());
-              dtau[i] = std::abs(gdot) > 0.0 ? -((gp[gi] - g0[gi]) / e) / gdot : 0.0;
-              if (!std::isfinite(dtau[i])) dtau[i] = 0.0;
+              dtau[i] = -((gp[gi] - g0[gi]) / e) / gdot;
+              // A grazing event (its root function barely moving): the event time is no smooth function of
+              // the parameter, so there is no derivative to give.
+              if (!std::isfinite(dtau[i]) || std::abs(e * dtau[i]) > 1e-4 * (t_out.back() - t_out.front())) {
+                ++out.grazing_events;
+                dtau[i] = 0.0;
+              }
               // The perturbed system at its own event time, and its own jump there.
               for (int q = 0; q < n; ++q) yp[i](q) = y[q] + e * (si[q] + dtau[i] * fm(q));
               const double tp = t + e * dtau[i];
@@ -782,8 +796,10 @@ struct SimulationRun {
             return fail(SimStatus::TooManyEvents, t, "more than " + std::to_string(opt.max_events) + " contact events");
           }
           add_stats();
-          CVodeReInit(h.mem, t, h.y);
-          if (Ns > 0) CVodeSensReInit(h.mem, CV_STAGGERED, yS);
+          if (CVodeReInit(h.mem, t, h.y) != CV_SUCCESS || (Ns > 0 && CVodeSensReInit(h.mem, CV_STAGGERED, yS) != CV_SUCCESS)) {
+            add_stats();
+            return fail(SimStatus::StepFailure, t, "could not restart the integrator after a contact event" + (cv_msg.empty() ? "" : ": " + cv_msg));
+          }
           ++res.stats.reinits;
           if (res.stats.steps >= opt.max_steps)
             return fail(SimStatus::TooManySteps, t, "step budget of " + std::to_string(opt.max_steps) + " exhausted");

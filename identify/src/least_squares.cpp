@@ -62,13 +62,17 @@ LocalResult LevenbergMarquardt::minimize(const LocalProblem& problem, const std:
       if (halt()) return false;
       Eigen::MatrixXd Js;
       const Evaluation e = problem.jacobian(u, Js);
-      count(u, e);
+      // Counted, but not a candidate for the best point: its nominal is simulate()'s only within the
+      // integrator's tolerance, and u's own evaluation is already known.
+      ++out.evaluations;
       if (!e.failed && Js.rows() == n && Js.cols() == p && Js.allFinite()) {
         J = std::move(Js);
         ++out.jacobians;
         ++out.sensitivity_jacobians;
         return true;
       }
+      wide = true;  // no derivative here (a failed or grazing run): differences, at least retry_step wide
+      h = std::max(h, o.retry_step);
     }
     J.resize(n, p);
     std::vector<double> hk(static_cast<std::size_t>(p));

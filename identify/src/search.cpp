@@ -105,6 +105,7 @@ StartResult polish(Shared& sh, const std::vector<double>& u0, int budget, const 
   StartResult r;
   r.u_start = u0;
   r.evaluations = static_cast<int>(lr.evaluations);
+  r.sensitivity_jacobians = lr.sensitivity_jacobians;
   r.u_best = lr.u_best;
   r.cost_best = lr.cost_best;
   r.termination = lr.termination;
@@ -118,6 +119,8 @@ StartResult polish(Shared& sh, const std::vector<double>& u0, int budget, const 
 
 SearchResult run_search(const Objective& objective, const SearchOptions& opt, const std::atomic<bool>* cancel,
                         const std::function<void(const Progress&)>& progress) {
+  if (opt.jacobian != "differences" && opt.jacobian != "sensitivities")
+    throw std::invalid_argument("search.jacobian: expected differences or sensitivities, found '" + opt.jacobian + "'");
   SearchResult out;
   out.options_used = opt;
   const int d = objective.transform().n_free();
@@ -259,6 +262,7 @@ SearchResult run_search(const Objective& objective, const SearchOptions& opt, co
   out.values_best = objective.transform().to_values(out.u_best);
   out.evaluations = objective.evaluations() - evals0;
   out.failures = objective.failures() - fails0;
+  for (const StartResult& r : out.starts) out.sensitivity_jacobians += r.sensitivity_jacobians;
   out.wall_s = std::chrono::duration<double>(Clock::now() - sh.start).count();
   return out;
 }

@@ -105,6 +105,8 @@ TEST(Sensitivity, StanceWithContactEventsMatchesCentralDifferencesOfTightSimulat
   ASSERT_EQ(r.nominal.q.rows(), plain.q.rows());
   const double dq = (r.nominal.q - plain.q).cwiseAbs().maxCoeff();
   std::printf("nominal against a plain simulation: max |dq| %.3g\n", dq);
+  EXPECT_LT(dq, 1e-6) << "the nominal trajectory within the tolerance of simulate()'s";
+  EXPECT_EQ(r.grazing_events, 0);
   std::printf("events %zu, steps %ld, sensitivity right-hand sides %ld (state %ld)\n", r.nominal.events.size(), r.nominal.stats.steps,
               r.sensitivity_rhs_evals, r.nominal.stats.rhs_evals);
   for (int w = 0; w < 5; ++w) {

@@ -188,6 +188,8 @@ TEST(OrthosisFit, LevenbergMarquardtOnSensitivityJacobiansReachesTheMinimumTheDi
     a[s] = r.report.parameters[1].value;
     std::printf("%s: k %.3f alpha %.4f RMSE %.5f deg, %ld evaluations\n", setup.search.jacobian.c_str(), k[s], a[s], rmse[s], r.search.evaluations);
     EXPECT_NEAR(k[s] / 50.0, 1.0, 0.10) << setup.search.jacobian;
+    if (s == 0) EXPECT_EQ(r.search.sensitivity_jacobians, 0);
+    else EXPECT_GT(r.search.sensitivity_jacobians, 0) << "the option must reach the polishes";
     EXPECT_NEAR(a[s], 0.85, 0.03) << setup.search.jacobian;
   }
   EXPECT_NEAR(rmse[1], rmse[0], 2e-3);

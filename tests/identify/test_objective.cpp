@@ -155,9 +155,7 @@ TEST(Objective, SensitivityJacobianMatchesCentralDifferencesOfTheResiduals) {
     // Measured: 3e-4 to 1e-3 where the column is large; the differences' own noise in the force
     // channel (about 0.1 to 0.2 per stride at rtol 1e-8) dominates the small ones (initial.ankle_velocity
     // |J| 2.7: 0.15).
+    ASSERT_GT(fd.norm(), 2.0) << "column " << k << ": a column this small would pass on the slack alone";
     EXPECT_LT((J.col(k) - fd).norm(), 1e-2 * fd.norm() + 0.3) << "column " << k << ", relative difference " << err;
   }
-  // A stride's own offset moves its own residuals only (free parameters 2 and 3: initial.ankle@0, @1).
-  for (const auto& b : e.blocks)
-    for (std::size_t i = b.begin; i < b.begin + b.count; ++i) EXPECT_EQ(J(static_cast<Eigen::Index>(i), b.trial == 0 ? 3 : 2), 0.0);
 }

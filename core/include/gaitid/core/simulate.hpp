@@ -103,14 +103,16 @@ struct Perturbation {
 /// reset the deflection states): s+ = (y_i+ - eps dtau f+ - y+) / eps, with the perturbed system's own
 /// jump applied at its own event time tau + eps dtau, dtau = -(dg/dp) / (dg/dt) of the event's root
 /// function. The outputs' derivatives come from the perturbed system's outputs at y + eps s.
-/// A grazing event (one the perturbed system would have or miss) is not a derivative: the
-/// derivative returned is that of the nominal sequence of events.
+/// The moved systems follow the nominal sequence of events. Where an event grazes (the moved
+/// system's event time would shift by more than 1e-4 of the simulated span, its root function's rate
+/// near zero) there is no derivative: every derivative output is NaN and grazing_events says so.
 struct SensitivityResult {
   SimulationResult nominal;
   /// Per perturbation: d output / d parameter (q, qd, qdd, contact_*, energy; rows as nominal's); t
   /// and status are nominal's, events empty.
   std::vector<SimulationResult> derivative;
   long sensitivity_rhs_evals = 0;  ///< perturbed right-hand sides over all sensitivities
+  int grazing_events = 0;          ///< (event, perturbation) pairs without a derivative (see above)
 };
 
 /// Simulate with forward sensitivities along `perturbations` (see SensitivityResult). Throws

@@ -32,6 +32,7 @@ struct StartResult {
   std::vector<double> u_start, u_best;
   double cost_start = 0.0, cost_best = 0.0;
   int evaluations = 0;
+  int sensitivity_jacobians = 0;   ///< Levenberg-Marquardt Jacobians from sensitivity runs (search.jacobian)
   std::string termination;
 };
 
@@ -40,6 +41,7 @@ struct SearchResult {
   std::vector<double> values_best; ///< all parameter values at the best point
   double cost_initial = 0.0, cost_final = 0.0;
   long evaluations = 0, failures = 0;
+  long sensitivity_jacobians = 0;  ///< over all polishes (StartResult::sensitivity_jacobians)
   double wall_s = 0.0;
   std::string termination;         ///< e.g. "CONVERGENCE (xtol_rel reached in the best start)"
   bool interrupted = false;
