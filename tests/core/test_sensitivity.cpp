@@ -133,3 +133,54 @@ TEST(Sensitivity, StanceWithContactEventsMatchesCentralDifferencesOfTightSimulat
     EXPECT_LT(ef, 1e-2) << names[w];
   }
 }
+
+TEST(Sensitivity, AGrazingTouchDownGivesNoDerivativeAndACleanOneMatchesCentralDifferences) {
+  // A pendulum (L 0.9 m, 2 kg bob) carrying a contact sphere (r 2 cm) swings from 0.5 rad over a floor
+  // that the sphere's lowest point reaches by `dip` at the bottom of the swing. With dip 1e-9 m the
+  // touch-down grazes (the sphere meets the floor almost tangentially: its vertical speed there is
+  // about 7e-5 m/s, and a floor 1e-7 m higher moves the touch-down by about 1.5 ms), so the touch-down
+  // time is no smooth function of the floor height: NaN and a grazing count (steps of at most 20 us
+  // so that the integrator sees a contact of about 60 us). With dip 5 mm it is a clean crossing, and
+  // d(angle)/d(floor) matches central differences of rtol 1e-8 simulations.
+  const double L = 0.9, r = 0.02;
+  for (double dip : {1e-9, 5e-3}) {
+    core::Model m = pendulum_chain(1, L, 2.0);
+    core::ContactSphere sp;
+    sp.name = "bob";
+    sp.body = 0;
+    sp.center = core::Vec2(0.0, -L);
+    sp.radius = r;
+    m.contacts.push_back(sp);
+    m.floor_height = -L - r + dip;
+    core::SimulationInputs in = gaitid::test::free_inputs(m);
+    in.q0(0) = 0.5;
+    const std::vector<double> t = gaitid::test::linspace(0.0, 1.2, 61);
+    const double eps = 1e-7;
+    core::Model moved = m;
+    moved.floor_height += eps;
+    core::IntegratorOptions opt = tight(1e-8);
+    if (dip < 1e-6) opt.max_step = 2e-5;
+    const core::SensitivityResult s = core::simulate_sensitivities(m, in, {{&moved, &in, eps}}, t, opt);
+    ASSERT_TRUE(s.nominal.ok()) << s.nominal.message;
+    ASSERT_FALSE(s.nominal.events.empty()) << "the sphere must touch the floor";
+    std::printf("dip %.0e m: %zu events, grazing %d\n", dip, s.nominal.events.size(), s.grazing_events);
+    if (dip < 1e-6) {
+      EXPECT_GT(s.grazing_events, 0);
+      EXPECT_TRUE(std::isnan(s.derivative[0].q(static_cast<Eigen::Index>(t.size()) - 1, 0)));
+      continue;
+    }
+    EXPECT_EQ(s.grazing_events, 0);
+    const double h = 1e-5;
+    core::Model up = m, dn = m;
+    up.floor_height += h;
+    dn.floor_height -= h;
+    const core::SimulationResult a = core::simulate(up, in, t, tight(1e-8)), b = core::simulate(dn, in, t, tight(1e-8));
+    ASSERT_TRUE(a.ok() && b.ok());
+    ASSERT_EQ(a.events.size(), s.nominal.events.size());
+    ASSERT_EQ(b.events.size(), s.nominal.events.size());
+    const Eigen::VectorXd fd = (a.q.col(0) - b.q.col(0)) / (2 * h), se = s.derivative[0].q.col(0);
+    std::printf("d angle / d floor: |fd| %.4g, relative difference %.3g\n", fd.norm(), (se - fd).norm() / fd.norm());
+    EXPECT_GT(fd.norm(), 1.0) << "the touch-down must move the swing";
+    EXPECT_LT((se - fd).norm(), 3e-3 * fd.norm());
+  }
+}
