@@ -230,32 +230,25 @@ struct OdeSystem::Impl {
     return 0;
   }
 
-  void init_contacts(double t, const double* y) {
-    for (auto& s : cstate) s = ContactState{};
-    kinematics_and_contacts(t, y);
-    for (int c = 0; c < nc; ++c) {
-      const auto sc = static_cast<std::size_t>(c);
-      if (ceval[sc].depth > 0.0) {
-        const auto& p = model.contacts[sc].params;
-        cstate[sc].active = true;
-        cstate[sc].v_impact = std::max(std::abs(ceval[sc].depth_rate), p.v_impact_min);
-        cstate[sc].vT_ref = std::max(std::abs(ceval[sc].v_slip), p.vT_ref_min);
-      }
-    }
+  /// Contact sc touching down at the last contact evaluation: active, with its impact and tangential
+  /// reference velocities.
+  void touch_down(std::size_t sc) {
+    const auto& p = model.contacts[sc].params;
+    ContactState& cs = cstate[sc];
+    cs = ContactState{};
+    cs.active = true;
+    cs.v_impact = std::max(std::abs(ceval[sc].depth_rate), p.v_impact_min);
+    cs.vT_ref = std::max(std::abs(ceval[sc].v_slip), p.vT_ref_min);
   }
 
-  /// A perturbed system's discrete contact state at the start: the nominal's flags (`like`), with the
-  /// impact and reference velocities of its own geometry at (t, y).
-  void init_contacts_like(double t, const double* y, const std::vector<ContactState>& like) {
+  /// The discrete contact state at the start (t, y): active where penetrating or, for a perturbed
+  /// system, where the nominal's (`like`) is, with the velocities of its own geometry.
+  void init_contacts(double t, const double* y, const std::vector<ContactState>* like = nullptr) {
     for (auto& s : cstate) s = ContactState{};
     kinematics_and_contacts(t, y);
     for (int c = 0; c < nc; ++c) {
       const auto sc = static_cast<std::size_t>(c);
-      if (!like[sc].active) continue;
-      const auto& p = model.contacts[sc].params;
-      cstate[sc].active = true;
-      cstate[sc].v_impact = std::max(std::abs(ceval[sc].depth_rate), p.v_impact_min);
-      cstate[sc].vT_ref = std::max(std::abs(ceval[sc].v_slip), p.vT_ref_min);
+      if (like ? (*like)[sc].active : ceval[sc].depth > 0.0) touch_down(sc);
     }
   }
 
@@ -269,10 +262,7 @@ struct OdeSystem::Impl {
     const ContactParams& p = model.contacts[sc].params;
     switch (kind) {
       case ContactEventKind::Onset:
-        cs = ContactState{};
-        cs.active = true;
-        cs.v_impact = std::max(std::abs(e.depth_rate), p.v_impact_min);
-        cs.vT_ref = std::max(std::abs(e.v_slip), p.vT_ref_min);
+        touch_down(sc);
         y[2 * nf + c] = 0.0;
         break;
       case ContactEventKind::Release:
@@ -629,7 +619,7 @@ struct SimulationRun {
         const Eigen::VectorXd y0 = psys[i]->initial_state();
         double* si = N_VGetArrayPointer(yS[i]);
         for (int k = 0; k < n; ++k) si[k] = (y0(k) - y[k]) / ctx.eps[i];
-        ctx.systems[i]->init_contacts_like(t_out[0], y0.data(), s.cstate);
+        ctx.systems[i]->init_contacts(t_out[0], y0.data(), &s.cstate);
       }
     }
     std::vector<double> ydot(static_cast<std::size_t>(n)), ydot_p(static_cast<std::size_t>(n));
@@ -782,13 +772,6 @@ struct SimulationRun {
               const double e = ctx.eps[i];
               double* si = N_VGetArrayPointer(yS[i]);
               for (int q = 0; q < n; ++q) si[q] = (yp[i](q) - e * dtau[i] * fp(q) - y[q]) / e;
-              for (int c = 0; c < nc; ++c) {  // the nominal's discrete state (a grazing difference is not a derivative)
-                ContactState& pc = ctx.systems[i]->cstate[static_cast<std::size_t>(c)];
-                const ContactState& nc_ = s.cstate[static_cast<std::size_t>(c)];
-                pc.active = nc_.active;
-                pc.sliding = nc_.sliding;
-                pc.slide_sign = nc_.slide_sign;
-              }
             }
           }
           if (++n_events > opt.max_events) {

@@ -289,9 +289,7 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
                    const ObjectiveOptions& oo_in, const DiagnoseOptions& opt, const std::atomic<bool>* cancel,
                    const std::function<void(const std::string&)>& log) {
   if (fit.empty()) throw std::invalid_argument("diagnose: no trial to fit");
-  for (const std::string& j : {baseline_search.jacobian, opt.refit.jacobian})
-    if (j != "differences" && j != "sensitivities")
-      throw std::invalid_argument("diagnose: search.jacobian: expected differences or sensitivities, found '" + j + "'");
+  for (const std::string& j : {baseline_search.jacobian, opt.refit.jacobian}) check_jacobian_name(j, "diagnose: ");
   const auto t0 = std::chrono::steady_clock::now();
   auto say = [&](const std::string& s) { if (log) log(s); };
   Diagnosis d;

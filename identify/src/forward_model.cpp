@@ -364,7 +364,6 @@ StanceSimulation StanceModel::simulate_sensitivities(const ModelOptions& o, cons
       d.grf_x[i].push_back(fx);
     }
   }
-  d.sensitivity_rhs_evals = r.sensitivity_rhs_evals;
   return out;
 }
 

@@ -103,6 +103,17 @@ const std::vector<std::string>& global_search_names() {
   return names;
 }
 
+const std::vector<std::string>& jacobian_names() {
+  static const std::vector<std::string> names{"differences", "sensitivities"};
+  return names;
+}
+
+void check_jacobian_name(const std::string& name, const std::string& where) {
+  const auto& names = jacobian_names();
+  if (std::find(names.begin(), names.end(), name) == names.end())
+    throw std::invalid_argument(where + "search.jacobian: expected " + names_text(names) + ", found '" + name + "'");
+}
+
 std::string names_text(const std::vector<std::string>& names) {
   std::string s;
   for (std::size_t i = 0; i < names.size(); ++i) s += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];

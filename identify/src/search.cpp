@@ -119,8 +119,7 @@ StartResult polish(Shared& sh, const std::vector<double>& u0, int budget, const 
 
 SearchResult run_search(const Objective& objective, const SearchOptions& opt, const std::atomic<bool>* cancel,
                         const std::function<void(const Progress&)>& progress) {
-  if (opt.jacobian != "differences" && opt.jacobian != "sensitivities")
-    throw std::invalid_argument("search.jacobian: expected differences or sensitivities, found '" + opt.jacobian + "'");
+  check_jacobian_name(opt.jacobian);
   SearchResult out;
   out.options_used = opt;
   const int d = objective.transform().n_free();

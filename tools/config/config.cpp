@@ -135,17 +135,16 @@ void read_config(Config& c, const YamlReader& y) {
     if (S["ftol_abs"]) s.ftol_abs = y.num_in(S["ftol_abs"], "search.ftol_abs", 0.0, kInf);
     if (S["seed"]) s.seed = static_cast<unsigned>(y.count(S["seed"], "search.seed", 0, kMaxSeed));
     if (S["threads"]) s.threads = static_cast<int>(y.count(S["threads"], "search.threads", 0, kMaxThreads));
-    if (S["jacobian"]) {
-      s.jacobian = y.str(S["jacobian"], "search.jacobian");
-      if (s.jacobian != "differences" && s.jacobian != "sensitivities")
-        y.fail("search.jacobian", "expected differences or sensitivities, found '" + s.jacobian + "'");
-    }
+    if (S["jacobian"]) s.jacobian = y.str(S["jacobian"], "search.jacobian");
     const auto& globals = identify::global_search_names();
     const auto& locals = identify::local_optimizer_names();
     if (std::find(globals.begin(), globals.end(), s.global) == globals.end())
       y.fail("search.global", "expected " + identify::names_text(globals) + ", found '" + s.global + "'");
     if (std::find(locals.begin(), locals.end(), s.local) == locals.end())
       y.fail("search.local", "expected " + identify::names_text(locals) + ", found '" + s.local + "'");
+    const auto& jacobians = identify::jacobian_names();
+    if (std::find(jacobians.begin(), jacobians.end(), s.jacobian) == jacobians.end())
+      y.fail("search.jacobian", "expected " + identify::names_text(jacobians) + ", found '" + s.jacobian + "'");
   }
   if (R["objective"]) {
     const YAML::Node& O = R["objective"];

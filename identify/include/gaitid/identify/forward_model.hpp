@@ -156,7 +156,6 @@ struct StanceSimulation {
 /// StanceModel::simulate_sensitivities), at the output times the simulation reached.
 struct StanceDerivatives {
   std::vector<std::vector<double>> ankle, grf_y, grf_x;  ///< per direction: rad, N per unit of the direction
-  long sensitivity_rhs_evals = 0;
 };
 
 class StanceModel {

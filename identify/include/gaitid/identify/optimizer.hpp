@@ -134,6 +134,11 @@ const std::vector<std::string>& local_optimizer_names();
 /// The global searches (`search.global`): lhs (seeded Latin-hypercube multi-start), crs2, mlsl, isres
 /// (NLopt), none (one polish from the initial point).
 const std::vector<std::string>& global_search_names();
+/// Levenberg-Marquardt's Jacobians (`search.jacobian`): differences, sensitivities.
+const std::vector<std::string>& jacobian_names();
+/// Throws std::invalid_argument "<where>search.jacobian: expected ..., found '<name>'" for a name
+/// jacobian_names() does not hold.
+void check_jacobian_name(const std::string& name, const std::string& where = "");
 /// "a, b, c or d"
 std::string names_text(const std::vector<std::string>& names);
 
