@@ -583,6 +583,7 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
     c.wall_s = rf.wall_s;
     for (double gv : rf.grid) c.profile_values.push_back(gv / e->parameter.to_model);
     c.profile_rmse_deg = rf.profile;
+    c.profile_stopped = rf.point_gave_up;
     if (rf.values_best.empty()) {
       c.note = "not run: interrupted";
       d.candidates.push_back(c);

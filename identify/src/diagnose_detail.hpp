@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -36,8 +37,10 @@ inline std::string fmt(double v, int prec = 4) {
 /// The inner polish of the profile and of the baseline (Levenberg-Marquardt, optimizer.hpp).
 /// `threads` > 1: the Jacobian's columns in parallel, and a single evaluation's strides (no effect on the result).
 /// `hint` (may be null): the first Jacobian, a neighbouring profile point's LocalResult::jacobian.
+/// `give_up_above`: LmSettings::give_up_above (a profile point far above its interval's line).
 LocalResult polish_lm(const Objective& obj, std::vector<double> u, int max_iter, const std::atomic<bool>* cancel, int threads = 1,
-                      const std::vector<double>* hint = nullptr, bool sensitivities = false);
+                      const std::vector<double>* hint = nullptr, bool sensitivities = false,
+                      double give_up_above = std::numeric_limits<double>::infinity());
 
 /// One candidate refitted along its profile (diagnose_refit.cpp). `baseline_eval` (may be null): the
 /// baseline fit's evaluation where the trials' residual is correlated in time (measured trials: model
@@ -49,6 +52,8 @@ struct Refit {
   double cost_best = 0;
   std::vector<double> grid, profile;     ///< extension value (model units), best RMSE there, sorted
   std::vector<std::vector<double>> point_values;  ///< per grid point: every parameter's value there (baseline..., extension)
+  /// per grid point: its polish stopped far above the interval's line (its RMSE an upper bound there)
+  std::vector<bool> point_gave_up;
   double value = 0, ci_lo = 0, ci_hi = 0;  ///< model units, from the profile
   /// That end is the refit's bound (the profile stays below the line up to it) and the bound is not the
   /// extension's off value (a damping's 0 is where the effect ends, not a search limit).

@@ -18,9 +18,10 @@ namespace gaitid::identify::detail {
 /// these warm-started polishes worse: afo_neutral_angle, hidden-effect seed 22, RSS 7.12 against
 /// 6.96 at 5 deg.)
 LocalResult polish_lm(const Objective& obj, std::vector<double> u, int max_iter, const std::atomic<bool>* cancel, int threads,
-                      const std::vector<double>* hint, bool sensitivities) {
+                      const std::vector<double>* hint, bool sensitivities, double give_up_above) {
   LmSettings o;
   o.max_iterations = max_iter;
+  o.give_up_above = give_up_above;
   o.retry_step = 1e-2;
   LocalProblem problem;
   if (hint) problem.jacobian_hint = *hint;
@@ -77,17 +78,47 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
     std::vector<std::vector<double>> tried;
     std::vector<double> jacobian;
     bool failed = false;
+    bool gave_up = false;  ///< its polish stopped far above the line (LmSettings::give_up_above)
   };
   std::vector<Point> pts;
   // The threads this refit may use now (more as the diagnosis' other refits finish). No effect on the result.
   auto threads = [&] { return threads_now ? std::max(1, threads_now()) : so_in.threads; };
   const int inner_iterations = std::max(2, so_in.local_max_evals);
+  // A point whose polish lies far above the interval's line, and is not coming down fast enough to reach
+  // it, is not polished further (LmSettings::give_up_above): it only needs to be known to lie above
+  // the line. "Far": kFarRises times the line's rise over the best point known before the round (at
+  // least the final minimum, so the level is at least the final one), the rise taken with the largest
+  // variance inflation an AR(1) residual of the baseline's lag-1 allows, (1 + r) / (1 - r), where the
+  // residual is correlated (the inflation along the effect is computed only after the profile).
+  // The level depends only on the points before the round: the same on any number of threads.
+  constexpr double kFarRises = 16.0;
+  double far_inflation = 1.0;
+  if (baseline_eval && baseline_eval->residuals.size() > 2) {
+    const auto& r = baseline_eval->residuals;
+    double num = 0, den = 0;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      den += r[i] * r[i];
+      if (i > 0) num += r[i] * r[i - 1];
+    }
+    const double lag1 = den > 0 ? std::clamp(num / den, 0.0, 0.99) : 0.99;
+    far_inflation = (1 + lag1) / (1 - lag1);
+  }
+  auto give_up_level = [&] {
+    const double n = static_cast<double>(n_residuals);
+    double m = std::numeric_limits<double>::infinity();
+    for (const auto& p : pts)
+      if (!p.failed && std::isfinite(p.cost)) m = std::min(m, n * p.cost * p.cost);
+    if (!std::isfinite(m) || !(n > 0)) return std::numeric_limits<double>::infinity();
+    const double far = m + kFarRises * 3.841 * m / std::max(1.0, n - n_params_total) * far_inflation;
+    return std::sqrt(far / n);
+  };
   // Evaluate the profile at u values in parallel, each warm-started from the predicted start below, else
   // from the nearest known point (whose Jacobian is the first step's either way), or from `starts[i]`
   // (baseline-parameter values) where given. A result at a u already in the profile replaces that
   // point when it is lower (another warm start reached a better basin).
   auto evaluate = [&](const std::vector<double>& us, const std::vector<std::vector<double>>& starts = {}) {
     std::vector<Point> fresh(us.size());
+    const double give_up = give_up_level();
     // Over the points, and within a point's polish where there are fewer points than threads.
     const int t = threads();
     const int per_point = std::max(1, detail::thread_count(t) / std::max<int>(1, static_cast<int>(us.size())));
@@ -147,7 +178,7 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
         for (std::size_t k = 0; k + 1 < ps.size(); ++k) ps[k].initial = from.empty() ? specs[k].initial : from[k];
         const ParameterTransform tf(ps);
         const Objective obj(fit, tf, oo);
-        const LocalResult r = polish_lm(obj, tf.initial_unit(), inner_iterations, cancel, per_point, jac, so_in.jacobian == "sensitivities");
+        const LocalResult r = polish_lm(obj, tf.initial_unit(), inner_iterations, cancel, per_point, jac, so_in.jacobian == "sensitivities", give_up);
         fresh[i].tried.push_back(from);
         fresh[i].evals += r.evaluations;
         if (fresh[i].values.empty() || (fresh[i].failed && !r.failed_returned) ||
@@ -156,6 +187,7 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
           fresh[i].values = tf.to_values(r.u_returned);
           fresh[i].jacobian = r.jacobian;
           fresh[i].failed = r.failed_returned;
+          fresh[i].gave_up = r.gave_up;
         }
       };
       const std::vector<double> none;
@@ -177,6 +209,7 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
           same->values = std::move(f.values);
           same->jacobian = std::move(f.jacobian);
           same->failed = f.failed;
+          same->gave_up = f.gave_up;
         }
       }
     }
@@ -370,6 +403,7 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
     out.grid.push_back(from_u(p.u));
     out.profile.push_back(p.cost);
     out.point_values.push_back(p.values);
+    out.point_gave_up.push_back(p.gave_up);
   }
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

@@ -179,6 +179,12 @@ LocalResult LevenbergMarquardt::minimize(const LocalProblem& problem, const std:
         lambda *= 4.0;
       }
     }
+    // Far above the level that matters and not coming down fast enough to reach it: not polished further.
+    if (built_here && cur.cost > o.give_up_above &&
+        (!improved || cur.cost - static_cast<double>(o.max_iterations - it - 1) * gain > o.give_up_above)) {
+      out.gave_up = true;
+      break;
+    }
     if (improved && gain < o.ftol_abs) {
       if (built_here) {
         out.converged = true;
@@ -215,6 +221,7 @@ LocalResult LevenbergMarquardt::minimize(const LocalProblem& problem, const std:
   if (out.u_best.empty()) out.u_best = u0;
   out.termination = out.converged ? "CONVERGENCE (Levenberg-Marquardt: no step lowers the RMSE by ftol_abs)"
                     : out.stopped ? "USER_STOP (stopped or evaluation budget)"
+                    : out.gave_up ? "GAVE_UP (the cost stays above give_up_above)"
                                   : "NO_CONVERGENCE (iteration budget reached)";
   return out;
 }

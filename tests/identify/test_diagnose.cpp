@@ -50,8 +50,8 @@ Outcome run_case(const std::string& ext, double truth_value, unsigned seed, std:
 void print(const Outcome& o, const std::string& ext) {
   std::printf("[%s truth %.4g] verdict %s: %s\n", ext.c_str(), o.truth, o.d.verdict.cause.c_str(), o.d.verdict.statement.c_str());
   for (const auto& c : o.d.candidates)
-    std::printf("    %-20s score %.3f  %s=%.4g [%.4g, %.4g]  rmse %.4f  dBIC %.2f %s\n", c.name.c_str(), c.score, c.key.c_str(),
-                c.value, c.ci_lo, c.ci_hi, c.rmse_deg, c.delta_bic, c.note.c_str());
+    std::printf("    %-20s score %.3f  %s=%.4g [%.4g, %.4g]  rmse %.4f  dBIC %.2f  %ld evaluations %.1f s %s\n", c.name.c_str(), c.score,
+                c.key.c_str(), c.value, c.ci_lo, c.ci_hi, c.rmse_deg, c.delta_bic, c.evaluations, c.wall_s, c.note.c_str());
 }
 }  // namespace
 
@@ -234,6 +234,30 @@ TEST(DiagnoseProfile, IntervalEndsLieWhereAnIndependentFitCrossesTheChiSquareLin
                 c.rss, rise, (rss - c.rss) / rise);
     EXPECT_NEAR((rss - c.rss) / rise, 1.0, 0.2) << "end " << end_deg << " deg";
   }
+  // The profile points whose polish stopped far above the line (LmSettings::give_up_above): the one
+  // nearest the estimate, where a stop is likeliest to hide a point below the line, fitted independently
+  // as the ends are, must lie above the line too.
+  ASSERT_EQ(c.profile_stopped.size(), c.profile_values.size());
+  std::size_t near = c.profile_values.size();
+  for (std::size_t j = 0; j < c.profile_values.size(); ++j)
+    if (c.profile_stopped[j] && (near == c.profile_values.size() || std::abs(c.profile_values[j] - c.value) < std::abs(c.profile_values[near] - c.value)))
+      near = j;
+  ASSERT_LT(near, c.profile_values.size()) << "measured: the steep side's far points stop early";
+  const double theta0 = c.profile_values[near] * M_PI / 180.0;
+  std::vector<ParameterSpec> specs = hidden_effect_baseline();
+  specs.push_back({"afo.theta0", theta0, theta0 - 1, theta0 + 1, true, false});
+  Objective obj({model}, ParameterTransform(specs));
+  SearchOptions so;
+  so.local = "lm";
+  so.starts = 8;
+  so.max_evals = 400;
+  so.local_max_evals = 80;
+  so.seed = 3;
+  so.threads = 2;
+  const double rss = n * std::pow(run_search(obj, so).cost_final, 2);
+  const double stopped_rss = n * std::pow(c.profile_rmse_deg[near], 2);  // the profile is the cost (sigma 1 deg here)
+  std::printf("stopped point %.3f deg: polish RSS %.4f, independent fit RSS %.4f, line %.4f\n", c.profile_values[near], stopped_rss, rss, c.rss + rise);
+  EXPECT_GT(rss, c.rss + rise) << "a stopped point lies above the line";
 }
 
 TEST(DiagnoseProfile, Ar1IntervalLineRisesByTheLongRunVarianceOfTheNoiseAlongTheEffectAndNotOnWhiteNoise) {

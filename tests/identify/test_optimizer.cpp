@@ -147,6 +147,54 @@ TEST(Optimizer, LevenbergMarquardtTakesItsFirstStepAlongAJacobianHint) {
   EXPECT_LT(st.cost_returned, 1e-2) << "start " << least_squares().evaluate(u0).cost;
 }
 
+TEST(Optimizer, LevenbergMarquardtGivesUpOnlyWhereTheLevelIsOutOfReach) {
+  // The residuals of least_squares() plus a constant 0.3: the minimum RMSE is 0.3 / 2 = 0.15 at (0.25, 0.6),
+  // in closed form. LmSettings::give_up_above ends a polish whose cost stays above the level by more than
+  // its iterations left could take off at the last iteration's gain (the diagnosis' profile points far
+  // above their interval's line).
+  LocalProblem p = least_squares();
+  const auto base = p.evaluate;
+  p.evaluate = [base](const std::vector<double>& u) {
+    Evaluation e = base(u);
+    e.residuals.push_back(0.3);
+    double ss = 0.0;
+    for (double r : e.residuals) ss += r * r;
+    e.cost = std::sqrt(ss / 4.0);
+    return e;
+  };
+  const std::vector<double> u0{0.8, 0.2};
+  LmSettings s;
+  s.max_iterations = 50;
+  s.ftol_abs = 1e-12;
+  const LocalResult full = LevenbergMarquardt(s).minimize(p, u0);
+  ASSERT_NEAR(full.cost_returned, 0.15, 1e-6) << full.termination;
+  EXPECT_FALSE(full.gave_up);
+  // A level the polish reaches (1 % above the minimum): the same polish, to the same point.
+  LmSettings reach = s;
+  reach.give_up_above = 0.15 * 1.01;
+  const LocalResult r = LevenbergMarquardt(reach).minimize(p, u0);
+  EXPECT_FALSE(r.gave_up) << r.termination;
+  EXPECT_EQ(r.evaluations, full.evaluations);
+  EXPECT_EQ(r.cost_returned, full.cost_returned);
+  // A level below the minimum: out of reach, so the polish stops early, above it, and says so.
+  LmSettings below = s;
+  below.give_up_above = 0.1;
+  const LocalResult b = LevenbergMarquardt(below).minimize(p, u0);
+  EXPECT_TRUE(b.gave_up);
+  EXPECT_FALSE(b.converged);
+  EXPECT_EQ(b.termination.rfind("GAVE_UP", 0), 0u) << b.termination;
+  EXPECT_LT(b.evaluations, full.evaluations);
+  EXPECT_GT(b.cost_returned, 0.1);
+  EXPECT_GE(b.iterations, 1) << "only after an iteration along a Jacobian built at its point";
+  // The start is far above the level and the first iterations gain much: with 50 iterations left the
+  // projection lets them run, so it ends nearer the minimum than the start.
+  EXPECT_LT(b.cost_returned, 0.5 * p.evaluate(u0).cost);
+  // With one iteration allowed, nothing is left to project: it gives up after that iteration.
+  LmSettings one = below;
+  one.max_iterations = 1;
+  EXPECT_TRUE(LevenbergMarquardt(one).minimize(p, u0).gave_up);
+}
+
 TEST(Optimizer, StopEndsTheMinimisationAndKeepsTheBestPoint) {
   long count = 0;
   LocalProblem p = quadratic(&count);

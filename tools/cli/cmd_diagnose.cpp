@@ -382,8 +382,10 @@ int cmd_diagnose(const config::Config& c, const RunOptions& o, const std::atomic
                svg_plot("Residual over stance (simulated - measured)", "time (s)", "ankle angle residual (deg)", res));
   for (const auto& k : d.candidates) {
     if (k.profile_values.empty()) continue;
+    const auto stopped = std::count(k.profile_stopped.begin(), k.profile_stopped.end(), true);
+    const std::string how = stopped == 0 ? "" : "; " + std::to_string(stopped) + " far above the line polished only until known to lie there";
     set.add("profile_" + k.name + ".svg",
-                 svg_plot("Profile of " + k.name + " (baseline parameters refitted at each value)", k.key + " (" + k.unit + ")",
+                 svg_plot("Profile of " + k.name + " (baseline parameters refitted at each value" + how + ")", k.key + " (" + k.unit + ")",
                           "RMSE (deg)", {{k.name, "#2ca02c", k.profile_values, k.profile_rmse_deg}}));
   }
   // The page draws the held-out trials too: the baseline's parameters, all fixed, evaluated on them

@@ -219,6 +219,16 @@ std::string candidates_section(const identify::Diagnosis& d, const identify::Dia
     }
     l.points = true;
     p.lines.push_back(l);
+    // Points whose polish stopped far above the line (identify: LmSettings::give_up_above): their RMSE is an
+    // upper bound of the profile there, drawn over the profile's own marker.
+    plot::Line stopped{"polish stopped far above the line (the profile at most this)", color::kReference, {}, {}};
+    stopped.line = false;
+    for (std::size_t j : idx)
+      if (j < c.profile_stopped.size() && c.profile_stopped[j]) {
+        stopped.x.push_back(c.profile_values[j]);
+        stopped.y.push_back(c.profile_rmse_deg[j]);
+      }
+    if (!stopped.x.empty()) p.lines.push_back(stopped);
     p.hlines.push_back({r0, "baseline", color::kSimulated, "5 3"});
     p.hlines.push_back({bic_line, "\xce\x94" "BIC = \xe2\x88\x92" + html::num(opt.min_delta_bic, 3), color::kReference, "5 3"});
     p.hlines.push_back({lrt_line, "LRT p = " + html::num(opt.lrt_alpha, 3), color::kReference, "1 3"});

@@ -219,6 +219,9 @@ struct CandidateResult {
   double wall_s = 0;
   ResidualStats residual;
   std::vector<double> profile_values, profile_rmse_deg;  ///< the refit's profile (user units, deg)
+  /// per profile point: its polish stopped far above the interval's line (16 line-rises over the best
+  /// point then known) and not coming down fast enough to reach it, so its RMSE is an upper bound there
+  std::vector<bool> profile_stopped;
   std::vector<double> residual_deg;                      ///< ankle residual at the refit (as Diagnosis::residual_deg)
   /// The headline parameters (every free baseline parameter but the initial.* nuisance offsets) with
   /// the candidate included at its fitted value, against the baseline and its interval.

@@ -61,6 +61,7 @@ struct LocalResult {
   int jacobians = 0;               ///< Levenberg-Marquardt: Jacobians built (differences or sensitivities)
   int sensitivity_jacobians = 0;   ///< ... of them by LocalProblem::jacobian
   bool failed_returned = false;    ///< Levenberg-Marquardt: the returned point's simulation failed (its cost a penalty)
+  bool gave_up = false;            ///< Levenberg-Marquardt: stopped above LmSettings::give_up_above
 };
 
 /// NLopt's local algorithms.
@@ -85,6 +86,11 @@ struct LmSettings {
   /// before giving up: a jump within `step` of the point makes the small-step Jacobian point nowhere.
   double retry_step = 0.0;
   double ftol_abs = 1e-5;          ///< stop when an accepted step lowers the RMSE by less (deg)
+  /// Stop, as not worth polishing further, when after an iteration along a Jacobian built at its point
+  /// the cost lies above this level by more than the iterations left could take off at that iteration's
+  /// gain (or that iteration gained nothing). A profile point far above its interval's line needs only
+  /// to be known to lie above it (diagnose_refit.cpp). Infinite: never.
+  double give_up_above = std::numeric_limits<double>::infinity();
 };
 
 /// A local minimiser on the unit box.
