@@ -45,7 +45,10 @@ LocalResult polish_lm(const Objective& obj, std::vector<double> u, int max_iter,
 /// One candidate refitted along its profile (diagnose_refit.cpp). `baseline_eval` (may be null): the
 /// baseline fit's evaluation where the trials' residual is correlated in time (measured trials: model
 /// error); the interval's line then rises by the AR(1) sandwich's variance inflation along the
-/// extension's effect (Refit::rise_inflation).
+/// extension's effect (Refit::rise_inflation). A profile point far above the line is not polished
+/// further: more than 16 line-rises above the best point known, the rise there taken with `far_inflation`
+/// where `baseline_eval` is given (> 0; else the largest inflation an AR(1) residual of the baseline's
+/// lag-1 allows, (1 + r) / (1 - r)).
 struct Refit {
   std::shared_ptr<Objective> objective;  ///< baseline parameters + the extension, all free
   std::vector<double> values_best;       ///< at the best profile point
@@ -71,7 +74,7 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
                       const std::vector<double>& base_values, const Extension& e, double off_user,
                       const ObjectiveOptions& oo, const SearchOptions& so_in, int grid_points, int n_params_total,
                       std::size_t n_residuals, const Evaluation* baseline_eval, const std::atomic<bool>* cancel,
-                      const std::function<int()>& threads_now = {});
+                      const std::function<int()>& threads_now = {}, double far_inflation = 0.0);
 
 /// The leave-one-stride-out check of one candidate (diagnose_strides.cpp): refit_candidate on each
 /// subset of the fit trials with one left out, warm-started at the full baseline fit `base_values`;

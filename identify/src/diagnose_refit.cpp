@@ -45,7 +45,7 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
                       const std::vector<double>& base_values, const Extension& e, double off_user,
                       const ObjectiveOptions& oo, const SearchOptions& so_in, int grid_points, int n_params_total,
                       std::size_t n_residuals, const Evaluation* baseline_eval, const std::atomic<bool>* cancel,
-                      const std::function<int()>& threads_now) {
+                      const std::function<int()>& threads_now, double far_inflation_in) {
   const auto t0 = std::chrono::steady_clock::now();
   const ExtensionParameter& ep = e.parameter;
   std::vector<ParameterSpec> specs = base_specs;
@@ -87,13 +87,17 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   // A point whose polish lies far above the interval's line, and is not coming down fast enough to reach
   // it, is not polished further (LmSettings::give_up_above): it only needs to be known to lie above
   // the line. "Far": kFarRises times the line's rise over the best point known before the round (at
-  // least the final minimum, so the level is at least the final one), the rise taken with the largest
-  // variance inflation an AR(1) residual of the baseline's lag-1 allows, (1 + r) / (1 - r), where the
-  // residual is correlated (the inflation along the effect is computed only after the profile).
-  // The level depends only on the points before the round: the same on any number of threads.
+  // least the final minimum, so the level is at least the final one). Where the residual is correlated
+  // the rise is taken with the caller's `far_inflation_in` (the diagnosis: twice the AR(1) inflation
+  // along its probe's effect; the stride check: twice the full refit's), else with the largest variance
+  // inflation an AR(1) residual of the baseline's lag-1 allows, (1 + r) / (1 - r): the inflation along
+  // the effect is computed only after the profile. The level depends only on the points before the
+  // round: the same on any number of threads.
   constexpr double kFarRises = 16.0;
   double far_inflation = 1.0;
-  if (baseline_eval && baseline_eval->residuals.size() > 2) {
+  if (baseline_eval && far_inflation_in > 0) {
+    far_inflation = std::max(1.0, far_inflation_in);
+  } else if (baseline_eval && baseline_eval->residuals.size() > 2) {
     const auto& r = baseline_eval->residuals;
     double num = 0, den = 0;
     for (std::size_t i = 0; i < r.size(); ++i) {
