@@ -95,8 +95,8 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   // round: the same on any number of threads.
   constexpr double kFarRises = 16.0;
   double far_inflation = 1.0;
-  if (baseline_eval && far_inflation_in > 0) {
-    far_inflation = std::max(1.0, far_inflation_in);
+  if (baseline_eval && far_inflation_in > 2.0) {  // 2: twice an inflation of 1, which may be its no-answer
+    far_inflation = far_inflation_in;
   } else if (baseline_eval && baseline_eval->residuals.size() > 2) {
     const auto& r = baseline_eval->residuals;
     double num = 0, den = 0;
@@ -120,9 +120,10 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   // from the nearest known point (whose Jacobian is the first step's either way), or from `starts[i]`
   // (baseline-parameter values) where given. A result at a u already in the profile replaces that
   // point when it is lower (another warm start reached a better basin).
+  bool full_polish = false;  // no level: the refinement of the interval's ends
   auto evaluate = [&](const std::vector<double>& us, const std::vector<std::vector<double>>& starts = {}) {
     std::vector<Point> fresh(us.size());
-    const double give_up = give_up_level();
+    const double give_up = full_polish ? std::numeric_limits<double>::infinity() : give_up_level();
     // Over the points, and within a point's polish where there are fewer points than threads.
     const int t = threads();
     const int per_point = std::max(1, detail::thread_count(t) / std::max<int>(1, static_cast<int>(us.size())));
@@ -322,6 +323,9 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   const double u_off = to_u(x.initial);
   const auto off_it = std::find_if(pts.begin(), pts.end(), [&](const Point& p) { return p.u == u_off; });
   const bool matters = off_it != pts.end() && n * off_it->cost * off_it->cost > threshold();
+  // The ends read the values of the points on either side of each crossing: from here on, no point's
+  // polish stops above the level.
+  full_polish = true;
   for (int round = 0; round < 2 && matters; ++round) {
     const std::size_t b = best_index();
     const double thr = threshold();
@@ -346,6 +350,27 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
       if (rss(i) > thr) { refine(i + 1, i); break; }
     for (std::size_t i = b + 1; i < pts.size(); ++i)
       if (rss(i) > thr) { refine(i - 1, i); break; }
+    if (us.empty()) break;
+    evaluate(us, starts);
+  }
+  // The first point above the line on each side of the best one, where its polish stopped above the
+  // level (a grid point the refinement did not replace, or no refinement: the off value below the line),
+  // is polished again in full from its inner neighbour's solution: the crossing reads its value.
+  for (int pass = 0; pass < 3; ++pass) {
+    const std::size_t bb = best_index();
+    const double thr = threshold();
+    std::vector<double> us;
+    std::vector<std::vector<double>> starts;
+    auto repolish = [&](std::size_t inner, std::size_t outer) {
+      if (!pts[outer].gave_up || pts[inner].values.empty()) return;
+      if (std::find(pts[outer].tried.begin(), pts[outer].tried.end(), pts[inner].values) != pts[outer].tried.end()) return;
+      us.push_back(pts[outer].u);
+      starts.push_back(pts[inner].values);
+    };
+    for (std::size_t i = bb; i-- > 0;)
+      if (rss(i) > thr) { repolish(i + 1, i); break; }
+    for (std::size_t i = bb + 1; i < pts.size(); ++i)
+      if (rss(i) > thr) { repolish(i - 1, i); break; }
     if (us.empty()) break;
     evaluate(us, starts);
   }

@@ -179,18 +179,19 @@ LocalResult LevenbergMarquardt::minimize(const LocalProblem& problem, const std:
         lambda *= 4.0;
       }
     }
-    // Far above the level that matters and not coming down fast enough to reach it: not polished further.
-    if (built_here && cur.cost > o.give_up_above &&
-        (!improved || cur.cost - static_cast<double>(o.max_iterations - it - 1) * gain > o.give_up_above)) {
-      out.gave_up = true;
-      break;
-    }
     if (improved && gain < o.ftol_abs) {
       if (built_here) {
         out.converged = true;
         break;
       }
       continue;  // a small gain along the hint says nothing of the minimum: a Jacobian built at the new point decides
+    }
+    // Far above the level that matters and not coming down fast enough to reach it, even were every
+    // iteration left to gain as much as this one: not polished further. Not after a step that found
+    // nothing: that goes on to the retries below (a stall is no evidence of where the minimum lies).
+    if (improved && built_here && cur.cost - static_cast<double>(o.max_iterations - it - 1) * gain > o.give_up_above) {
+      out.gave_up = true;
+      break;
     }
     if (!improved) {
       if (out.stopped) break;

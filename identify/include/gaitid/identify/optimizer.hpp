@@ -86,10 +86,10 @@ struct LmSettings {
   /// before giving up: a jump within `step` of the point makes the small-step Jacobian point nowhere.
   double retry_step = 0.0;
   double ftol_abs = 1e-5;          ///< stop when an accepted step lowers the RMSE by less (deg)
-  /// Stop, as not worth polishing further, when after an iteration along a Jacobian built at its point
-  /// the cost lies above this level by more than the iterations left could take off at that iteration's
-  /// gain (or that iteration gained nothing). A profile point far above its interval's line needs only
-  /// to be known to lie above it (diagnose_refit.cpp). Infinite: never.
+  /// Stop, as not worth polishing further, when after an accepted step along a Jacobian built at its
+  /// point the cost lies above this level by more than the iterations left could take off at that
+  /// step's gain (exact where no later step gains more). A profile point far above its interval's line
+  /// needs only to be known to lie above it (diagnose_refit.cpp). Infinite: never.
   double give_up_above = std::numeric_limits<double>::infinity();
 };
 
