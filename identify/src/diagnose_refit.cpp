@@ -326,8 +326,16 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   // The ends read the values of the points on either side of each crossing: from here on, no point's
   // polish stops above the level.
   full_polish = true;
-  for (int round = 0; round < 2 && matters; ++round) {
+  // Each side's crossing of the line `thr` next to the best point: f(inner, outer), the points below and
+  // above it.
+  auto at_crossings = [&](double thr, const std::function<void(std::size_t, std::size_t)>& f) {
     const std::size_t b = best_index();
+    for (std::size_t i = b; i-- > 0;)
+      if (rss(i) > thr) { f(i + 1, i); break; }
+    for (std::size_t i = b + 1; i < pts.size(); ++i)
+      if (rss(i) > thr) { f(i - 1, i); break; }
+  };
+  for (int round = 0; round < 2 && matters; ++round) {
     const double thr = threshold();
     std::vector<double> us;
     std::vector<std::vector<double>> starts;
@@ -346,10 +354,7 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
         starts.push_back(in.values);
       }
     };
-    for (std::size_t i = b; i-- > 0;)
-      if (rss(i) > thr) { refine(i + 1, i); break; }
-    for (std::size_t i = b + 1; i < pts.size(); ++i)
-      if (rss(i) > thr) { refine(i - 1, i); break; }
+    at_crossings(thr, refine);
     if (us.empty()) break;
     evaluate(us, starts);
   }
@@ -357,8 +362,6 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   // level (a grid point the refinement did not replace, or no refinement: the off value below the line),
   // is polished again in full from its inner neighbour's solution: the crossing reads its value.
   for (int pass = 0; pass < 3; ++pass) {
-    const std::size_t bb = best_index();
-    const double thr = threshold();
     std::vector<double> us;
     std::vector<std::vector<double>> starts;
     auto repolish = [&](std::size_t inner, std::size_t outer) {
@@ -367,10 +370,7 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
       us.push_back(pts[outer].u);
       starts.push_back(pts[inner].values);
     };
-    for (std::size_t i = bb; i-- > 0;)
-      if (rss(i) > thr) { repolish(i + 1, i); break; }
-    for (std::size_t i = bb + 1; i < pts.size(); ++i)
-      if (rss(i) > thr) { repolish(i - 1, i); break; }
+    at_crossings(threshold(), repolish);
     if (us.empty()) break;
     evaluate(us, starts);
   }
@@ -409,18 +409,10 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   // The ends: the first crossing of the line on each side of the best point, linear between
   // profile points; a bound where the profile never crosses it.
   double lo = ulo, hi = uhi;
-  for (std::size_t i = b; i-- > 0;)
-    if (rss(i) > thr) {
-      const double f = (thr - rss(i + 1)) / (rss(i) - rss(i + 1));
-      lo = pts[i + 1].u + f * (pts[i].u - pts[i + 1].u);
-      break;
-    }
-  for (std::size_t i = b + 1; i < pts.size(); ++i)
-    if (rss(i) > thr) {
-      const double f = (thr - rss(i - 1)) / (rss(i) - rss(i - 1));
-      hi = pts[i - 1].u + f * (pts[i].u - pts[i - 1].u);
-      break;
-    }
+  at_crossings(thr, [&](std::size_t inner, std::size_t outer) {
+    const double f = (thr - rss(inner)) / (rss(outer) - rss(inner));
+    (outer < inner ? lo : hi) = pts[inner].u + f * (pts[outer].u - pts[inner].u);
+  });
   out.lo_at_bound = lo == ulo && std::abs(ulo - u_off) > 1e-12 * std::max(1.0, std::abs(ulo));
   out.hi_at_bound = hi == uhi && std::abs(uhi - u_off) > 1e-12 * std::max(1.0, std::abs(uhi));
   out.value = from_u(u_hat);

@@ -216,8 +216,9 @@ TEST(DiagnoseProfile, IntervalEndsLieWhereAnIndependentFitCrossesTheChiSquareLin
   const CandidateResult& c = o.d.candidates.front();
   const double n = o.d.n_residuals;
   const double rise = 3.841 * c.rss / (n - (o.d.n_baseline_parameters + 1));
-  for (double end_deg : {c.ci_lo, c.ci_hi}) {
-    const double theta0 = end_deg * M_PI / 180.0;
+  // RSS of an independent fit of the baseline parameters with theta0 held at `deg`.
+  auto independent_rss = [&](double deg) {
+    const double theta0 = deg * M_PI / 180.0;
     std::vector<ParameterSpec> specs = hidden_effect_baseline();  // the diagnosis' baseline, theta0 held
     specs.push_back({"afo.theta0", theta0, theta0 - 1, theta0 + 1, true, false});
     Objective obj({model}, ParameterTransform(specs));
@@ -228,8 +229,10 @@ TEST(DiagnoseProfile, IntervalEndsLieWhereAnIndependentFitCrossesTheChiSquareLin
     so.local_max_evals = 80;
     so.seed = 3;
     so.threads = 2;
-    const SearchResult r = run_search(obj, so);
-    const double rss = n * r.cost_final * r.cost_final;
+    return n * std::pow(run_search(obj, so).cost_final, 2);
+  };
+  for (double end_deg : {c.ci_lo, c.ci_hi}) {
+    const double rss = independent_rss(end_deg);
     std::printf("interval end %.3f deg: independent fit RSS %.4f, profile minimum %.4f, rise %.4f (%.2f of it)\n", end_deg, rss,
                 c.rss, rise, (rss - c.rss) / rise);
     EXPECT_NEAR((rss - c.rss) / rise, 1.0, 0.2) << "end " << end_deg << " deg";
@@ -243,18 +246,7 @@ TEST(DiagnoseProfile, IntervalEndsLieWhereAnIndependentFitCrossesTheChiSquareLin
     if (c.profile_stopped[j] && (near == c.profile_values.size() || std::abs(c.profile_values[j] - c.value) < std::abs(c.profile_values[near] - c.value)))
       near = j;
   ASSERT_LT(near, c.profile_values.size()) << "measured: the steep side's far points stop early";
-  const double theta0 = c.profile_values[near] * M_PI / 180.0;
-  std::vector<ParameterSpec> specs = hidden_effect_baseline();
-  specs.push_back({"afo.theta0", theta0, theta0 - 1, theta0 + 1, true, false});
-  Objective obj({model}, ParameterTransform(specs));
-  SearchOptions so;
-  so.local = "lm";
-  so.starts = 8;
-  so.max_evals = 400;
-  so.local_max_evals = 80;
-  so.seed = 3;
-  so.threads = 2;
-  const double rss = n * std::pow(run_search(obj, so).cost_final, 2);
+  const double rss = independent_rss(c.profile_values[near]);
   const double stopped_rss = n * std::pow(c.profile_rmse_deg[near], 2);  // the profile is the cost (sigma 1 deg here)
   std::printf("stopped point %.3f deg: polish RSS %.4f, independent fit RSS %.4f, line %.4f\n", c.profile_values[near], stopped_rss, rss, c.rss + rise);
   EXPECT_GT(rss, c.rss + rise) << "a stopped point lies above the line";
