@@ -560,9 +560,9 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
     w.score_rs = r0v.dot(sv);
     // Warm-started refit along the extension's profile. Where the residual is correlated, the level above
     // which a profile point is not polished further takes the AR(1) variance inflation along this probe's
-    // effect (the interval's own is taken along the best point's, known only after the profile), twice.
+    // effect (the interval's own is taken along the best point's, known only after the profile).
     double far_inflation = 0.0;
-    if (correlated && sv.allFinite() && sv.squaredNorm() > 0) far_inflation = 2.0 * ar1_variance_inflation(e0, Eigen::MatrixXd(sv), 0);
+    if (correlated && sv.allFinite() && sv.squaredNorm() > 0) far_inflation = ar1_variance_inflation(e0, Eigen::MatrixXd(sv), 0);
     w.rf = refit_candidate(fit, baseline, vbest, *e, w.off, oo, inner, opt.profile_points, d.baseline.n_free + 1, r0.size(), correlated ? &e0 : nullptr, cancel,
                            share, far_inflation);
     if (!w.rf.values_best.empty()) w.ev = w.rf.objective->evaluate_values(w.rf.values_best);

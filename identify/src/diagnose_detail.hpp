@@ -46,9 +46,9 @@ LocalResult polish_lm(const Objective& obj, std::vector<double> u, int max_iter,
 /// baseline fit's evaluation where the trials' residual is correlated in time (measured trials: model
 /// error); the interval's line then rises by the AR(1) sandwich's variance inflation along the
 /// extension's effect (Refit::rise_inflation). A profile point far above the line is not polished
-/// further: more than 16 line-rises above the best point known, the rise there taken with `far_inflation`
-/// where `baseline_eval` is given (> 0; else the largest inflation an AR(1) residual of the baseline's
-/// lag-1 allows, (1 + r) / (1 - r)).
+/// further: more than 16 line-rises above the best point known, the rise there taken, where
+/// `baseline_eval` is given, with twice `far_inflation` (an estimate of the interval's inflation; at most
+/// 1: none, and the largest inflation an AR(1) residual of the baseline's lag-1 allows, (1 + r) / (1 - r)).
 struct Refit {
   std::shared_ptr<Objective> objective;  ///< baseline parameters + the extension, all free
   std::vector<double> values_best;       ///< at the best profile point

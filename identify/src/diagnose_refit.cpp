@@ -88,23 +88,21 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   // it, is not polished further (LmSettings::give_up_above): it only needs to be known to lie above
   // the line. "Far": kFarRises times the line's rise over the best point known before the round (at
   // least the final minimum, so the level is at least the final one). Where the residual is correlated
-  // the rise is taken with the caller's `far_inflation_in` (the diagnosis: twice the AR(1) inflation
-  // along its probe's effect; the stride check: twice the full refit's), else with the largest variance
-  // inflation an AR(1) residual of the baseline's lag-1 allows, (1 + r) / (1 - r): the inflation along
-  // the effect is computed only after the profile. The level depends only on the points before the
-  // round: the same on any number of threads.
+  // the rise is taken with twice the caller's estimate of the interval's inflation, `far_inflation_in`
+  // (the diagnosis: the AR(1) inflation along its probe's effect; the stride check: the full refit's),
+  // where it is above 1 (1 may be ar1_variance_inflation's no-answer), else with the largest variance
+  // inflation an AR(1) residual allows, (1 + r) / (1 - r), r the largest of the baseline residual's
+  // per-channel lag-1 autocorrelations: the inflation along the effect is computed only after the
+  // profile. The level depends only on the points before the round: the same on any number of threads.
   constexpr double kFarRises = 16.0;
   double far_inflation = 1.0;
-  if (baseline_eval && far_inflation_in > 2.0) {  // 2: twice an inflation of 1, which may be its no-answer
-    far_inflation = far_inflation_in;
-  } else if (baseline_eval && baseline_eval->residuals.size() > 2) {
-    const auto& r = baseline_eval->residuals;
-    double num = 0, den = 0;
-    for (std::size_t i = 0; i < r.size(); ++i) {
-      den += r[i] * r[i];
-      if (i > 0) num += r[i] * r[i - 1];
-    }
-    const double lag1 = den > 0 ? std::clamp(num / den, 0.0, 0.99) : 0.99;
+  if (baseline_eval && far_inflation_in > 1.0) {
+    far_inflation = 2.0 * far_inflation_in;
+  } else if (baseline_eval) {
+    double lag1 = 0.0;
+    for (double r : newey_west(*baseline_eval, Eigen::MatrixXd(), false).lag1)
+      if (std::isfinite(r)) lag1 = std::max(lag1, r);
+    lag1 = std::min(lag1, 0.99);
     far_inflation = (1 + lag1) / (1 - lag1);
   }
   auto give_up_level = [&] {

@@ -53,7 +53,7 @@ StrideCheck stride_check(const std::vector<std::shared_ptr<const StanceModel>>& 
     Left& l = left[j];
     ++l.evals;
     l.rf = refit_candidate(sub, ts.specs, sub_values, e, off_user, oo, inner, grid_points, n_params_total - dropped_free, e0.residuals.size(),
-                           correlated ? &e0 : nullptr, cancel, {}, 2.0 * full.rise_inflation);
+                           correlated ? &e0 : nullptr, cancel, {}, full.rise_inflation);
     l.evals += l.rf.evaluations;
     if (l.rf.values_best.empty() || (cancel && cancel->load())) return;
     // Its likelihood-ratio statistic against its own profile at the off value (the subset's baseline
