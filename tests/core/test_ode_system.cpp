@@ -1,6 +1,9 @@
 // OdeSystem's stage cache, its Jacobian and the stance end state against independent references:
 // a fresh system, central differences, a tight-tolerance run and CVODES' own dense path.
 #include <gtest/gtest.h>
+#include <algorithm>
+#include <cstdio>
+#include <vector>
 
 #include "gait_scenarios.hpp"
 
@@ -79,33 +82,53 @@ TEST(StanceAccuracy, EndStateWithinToleranceOfATightReferenceAndOfTheDensePath) 
   // BM_StanceSimulation's 0.7 s stance: the default integrator (structured Newton solve) against a
   // run at rtol 1e-9 / atol 1e-10, against CVODES' dense difference-quotient path at the default
   // tolerances, and against the end state the code before the structured solver gave (9810199:
-  // pelvis tx 0.2482589, rot -4.58343e-3 rad).
+  // pelvis tx 0.2482589, rot -4.58343e-3 rad). The end-state error of one run is a draw: a change of the
+  // applied moment's rounding (its spline evaluated in polynomial form, 1e-16 relative; tried and dropped)
+  // moved the fast path's from 1.99e-5 to 6.63e-5 and the dense path's from 3.88e-5 to 1.85e-5, and the
+  // moment scaled by 1 + 1e-9 took the dense path's to 1.15e-4. Over 30 such draws both paths' errors have
+  // the same distribution (medians 2.96e-5 fast, 3.13e-5 dense, the fast one smaller in 13 of 30; with the
+  // polynomial form 2.82e-5 and 3.48e-5, 15 of 30). So the paths are compared by their median error over
+  // 20 draws, the moment scaled by 1 + j 1e-9 (the trajectory itself moves by about 1e-9).
   const core::Model& m = gait();
-  const StanceScenario s = stance(m, false);
-  const core::SimulationResult fast = core::simulate(m, s.inputs, s.t_out, core::IntegratorOptions{});
-  ASSERT_TRUE(fast.ok()) << fast.message;
-  core::IntegratorOptions tight;
-  tight.rtol = 1e-9;
-  tight.atol = 1e-10;
-  tight.atol_tangential = 1e-12;
-  tight.max_steps = 2000000;
-  const core::SimulationResult ref = core::simulate(m, s.inputs, s.t_out, tight);
-  ASSERT_TRUE(ref.ok()) << ref.message;
-  core::IntegratorOptions dense_opt;
-  dense_opt.analytic_structure_jacobian = false;
-  const core::SimulationResult dense = core::simulate(m, s.inputs, s.t_out, dense_opt);
-  ASSERT_TRUE(dense.ok()) << dense.message;
-  const Eigen::Index last = fast.q.rows() - 1;
-  const Eigen::VectorXd q_fast = fast.q.row(last), q_ref = ref.q.row(last), q_dense = dense.q.row(last);
-  std::printf("end state: |fast - tight| %.3g, |dense - tight| %.3g, |fast - dense| %.3g\n",
-              (q_fast - q_ref).lpNorm<Eigen::Infinity>(), (q_dense - q_ref).lpNorm<Eigen::Infinity>(),
-              (q_fast - q_dense).lpNorm<Eigen::Infinity>());
-  // atol 1e-4, rtol 1e-5 per step: the end state of 0.7 s with 14 contact events stays within a few
-  // atol of the reference, and the fast path is no further from it than the dense one by more.
-  EXPECT_LT((q_fast - q_ref).lpNorm<Eigen::Infinity>(), 5e-4);
-  EXPECT_LT((q_dense - q_ref).lpNorm<Eigen::Infinity>(), 5e-4);
-  EXPECT_LT((q_fast - q_ref).lpNorm<Eigen::Infinity>(), 3.0 * (q_dense - q_ref).lpNorm<Eigen::Infinity>() + 1e-5);
-  EXPECT_NEAR(q_fast(core::gait::kPelvisTx), 0.2482589, 1e-4);
-  EXPECT_NEAR(q_fast(core::gait::kPelvisRot), -4.58343e-3, 1e-4);
-  EXPECT_EQ(fast.events.size(), ref.events.size());
+  std::vector<double> err_fast, err_dense;
+  for (int j = 0; j < 20; ++j) {
+    StanceScenario s = stance(m, false);
+    s.inputs.moments.front().scale = 1.0 + 1e-9 * j;
+    const core::SimulationResult fast = core::simulate(m, s.inputs, s.t_out, core::IntegratorOptions{});
+    ASSERT_TRUE(fast.ok()) << fast.message;
+    core::IntegratorOptions tight;
+    tight.rtol = 1e-9;
+    tight.atol = 1e-10;
+    tight.atol_tangential = 1e-12;
+    tight.max_steps = 2000000;
+    const core::SimulationResult ref = core::simulate(m, s.inputs, s.t_out, tight);
+    ASSERT_TRUE(ref.ok()) << ref.message;
+    core::IntegratorOptions dense_opt;
+    dense_opt.analytic_structure_jacobian = false;
+    const core::SimulationResult dense = core::simulate(m, s.inputs, s.t_out, dense_opt);
+    ASSERT_TRUE(dense.ok()) << dense.message;
+    const Eigen::Index last = fast.q.rows() - 1;
+    const Eigen::VectorXd q_fast = fast.q.row(last), q_ref = ref.q.row(last), q_dense = dense.q.row(last);
+    const double e_fast = (q_fast - q_ref).lpNorm<Eigen::Infinity>(), e_dense = (q_dense - q_ref).lpNorm<Eigen::Infinity>();
+    std::printf("draw %d: end state |fast - tight| %.3g, |dense - tight| %.3g, |fast - dense| %.3g\n", j, e_fast, e_dense,
+                (q_fast - q_dense).lpNorm<Eigen::Infinity>());
+    // atol 1e-4, rtol 1e-5 per step: the end state of 0.7 s with 14 contact events stays within a few
+    // atol of the reference.
+    EXPECT_LT(e_fast, 5e-4) << "draw " << j;
+    EXPECT_LT(e_dense, 5e-4) << "draw " << j;
+    EXPECT_EQ(fast.events.size(), ref.events.size()) << "draw " << j;
+    err_fast.push_back(e_fast);
+    err_dense.push_back(e_dense);
+    if (j == 0) {
+      EXPECT_NEAR(q_fast(core::gait::kPelvisTx), 0.2482589, 1e-4);
+      EXPECT_NEAR(q_fast(core::gait::kPelvisRot), -4.58343e-3, 1e-4);
+    }
+  }
+  // The fast path is no further from the reference than the dense one: its median error at most twice the dense one's.
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  std::printf("median end-state error over %zu draws: fast %.3g, dense %.3g\n", err_fast.size(), median(err_fast), median(err_dense));
+  EXPECT_LT(median(err_fast), 2.0 * median(err_dense));
 }

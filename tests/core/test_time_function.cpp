@@ -117,3 +117,32 @@ TEST(CubicSpline, EvenKnotsFindTheIntervalTheBinarySearchFinds) {
   EXPECT_NEAR(even.eval(t.back()).x, x.back(), 1e-12);
   EXPECT_NEAR(even.eval(t.back() + 0.1).x, x.back() + 0.1 * even.eval(t.back()).xd, 1e-9);
 }
+
+TEST(CubicSpline, NotAKnotSplineReproducesACubicOnUnevenKnots) {
+  // The not-a-knot end conditions make the interpolating spline of a cubic polynomial that polynomial
+  // (its third derivative is one constant): value, slope and curvature must be the closed form's at
+  // random times between uneven knots, and the extrapolation past either end the tangent line.
+  auto p = [](double t) { return 0.3 - 1.2 * t + 0.7 * t * t - 2.1 * t * t * t; };
+  auto dp = [](double t) { return -1.2 + 1.4 * t - 6.3 * t * t; };
+  auto ddp = [](double t) { return 1.4 - 12.6 * t; };
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<double> t{-0.4}, x;
+  for (int i = 0; i < 30; ++i) t.push_back(t.back() + 0.01 + 0.05 * u(rng));
+  for (double ti : t) x.push_back(p(ti));
+  const CubicSpline s(t, x);
+  for (int k = 0; k < 500; ++k) {
+    const double at = t.front() + (t.back() - t.front()) * u(rng);
+    const TimeSample e = s.eval(at);
+    ASSERT_NEAR(e.x, p(at), 1e-11) << "t " << at;
+    ASSERT_NEAR(e.xd, dp(at), 1e-9) << "t " << at;
+    ASSERT_NEAR(e.xdd, ddp(at), 1e-7) << "t " << at;
+  }
+  for (double end : {t.front(), t.back()}) {
+    const double past = end + (end == t.front() ? -0.2 : 0.2);
+    const TimeSample e = s.eval(past);
+    EXPECT_NEAR(e.x, p(end) + dp(end) * (past - end), 1e-10);
+    EXPECT_NEAR(e.xd, dp(end), 1e-9);
+    EXPECT_EQ(e.xdd, 0.0);
+  }
+}
