@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "gait_scenarios.hpp"
 #include "gaitid/core/simulate.hpp"
@@ -182,5 +183,61 @@ TEST(Sensitivity, AGrazingTouchDownGivesNoDerivativeAndACleanOneMatchesCentralDi
     std::printf("d angle / d floor: |fd| %.4g, relative difference %.3g\n", fd.norm(), (se - fd).norm() / fd.norm());
     EXPECT_GT(fd.norm(), 1.0) << "the touch-down must move the swing";
     EXPECT_LT((se - fd).norm(), 3e-3 * fd.norm());
+  }
+}
+
+TEST(Sensitivity, SimultaneousEventsOfCoincidentSpheresMatchCentralDifferences) {
+  // Two spheres at the same point of the pendulum's bob (the clean 5 mm dip of the test above): every
+  // root of one is a root of the other at the same instant, for the nominal and every perturbed floor,
+  // so each root return carries two events, whose jumps the sensitivities must take together (the one
+  // event time's derivative shared). d(angle)/d(floor) must match central differences of rtol 1e-8
+  // simulations as closely as the single sphere's does, and differ from the single sphere's (the pair
+  // pushes twice as hard).
+  const double L = 0.9, r = 0.02, dip = 5e-3;
+  auto model = [&](int spheres) {
+    core::Model m = pendulum_chain(1, L, 2.0);
+    for (int k = 0; k < spheres; ++k) {
+      core::ContactSphere sp;
+      sp.name = "bob" + std::to_string(k);
+      sp.body = 0;
+      sp.center = core::Vec2(0.0, -L);
+      sp.radius = r;
+      m.contacts.push_back(sp);
+    }
+    m.floor_height = -L - r + dip;
+    return m;
+  };
+  const std::vector<double> t = gaitid::test::linspace(0.0, 1.2, 61);
+  Eigen::VectorXd single;
+  for (int spheres : {1, 2}) {
+    const core::Model m = model(spheres);
+    core::SimulationInputs in = gaitid::test::free_inputs(m);
+    in.q0(0) = 0.5;
+    const double eps = 1e-7;
+    core::Model moved = m;
+    moved.floor_height += eps;
+    const core::SensitivityResult s = core::simulate_sensitivities(m, in, {{&moved, &in, eps}}, t, tight(1e-8));
+    ASSERT_TRUE(s.nominal.ok()) << s.nominal.message;
+    ASSERT_FALSE(s.nominal.events.empty());
+    std::size_t shared = 0;  // events at the same instant as the one before
+    for (std::size_t i = 1; i < s.nominal.events.size(); ++i) shared += s.nominal.events[i].t == s.nominal.events[i - 1].t;
+    std::printf("%d sphere(s): %zu events, %zu at the instant of the one before, grazing %d\n", spheres, s.nominal.events.size(), shared,
+                s.grazing_events);
+    EXPECT_EQ(s.grazing_events, 0);
+    if (spheres == 2) EXPECT_EQ(2 * shared, s.nominal.events.size()) << "every event in pairs";
+    const double h = 1e-5;
+    core::Model up = m, dn = m;
+    up.floor_height += h;
+    dn.floor_height -= h;
+    const core::SimulationResult a = core::simulate(up, in, t, tight(1e-8)), b = core::simulate(dn, in, t, tight(1e-8));
+    ASSERT_TRUE(a.ok() && b.ok());
+    ASSERT_EQ(a.events.size(), s.nominal.events.size());
+    ASSERT_EQ(b.events.size(), s.nominal.events.size());
+    const Eigen::VectorXd fd = (a.q.col(0) - b.q.col(0)) / (2 * h), se = s.derivative[0].q.col(0);
+    std::printf("  d angle / d floor: |fd| %.4g, relative difference %.3g\n", fd.norm(), (se - fd).norm() / fd.norm());
+    EXPECT_GT(fd.norm(), 1.0);
+    EXPECT_LT((se - fd).norm(), 3e-3 * fd.norm());
+    if (spheres == 1) single = se;
+    else EXPECT_GT((se - single).norm(), 0.05 * single.norm()) << "two spheres are not one";
   }
 }
