@@ -67,7 +67,10 @@ done < <(grf_of "$W/mv/fit.yaml")
 # subject01's right stance (markers, OpenSim's segments): measured ankle 1.96 deg, vertical GRF 9.1 % body
 # weight (r 0.96), impulse 1.01, fore-aft 10.0 % (pelvis driven: 47 % and r 0.23); search seeds 1-3:
 # 8.7-9.1 %. With the GRF term switched off the fit lands at 0.3-0.6 deg but 19.6-23.1 % body weight
-# (seeds 1-3): the GRF term, not the split alone, meets the vertical bound.
+# (seeds 1-3): the GRF term, not the split alone, meets the vertical bound. The vertical bound holds for the
+# shipped 16-start search only: with 32 starts the likelihood finds a better minimum (sum of ln RMSE 9.11 ->
+# 8.48) at ankle 0.52 deg and 13.7 % body weight, and a rounding-level change of the drivers sent seeds 1-3 to
+# 12.3, 14.0 and 9.2 % (README, "subject01's GRF figure is a local minimum").
 "$G" fit "$SRC/configs/subject01.yaml" --out "$W/sf" --quiet --threads 2 > /dev/null 2>&1 || bad "fit subject01"
 r=$(awk '/^rmse_deg:/{print $2; exit}' "$W/sf/fit.yaml")
 le "${r:-99}" 2.5 && ok || bad "subject01: ankle RMSE '$r' deg (expected <= 2.5)"

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "gait_scenarios.hpp"
 #include "gaitid/core/simulate.hpp"
@@ -22,6 +23,21 @@ core::IntegratorOptions tight(double rtol = 1e-9) {
   o.atol_tangential = 1e-3 * rtol;
   o.max_steps = 2000000;
   return o;
+}
+
+/// d(angle)/d(floor height) of a pendulum by central differences of rtol 1e-8 simulations 1e-5 m either
+/// side, each with the nominal's `events` contact events; empty (and a failure recorded) otherwise.
+Eigen::VectorXd floor_difference(const core::Model& m, const core::SimulationInputs& in, const std::vector<double>& t, std::size_t events) {
+  const double h = 1e-5;
+  core::Model up = m, dn = m;
+  up.floor_height += h;
+  dn.floor_height -= h;
+  const core::SimulationResult a = core::simulate(up, in, t, tight(1e-8)), b = core::simulate(dn, in, t, tight(1e-8));
+  EXPECT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a.events.size(), events);
+  EXPECT_EQ(b.events.size(), events);
+  if (!a.ok() || !b.ok() || a.events.size() != events || b.events.size() != events) return {};
+  return (a.q.col(0) - b.q.col(0)) / (2 * h);
 }
 }  // namespace
 
@@ -171,15 +187,8 @@ TEST(Sensitivity, AGrazingTouchDownGivesNoDerivativeAndACleanOneMatchesCentralDi
       continue;
     }
     EXPECT_EQ(s.grazing_events, 0);
-    const double h = 1e-5;
-    core::Model up = m, dn = m;
-    up.floor_height += h;
-    dn.floor_height -= h;
-    const core::SimulationResult a = core::simulate(up, in, t, tight(1e-8)), b = core::simulate(dn, in, t, tight(1e-8));
-    ASSERT_TRUE(a.ok() && b.ok());
-    ASSERT_EQ(a.events.size(), s.nominal.events.size());
-    ASSERT_EQ(b.events.size(), s.nominal.events.size());
-    const Eigen::VectorXd fd = (a.q.col(0) - b.q.col(0)) / (2 * h), se = s.derivative[0].q.col(0);
+    const Eigen::VectorXd fd = floor_difference(m, in, t, s.nominal.events.size()), se = s.derivative[0].q.col(0);
+    ASSERT_GT(fd.size(), 0);
     std::printf("d angle / d floor: |fd| %.4g, relative difference %.3g\n", fd.norm(), (se - fd).norm() / fd.norm());
     EXPECT_GT(fd.norm(), 1.0) << "the touch-down must move the swing";
     EXPECT_LT((se - fd).norm(), 3e-3 * fd.norm());
@@ -224,20 +233,18 @@ TEST(Sensitivity, SimultaneousEventsOfCoincidentSpheresMatchCentralDifferences) 
     std::printf("%d sphere(s): %zu events, %zu at the instant of the one before, grazing %d\n", spheres, s.nominal.events.size(), shared,
                 s.grazing_events);
     EXPECT_EQ(s.grazing_events, 0);
-    if (spheres == 2) EXPECT_EQ(2 * shared, s.nominal.events.size()) << "every event in pairs";
-    const double h = 1e-5;
-    core::Model up = m, dn = m;
-    up.floor_height += h;
-    dn.floor_height -= h;
-    const core::SimulationResult a = core::simulate(up, in, t, tight(1e-8)), b = core::simulate(dn, in, t, tight(1e-8));
-    ASSERT_TRUE(a.ok() && b.ok());
-    ASSERT_EQ(a.events.size(), s.nominal.events.size());
-    ASSERT_EQ(b.events.size(), s.nominal.events.size());
-    const Eigen::VectorXd fd = (a.q.col(0) - b.q.col(0)) / (2 * h), se = s.derivative[0].q.col(0);
+    if (spheres == 2) {
+      EXPECT_EQ(2 * shared, s.nominal.events.size()) << "every event in pairs";
+    }
+    const Eigen::VectorXd fd = floor_difference(m, in, t, s.nominal.events.size()), se = s.derivative[0].q.col(0);
+    ASSERT_GT(fd.size(), 0);
     std::printf("  d angle / d floor: |fd| %.4g, relative difference %.3g\n", fd.norm(), (se - fd).norm() / fd.norm());
     EXPECT_GT(fd.norm(), 1.0);
     EXPECT_LT((se - fd).norm(), 3e-3 * fd.norm());
-    if (spheres == 1) single = se;
-    else EXPECT_GT((se - single).norm(), 0.05 * single.norm()) << "two spheres are not one";
+    if (spheres == 1) {
+      single = se;
+    } else {
+      EXPECT_GT((se - single).norm(), 0.05 * single.norm()) << "two spheres are not one";
+    }
   }
 }
