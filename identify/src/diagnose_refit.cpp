@@ -95,6 +95,9 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   // per-channel lag-1 autocorrelations: the inflation along the effect is computed only after the
   // profile. The level depends only on the points before the round: the same on any number of threads.
   constexpr double kFarRises = 16.0;
+  const double n = static_cast<double>(n_residuals);
+  // The interval line's rise over a profile minimum of RSS m, white noise: chi2(1, 0.95) s^2, s^2 = m / (n - p).
+  auto white_rise = [&](double m) { return 3.841 * m / std::max(1.0, n - n_params_total); };
   double far_inflation = 1.0;
   if (baseline_eval && far_inflation_in > 1.0) {
     far_inflation = 2.0 * far_inflation_in;
@@ -106,12 +109,11 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
     far_inflation = (1 + lag1) / (1 - lag1);
   }
   auto give_up_level = [&] {
-    const double n = static_cast<double>(n_residuals);
     double m = std::numeric_limits<double>::infinity();
     for (const auto& p : pts)
       if (!p.failed && std::isfinite(p.cost)) m = std::min(m, n * p.cost * p.cost);
     if (!std::isfinite(m) || !(n > 0)) return std::numeric_limits<double>::infinity();
-    const double far = m + kFarRises * 3.841 * m / std::max(1.0, n - n_params_total) * far_inflation;
+    const double far = m + kFarRises * white_rise(m) * far_inflation;
     return std::sqrt(far / n);
   };
   // Evaluate the profile at u values in parallel, each warm-started from the predicted start below, else
@@ -257,7 +259,6 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
     if (b + 1 < pts.size()) us.push_back(0.5 * (pts[b].u + pts[b + 1].u));
     evaluate(us);
   }
-  const double n = static_cast<double>(n_residuals);
   auto rss = [&](std::size_t i) { return n * pts[i].cost * pts[i].cost; };
   // Repair the profile where it is not convex near its minimum: a point whose neighbours' chord lies
   // within twice the interval's threshold rise (chi2(1, 0.95) s^2) of the minimum, and which lies
@@ -269,7 +270,7 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   // [1.61, 5.04]. No extra evaluations where the profile is convex.
   for (int pass = 0; pass < 3; ++pass) {
     const double m = rss(best_index());
-    const double quarter = 0.25 * 3.841 * m / std::max(1.0, n - n_params_total);
+    const double quarter = 0.25 * white_rise(m);
     std::vector<double> us;
     std::vector<std::vector<double>> starts;
     for (std::size_t i = 1; i + 1 < pts.size(); ++i) {
@@ -310,7 +311,7 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   // crosses that line.
   auto threshold = [&] {
     const double m = rss(best_index());
-    return m + 3.841 * m / std::max(1.0, n - n_params_total) * out.rise_inflation;
+    return m + white_rise(m) * out.rise_inflation;
   };
   // Where the extension matters (the profile at its off value lies above the line), each end is
   // refined twice: the outer point of the crossing is polished again from the inner point's
