@@ -90,21 +90,21 @@ TEST(StanceAccuracy, EndStateWithinToleranceOfATightReferenceAndOfTheDensePath) 
   // polynomial form 2.82e-5 and 3.48e-5, 15 of 30). So the paths are compared by their median error over
   // 20 draws, the moment scaled by 1 + j 1e-9 (the trajectory itself moves by about 1e-9).
   const core::Model& m = gait();
+  core::IntegratorOptions tight;
+  tight.rtol = 1e-9;
+  tight.atol = 1e-10;
+  tight.atol_tangential = 1e-12;
+  tight.max_steps = 2000000;
+  core::IntegratorOptions dense_opt;
+  dense_opt.analytic_structure_jacobian = false;
   std::vector<double> err_fast, err_dense;
   for (int j = 0; j < 20; ++j) {
     StanceScenario s = stance(m, false);
     s.inputs.moments.front().scale = 1.0 + 1e-9 * j;
     const core::SimulationResult fast = core::simulate(m, s.inputs, s.t_out, core::IntegratorOptions{});
     ASSERT_TRUE(fast.ok()) << fast.message;
-    core::IntegratorOptions tight;
-    tight.rtol = 1e-9;
-    tight.atol = 1e-10;
-    tight.atol_tangential = 1e-12;
-    tight.max_steps = 2000000;
     const core::SimulationResult ref = core::simulate(m, s.inputs, s.t_out, tight);
     ASSERT_TRUE(ref.ok()) << ref.message;
-    core::IntegratorOptions dense_opt;
-    dense_opt.analytic_structure_jacobian = false;
     const core::SimulationResult dense = core::simulate(m, s.inputs, s.t_out, dense_opt);
     ASSERT_TRUE(dense.ok()) << dense.message;
     const Eigen::Index last = fast.q.rows() - 1;

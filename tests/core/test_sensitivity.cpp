@@ -25,6 +25,23 @@ core::IntegratorOptions tight(double rtol = 1e-9) {
   return o;
 }
 
+/// A pendulum (L 0.9 m, 2 kg bob) carrying `spheres` contact spheres (r 2 cm) at one point, the bob, over
+/// a floor that their lowest point reaches by `dip` at the bottom of the swing.
+constexpr double kBobL = 0.9, kBobR = 0.02;
+core::Model bob_over_floor(double dip, int spheres = 1) {
+  core::Model m = pendulum_chain(1, kBobL, 2.0);
+  for (int k = 0; k < spheres; ++k) {
+    core::ContactSphere sp;
+    sp.name = "bob" + std::to_string(k);
+    sp.body = 0;
+    sp.center = core::Vec2(0.0, -kBobL);
+    sp.radius = kBobR;
+    m.contacts.push_back(sp);
+  }
+  m.floor_height = -kBobL - kBobR + dip;
+  return m;
+}
+
 /// d(angle)/d(floor height) of a pendulum by central differences of rtol 1e-8 simulations 1e-5 m either
 /// side, each with the nominal's `events` contact events; empty (and a failure recorded) otherwise.
 Eigen::VectorXd floor_difference(const core::Model& m, const core::SimulationInputs& in, const std::vector<double>& t, std::size_t events) {
@@ -159,16 +176,8 @@ TEST(Sensitivity, AGrazingTouchDownGivesNoDerivativeAndACleanOneMatchesCentralDi
   // time is no smooth function of the floor height: NaN and a grazing count (steps of at most 20 us
   // so that the integrator sees a contact of about 60 us). With dip 5 mm it is a clean crossing, and
   // d(angle)/d(floor) matches central differences of rtol 1e-8 simulations.
-  const double L = 0.9, r = 0.02;
   for (double dip : {1e-9, 5e-3}) {
-    core::Model m = pendulum_chain(1, L, 2.0);
-    core::ContactSphere sp;
-    sp.name = "bob";
-    sp.body = 0;
-    sp.center = core::Vec2(0.0, -L);
-    sp.radius = r;
-    m.contacts.push_back(sp);
-    m.floor_height = -L - r + dip;
+    const core::Model m = bob_over_floor(dip);
     core::SimulationInputs in = gaitid::test::free_inputs(m);
     in.q0(0) = 0.5;
     const std::vector<double> t = gaitid::test::linspace(0.0, 1.2, 61);
@@ -202,24 +211,10 @@ TEST(Sensitivity, SimultaneousEventsOfCoincidentSpheresMatchCentralDifferences) 
   // event time's derivative shared). d(angle)/d(floor) must match central differences of rtol 1e-8
   // simulations as closely as the single sphere's does, and differ from the single sphere's (the pair
   // pushes twice as hard).
-  const double L = 0.9, r = 0.02, dip = 5e-3;
-  auto model = [&](int spheres) {
-    core::Model m = pendulum_chain(1, L, 2.0);
-    for (int k = 0; k < spheres; ++k) {
-      core::ContactSphere sp;
-      sp.name = "bob" + std::to_string(k);
-      sp.body = 0;
-      sp.center = core::Vec2(0.0, -L);
-      sp.radius = r;
-      m.contacts.push_back(sp);
-    }
-    m.floor_height = -L - r + dip;
-    return m;
-  };
   const std::vector<double> t = gaitid::test::linspace(0.0, 1.2, 61);
   Eigen::VectorXd single;
   for (int spheres : {1, 2}) {
-    const core::Model m = model(spheres);
+    const core::Model m = bob_over_floor(5e-3, spheres);
     core::SimulationInputs in = gaitid::test::free_inputs(m);
     in.q0(0) = 0.5;
     const double eps = 1e-7;
