@@ -40,13 +40,14 @@ double pearson(const std::vector<double>& x, const std::vector<double>& y, doubl
 /// The ankle angle's RMSE (deg) of an evaluation (its cost with the ankle alone at sigma 1 deg).
 double ankle_rmse_deg(const Evaluation& e) { return channel_rmse(e)[static_cast<std::size_t>(Channel::Ankle)]; }
 
-/// A candidate's 95 % interval for a sentence: "[lo, hi]", and which end is the catalogue's refit bound
-/// rather than a crossing of the interval's line (an interval cut there is not the data's).
+/// A candidate's 95 % interval for a sentence: "[lo, hi]", and which end is where the profile stopped
+/// (the catalogue's outer limit) rather than a crossing of the interval's line (an interval cut there is
+/// not the data's).
 std::string interval_text(const CandidateResult& c) {
   std::string s = "[" + fmt(c.ci_lo, 3) + ", " + fmt(c.ci_hi, 3) + "]";
   if (c.ci_open == "no") return s;
   const char* which = c.ci_open == "both" ? "both ends are" : c.ci_open == "lower" ? "the lower end is" : "the upper end is";
-  return s + " (" + which + " the catalogue's refit bound: the data allow values beyond it)";
+  return s + " (" + which + " where the profile stops (the catalogue's outer limit): the data allow values beyond it)";
 }
 
 /// A stride-checked candidate's left-out values and how they compare with its interval, for a sentence.
@@ -193,7 +194,7 @@ void decide_verdict(Diagnosis& d, const DiagnoseOptions& opt, bool have_heldout)
     if (earns_together(c) && !earns(c)) v.stride_rejected.push_back(c.name);
   const std::string rejected_text = stride_rejected_text(d.candidates, v.stride_rejected);
   // Where the strides disagree (the check ran), the verdict's interval takes in the jackknife's, and
-  // an end moved to the catalogue's bound says so.
+  // an end moved to the catalogue's outer limit says so.
   auto widen_by_strides = [&](const CandidateResult& c) {
     const StrideCheck& s = c.strides;
     if (!s.done || !s.disagree) return;

@@ -41,15 +41,15 @@ DiagnosisChain diagnose_chain(const std::vector<std::shared_ptr<const StanceMode
       ch.stop = "the named candidate's refit is missing";
       break;
     }
-    // The next baseline: the candidate's refit, its extension parameter free within the catalogue's bounds.
+    // The next baseline: the candidate's refit, its extension parameter free within the catalogue's outer limits.
     const ExtensionParameter& ep = find_extension(c->name).parameter;
     std::vector<ParameterSpec> next = d.baseline_specs;
     for (std::size_t i = 0; i < next.size(); ++i)
       if (!next[i].fixed) next[i].initial = std::clamp(c->parameters[i].value, next[i].lower, next[i].upper);
     ParameterSpec x;
     x.name = ep.parameter;
-    x.lower = std::min(ep.lower, ep.upper) * ep.to_model;
-    x.upper = std::max(ep.lower, ep.upper) * ep.to_model;
+    x.lower = std::min(ep.outer_lower, ep.outer_upper) * ep.to_model;
+    x.upper = std::max(ep.outer_lower, ep.outer_upper) * ep.to_model;
     if (x.lower > x.upper) std::swap(x.lower, x.upper);
     x.log_scale = ep.log_scale && x.lower > 0;
     x.initial = std::clamp(c->parameters.back().value, x.lower, x.upper);

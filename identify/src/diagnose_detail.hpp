@@ -58,10 +58,11 @@ struct Refit {
   /// per grid point: its polish stopped far above the interval's line (its RMSE an upper bound there)
   std::vector<bool> point_gave_up;
   double value = 0, ci_lo = 0, ci_hi = 0;  ///< model units, from the profile
-  /// That end is the refit's bound (the profile stays below the line up to it) and the bound is not the
-  /// extension's off value (a damping's 0 is where the effect ends, not a search limit).
+  /// That end is where the profile stops (below the line up to it: the extension's outer limit, or the
+  /// grid's end where the profile could not go on) and it is not the extension's off value (a damping's 0
+  /// is where the effect ends, not a search limit).
   bool lo_at_bound = false, hi_at_bound = false;
-  double lower = 0, upper = 0;           ///< the profile's range (model units)
+  double lower = 0, upper = 0;           ///< the profile's range (model units): the grid's, and any points past it
   bool log_scale = false;
   /// The interval line's rise over chi2(1, 0.95) s^2: 1 for white residuals, else the AR(1) sandwich
   /// variance inflation along the extension's effect at the best point (residual_covariance.hpp).

@@ -4,7 +4,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <tuple>
+#include <utility>
 
 #include "diagnose_detail.hpp"
 #include "parallel.hpp"
@@ -50,17 +53,22 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   const ExtensionParameter& ep = e.parameter;
   std::vector<ParameterSpec> specs = base_specs;
   for (std::size_t i = 0; i < specs.size(); ++i) specs[i].initial = base_values[i];
+  // The extension's bounds (model units): the coarse grid's, and the outer limits the profile may
+  // reach past them where it has not crossed its line at the grid's end (ExtensionParameter).
+  auto model_range = [&](double lo_user, double hi_user) {
+    double lo = std::min(lo_user, off_user) * ep.to_model, hi = std::max(hi_user, off_user) * ep.to_model;
+    if (lo > hi) std::swap(lo, hi);
+    return std::pair{lo, hi};
+  };
+  const std::pair<double, double> grid_range = model_range(ep.lower, ep.upper);
+  const double grid_lower = grid_range.first, grid_upper = grid_range.second;
   ParameterSpec x;
   x.name = ep.parameter;
-  x.lower = std::min(ep.lower, off_user) * ep.to_model;
-  x.upper = std::max(ep.upper, off_user) * ep.to_model;
-  if (x.lower > x.upper) std::swap(x.lower, x.upper);
+  std::tie(x.lower, x.upper) = model_range(std::min(ep.outer_lower, ep.lower), std::max(ep.outer_upper, ep.upper));
   x.log_scale = ep.log_scale;
   x.initial = off_user * ep.to_model;
   specs.push_back(x);
   Refit out;
-  out.lower = x.lower;
-  out.upper = x.upper;
   out.log_scale = x.log_scale;
   out.objective = std::make_shared<Objective>(fit, ParameterTransform(specs), oo);
   // Profile coordinate: u = value or log(value).
@@ -220,7 +228,8 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
     }
     std::sort(pts.begin(), pts.end(), [](const Point& a, const Point& b) { return a.u < b.u; });
   };
-  const double ulo = to_u(x.lower), uhi = to_u(x.upper);
+  const double ulo = to_u(grid_lower), uhi = to_u(grid_upper);
+  const double outer_lo = to_u(x.lower), outer_hi = to_u(x.upper);
   std::vector<double> coarse{to_u(x.initial)};
   const int g = std::max(3, grid_points);
   for (int i = 0; i < g; ++i) {
@@ -252,6 +261,35 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
       if (pts[i].cost < pts[b].cost) b = i;
     return b;
   };
+  auto rss = [&](std::size_t i) { return n * pts[i].cost * pts[i].cost; };
+  // Past the grid: where the profile's outermost point on a side still lies below the line `thr()`
+  // (and is not the off value: a damping's 0 is where the effect ends), the profile goes on by the
+  // grid's step, continued from the two outermost points, until it crosses the line or reaches the
+  // outer limit. A truth beyond the grid (AFO damping 12 on a grid to 10) gets its minimum and its
+  // interval instead of an interval cut at the grid's end. Nothing changes where the profile crosses
+  // the line within the grid.
+  const double u_off = to_u(x.initial);
+  const double grid_step = (uhi - ulo) / (g - 1.0);
+  auto extend = [&](const std::function<double()>& thr) {
+    auto open = [&](std::size_t i, double limit) {
+      const double tol = 1e-12 * std::max(1.0, std::abs(limit));
+      return !pts[i].failed && std::isfinite(pts[i].cost) && std::abs(pts[i].u - limit) > tol && std::abs(pts[i].u - u_off) > tol &&
+             rss(i) <= thr();
+    };
+    while (!pts.empty() && !(cancel && cancel->load())) {
+      std::vector<double> us;
+      if (open(0, outer_lo)) us.push_back(std::max(outer_lo, pts.front().u - grid_step));
+      if (open(pts.size() - 1, outer_hi)) us.push_back(std::min(outer_hi, pts.back().u + grid_step));
+      if (us.empty()) break;
+      evaluate(us);
+    }
+  };
+  // The white-noise line over the best point so far (the AR(1) inflation is known only after the
+  // profile; the interval's own line is checked again below).
+  extend([&] {
+    const double m = rss(best_index());
+    return m + white_rise(m);
+  });
   for (int round = 0; round < 5; ++round) {
     const std::size_t b = best_index();
     std::vector<double> us;
@@ -259,7 +297,6 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
     if (b + 1 < pts.size()) us.push_back(0.5 * (pts[b].u + pts[b + 1].u));
     evaluate(us);
   }
-  auto rss = [&](std::size_t i) { return n * pts[i].cost * pts[i].cost; };
   // Repair the profile where it is not convex near its minimum: a point whose neighbours' chord lies
   // within twice the interval's threshold rise (chi2(1, 0.95) s^2) of the minimum, and which lies
   // above that chord by more than a quarter of the rise, is polished again from its lower
@@ -313,13 +350,15 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
     const double m = rss(best_index());
     return m + white_rise(m) * out.rise_inflation;
   };
+  // The interval's own line, raised by the AR(1) inflation on a measured trial, may lie above points
+  // where the white-noise line stopped the profile: it goes on past them.
+  if (out.rise_inflation > 1.0) extend(threshold);
   // Where the extension matters (the profile at its off value lies above the line), each end is
   // refined twice: the outer point of the crossing is polished again from the inner point's
   // solution, and a new point is put at the linear crossing, warm-started there too. Points far
   // from the minimum are warm-started from the baseline fit or from a coarse neighbour, and their
   // polish can stop short of the profile: measured on afo_neutral_angle (hidden-effect seed 22),
   // RSS 6.96 at 5 deg where a multi-start fit reaches 6.83.
-  const double u_off = to_u(x.initial);
   const auto off_it = std::find_if(pts.begin(), pts.end(), [&](const Point& p) { return p.u == u_off; });
   const bool matters = off_it != pts.end() && n * off_it->cost * off_it->cost > threshold();
   // The ends read the values of the points on either side of each crossing: from here on, no point's
@@ -406,14 +445,19 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
     }
   }
   // The ends: the first crossing of the line on each side of the best point, linear between
-  // profile points; a bound where the profile never crosses it.
-  double lo = ulo, hi = uhi;
+  // profile points; the profile's outermost point where it never crosses it (the outer limit, or
+  // the grid's end where the profile could not go on: a failed simulation there).
+  const double u_first = pts.front().u < ulo - 1e-9 * grid_step ? pts.front().u : ulo;
+  const double u_last = pts.back().u > uhi + 1e-9 * grid_step ? pts.back().u : uhi;
+  double lo = u_first, hi = u_last;
   at_crossings(thr, [&](std::size_t inner, std::size_t outer) {
     const double f = (thr - rss(inner)) / (rss(outer) - rss(inner));
     (outer < inner ? lo : hi) = pts[inner].u + f * (pts[outer].u - pts[inner].u);
   });
-  out.lo_at_bound = lo == ulo && std::abs(ulo - u_off) > 1e-12 * std::max(1.0, std::abs(ulo));
-  out.hi_at_bound = hi == uhi && std::abs(uhi - u_off) > 1e-12 * std::max(1.0, std::abs(uhi));
+  out.lo_at_bound = lo == u_first && std::abs(u_first - u_off) > 1e-12 * std::max(1.0, std::abs(u_first));
+  out.hi_at_bound = hi == u_last && std::abs(u_last - u_off) > 1e-12 * std::max(1.0, std::abs(u_last));
+  out.lower = u_first == ulo ? grid_lower : from_u(u_first);
+  out.upper = u_last == uhi ? grid_upper : from_u(u_last);
   out.value = from_u(u_hat);
   out.ci_lo = from_u(std::min(lo, u_hat));
   out.ci_hi = from_u(std::max(hi, u_hat));

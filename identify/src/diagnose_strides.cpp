@@ -125,9 +125,11 @@ void stride_statistics(StrideCheck& s, double value, double ci_lo, double ci_hi,
   s.q = s.se_profile_u > 0 ? static_cast<double>(n - 1) * s.se_u * s.se_u / (s.se_profile_u * s.se_profile_u)
                            : std::numeric_limits<double>::infinity();
   s.disagree = !(s.q <= s.q_threshold);
-  // The jackknife interval within the catalogue's range (which holds the off value).
+  // The jackknife interval within the range the profile may reach (the catalogue's outer limits,
+  // which hold the off value).
   const double off_u = to_u(s.off);
-  const double range_lo = std::min({to_u(ep.lower), to_u(ep.upper), off_u}), range_hi = std::max({to_u(ep.lower), to_u(ep.upper), off_u});
+  const double range_lo = std::min({to_u(ep.outer_lower), to_u(ep.outer_upper), off_u}),
+               range_hi = std::max({to_u(ep.outer_lower), to_u(ep.outer_upper), off_u});
   double ulo = uc - s.t_quantile * s.se_u, uhi = uc + s.t_quantile * s.se_u;
   if (!(ulo > range_lo)) ulo = range_lo;  // NaN too: the whole range
   if (!(uhi < range_hi)) uhi = range_hi;

@@ -52,9 +52,18 @@ Extension extension(const char* name, const char* description, const char* key, 
   e.parameter.unit = unit;
   e.parameter.lower = lower;
   e.parameter.upper = upper;
+  e.parameter.outer_lower = lower;
+  e.parameter.outer_upper = upper;
   e.parameter.log_scale = log_scale;
   e.parameter.probe = probe;
   e.needs_afo = needs_afo;
+  return e;
+}
+
+/// The profile may go on past the grid's bounds to these (user units).
+Extension beyond(Extension e, double outer_lower, double outer_upper) {
+  e.parameter.outer_lower = outer_lower;
+  e.parameter.outer_upper = outer_upper;
   return e;
 }
 
@@ -129,17 +138,20 @@ std::vector<ParameterInfo> make_table() {
   p.range = kNonNegative;
   p.switches_on = &ModelOptions::afo;
   p.extension = extension("afo_damping", "viscous damping of the AFO", "c", 1.0, "N m s/rad", 0.0, 10.0, false, 0.5, true);
+  p.extension = beyond(p.extension, 0.0, 40.0);
   t.push_back(source(p, 0.0));
   p = row("afo.theta0", "AFO: rest angle of the spring (+ dorsiflexion)", "rad", [](ModelOptions& o) -> double& { return o.afo_theta0; });
   p.switches_on = &ModelOptions::afo;
   p.extension = extension("afo_neutral_angle", "the AFO's rest angle differs from 0", "theta0_deg", kDeg, "deg", -15.0, 15.0, false,
                           1.0, true);
+  p.extension = beyond(p.extension, -30.0, 30.0);
   t.push_back(p);
   p = row("afo.k_pf", "AFO: stiffness in plantarflexion (< 0: afo.k on both sides)", "N m/rad",
           [](ModelOptions& o) -> double& { return o.afo_k_pf; }, true);
   p.switches_on = &ModelOptions::afo;
   p.extension = extension("afo_bilinear", "different AFO stiffness in plantarflexion (k_pf) and dorsiflexion (k)", "k_pf", 1.0,
                           "N m/rad", 1.0, 1000.0, true, 1.5, true);
+  p.extension = beyond(p.extension, 1.0, 1.0e4);
   p.extension.off_value = [](const Extension&, const ModelOptions& o) { return o.afo_k_pf >= 0 ? o.afo_k_pf : o.afo_k; };
   p.extension.enabled = [](const ModelOptions& o) { return o.afo_k_pf >= 0.0; };
   p.extension.redefines = "afo.k";
@@ -154,6 +166,7 @@ std::vector<ParameterInfo> make_table() {
   p.range = kNonNegative;
   p.extension = extension("metatarsal_damping", "viscous damping of the metatarsal spring", "c", 1.0, "N m s/rad", 0.0, 60.0, false,
                           2.0, false);
+  p.extension = beyond(p.extension, 0.0, 240.0);
   t.push_back(p);
 
   // A fourth sphere under the stance midfoot (every midfoot.* parameter puts it on).
@@ -165,6 +178,7 @@ std::vector<ParameterInfo> make_table() {
                           false);
   p.extension.extra_keys = {{"radius_mm", "midfoot.radius", 1e-3, "mm"}};
   p.extension.off_value = [](const Extension& e, const ModelOptions&) { return e.parameter.lower; };  // the softest sphere: carries next to nothing
+  // No profile past 1e9 N/m^n: a midfoot sphere stiffer than the heel's and forefoot's by orders of magnitude.
   p.extension.enabled = [](const ModelOptions& o) { return o.midfoot; };
   t.push_back(p);
   p = row("midfoot.radius", "midfoot sphere: radius", "m", [](ModelOptions& o) -> double& { return o.midfoot_radius; });
@@ -177,22 +191,26 @@ std::vector<ParameterInfo> make_table() {
           [](ModelOptions& o) -> double& { return o.moment_delay; });
   p.extension = extension("moment_delay", "a time shift between the measured moment and the kinematics (+: the moment acts later)",
                           "delay_ms", 1e-3, "ms", -50.0, 50.0, false, 5.0, false);
+  p.extension = beyond(p.extension, -100.0, 100.0);
   t.push_back(p);
   p = row("ground_offset", "floor height relative to the assumed one (+: higher)", "m", [](ModelOptions& o) -> double& { return o.ground_offset; });
   p.extension = extension("ground_offset", "the floor sits higher (+) or lower than assumed", "offset_mm", 1e-3, "mm", -15.0, 15.0, false,
                           1.0, false);
+  p.extension = beyond(p.extension, -30.0, 30.0);
   t.push_back(p);
   p = row("activation_tau", "first-order lag of the applied ankle moment (activation dynamics): time constant; 0 = none", "s",
           [](ModelOptions& o) -> double& { return o.activation_tau; });
   p.range = ValueRange{0.0, 0.5, false, false};
   p.extension = extension("activation_lag", "the applied moment lags the measured one by a first-order activation lag (time constant tau)",
                           "tau_ms", 1e-3, "ms", 0.0, 150.0, false, 5.0, false);
+  p.extension = beyond(p.extension, 0.0, 500.0);  // p.range: 0.5 s
   t.push_back(p);
   p = row("contact.heel.pad_n", "heel spheres: normal force exponent, the force at model.contact.heel.pad_depth (3 mm) kept; 0 = contact.heel.n",
           "1", [](ModelOptions& o) -> double& { return o.heel_pad_n; });
   p.range = ValueRange{0.0, 3.0, false, false};  // and not in (0, 1): model_option_problems
   p.extension = extension("heel_pad_exponent", "the heel pad's force-penetration curve has another exponent (the same force at contact.heel.pad_depth)", "n",
                           1.0, "1", 1.0, 3.0, false, 0.1, false);
+  // No profile past [1, 3]: the model takes no exponent above 3 (p.range) nor in (0, 1).
   p.extension.off_value = [](const Extension&, const ModelOptions& o) { return o.heel_pad_n != 0.0 ? o.heel_pad_n : o.heel.n; };
   t.push_back(p);
   p = row("foot.heel_drop", "stance foot: heel sphere lowered relative to the forefoot (a shoe's heel-to-forefoot drop, + heel thicker)",
@@ -200,6 +218,7 @@ std::vector<ParameterInfo> make_table() {
   p.range = ValueRange{-0.03, 0.05, false, false};
   p.extension = extension("heel_drop", "the heel sits lower than the forefoot by more than assumed (a shoe's drop, + heel thicker)",
                           "drop_mm", 1e-3, "mm", -20.0, 20.0, false, 1.0, false);
+  p.extension = beyond(p.extension, -30.0, 30.0);  // p.range: -30 to 50 mm
   t.push_back(p);
   p = row("alpha", "scale of the measured ankle moment", "1", [](ModelOptions& o) -> double& { return o.alpha; });
   p.range = kNonNegative;

@@ -53,6 +53,25 @@ void print(const Outcome& o, const std::string& ext) {
     std::printf("    %-20s score %.3f  %s=%.4g [%.4g, %.4g]  rmse %.4f  dBIC %.2f  %ld evaluations %.1f s %s\n", c.name.c_str(), c.score,
                 c.key.c_str(), c.value, c.ci_lo, c.ci_hi, c.rmse_deg, c.delta_bic, c.evaluations, c.wall_s, c.note.c_str());
 }
+/// A candidate's interval end is marked as where the profile stops (ci_open) exactly where the
+/// profile's outermost point on that side lies below the interval's line (white noise, as on gaitid's
+/// synthetic trials: RSS_min (1 + chi2(1, 0.95) / (n - p))) and is not the extension's off value `off`.
+void expect_ends_open_where_the_profile_stops_below_its_line(const Diagnosis& d, const CandidateResult& c, double off) {
+  ASSERT_FALSE(c.profile_values.empty()) << c.name;
+  const auto& v = c.profile_values;
+  const auto& r = c.profile_rmse_deg;
+  const double rmin = *std::min_element(r.begin(), r.end());
+  const double n = d.n_residuals, p = d.n_baseline_parameters + 1;
+  const double line = rmin * rmin * (1 + 3.841 / (n - p));
+  const std::size_t lo = static_cast<std::size_t>(std::min_element(v.begin(), v.end()) - v.begin());
+  const std::size_t hi = static_cast<std::size_t>(std::max_element(v.begin(), v.end()) - v.begin());
+  auto stops_below = [&](std::size_t i) { return r[i] * r[i] < line && std::abs(v[i] - off) > 1e-9 * std::max(1.0, std::abs(off)); };
+  const bool lo_open = c.ci_open == "lower" || c.ci_open == "both", hi_open = c.ci_open == "upper" || c.ci_open == "both";
+  EXPECT_EQ(lo_open, stops_below(lo)) << c.name << " at " << v[lo] << ": [" << c.ci_lo << ", " << c.ci_hi << "] " << c.ci_open;
+  EXPECT_EQ(hi_open, stops_below(hi)) << c.name << " at " << v[hi] << ": [" << c.ci_lo << ", " << c.ci_hi << "] " << c.ci_open;
+  if (lo_open) EXPECT_DOUBLE_EQ(c.ci_lo, v[lo]) << c.name;
+  if (hi_open) EXPECT_DOUBLE_EQ(c.ci_hi, v[hi]) << c.name;
+}
 }  // namespace
 
 // Hidden-effect magnitudes: seeded draws from these ranges (user units; a random sign where the
@@ -158,7 +177,7 @@ TEST(HiddenEffect, AfoDampingAbsorbedIntoTheStiffnessIsNamedOrFlagged) {
   // Issue 13: hidden AFO damping c = 7 N m s/rad (truth k 50, alpha 0.85) came back as k = 114 with the
   // verdict "none" (the candidate reached dBIC -6.2, LRT p 0.001). The damping is absorbed into a stiffer
   // spring, so the verdict must name it or flag the baseline's k as not readable: never a clean "none".
-  int cut_by_bound = 0;
+  int past_grid = 0;
   for (unsigned seed : {700u, 701u, 702u}) {
     const Outcome o = run_case("afo_damping", 7.0, seed, {"afo_damping"});
     print(o, "afo_damping");
@@ -180,22 +199,21 @@ TEST(HiddenEffect, AfoDampingAbsorbedIntoTheStiffnessIsNamedOrFlagged) {
     EXPECT_FALSE(rk->lo <= 50.0 && 50.0 <= rk->hi) << "the absorbed damping should move k past its interval";
     EXPECT_LE(rk->robust_lo, 50.0) << "seed " << seed;
     EXPECT_GE(rk->robust_hi, 50.0) << "seed " << seed;
-    // An interval that ends at the catalogue's refit bound (c <= 10) says so: there the damping's own
-    // profile still lies below its interval's line (RSS_min + chi2(1, 0.95) s^2), so the data do not reject
-    // larger values. Its lower end, 0, is where the damping ends, not a search limit: never marked.
-    const double upper = find_extension("afo_damping").parameter.upper;
-    const bool at_upper = std::abs(c.ci_hi - upper) < 1e-9 * upper;
-    EXPECT_EQ(c.ci_open, at_upper ? "upper" : "no") << "seed " << seed << ": [" << c.ci_lo << ", " << c.ci_hi << "]";
-    ASSERT_FALSE(c.profile_values.empty());
-    const std::size_t top = static_cast<std::size_t>(std::max_element(c.profile_values.begin(), c.profile_values.end()) - c.profile_values.begin());
-    const double rmin = *std::min_element(c.profile_rmse_deg.begin(), c.profile_rmse_deg.end());
-    const double n = o.d.n_residuals, p = o.d.n_baseline_parameters + 1;
-    const bool below_line = c.profile_rmse_deg[top] * c.profile_rmse_deg[top] < rmin * rmin * (1 + 3.841 / (n - p));
-    EXPECT_EQ(at_upper, below_line && c.profile_values[top] >= upper * (1 - 1e-9)) << "seed " << seed;
-    EXPECT_EQ(at_upper, o.d.verdict.statement.find("refit bound") != std::string::npos) << o.d.verdict.statement;
-    cut_by_bound += at_upper;
+    // Where the damping's profile still lies below its interval's line (RSS_min + chi2(1, 0.95) s^2) at
+    // the grid's end (c = 10), it goes on past it until it crosses the line (the outer limit, 40, is far):
+    // the interval ends where the data put it, not at the grid. Before, seeds 700 and 701 gave intervals
+    // cut at 10 ([2.58, 10.0] and [3.24, 10.0]).
+    expect_ends_open_where_the_profile_stops_below_its_line(o.d, c, 0.0);
+    EXPECT_EQ(c.ci_open, "no") << "seed " << seed << ": [" << c.ci_lo << ", " << c.ci_hi << "]";
+    EXPECT_EQ(o.d.verdict.statement.find("outer limit"), std::string::npos) << o.d.verdict.statement;
+    const double grid_upper = find_extension("afo_damping").parameter.upper;
+    const double top = *std::max_element(c.profile_values.begin(), c.profile_values.end());
+    if (c.ci_hi > grid_upper) {
+      ++past_grid;
+      EXPECT_GT(top, c.ci_hi) << "a profile point past the upper end, above the line";
+    }
   }
-  EXPECT_GE(cut_by_bound, 1) << "measured: seeds 700 and 701 reach c = 10 inside the interval";
+  EXPECT_GE(past_grid, 1) << "measured: seeds 700 and 701 end at c = 11.0 and 12.6";
 }
 
 TEST(DiagnoseProfile, IntervalEndsLieWhereAnIndependentFitCrossesTheChiSquareLine) {
@@ -472,6 +490,19 @@ TEST_P(NullTrial, VerdictIsNone) {
   print(o, "none");
   EXPECT_EQ(o.d.verdict.cause, "none") << o.d.verdict.statement;
   EXPECT_FALSE(o.d.residual.systematic) << "white 0.3 deg noise left by a correct model";
+  // Every candidate's interval end marked as cut exactly where its profile stops below its line (the
+  // heel-pad exponent's grid is its outer limit: on seed 101 its profile stays below the line down to
+  // n = 1, the interval [1, 1.84] marked there).
+  const auto k = std::find_if(o.d.baseline.parameters.begin(), o.d.baseline.parameters.end(),
+                              [](const ParameterReport& q) { return q.name == "afo.k"; });
+  ASSERT_NE(k, o.d.baseline.parameters.end());
+  for (const auto& c : o.d.candidates) {
+    const double off = c.name == "midfoot_contact"     ? find_extension(c.name).parameter.lower
+                       : c.name == "heel_pad_exponent" ? hidden_effect_fit_model().heel.n
+                       : c.name == "afo_bilinear"      ? k->value
+                                                       : 0.0;
+    expect_ends_open_where_the_profile_stops_below_its_line(o.d, c, off);
+  }
   // The truth (k 50, alpha 0.85) inside the range over the fits the data cannot rule out.
   for (const auto& r : o.d.robust) {
     const double truth = r.name == "afo.k" ? 50.0 : 0.85;

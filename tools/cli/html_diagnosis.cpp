@@ -50,7 +50,7 @@ std::string verdict_section(const identify::Diagnosis& d) {
   if (v.cause != "none") {
     kv("&Delta;BIC / LRT p", html::num(v.delta_bic, 3) + " / " + html::num(v.lrt_p, 3));
     kv(escape(v.key) + " (" + escape(v.unit) + ")", html::num(v.value, 4) + " [" + html::num(v.ci_lo, 4) + ", " + html::num(v.ci_hi, 4) + "]" +
-                                                          (v.ci_open != "no" ? " " + html::badge("interval cut by the refit's bound (" + v.ci_open + ")", "warn") : ""));
+                                                          (v.ci_open != "no" ? " " + html::badge("interval cut at the catalogue's outer limit (" + v.ci_open + ")", "warn") : ""));
   }
   if (v.heldout_before_deg >= 0) kv("held-out RMSE, before &rarr; after", html::num(v.heldout_before_deg, 3) + " &rarr; " + html::num(v.heldout_after_deg, 3) + " deg");
   kv("systematic residual left", v.systematic_left ? "yes" : "no");

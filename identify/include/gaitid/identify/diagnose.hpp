@@ -206,8 +206,8 @@ struct CandidateResult {
   /// `lrt` itself stays the raw statistic (the bootstrap rule's).
   double interval_inflation = 1;
   std::string at_bound = "no";
-  /// no | lower | upper | both: that end of the interval is the refit's bound, not a crossing of the
-  /// interval's line (the data allow values beyond the catalogue's range).
+  /// no | lower | upper | both: that end of the interval is where the profile stops (the catalogue's
+  /// outer limit), not a crossing of the interval's line (the data allow values beyond it).
   std::string ci_open = "no";
   std::vector<ParameterReport> parameters;  ///< all refit parameters (model units)
   double rmse_deg = 0, rss = 0;

@@ -24,7 +24,11 @@ struct ExtensionParameter {
   std::string parameter;    ///< the registry parameter, e.g. "moment_delay"
   double to_model = 1.0;    ///< model value = user value * to_model
   std::string unit;         ///< the user unit
-  double lower = 0, upper = 0;  ///< bounds of the refit (user units)
+  double lower = 0, upper = 0;  ///< the profile's coarse grid spans these (user units)
+  /// How far the profile may go past lower/upper where it has not crossed its interval's line there
+  /// (user units; the grid's own bounds where the model allows nothing beyond): a truth above the grid
+  /// (AFO damping 12 against a grid to 10) gets its interval instead of one cut at the grid's end.
+  double outer_lower = 0, outer_upper = 0;
   bool log_scale = false;
   double probe = 0.0;       ///< step for the sensitivity (score test), user units: added (linear) or a factor (log)
 };
