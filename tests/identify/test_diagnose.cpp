@@ -216,6 +216,28 @@ TEST(HiddenEffect, AfoDampingAbsorbedIntoTheStiffnessIsNamedOrFlagged) {
   EXPECT_GE(past_grid, 1) << "measured: seeds 700 and 701 end at c = 11.0 and 12.6";
 }
 
+TEST(HiddenEffect, AfoDampingBeyondTheGridIsFittedThereAndItsIntervalCoversTheTruth) {
+  // Hidden AFO damping c = 12 N m s/rad, past the catalogue's grid (0 to 10): the profile must go on past
+  // 10 to its minimum and close its interval around the truth. With the profile stopped at the grid,
+  // every estimate was 10 and every interval [x, 10] missed 12 (gaitid_detection_limits, 4x cell, 0 of 10).
+  // Measured: 11.67 [10.18, 16.49], 15.02 [10.36, 18.33], 11.55 [7.34, 13.79].
+  const double truth = 12.0;
+  const double grid_upper = find_extension("afo_damping").parameter.upper;
+  int covered = 0;
+  for (unsigned seed : {700u, 701u, 702u}) {
+    const Outcome o = run_case("afo_damping", truth, seed, {"afo_damping"});
+    print(o, "afo_damping");
+    ASSERT_EQ(o.d.candidates.size(), 1u);
+    const auto& c = o.d.candidates.front();
+    EXPECT_EQ(o.d.verdict.cause, "afo_damping") << "seed " << seed << ": " << o.d.verdict.statement;
+    EXPECT_GT(c.value, grid_upper) << "seed " << seed;
+    EXPECT_EQ(c.ci_open, "no") << "seed " << seed << ": the profile crosses its line on both sides";
+    expect_ends_open_where_the_profile_stops_below_its_line(o.d, c, 0.0);
+    covered += c.ci_lo <= truth && truth <= c.ci_hi;
+  }
+  EXPECT_GE(covered, 2) << "of 3";
+}
+
 TEST(DiagnoseProfile, IntervalEndsLieWhereAnIndependentFitCrossesTheChiSquareLine) {
   // The afo_neutral_angle trial of the hidden-effect test (seed 22), whose profile is asymmetric:
   // steep towards 0 deg, flat towards larger angles. At each end of the reported interval, an
