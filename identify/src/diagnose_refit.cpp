@@ -271,6 +271,7 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   const double u_off = to_u(x.initial);
   const double grid_step = (uhi - ulo) / (g - 1.0);
   auto extend = [&](const std::function<double()>& thr) {
+    bool grew = false;
     auto open = [&](std::size_t i, double limit) {
       const double tol = 1e-12 * std::max(1.0, std::abs(limit));
       return !pts[i].failed && std::isfinite(pts[i].cost) && std::abs(pts[i].u - limit) > tol && std::abs(pts[i].u - u_off) > tol &&
@@ -282,46 +283,54 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
       if (open(pts.size() - 1, outer_hi)) us.push_back(std::min(outer_hi, pts.back().u + grid_step));
       if (us.empty()) break;
       evaluate(us);
+      grew = true;
     }
+    return grew;
   };
   // The white-noise line over the best point so far (the AR(1) inflation is known only after the
   // profile; the interval's own line is checked again below).
-  extend([&] {
+  auto white_line = [&] {
     const double m = rss(best_index());
     return m + white_rise(m);
-  });
-  for (int round = 0; round < 5; ++round) {
-    const std::size_t b = best_index();
-    std::vector<double> us;
-    if (b > 0) us.push_back(0.5 * (pts[b - 1].u + pts[b].u));
-    if (b + 1 < pts.size()) us.push_back(0.5 * (pts[b].u + pts[b + 1].u));
-    evaluate(us);
-  }
-  // Repair the profile where it is not convex near its minimum: a point whose neighbours' chord lies
-  // within twice the interval's threshold rise (chi2(1, 0.95) s^2) of the minimum, and which lies
-  // above that chord by more than a quarter of the rise, is polished again from its lower
-  // neighbour's solution. A polish started from the baseline fit or from a neighbour in another
-  // basin (a stiffer AFO standing in for a shifted neutral angle) can stall and leave a spike, which
-  // the parabola below reads as curvature: measured on afo_neutral_angle (truth 5.45 deg, seed 33)
-  // an interval [3.36, 3.72] deg where the other seeds gave 3 to 8 deg wide ones; repaired
-  // [1.61, 5.04]. No extra evaluations where the profile is convex.
-  for (int pass = 0; pass < 3; ++pass) {
-    const double m = rss(best_index());
-    const double quarter = 0.25 * white_rise(m);
-    std::vector<double> us;
-    std::vector<std::vector<double>> starts;
-    for (std::size_t i = 1; i + 1 < pts.size(); ++i) {
-      const double f = (pts[i].u - pts[i - 1].u) / (pts[i + 1].u - pts[i - 1].u);
-      const double chord = rss(i - 1) + f * (rss(i + 1) - rss(i - 1));
-      if (!(rss(i) > chord + quarter) || chord > m + 8.0 * quarter) continue;
-      const Point& from = pts[i - 1].cost < pts[i + 1].cost ? pts[i - 1] : pts[i + 1];
-      if (from.values.empty() || std::find(pts[i].tried.begin(), pts[i].tried.end(), from.values) != pts[i].tried.end())
-        continue;  // already polished from there
-      us.push_back(pts[i].u);
-      starts.push_back(from.values);
+  };
+  // The minimum is refined (bisection, then the repair of spikes); where an end comes below the line
+  // only then (a repaired point lower than the coarse one was), the profile goes on past it and the
+  // minimum is refined again.
+  for (int stage = 0; stage < 3; ++stage) {
+    if (!extend(white_line) && stage > 0) break;
+    for (int round = 0; round < 5; ++round) {
+      const std::size_t b = best_index();
+      std::vector<double> us;
+      if (b > 0) us.push_back(0.5 * (pts[b - 1].u + pts[b].u));
+      if (b + 1 < pts.size()) us.push_back(0.5 * (pts[b].u + pts[b + 1].u));
+      evaluate(us);
     }
-    if (us.empty()) break;
-    evaluate(us, starts);
+    // Repair the profile where it is not convex near its minimum: a point whose neighbours' chord lies
+    // within twice the interval's threshold rise (chi2(1, 0.95) s^2) of the minimum, and which lies
+    // above that chord by more than a quarter of the rise, is polished again from its lower
+    // neighbour's solution. A polish started from the baseline fit or from a neighbour in another
+    // basin (a stiffer AFO standing in for a shifted neutral angle) can stall and leave a spike, which
+    // the parabola below reads as curvature: measured on afo_neutral_angle (truth 5.45 deg, seed 33)
+    // an interval [3.36, 3.72] deg where the other seeds gave 3 to 8 deg wide ones; repaired
+    // [1.61, 5.04]. No extra evaluations where the profile is convex.
+    for (int pass = 0; pass < 3; ++pass) {
+      const double m = rss(best_index());
+      const double quarter = 0.25 * white_rise(m);
+      std::vector<double> us;
+      std::vector<std::vector<double>> starts;
+      for (std::size_t i = 1; i + 1 < pts.size(); ++i) {
+        const double f = (pts[i].u - pts[i - 1].u) / (pts[i + 1].u - pts[i - 1].u);
+        const double chord = rss(i - 1) + f * (rss(i + 1) - rss(i - 1));
+        if (!(rss(i) > chord + quarter) || chord > m + 8.0 * quarter) continue;
+        const Point& from = pts[i - 1].cost < pts[i + 1].cost ? pts[i - 1] : pts[i + 1];
+        if (from.values.empty() || std::find(pts[i].tried.begin(), pts[i].tried.end(), from.values) != pts[i].tried.end())
+          continue;  // already polished from there
+        us.push_back(pts[i].u);
+        starts.push_back(from.values);
+      }
+      if (us.empty()) break;
+      evaluate(us, starts);
+    }
   }
   // A residual correlated in time (`baseline_eval` given: a measured trial, whose residual is model
   // error): the interval's line rises by the AR(1) sandwich variance along the extension's effect over
@@ -350,9 +359,6 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
     const double m = rss(best_index());
     return m + white_rise(m) * out.rise_inflation;
   };
-  // The interval's own line, raised by the AR(1) inflation on a measured trial, may lie above points
-  // where the white-noise line stopped the profile: it goes on past them.
-  if (out.rise_inflation > 1.0) extend(threshold);
   // Where the extension matters (the profile at its off value lies above the line), each end is
   // refined twice: the outer point of the crossing is polished again from the inner point's
   // solution, and a new point is put at the linear crossing, warm-started there too. Points far
@@ -373,44 +379,52 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
     for (std::size_t i = b + 1; i < pts.size(); ++i)
       if (rss(i) > thr) { f(i - 1, i); break; }
   };
-  for (int round = 0; round < 2 && matters; ++round) {
-    const double thr = threshold();
-    std::vector<double> us;
-    std::vector<std::vector<double>> starts;
-    auto refine = [&](std::size_t inner, std::size_t outer) {
-      const Point& in = pts[inner];
-      if (in.values.empty()) return;
-      if (std::find(pts[outer].tried.begin(), pts[outer].tried.end(), in.values) == pts[outer].tried.end()) {
+  // The interval's own line, raised by the AR(1) inflation on a measured trial, may lie above points
+  // where the white-noise line stopped the profile, and a point polished again below (the crossings'
+  // refinement, the full polish of a stopped point) may bring an end below the line: the profile goes
+  // on past it, and its ends are refined again. Measured on the hidden-effect test's afo_neutral_angle
+  // trial: the stopped 15 deg point, polished in full, came below the line.
+  for (int stage = 0; stage < 3; ++stage) {
+    if (!extend(threshold) && stage > 0) break;
+    for (int round = 0; round < 2 && matters; ++round) {
+      const double thr = threshold();
+      std::vector<double> us;
+      std::vector<std::vector<double>> starts;
+      auto refine = [&](std::size_t inner, std::size_t outer) {
+        const Point& in = pts[inner];
+        if (in.values.empty()) return;
+        if (std::find(pts[outer].tried.begin(), pts[outer].tried.end(), in.values) == pts[outer].tried.end()) {
+          us.push_back(pts[outer].u);
+          starts.push_back(in.values);
+        }
+        const double f = (thr - rss(inner)) / (rss(outer) - rss(inner));
+        const double uc = in.u + f * (pts[outer].u - in.u);
+        const double gap = std::abs(pts[outer].u - in.u);
+        if (std::abs(uc - in.u) > 0.02 * gap && std::abs(uc - pts[outer].u) > 0.02 * gap) {
+          us.push_back(uc);
+          starts.push_back(in.values);
+        }
+      };
+      at_crossings(thr, refine);
+      if (us.empty()) break;
+      evaluate(us, starts);
+    }
+    // The first point above the line on each side of the best one, where its polish stopped above the
+    // level (a grid point the refinement did not replace, or no refinement: the off value below the line),
+    // is polished again in full from its inner neighbour's solution: the crossing reads its value.
+    for (int pass = 0; pass < 3; ++pass) {
+      std::vector<double> us;
+      std::vector<std::vector<double>> starts;
+      auto repolish = [&](std::size_t inner, std::size_t outer) {
+        if (!pts[outer].gave_up || pts[inner].values.empty()) return;
+        if (std::find(pts[outer].tried.begin(), pts[outer].tried.end(), pts[inner].values) != pts[outer].tried.end()) return;
         us.push_back(pts[outer].u);
-        starts.push_back(in.values);
-      }
-      const double f = (thr - rss(inner)) / (rss(outer) - rss(inner));
-      const double uc = in.u + f * (pts[outer].u - in.u);
-      const double gap = std::abs(pts[outer].u - in.u);
-      if (std::abs(uc - in.u) > 0.02 * gap && std::abs(uc - pts[outer].u) > 0.02 * gap) {
-        us.push_back(uc);
-        starts.push_back(in.values);
-      }
-    };
-    at_crossings(thr, refine);
-    if (us.empty()) break;
-    evaluate(us, starts);
-  }
-  // The first point above the line on each side of the best one, where its polish stopped above the
-  // level (a grid point the refinement did not replace, or no refinement: the off value below the line),
-  // is polished again in full from its inner neighbour's solution: the crossing reads its value.
-  for (int pass = 0; pass < 3; ++pass) {
-    std::vector<double> us;
-    std::vector<std::vector<double>> starts;
-    auto repolish = [&](std::size_t inner, std::size_t outer) {
-      if (!pts[outer].gave_up || pts[inner].values.empty()) return;
-      if (std::find(pts[outer].tried.begin(), pts[outer].tried.end(), pts[inner].values) != pts[outer].tried.end()) return;
-      us.push_back(pts[outer].u);
-      starts.push_back(pts[inner].values);
-    };
-    at_crossings(threshold(), repolish);
-    if (us.empty()) break;
-    evaluate(us, starts);
+        starts.push_back(pts[inner].values);
+      };
+      at_crossings(threshold(), repolish);
+      if (us.empty()) break;
+      evaluate(us, starts);
+    }
   }
   const std::size_t b = best_index();
   const double thr = threshold();

@@ -53,24 +53,56 @@ void print(const Outcome& o, const std::string& ext) {
     std::printf("    %-20s score %.3f  %s=%.4g [%.4g, %.4g]  rmse %.4f  dBIC %.2f  %ld evaluations %.1f s %s\n", c.name.c_str(), c.score,
                 c.key.c_str(), c.value, c.ci_lo, c.ci_hi, c.rmse_deg, c.delta_bic, c.evaluations, c.wall_s, c.note.c_str());
 }
-/// A candidate's interval end is marked as where the profile stops (ci_open) exactly where the
-/// profile's outermost point on that side lies below the interval's line (white noise, as on gaitid's
-/// synthetic trials: RSS_min (1 + chi2(1, 0.95) / (n - p))) and is not the extension's off value `off`.
+/// A candidate's interval end is marked as where the profile stops (ci_open) exactly where the profile
+/// never crosses the interval's line between its best point and its outermost point on that side (white
+/// noise, as on gaitid's synthetic trials: RSS_min (1 + chi2(1, 0.95) / (n - p))), and that outermost
+/// point is not the extension's off value `off`; and then that point is the entry's outer limit (short
+/// of it the profile goes on).
 void expect_ends_open_where_the_profile_stops_below_its_line(const Diagnosis& d, const CandidateResult& c, double off) {
   ASSERT_FALSE(c.profile_values.empty()) << c.name;
   const auto& v = c.profile_values;
   const auto& r = c.profile_rmse_deg;
-  const double rmin = *std::min_element(r.begin(), r.end());
+  ASSERT_EQ(v.size(), r.size()) << c.name;
   const double n = d.n_residuals, p = d.n_baseline_parameters + 1;
-  const double line = rmin * rmin * (1 + 3.841 / (n - p));
-  const std::size_t lo = static_cast<std::size_t>(std::min_element(v.begin(), v.end()) - v.begin());
-  const std::size_t hi = static_cast<std::size_t>(std::max_element(v.begin(), v.end()) - v.begin());
-  auto stops_below = [&](std::size_t i) { return r[i] * r[i] < line && std::abs(v[i] - off) > 1e-9 * std::max(1.0, std::abs(off)); };
+  const std::size_t best = static_cast<std::size_t>(std::min_element(r.begin(), r.end()) - r.begin());
+  const double line = r[best] * r[best] * (1 + 3.841 / (n - p));
+  auto below = [&](std::size_t i) { return r[i] * r[i] <= line; };
+  // Every point from the best one out to the outermost on a side (user units; to_model > 0 here) below the line.
+  auto stops_below = [&](bool lower) {
+    std::size_t outer = best;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (lower ? v[i] > v[best] : v[i] < v[best]) continue;
+      if (!below(i)) return false;
+      if (lower ? v[i] < v[outer] : v[i] > v[outer]) outer = i;
+    }
+    return std::abs(v[outer] - off) > 1e-9 * std::max(1.0, std::abs(off));
+  };
   const bool lo_open = c.ci_open == "lower" || c.ci_open == "both", hi_open = c.ci_open == "upper" || c.ci_open == "both";
-  EXPECT_EQ(lo_open, stops_below(lo)) << c.name << " at " << v[lo] << ": [" << c.ci_lo << ", " << c.ci_hi << "] " << c.ci_open;
-  EXPECT_EQ(hi_open, stops_below(hi)) << c.name << " at " << v[hi] << ": [" << c.ci_lo << ", " << c.ci_hi << "] " << c.ci_open;
-  if (lo_open) EXPECT_DOUBLE_EQ(c.ci_lo, v[lo]) << c.name;
-  if (hi_open) EXPECT_DOUBLE_EQ(c.ci_hi, v[hi]) << c.name;
+  const double vlo = *std::min_element(v.begin(), v.end()), vhi = *std::max_element(v.begin(), v.end());
+  EXPECT_EQ(lo_open, stops_below(true)) << c.name << " at " << vlo << ": [" << c.ci_lo << ", " << c.ci_hi << "] " << c.ci_open;
+  EXPECT_EQ(hi_open, stops_below(false)) << c.name << " at " << vhi << ": [" << c.ci_lo << ", " << c.ci_hi << "] " << c.ci_open;
+  const ExtensionParameter& ep = find_extension(c.name).parameter;
+  auto near = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b)); };
+  if (lo_open) {
+    EXPECT_DOUBLE_EQ(c.ci_lo, vlo) << c.name;
+    EXPECT_TRUE(near(vlo, std::min(ep.outer_lower, ep.lower))) << c.name << " stops at " << vlo << " below its line";
+  }
+  if (hi_open) {
+    EXPECT_DOUBLE_EQ(c.ci_hi, vhi) << c.name;
+    EXPECT_TRUE(near(vhi, std::max(ep.outer_upper, ep.upper))) << c.name << " stops at " << vhi << " below its line";
+  }
+}
+
+/// The off value of a hidden-effect trial's candidate (user units): what leaves the baseline unchanged.
+double off_value(const Diagnosis& d, const CandidateResult& c) {
+  if (c.name == "midfoot_contact") return find_extension(c.name).parameter.lower;  // the softest sphere
+  if (c.name == "heel_pad_exponent") return hidden_effect_fit_model().heel.n;
+  if (c.name == "afo_bilinear") {  // k_pf = the baseline's k
+    for (const auto& q : d.baseline.parameters)
+      if (q.name == "afo.k") return q.value;
+    ADD_FAILURE() << "no afo.k in the baseline";
+  }
+  return 0.0;
 }
 }  // namespace
 
@@ -126,6 +158,7 @@ TEST(HiddenEffect, VerdictNamesEveryCatalogueEntryAndItsIntervalsCoverTheTruth) 
     const double truth = draw(h, seed);
     const Outcome o = run_case(h.extension, truth, seed);
     print(o, h.extension);
+    for (const auto& c : o.d.candidates) expect_ends_open_where_the_profile_stops_below_its_line(o.d, c, off_value(o.d, c));
     // Named, or flagged: "inconclusive" naming it when it falls short of the verdict's threshold but
     // would move k or alpha by more than their intervals (issue 13: never a clean "none").
     const bool named = o.d.verdict.names_or_flags(h.extension);
@@ -515,16 +548,7 @@ TEST_P(NullTrial, VerdictIsNone) {
   // Every candidate's interval end marked as cut exactly where its profile stops below its line (the
   // heel-pad exponent's grid is its outer limit: on seed 101 its profile stays below the line down to
   // n = 1, the interval [1, 1.84] marked there).
-  const auto k = std::find_if(o.d.baseline.parameters.begin(), o.d.baseline.parameters.end(),
-                              [](const ParameterReport& q) { return q.name == "afo.k"; });
-  ASSERT_NE(k, o.d.baseline.parameters.end());
-  for (const auto& c : o.d.candidates) {
-    const double off = c.name == "midfoot_contact"     ? find_extension(c.name).parameter.lower
-                       : c.name == "heel_pad_exponent" ? hidden_effect_fit_model().heel.n
-                       : c.name == "afo_bilinear"      ? k->value
-                                                       : 0.0;
-    expect_ends_open_where_the_profile_stops_below_its_line(o.d, c, off);
-  }
+  for (const auto& c : o.d.candidates) expect_ends_open_where_the_profile_stops_below_its_line(o.d, c, off_value(o.d, c));
   // The truth (k 50, alpha 0.85) inside the range over the fits the data cannot rule out.
   for (const auto& r : o.d.robust) {
     const double truth = r.name == "afo.k" ? 50.0 : 0.85;
