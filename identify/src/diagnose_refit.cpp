@@ -382,8 +382,8 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
   // The interval's own line, raised by the AR(1) inflation on a measured trial, may lie above points
   // where the white-noise line stopped the profile, and a point polished again below (the crossings'
   // refinement, the full polish of a stopped point) may bring an end below the line: the profile goes
-  // on past it, and its ends are refined again. Measured on the hidden-effect test's afo_neutral_angle
-  // trial: the stopped 15 deg point, polished in full, came below the line.
+  // on past it, and its ends are refined again. Measured on the hidden-effect test's plantarflexion-stop
+  // trial: afo_neutral_angle's 15 deg point came below the line only here ([4.94, 15] -> [4.94, 20.24]).
   for (int stage = 0; stage < 3; ++stage) {
     if (!extend(threshold) && stage > 0) break;
     for (int round = 0; round < 2 && matters; ++round) {
