@@ -53,6 +53,7 @@ void print(const Outcome& o, const std::string& ext) {
     std::printf("    %-20s score %.3f  %s=%.4g [%.4g, %.4g]  rmse %.4f  dBIC %.2f  %ld evaluations %.1f s %s\n", c.name.c_str(), c.score,
                 c.key.c_str(), c.value, c.ci_lo, c.ci_hi, c.rmse_deg, c.delta_bic, c.evaluations, c.wall_s, c.note.c_str());
 }
+
 /// A candidate's interval end is marked as where the profile stops (ci_open) exactly where the profile
 /// never crosses the interval's line between its best point and its outermost point on that side (white
 /// noise, as on gaitid's synthetic trials: RSS_min (1 + chi2(1, 0.95) / (n - p))), and that outermost
@@ -234,8 +235,8 @@ TEST(HiddenEffect, AfoDampingAbsorbedIntoTheStiffnessIsNamedOrFlagged) {
     EXPECT_GE(rk->robust_hi, 50.0) << "seed " << seed;
     // Where the damping's profile still lies below its interval's line (RSS_min + chi2(1, 0.95) s^2) at
     // the grid's end (c = 10), it goes on past it until it crosses the line (the outer limit, 40, is far):
-    // the interval ends where the data put it, not at the grid. Before, seeds 700 and 701 gave intervals
-    // cut at 10 ([2.58, 10.0] and [3.24, 10.0]).
+    // the interval ends where the data put it, not at the grid. Before (804bc77), seeds 700 and 701 gave
+    // intervals cut at 10 ([2.569, 10] and [3.208, 10]).
     expect_ends_open_where_the_profile_stops_below_its_line(o.d, c, 0.0);
     EXPECT_EQ(c.ci_open, "no") << "seed " << seed << ": [" << c.ci_lo << ", " << c.ci_hi << "]";
     EXPECT_EQ(o.d.verdict.statement.find("outer limit"), std::string::npos) << o.d.verdict.statement;
