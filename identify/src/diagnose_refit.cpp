@@ -287,17 +287,19 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
     }
     return grew;
   };
-  // The white-noise line over the best point so far (the AR(1) inflation is known only after the
-  // profile; the interval's own line is checked again below).
-  auto white_line = [&] {
+  // Profile likelihood (RSS = n cost^2), s^2 = RSS_min / (n - p): the 95 % interval is where the
+  // profile lies below RSS_min + chi2(1, 0.95) s^2 (times rise_inflation), its ends where the profile
+  // crosses that line. Until the AR(1) probe below sets rise_inflation it is 1: the white-noise line
+  // over the best point so far (the interval's own line is checked again after the probe).
+  auto threshold = [&] {
     const double m = rss(best_index());
-    return m + white_rise(m);
+    return m + white_rise(m) * out.rise_inflation;
   };
   // The minimum is refined (bisection, then the repair of spikes); where an end comes below the line
   // only then (a repaired point lower than the coarse one was), the profile goes on past it and the
   // minimum is refined again.
   for (int stage = 0; stage < 3; ++stage) {
-    if (!extend(white_line) && stage > 0) break;
+    if (!extend(threshold) && stage > 0) break;
     for (int round = 0; round < 5; ++round) {
       const std::size_t b = best_index();
       std::vector<double> us;
@@ -352,13 +354,6 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
       }
     }
   }
-  // Profile likelihood (RSS = n cost^2), s^2 = RSS_min / (n - p): the 95 % interval is where the
-  // profile lies below RSS_min + chi2(1, 0.95) s^2 (times rise_inflation), its ends where the profile
-  // crosses that line.
-  auto threshold = [&] {
-    const double m = rss(best_index());
-    return m + white_rise(m) * out.rise_inflation;
-  };
   // Where the extension matters (the profile at its off value lies above the line), each end is
   // refined twice: the outer point of the crossing is polished again from the inner point's
   // solution, and a new point is put at the linear crossing, warm-started there too. Points far
