@@ -441,6 +441,16 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   const Eigen::Map<const Eigen::VectorXd> r0v(r0.data(), static_cast<Eigen::Index>(r0.size()));
   const Eigen::MatrixXd J = unit_jacobian(base_obj, d.baseline_search.u_best, r0, opt.refit.threads);
   d.evaluations += 2L * J.cols();
+  // The metatarsal joint against its measured angle (evidence: no fit uses it).
+  d.metatarsal = detail::metatarsal_check(fit, base_obj, baseline, vbest, e0, oo, correlated, baseline_search, cancel);
+  d.evaluations += d.metatarsal.evaluations;
+  if (d.metatarsal.computed)
+    say("metatarsal joint: baseline " + fmt(d.metatarsal.baseline_rmse_deg, 3) + " deg RMS from the measured angle (peak " +
+        fmt(d.metatarsal.baseline_peak_deg, 2) + " against " + fmt(d.metatarsal.measured_peak_deg, 2) + " deg)" +
+        (d.metatarsal.driven_ok ? "; driven by it, ankle RMSE " + fmt(d.metatarsal.baseline_ankle_rmse_deg) + " -> " +
+                                      fmt(d.metatarsal.driven_ankle_rmse_deg) + " deg, dBIC " + fmt(d.metatarsal.driven_delta_bic, 2)
+                                : "; the driven refit: " + d.metatarsal.driven_note) +
+        ", " + std::to_string(d.metatarsal.evaluations) + " evaluations, " + fmt(d.metatarsal.wall_s, 1) + " s");
   Eigen::MatrixXd Q;  // orthonormal basis of the baseline Jacobian's columns
   if (J.cols() > 0) {
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinU);
@@ -594,6 +604,11 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
       d.candidates.push_back(c);
       continue;
     }
+    {
+      const long before = d.metatarsal.evaluations;
+      detail::metatarsal_candidate(d.metatarsal, c.name, *rf.objective, rf.values_best);
+      d.evaluations += d.metatarsal.evaluations - before;
+    }
     // Every refit parameter at the profile's best point (the extension's interval is the profile's;
     // no Jacobian is spent on the others, whose values alone the shifts and the chain read).
     {
@@ -733,6 +748,7 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
       decide_verdict(d, opt, !heldout.empty());
     }
   }
+  detail::metatarsal_verdict(d, opt.min_delta_bic, opt.alternative_delta_bic);
   if ((cancel && cancel->load()) || out_of_time) {
     // Candidates not run are not evidence against them: no verdict, whatever the finished ones say.
     Verdict& v = d.verdict;

@@ -87,6 +87,21 @@ StrideCheck stride_check(const std::vector<std::shared_ptr<const StanceModel>>& 
                          const ObjectiveOptions& oo, const SearchOptions& so, int grid_points, int n_params_total,
                          bool correlated, const std::atomic<bool>* cancel);
 
+/// The metatarsal check (diagnose_metatarsal.cpp): applicability, the baseline's joint against the
+/// measured angle and the refit with it driven (MetatarsalCheck), from the baseline fit `vbest` and its
+/// evaluation `e0`; `correlated` as the candidates' (AR(1) inflation of the driven refit's statistic);
+/// `search` the baseline's (the driven refit's search, then its Levenberg-Marquardt polish).
+MetatarsalCheck metatarsal_check(const std::vector<std::shared_ptr<const StanceModel>>& fit, const Objective& base_obj,
+                                 const std::vector<ParameterSpec>& baseline, const std::vector<double>& vbest, const Evaluation& e0,
+                                 const ObjectiveOptions& oo, bool correlated, const SearchOptions& search,
+                                 const std::atomic<bool>* cancel);
+/// A refitted candidate's joint against the measured angle, at its best profile point `values` of `obj`.
+void metatarsal_candidate(MetatarsalCheck& c, const std::string& name, const Objective& obj, const std::vector<double>& values);
+/// Where the driven refit's BIC lies below the verdict's candidate's by more than `alternative_delta_bic`
+/// (MetatarsalCheck::contradicts_verdict), or the verdict is none and the driven refit lowers BIC by more
+/// than `min_delta_bic` (MetatarsalCheck::unexplained): the statement says so.
+void metatarsal_verdict(Diagnosis& d, double min_delta_bic, double alternative_delta_bic);
+
 /// Sum of squared residuals per channel (Channel order) and the number of residuals per channel.
 std::array<double, 3> channel_rss(const std::vector<double>& residuals, const std::vector<ResidualBlock>& blocks);
 std::array<double, 3> channel_counts(const std::vector<ResidualBlock>& blocks);

@@ -54,6 +54,41 @@ std::string diagnosis_text(const Diagnosis& d) {
       << " deg^2, null 95 % [" << fmt(L.angle_loop_null_lo / (detail::kDeg * detail::kDeg), 4) << ", "
       << fmt(L.angle_loop_null_hi / (detail::kDeg * detail::kDeg), 4) << "] (+: the measured angle lags, as behind a damper)\n";
   }
+  {
+    const MetatarsalCheck& M = d.metatarsal;
+    o << "\nMetatarsal joint against its measured angle (markers; evidence, not in the fit)\n";
+    if (!M.computed) {
+      o << "  " << M.note << "\n";
+    } else {
+      o << "  measured: largest angle " << fmt(M.measured_peak_deg, 2) << " deg; baseline: " << fmt(M.baseline_rmse_deg, 3)
+        << " deg RMS from it, largest " << fmt(M.baseline_peak_deg, 2) << " deg\n";
+      for (const auto& k : M.candidates)
+        if (k.rmse_deg >= 0)
+          o << "  " << k.name << " at its fit: " << fmt(k.rmse_deg, 3) << " deg RMS, largest " << fmt(k.peak_deg, 2) << " deg\n";
+      if (M.driven_ok) {
+        o << "  the joint driven by the measured angle, the baseline refitted: ankle RMSE " << fmt(M.baseline_ankle_rmse_deg) << " -> "
+          << fmt(M.driven_ankle_rmse_deg) << " deg";
+        static const char* const ch[] = {"ankle", "GRF_y", "GRF_x"};
+        static const char* const unit[] = {"deg", "N", "N"};
+        for (std::size_t i = 1; i < M.driven_channel_rmse.size() && i < 3; ++i)
+          if (std::isfinite(M.driven_channel_rmse[i]))
+            o << ", " << ch[i] << " " << fmt(M.baseline_channel_rmse[i], 1) << " -> " << fmt(M.driven_channel_rmse[i], 1) << " " << unit[i];
+        o << "; 2 dlnL " << fmt(M.driven_lrt, 2) << (M.driven_inflation != 1.0 ? " (AR(1) inflation " + fmt(M.driven_inflation, 2) + ")" : "")
+          << ", dBIC " << fmt(M.driven_delta_bic, 2);
+        if (!M.driven_fixed.empty()) {
+          o << " (fixed:";
+          for (const auto& f : M.driven_fixed) o << " " << f;
+          o << ")";
+        }
+        o << "\n";
+      } else {
+        o << "  the refit with the joint driven by the measured angle: " << M.driven_note << "\n";
+      }
+      if (M.contradicts_verdict)
+        o << "  the driven refit's BIC lies below the verdict's candidate's by more than " << "the alternatives' margin: the measured joint's motion explains more\n";
+      if (M.unexplained) o << "  no candidate earns its parameter, and the driven refit lowers BIC by more than the fixed rule's threshold\n";
+    }
+  }
   o << "\nCandidates (ranked by the residual's share along their sensitivity)\n";
   o << "  name                 score   parameter                          RMSE (deg)  dBIC      dAIC      LRT p      held-out\n";
   for (const auto& c : d.candidates) {

@@ -16,7 +16,7 @@ grep -q "SYNTHETIC" "$W/trial.csv" && ok || bad "trial not labelled synthetic"
 "$G" diagnose "$W/d.yaml" --out "$W/diag" --quiet --threads 2 --set 'diagnose.candidates=[moment_delay, afo_damping]' \
   --set diagnose.rounds=2 >/dev/null 2>&1 || bad "diagnose rc"
 Y="$W/diag/diagnosis.yaml"
-for k in "cause:" "rmse_before_deg:" "rmse_after_deg:" "delta_bic:" "candidates:" "delay_ms:"; do grep -q "$k" "$Y" && ok || bad "diagnosis.yaml lacks $k"; done
+for k in "cause:" "rmse_before_deg:" "rmse_after_deg:" "delta_bic:" "candidates:" "delay_ms:" "metatarsal_check:"; do grep -q "$k" "$Y" && ok || bad "diagnosis.yaml lacks $k"; done
 cause=$(awk '/^verdict:/{f=1} f&&/cause:/{print $2; exit}' "$Y")
 [ "$cause" = moment_delay ] && ok || bad "verdict '$cause', hidden: moment_delay"
 ci=$(awk '/delay_ms:/{f=1} f&&/ci95:/{gsub(/[\[\],]/," "); print $2, $3; exit}' "$Y")

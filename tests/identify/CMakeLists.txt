@@ -22,3 +22,7 @@ gtest_discover_tests(test_uncertainty DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60
 add_executable(test_diagnose_loop test_diagnose_loop.cpp)
 target_link_libraries(test_diagnose_loop PRIVATE gaitid_identify gaitid_test_support GTest::gtest_main)
 gtest_discover_tests(test_diagnose_loop DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+# The metatarsal joint against its measured angle: toes driven in the truth, and nulls.
+add_executable(test_diagnose_metatarsal test_diagnose_metatarsal.cpp)
+target_link_libraries(test_diagnose_metatarsal PRIVATE gaitid_identify GTest::gtest_main)
+gtest_discover_tests(test_diagnose_metatarsal DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -550,6 +550,14 @@ TEST_P(NullTrial, VerdictIsNone) {
   // heel-pad exponent's grid is its outer limit: on seed 101 its profile stays below the line down to
   // n = 1, the interval [1, 1.84] marked there).
   for (const auto& c : o.d.candidates) expect_ends_open_where_the_profile_stops_below_its_line(o.d, c, off_value(o.d, c));
+  // The metatarsal check (the trial carries the truth's toe angle, as markers would): driving the joint
+  // by it is no gain beyond the fixed rule's threshold, and it says nothing about the verdict.
+  const MetatarsalCheck& m = o.d.metatarsal;
+  std::printf("metatarsal check: joint %.3f deg RMS from its measured angle; driven: ankle %.4f -> %.4f deg, dBIC %.2f\n", m.baseline_rmse_deg,
+              m.baseline_ankle_rmse_deg, m.driven_ankle_rmse_deg, m.driven_delta_bic);
+  ASSERT_TRUE(m.computed && m.driven_ok) << m.note << m.driven_note;
+  EXPECT_GT(m.driven_delta_bic, -10.0);
+  EXPECT_FALSE(m.unexplained || m.contradicts_verdict) << o.d.verdict.statement;
   // The truth (k 50, alpha 0.85) inside the range over the fits the data cannot rule out.
   for (const auto& r : o.d.robust) {
     const double truth = r.name == "afo.k" ? 50.0 : 0.85;

@@ -249,6 +249,44 @@ std::string to_yaml(const identify::Diagnosis& d, const config::Config& c, const
       << YAML::Key << "lag1" << YAML::Value << L.noise_lag1 << YAML::EndMap;
     y << YAML::EndMap;
   }
+  {
+    const identify::MetatarsalCheck& M = d.metatarsal;
+    y << YAML::Key << "metatarsal_check" << YAML::Value << YAML::BeginMap;
+    y << YAML::Key << "computed" << YAML::Value << M.computed;
+    if (!M.computed) {
+      y << YAML::Key << "note" << YAML::Value << M.note;
+    } else {
+      y << YAML::Key << "measured_peak_deg" << YAML::Value << M.measured_peak_deg;
+      y << YAML::Key << "baseline" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "rmse_deg" << YAML::Value << M.baseline_rmse_deg
+        << YAML::Key << "peak_deg" << YAML::Value << M.baseline_peak_deg << YAML::EndMap;
+      y << YAML::Key << "candidates" << YAML::Value << YAML::BeginSeq;
+      for (const auto& k : M.candidates)
+        y << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << k.name << YAML::Key << "rmse_deg" << YAML::Value << k.rmse_deg
+          << YAML::Key << "peak_deg" << YAML::Value << k.peak_deg << YAML::EndMap;
+      y << YAML::EndSeq;
+      y << YAML::Key << "driven" << YAML::Value << YAML::BeginMap;
+      y << YAML::Key << "ok" << YAML::Value << M.driven_ok;
+      if (!M.driven_ok) y << YAML::Key << "note" << YAML::Value << M.driven_note;
+      else {
+        y << YAML::Key << "ankle_rmse_deg" << YAML::Value << YAML::Flow << YAML::BeginSeq << M.baseline_ankle_rmse_deg << M.driven_ankle_rmse_deg << YAML::EndSeq;
+        y << YAML::Key << "channel_rmse_baseline" << YAML::Value << YAML::Flow << M.baseline_channel_rmse;
+        y << YAML::Key << "channel_rmse_driven" << YAML::Value << YAML::Flow << M.driven_channel_rmse;
+        y << YAML::Key << "lrt" << YAML::Value << M.driven_lrt;
+        y << YAML::Key << "inflation" << YAML::Value << M.driven_inflation;
+        y << YAML::Key << "delta_bic" << YAML::Value << M.driven_delta_bic;
+        y << YAML::Key << "fixed" << YAML::Value << YAML::Flow << M.driven_fixed;
+        y << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
+        for (std::size_t i = 0; i < M.driven_names.size() && i < M.driven_values.size(); ++i)
+          y << YAML::Key << M.driven_names[i] << YAML::Value << M.driven_values[i];
+        y << YAML::EndMap;
+      }
+      y << YAML::EndMap;
+      y << YAML::Key << "contradicts_verdict" << YAML::Value << M.contradicts_verdict;
+      y << YAML::Key << "unexplained" << YAML::Value << M.unexplained;
+    }
+    y << YAML::Key << "evaluations" << YAML::Value << M.evaluations;
+    y << YAML::EndMap;
+  }
   y << YAML::Key << "candidates" << YAML::Value << YAML::BeginSeq;
   for (const auto& k : d.candidates) {
     y << YAML::BeginMap;

@@ -138,6 +138,35 @@ std::string residual_section(const identify::Diagnosis& d, const html::TimeAxis&
   return o.str();
 }
 
+/// The metatarsal check (identify::MetatarsalCheck): evidence from an angle the fit does not use.
+std::string metatarsal_section(const identify::Diagnosis& d) {
+  const identify::MetatarsalCheck& m = d.metatarsal;
+  std::ostringstream o;
+  o << "<section id=\"metatarsal\">\n<h2>Metatarsal joint against its measured angle</h2>\n";
+  if (!m.computed) {
+    o << "<p class=\"note\">" << escape(m.note) << "</p>\n</section>\n";
+    return o.str();
+  }
+  o << "<p class=\"note\">The stance metatarsal joint as simulated against the trial's measured angle (markers), which no fit uses; "
+       "and the baseline refitted with the joint driven by that angle (a model the catalogue's one-parameter entries are not: compared "
+       "by BIC). Measured largest angle "
+    << html::num(m.measured_peak_deg, 3) << " deg.</p>\n";
+  o << "<table>\n<tr><th>model</th><th>joint RMSE from the measured angle (deg)</th><th>largest angle (deg)</th></tr>\n";
+  o << "<tr>" << html::td(std::string("baseline")) << html::td(m.baseline_rmse_deg, 3) << html::td(m.baseline_peak_deg, 3) << "</tr>\n";
+  for (const auto& k : m.candidates)
+    if (k.rmse_deg >= 0) o << "<tr>" << html::td(escape(k.name)) << html::td(k.rmse_deg, 3) << html::td(k.peak_deg, 3) << "</tr>\n";
+  o << "</table>\n";
+  if (m.driven_ok)
+    o << "<p>Driven by the measured angle: ankle RMSE " << html::num(m.baseline_ankle_rmse_deg, 4) << " &rarr; " << html::num(m.driven_ankle_rmse_deg, 4)
+      << " deg, &Delta;BIC " << html::num(m.driven_delta_bic, 3) << (m.driven_inflation != 1.0 ? " (sandwich-adjusted, inflation " + html::num(m.driven_inflation, 3) + ")" : "")
+      << (m.contradicts_verdict ? " " + html::badge("explains more than the verdict's entry", "warn") : "")
+      << (m.unexplained ? " " + html::badge("the toes move otherwise than modelled", "warn") : "") << ".</p>\n";
+  else
+    o << "<p class=\"note\">The driven refit: " << escape(m.driven_note) << "</p>\n";
+  o << "</section>\n";
+  return o.str();
+}
+
 std::string candidates_section(const identify::Diagnosis& d, const identify::DiagnoseOptions& opt) {
   std::ostringstream o;
   // Measured trials: the candidates' intervals and statistics adjusted for the residual's autocorrelation.
@@ -312,7 +341,7 @@ std::string diagnosis_html(const identify::Diagnosis& d, const identify::FitRepo
        "<a href=\"#parameters\">Baseline parameters</a><a href=\"#correlations\">Correlations</a>";
   for (const auto& v : views) p << "<a href=\"#" << v.id() << "\">" << (v.held_out ? "Held out " : "Trial ") << v.index << "</a>";
   p << "</nav>\n";
-  p << verdict_section(d) << residual_section(d, ta) << candidates_section(d, options);
+  p << verdict_section(d) << residual_section(d, ta) << metatarsal_section(d) << candidates_section(d, options);
   p << "<section id=\"trials\">\n<h2>Trials and provenance</h2>\n" << html::trials_table(views) << "</section>\n";
   p << html::parameters_section(b, "parameters", "Baseline parameters against their bounds");
   p << html::correlation_section(b, "correlations");

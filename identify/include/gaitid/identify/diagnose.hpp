@@ -147,6 +147,52 @@ struct MomentLoop {
   double noise_sigma_deg = 0, noise_lag1 = 0;
 };
 
+/// The stance metatarsal joint against the trial's measured angle (from markers), which no fit uses
+/// (diagnose_metatarsal.cpp): evidence for what the model's toes get wrong, no verdict rule of its own.
+/// Where every fit trial measures its stance metatarsal angle and the joint is free in its model: the
+/// simulated joint against the measured one (RMSE and largest angle over the stances, + dorsiflexion)
+/// at the baseline fit and at each candidate's best profile point; and the baseline refitted with that
+/// joint driven by the measured angle (Levenberg-Marquardt from the baseline fit; the metatarsal
+/// spring's parameters fixed where no metatarsal joint is left free, since they then act on nothing).
+/// The two models are not nested: the comparison is by BIC alone, the likelihood ratio over the AR(1)
+/// inflation along the driven refit's effect on a measured trial (as the candidates'). On subject01 the
+/// named metatarsal damper held the joint near its heel-strike angle where the markers show it
+/// dorsiflexing 28 deg at push-off, and a fit with the joint driven by the markers reached an ankle
+/// RMSE of 0.55 deg where the damper reached 0.91 (README).
+struct MetatarsalCheck {
+  bool computed = false;
+  std::string note;                   ///< why not, where not computed
+  double measured_peak_deg = 0;       ///< the measured joint's largest angle over the stances
+  double baseline_rmse_deg = 0, baseline_peak_deg = 0;  ///< the baseline's simulated joint: RMSE against the measured, largest angle
+  struct Candidate {
+    std::string name;
+    double rmse_deg = -1, peak_deg = 0;  ///< at its best profile point; rmse < 0: not simulated
+  };
+  std::vector<Candidate> candidates;  ///< the refitted candidates, catalogue order
+  bool driven_ok = false;             ///< the driven refit simulated
+  std::string driven_note;            ///< why not, where it did not
+  std::vector<std::string> driven_fixed;  ///< baseline parameters fixed in it
+  std::vector<std::string> driven_names;
+  std::vector<double> driven_values;  ///< its parameters (model units)
+  double driven_ankle_rmse_deg = 0, baseline_ankle_rmse_deg = 0;
+  std::vector<double> driven_channel_rmse, baseline_channel_rmse;  ///< deg, N, N (NaN: channel not fitted)
+  double driven_lrt = 0;              ///< 2 (ln L_driven - ln L_baseline), raw; < 0: the driven fit is worse
+  double driven_inflation = 1;        ///< the AR(1) variance inflation along its effect (1: white residual)
+  double driven_delta_bic = 0;        ///< -lrt / inflation - (parameters fixed) ln n
+  /// The driven refit's BIC lies below the verdict's candidate's (named or flagged) by more than
+  /// DiagnoseOptions::alternative_delta_bic: the measured joint's motion explains more than the named
+  /// entry, which then stands in for it. The verdict's statement says so (the cause stands). On gaitid's
+  /// synthetic trial with the truth's toes driven by a prescribed angle (tests/identify/
+  /// test_diagnose_metatarsal.cpp) the catalogue named metatarsal_damping (dBIC -11.8) where the driven
+  /// refit reached the noise (dBIC -245).
+  bool contradicts_verdict = false;
+  /// The verdict is none and the driven refit lowers BIC by more than DiagnoseOptions::min_delta_bic (the
+  /// fixed rule's "very strong"): the statement says that the model's toes move otherwise than measured.
+  bool unexplained = false;
+  long evaluations = 0;
+  double wall_s = 0;
+};
+
 /// A candidate refitted with each fit trial (stride) left out in turn (DiagnoseOptions::stride_check):
 /// the stride-to-stride scatter of its value, which no model of the residual within a stride sees (on
 /// Moore 2015, single strides 4-7 gave metatarsal damping c 11.9 [5.6, 22.2], 5.0 [2.8, 5.8], 45.5
@@ -314,6 +360,7 @@ struct Diagnosis {
   Verdict verdict;
   Calibration calibration;
   MomentLoop loop;                               ///< evidence for damping: the moment-angle loop
+  MetatarsalCheck metatarsal;                    ///< evidence about the toes: the metatarsal joint against its measured angle
   std::vector<RobustRange> robust;               ///< headline parameters over the candidates not ruled out
   std::vector<ParameterSpec> baseline_specs;     ///< the baseline's parameters as fitted (initial = fitted value)
   double wall_s = 0;
