@@ -442,13 +442,14 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   const Eigen::MatrixXd J = unit_jacobian(base_obj, d.baseline_search.u_best, r0, opt.refit.threads);
   d.evaluations += 2L * J.cols();
   // The metatarsal joint against its measured angle (evidence: no fit uses it).
-  d.metatarsal = detail::metatarsal_check(fit, base_obj, baseline, vbest, e0, oo, correlated, baseline_search, cancel);
+  d.metatarsal = detail::metatarsal_check(fit, heldout, base_obj, baseline, vbest, e0, oo, correlated, baseline_search, cancel);
   d.evaluations += d.metatarsal.evaluations;
   if (d.metatarsal.computed)
     say("metatarsal joint: baseline " + fmt(d.metatarsal.baseline_rmse_deg, 3) + " deg RMS from the measured angle (peak " +
         fmt(d.metatarsal.baseline_peak_deg, 2) + " against " + fmt(d.metatarsal.measured_peak_deg, 2) + " deg)" +
         (d.metatarsal.driven_ok ? "; driven by it, ankle RMSE " + fmt(d.metatarsal.baseline_ankle_rmse_deg) + " -> " +
-                                      fmt(d.metatarsal.driven_ankle_rmse_deg) + " deg, dBIC " + fmt(d.metatarsal.driven_delta_bic, 2)
+                                      fmt(d.metatarsal.driven_ankle_rmse_deg) + " deg, dBIC " + fmt(d.metatarsal.driven_delta_bic, 2) +
+                                      (d.metatarsal.driven_heldout_rmse_deg >= 0 ? ", held out " + fmt(d.heldout_rmse_deg) + " -> " + fmt(d.metatarsal.driven_heldout_rmse_deg) + " deg" : std::string())
                                 : "; the driven refit: " + d.metatarsal.driven_note) +
         ", " + std::to_string(d.metatarsal.evaluations) + " evaluations, " + fmt(d.metatarsal.wall_s, 1) + " s");
   Eigen::MatrixXd Q;  // orthonormal basis of the baseline Jacobian's columns

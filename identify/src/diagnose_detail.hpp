@@ -90,8 +90,10 @@ StrideCheck stride_check(const std::vector<std::shared_ptr<const StanceModel>>& 
 /// The metatarsal check (diagnose_metatarsal.cpp): applicability, the baseline's joint against the
 /// measured angle and the refit with it driven (MetatarsalCheck), from the baseline fit `vbest` and its
 /// evaluation `e0`; `correlated` as the candidates' (AR(1) inflation of the driven refit's statistic);
-/// `search` the baseline's (the driven refit's search, then its Levenberg-Marquardt polish).
-MetatarsalCheck metatarsal_check(const std::vector<std::shared_ptr<const StanceModel>>& fit, const Objective& base_obj,
+/// `search` the baseline's (the driven refit's search, then its Levenberg-Marquardt polish); `heldout`
+/// (may be empty) evaluated at the driven refit, their joints driven too.
+MetatarsalCheck metatarsal_check(const std::vector<std::shared_ptr<const StanceModel>>& fit,
+                                 const std::vector<std::shared_ptr<const StanceModel>>& heldout, const Objective& base_obj,
                                  const std::vector<ParameterSpec>& baseline, const std::vector<double>& vbest, const Evaluation& e0,
                                  const ObjectiveOptions& oo, bool correlated, const SearchOptions& search,
                                  const std::atomic<bool>* cancel);

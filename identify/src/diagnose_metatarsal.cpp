@@ -58,9 +58,25 @@ std::pair<double, double> against(const std::vector<double>& sim, const std::vec
   peak = std::max(peak, p);
   return {c > 0 ? std::sqrt(s / c) : std::nan(""), p};
 }
+/// The models with each one's stance metatarsal joint driven by its measured angle; `other_free` set where
+/// another metatarsal joint stays free. Throws what StanceModel throws.
+std::vector<std::shared_ptr<const StanceModel>> driven_stance_mtp(const std::vector<std::shared_ptr<const StanceModel>>& models, bool& other_free) {
+  std::vector<std::shared_ptr<const StanceModel>> out;
+  for (const auto& m : models) {
+    ModelOptions o = m->base();
+    const std::string side = m->trial().stance_side;
+    o.free_coordinates.erase(std::remove_if(o.free_coordinates.begin(), o.free_coordinates.end(),
+                                            [&](const std::string& nm) { return names_stance_mtp(nm, side); }),
+                             o.free_coordinates.end());
+    for (const auto& nm : o.free_coordinates) other_free |= nm.rfind("mtp_", 0) == 0;
+    out.push_back(std::make_shared<StanceModel>(m->trial(), o));
+  }
+  return out;
+}
 }  // namespace
 
-MetatarsalCheck metatarsal_check(const std::vector<std::shared_ptr<const StanceModel>>& fit, const Objective& base_obj,
+MetatarsalCheck metatarsal_check(const std::vector<std::shared_ptr<const StanceModel>>& fit,
+                                 const std::vector<std::shared_ptr<const StanceModel>>& heldout, const Objective& base_obj,
                                  const std::vector<ParameterSpec>& baseline, const std::vector<double>& vbest, const Evaluation& e0,
                                  const ObjectiveOptions& oo, bool correlated, const SearchOptions& search,
                                  const std::atomic<bool>* cancel) {
@@ -104,21 +120,13 @@ MetatarsalCheck metatarsal_check(const std::vector<std::shared_ptr<const StanceM
   c.baseline_ankle_rmse_deg = c.baseline_channel_rmse[static_cast<std::size_t>(Channel::Ankle)];
 
   // The baseline refitted with the stance metatarsal joint driven by its measured angle.
-  std::vector<std::shared_ptr<const StanceModel>> driven;
   bool other_free = false;
-  for (const auto& m : fit) {
-    ModelOptions o = m->base();
-    const std::string side = m->trial().stance_side;
-    o.free_coordinates.erase(std::remove_if(o.free_coordinates.begin(), o.free_coordinates.end(),
-                                            [&](const std::string& nm) { return names_stance_mtp(nm, side); }),
-                             o.free_coordinates.end());
-    for (const auto& nm : o.free_coordinates) other_free |= nm.rfind("mtp_", 0) == 0;
-    try {
-      driven.push_back(std::make_shared<StanceModel>(m->trial(), o));
-    } catch (const std::exception& ex) {
-      c.driven_note = std::string("not run: ") + ex.what();
-      return c;
-    }
+  std::vector<std::shared_ptr<const StanceModel>> driven;
+  try {
+    driven = driven_stance_mtp(fit, other_free);
+  } catch (const std::exception& ex) {
+    c.driven_note = std::string("not run: ") + ex.what();
+    return c;
   }
   std::vector<ParameterSpec> specs = baseline;
   int dropped = 0;
@@ -186,6 +194,20 @@ MetatarsalCheck metatarsal_check(const std::vector<std::shared_ptr<const StanceM
     }
     const double n = static_cast<double>(e0.residuals.size());
     c.driven_delta_bic = -c.driven_lrt / c.driven_inflation - dropped * std::log(n);
+    // Held-out trials (their shared parameters at the driven refit's values, each stride's own nuisance at
+    // the model's value, as the candidates' held-out RMSE), their joints driven by their own measured angle.
+    const bool measured_heldout = !heldout.empty() && std::all_of(heldout.begin(), heldout.end(), [](const auto& m) {
+      return m->trial().coordinates.count(stance_mtp(*m)) > 0 &&
+             std::any_of(m->base().free_coordinates.begin(), m->base().free_coordinates.end(),
+                         [&](const std::string& nm) { return names_stance_mtp(nm, m->trial().stance_side); });
+    });
+    if (measured_heldout) {
+      bool unused = false;
+      const TrialSubset hs = shared_parameters(specs);
+      const Evaluation eh = Objective(driven_stance_mtp(heldout, unused), ParameterTransform(hs.specs), oo).evaluate_values(hs.values(values));
+      c.evaluations += static_cast<long>(heldout.size());
+      if (!eh.failed) c.driven_heldout_rmse_deg = channel_rmse(eh)[static_cast<std::size_t>(Channel::Ankle)];
+    }
   }
   c.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return c;

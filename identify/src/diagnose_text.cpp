@@ -75,6 +75,8 @@ std::string diagnosis_text(const Diagnosis& d) {
             o << ", " << ch[i] << " " << fmt(M.baseline_channel_rmse[i], 1) << " -> " << fmt(M.driven_channel_rmse[i], 1) << " " << unit[i];
         o << "; 2 dlnL " << fmt(M.driven_lrt, 2) << (M.driven_inflation != 1.0 ? " (AR(1) inflation " + fmt(M.driven_inflation, 2) + ")" : "")
           << ", dBIC " << fmt(M.driven_delta_bic, 2);
+        if (M.driven_heldout_rmse_deg >= 0)
+          o << ", held out " << fmt(d.heldout_rmse_deg) << " -> " << fmt(M.driven_heldout_rmse_deg) << " deg";
         if (!M.driven_fixed.empty()) {
           o << " (fixed:";
           for (const auto& f : M.driven_fixed) o << " " << f;

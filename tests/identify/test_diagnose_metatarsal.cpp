@@ -16,7 +16,7 @@ using namespace gaitid;
 using namespace gaitid::identify;
 
 namespace {
-Diagnosis run(bool toes_driven, unsigned seed) {
+Diagnosis run(bool toes_driven, unsigned seed, std::vector<std::string> only = {}) {
   ModelOptions truth = hidden_effect_truth();
   if (toes_driven) {
     auto& f = truth.free_coordinates;
@@ -28,6 +28,7 @@ Diagnosis run(bool toes_driven, unsigned seed) {
   DiagnoseOptions dopt;
   dopt.refit = so;
   dopt.refit.local_max_evals = 8;
+  dopt.candidates = std::move(only);
   return diagnose({model}, {}, hidden_effect_baseline(), so, ObjectiveOptions{}, dopt);
 }
 
@@ -47,10 +48,12 @@ void print(const Diagnosis& d) {
 // The truth's toes driven (seed 42): the catalogue named metatarsal_damping c 18.1 [8.6, 35.6] (ankle
 // 1.710 -> 1.515 deg, dBIC -11.8; the joint 5.86 deg RMS from its measured angle, the baseline's 6.47),
 // a stand-in; the joint driven by the measured angle reached 0.267 deg against 0.3 deg noise (dBIC -245).
-// Seed 41: metatarsal_damping c 17.8 (dBIC -14.9), driven 0.325 deg (dBIC -223). The null trials'
-// side is in test_diagnose.cpp (NullTrial: ten seeds, driven dBIC above -10 and the verdict untouched).
+// Seed 41: metatarsal_damping c 17.8 (dBIC -14.9), driven 0.325 deg (dBIC -223). With the whole
+// catalogue the other seven entries reached dBIC -8.6 (afo_bilinear), -4.3 (afo_neutral_angle) and above
+// -1 on seed 42; the test refits the three nearest (the verdict the same, a third of the time). The null
+// trials' side is in test_diagnose.cpp (NullTrial: ten seeds, driven dBIC above -10, the verdict untouched).
 TEST(MetatarsalCheck, ToesMovingOtherwiseThanTheSpringAreSeenInTheirMeasuredAngle) {
-  const Diagnosis d = run(true, 42);
+  const Diagnosis d = run(true, 42, {"metatarsal_damping", "afo_bilinear", "afo_neutral_angle"});
   print(d);
   const MetatarsalCheck& m = d.metatarsal;
   ASSERT_TRUE(m.computed) << m.note;

@@ -274,6 +274,8 @@ std::string to_yaml(const identify::Diagnosis& d, const config::Config& c, const
         y << YAML::Key << "lrt" << YAML::Value << M.driven_lrt;
         y << YAML::Key << "inflation" << YAML::Value << M.driven_inflation;
         y << YAML::Key << "delta_bic" << YAML::Value << M.driven_delta_bic;
+        if (M.driven_heldout_rmse_deg >= 0)
+          y << YAML::Key << "heldout_rmse_deg" << YAML::Value << YAML::Flow << YAML::BeginSeq << d.heldout_rmse_deg << M.driven_heldout_rmse_deg << YAML::EndSeq;
         y << YAML::Key << "fixed" << YAML::Value << YAML::Flow << M.driven_fixed;
         y << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
         for (std::size_t i = 0; i < M.driven_names.size() && i < M.driven_values.size(); ++i)

@@ -158,7 +158,8 @@ std::string metatarsal_section(const identify::Diagnosis& d) {
   o << "</table>\n";
   if (m.driven_ok)
     o << "<p>Driven by the measured angle: ankle RMSE " << html::num(m.baseline_ankle_rmse_deg, 4) << " &rarr; " << html::num(m.driven_ankle_rmse_deg, 4)
-      << " deg, &Delta;BIC " << html::num(m.driven_delta_bic, 3) << (m.driven_inflation != 1.0 ? " (sandwich-adjusted, inflation " + html::num(m.driven_inflation, 3) + ")" : "")
+      << " deg" << (m.driven_heldout_rmse_deg >= 0 ? " (held out " + html::num(d.heldout_rmse_deg, 4) + " &rarr; " + html::num(m.driven_heldout_rmse_deg, 4) + " deg)" : std::string())
+      << ", &Delta;BIC " << html::num(m.driven_delta_bic, 3) << (m.driven_inflation != 1.0 ? " (sandwich-adjusted, inflation " + html::num(m.driven_inflation, 3) + ")" : "")
       << (m.contradicts_verdict ? " " + html::badge("explains more than the verdict's entry", "warn") : "")
       << (m.unexplained ? " " + html::badge("the toes move otherwise than modelled", "warn") : "") << ".</p>\n";
   else

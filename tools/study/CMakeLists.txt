@@ -19,3 +19,6 @@ target_link_libraries(gaitid_metatarsal_moments PRIVATE gaitid_config gaitid_lab
 # gaitid_jacobian_cost: Levenberg-Marquardt's Jacobian by differences and by sensitivities, timed and against a tight reference.
 add_executable(gaitid_jacobian_cost jacobian_cost.cpp)
 target_link_libraries(gaitid_jacobian_cost PRIVATE gaitid_config gaitid_lab)
+# gaitid_toe_check: the diagnosis' metatarsal check over seeds (the truth's toes driven by a scaled pattern; nulls).
+add_executable(gaitid_toe_check toe_check.cpp)
+target_link_libraries(gaitid_toe_check PRIVATE gaitid_identify)

@@ -179,6 +179,9 @@ struct MetatarsalCheck {
   double driven_lrt = 0;              ///< 2 (ln L_driven - ln L_baseline), raw; < 0: the driven fit is worse
   double driven_inflation = 1;        ///< the AR(1) variance inflation along its effect (1: white residual)
   double driven_delta_bic = 0;        ///< -lrt / inflation - (parameters fixed) ln n
+  /// Ankle RMSE on the held-out trials (their joints driven by their own measured angle) at the driven
+  /// refit; < 0 where there are none, or one does not measure its angle. Diagnosis::heldout_rmse_deg is the baseline's.
+  double driven_heldout_rmse_deg = -1;
   /// The driven refit's BIC lies below the verdict's candidate's (named or flagged) by more than
   /// DiagnoseOptions::alternative_delta_bic: the measured joint's motion explains more than the named
   /// entry, which then stands in for it. The verdict's statement says so (the cause stands). On gaitid's
