@@ -330,7 +330,14 @@ std::string to_yaml(const identify::Diagnosis& d, const config::Config& c, const
       y << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
       y << YAML::Key << k.key << YAML::Value << YAML::BeginMap << YAML::Key << "value" << YAML::Value << k.value
         << YAML::Key << "ci95" << YAML::Value << YAML::Flow << YAML::BeginSeq << k.ci_lo << k.ci_hi << YAML::EndSeq
-        << YAML::Key << "ci95_at_bound" << YAML::Value << k.ci_open << YAML::Key << "unit" << YAML::Value << k.unit << YAML::Key << "at_bound" << YAML::Value << k.at_bound << YAML::EndMap;
+        << YAML::Key << "ci95_at_bound" << YAML::Value << k.ci_open << YAML::Key << "unit" << YAML::Value << k.unit << YAML::Key << "at_bound" << YAML::Value << k.at_bound;
+      {
+        // The profile's coarse grid and the outer limits it may go on to (identify::ExtensionParameter).
+        const identify::ExtensionParameter& ep = identify::find_extension(k.name).parameter;
+        y << YAML::Key << "grid" << YAML::Value << YAML::Flow << YAML::BeginSeq << ep.lower << ep.upper << YAML::EndSeq << YAML::Key << "outer"
+          << YAML::Value << YAML::Flow << YAML::BeginSeq << std::min(ep.outer_lower, ep.lower) << std::max(ep.outer_upper, ep.upper) << YAML::EndSeq;
+      }
+      y << YAML::EndMap;
       for (const auto& p : k.parameters)
         if (!p.fixed && p.name != k.parameters.back().name) y << YAML::Key << p.name << YAML::Value << p.value;
       y << YAML::EndMap;
@@ -423,9 +430,18 @@ int cmd_diagnose(const config::Config& c, const RunOptions& o, const std::atomic
   for (const auto& k : d.candidates) {
     if (k.profile_values.empty()) continue;
     const auto stopped = std::count(k.profile_stopped.begin(), k.profile_stopped.end(), true);
-    const std::string how = stopped == 0 ? "" : "; " + std::to_string(stopped) + " far above the line polished only until known to lie there";
+    const std::string how = stopped == 0 ? "" : "; " + std::to_string(stopped) + " polished only until above the line";
+    const identify::ExtensionParameter& ep = identify::find_extension(k.name).parameter;
+    const double olo = std::min(ep.outer_lower, ep.lower), ohi = std::max(ep.outer_upper, ep.upper);
+    auto num = [](double v) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%g", v);
+      return std::string(b);
+    };
+    const std::string range = ": grid " + num(ep.lower) + " to " + num(ep.upper) +
+                              (olo != ep.lower || ohi != ep.upper ? ", continued up to " + num(olo) + " to " + num(ohi) : std::string());
     set.add("profile_" + k.name + ".svg",
-                 svg_plot("Profile of " + k.name + " (baseline parameters refitted at each value" + how + ")", k.key + " (" + k.unit + ")",
+                 svg_plot("Profile of " + k.name + " (baseline refitted at each value" + how + ")", k.key + " (" + k.unit + ")" + range,
                           "RMSE (deg)", {{k.name, "#2ca02c", k.profile_values, k.profile_rmse_deg}}));
   }
   // The page draws the held-out trials too: the baseline's parameters, all fixed, evaluated on them

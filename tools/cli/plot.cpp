@@ -126,7 +126,12 @@ void svg_open(std::ostringstream& o, double w, double h, const std::string& titl
     << f1(h) << "\" font-family=\"Helvetica, Arial, sans-serif\" font-size=\"11\" role=\"img\"";
   if (!title.empty()) o << " aria-label=\"" << escape(title) << "\"";
   o << ">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  if (!title.empty()) o << "<text x=\"" << f1(w / 2) << "\" y=\"17\" text-anchor=\"middle\" font-size=\"13\" font-weight=\"bold\">" << escape(title) << "</text>\n";
+  if (!title.empty()) {
+    // 13 px, smaller where a long title would run past the edges (bold glyphs about 7 % wider).
+    const double fs = std::clamp(13.0 * (w - 12.0) / std::max(1.0, 1.07 * text_width(title, 13.0)), 8.0, 13.0);
+    o << "<text x=\"" << f1(w / 2) << "\" y=\"17\" text-anchor=\"middle\" font-size=\"" << f1(fs) << "\" font-weight=\"bold\">" << escape(title)
+      << "</text>\n";
+  }
 }
 
 void polyline(std::ostringstream& o, const std::vector<std::pair<double, double>>& pts, const Line& l) {
