@@ -128,6 +128,7 @@ MetatarsalCheck metatarsal_check(const std::vector<std::shared_ptr<const StanceM
     c.driven_note = std::string("not run: ") + ex.what();
     return c;
   }
+  c.driven_free = driven.front()->base().free_coordinates;
   std::vector<ParameterSpec> specs = baseline;
   int dropped = 0;
   for (std::size_t i = 0; i < specs.size(); ++i) {

@@ -38,6 +38,16 @@ grep -q "^  included: \[moment_delay\]" "$Y" && ok || bad "chain.included: $(gre
 (cd / && "$G" fit "$W/diag/extended.yaml" --out "$W/ext" --quiet >/dev/null 2>&1) || bad "gaitid fit extended.yaml"
 md=$(awk '/^  moment_delay:/{f=1} f&&/value:/{print $2; exit}' "$W/ext/fit.yaml" 2>/dev/null)
 awk -v m="${md:-nan}" 'BEGIN{exit !(m>0.019 && m<0.031)}' && ok || bad "extended fit: moment_delay '$md' s, truth 0.025"
+# metatarsal_driven.yaml (the trial carries its toe angle): the check's driven refit as a config; gaitid fit
+# from another folder starts where the check ended (its ankle RMSE) and ends no worse.
+(cd / && "$G" fit "$W/diag/metatarsal_driven.yaml" --out "$W/mtd" --quiet >/dev/null 2>&1) || bad "gaitid fit metatarsal_driven.yaml"
+awk '/^model:/{m=1} m&&/^  free:/{f=1; next} f&&/^    - /{print $2; next} f{exit}' "$W/diag/metatarsal_driven.yaml" > "$W/free.txt"
+[ -s "$W/free.txt" ] && ! grep -q "mtp_r" "$W/free.txt" && ok || bad "metatarsal_driven.yaml: model.free [$(tr "\n" " " < "$W/free.txt")] must list coordinates and not mtp_r"
+dr=$(awk '/^metatarsal_check:/{f=1} f&&/ankle_rmse_deg:/{gsub(/[\[\],]/," "); print $3; exit}' "$Y")
+r0=$(awk '/^rmse_initial_deg:/{print $2; exit}' "$W/mtd/fit.yaml" 2>/dev/null)
+r1=$(awk '/^rmse_deg:/{print $2; exit}' "$W/mtd/fit.yaml" 2>/dev/null)
+awk -v d="${dr:-nan}" -v a="${r0:-nan}" -v b="${r1:-nan}" 'BEGIN{exit !(d>0 && (a-d)^2 < (1e-6*d)^2 && b <= a + 1e-9)}' && ok \
+  || bad "metatarsal_driven fit: initial $r0, final $r1 deg against the check's $dr"
 out=$("$G" diagnose "$W/d.yaml" --out "$W/bad" --set 'diagnose.candidates=[moment_dealy]' 2>&1); rc=$?
 [ $rc -ne 0 ] && grep -q "did you mean 'moment_delay'" <<<"$out" && ok || bad "unknown candidate: $out"
 # The deprecated spelling (extensions.<entry>.<key>, display units) still works for this release and says

@@ -82,6 +82,31 @@ std::string extended_yaml(const identify::DiagnosisChain& ch, const config::Conf
   return std::string(y.c_str()) + "\n";
 }
 
+/// The config with the stance metatarsal joint driven by its measured angle and the metatarsal check's
+/// driven refit as initial values (identify::MetatarsalCheck), trial paths absolute: `gaitid fit
+/// DIR/metatarsal_driven.yaml` fits that model from there. Empty where the check did not refit.
+std::string metatarsal_driven_yaml(const identify::Diagnosis& d, const config::Config& c) {
+  const identify::MetatarsalCheck& m = d.metatarsal;
+  if (!m.computed || !m.driven_ok || m.driven_values.size() != d.baseline_specs.size()) return "";
+  identify::DiagnosisChain one;
+  one.extended = d.baseline_specs;
+  for (std::size_t i = 0; i < one.extended.size(); ++i) {
+    identify::ParameterSpec& s = one.extended[i];
+    s.initial = m.driven_values[i];
+    if (std::find(m.driven_fixed.begin(), m.driven_fixed.end(), s.name) != m.driven_fixed.end()) s.fixed = true;
+  }
+  std::string text = extended_yaml(one, c);
+  YAML::Node root = YAML::Load(text);
+  root["model"]["free"] = m.driven_free;
+  YAML::Emitter y;
+  y.SetDoublePrecision(10);
+  y << YAML::Comment("written by gaitid diagnose from " + c.path + ": the stance metatarsal joint driven by its measured angle (the metatarsal check's "
+                     "refit: ankle RMSE " + std::to_string(m.driven_ankle_rmse_deg) + " deg, dBIC " + std::to_string(m.driven_delta_bic) +
+                     " against the baseline); run it with gaitid fit");
+  y << root;
+  return std::string(y.c_str()) + "\n";
+}
+
 void emit_chain(YAML::Emitter& y, const identify::DiagnosisChain& ch) {
   y << YAML::Key << "chain" << YAML::Value << YAML::BeginMap;
   y << YAML::Key << "included" << YAML::Value << YAML::Flow << ch.included;
@@ -367,10 +392,10 @@ int cmd_diagnose(const config::Config& c, const RunOptions& o, const std::atomic
   const bool quiet = o.quiet;
   if (c.parameters.empty()) throw std::runtime_error(c.path + ": parameters: nothing to fit for the baseline");
   // Before minutes of refits: the folder can be written and is no input.
-  check_not_input(out_dir, c.trial_files, {"diagnosis.yaml", "diagnosis.txt", "diagnosis.html", "extended.yaml"});
+  check_not_input(out_dir, c.trial_files, {"diagnosis.yaml", "diagnosis.txt", "diagnosis.html", "extended.yaml", "metatarsal_driven.yaml"});
   check_not_input(out_dir, {c.path});
   ensure_writable_dir(out_dir);
-  for (const char* f : {"diagnosis.yaml", "diagnosis.txt", "diagnosis.html", "extended.yaml"}) check_output_target((fs::path(out_dir) / f).string());
+  for (const char* f : {"diagnosis.yaml", "diagnosis.txt", "diagnosis.html", "extended.yaml", "metatarsal_driven.yaml"}) check_output_target((fs::path(out_dir) / f).string());
   const std::vector<identify::Trial> trials = lab::load_trials(c.trial_spec);
   std::vector<std::shared_ptr<const identify::StanceModel>> fit, held;
   for (std::size_t i = 0; i < trials.size(); ++i) {
@@ -463,6 +488,7 @@ int cmd_diagnose(const config::Config& c, const RunOptions& o, const std::atomic
   }
   set.add("diagnosis.html", diagnosis_html(d, held_report ? &*held_report : nullptr, dopt, {o.time_axis, o.config}));
   set.add("extended.yaml", extended_yaml(ch, c));
+  if (const std::string md = metatarsal_driven_yaml(ch.rounds.front(), c); !md.empty()) set.add("metatarsal_driven.yaml", md);
   set.add("diagnosis.yaml", to_yaml(d, c, &ch));
   set.commit("diagnosis.yaml");
   std::cout << text;

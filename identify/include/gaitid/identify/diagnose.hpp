@@ -172,6 +172,7 @@ struct MetatarsalCheck {
   bool driven_ok = false;             ///< the driven refit simulated
   std::string driven_note;            ///< why not, where it did not
   std::vector<std::string> driven_fixed;  ///< baseline parameters fixed in it
+  std::vector<std::string> driven_free;   ///< the first fit trial's free coordinates there (model.free of DIR/metatarsal_driven.yaml)
   std::vector<std::string> driven_names;
   std::vector<double> driven_values;  ///< its parameters (model units)
   double driven_ankle_rmse_deg = 0, baseline_ankle_rmse_deg = 0;
