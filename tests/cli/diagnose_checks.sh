@@ -31,7 +31,7 @@ CHROME=$(command -v chromium || true)
 if [ -n "$CHROME" ]; then
   timeout 60 "$CHROME" --headless --no-sandbox --disable-gpu --no-first-run --user-data-dir="$W/profile" --host-resolver-rules="MAP * ~NOTFOUND" \
     --dump-dom "file://$P" > "$W/dom.html" 2>/dev/null
-  for id in verdict residual candidates cand-moment_delay trials parameters correlations trial-0; do grep -q "id=\"$id\"" "$W/dom.html" && ok || bad "DOM lacks $id"; done
+  for id in verdict residual metatarsal candidates cand-moment_delay trials parameters correlations trial-0; do grep -q "id=\"$id\"" "$W/dom.html" && ok || bad "DOM lacks $id"; done
 fi
 # extended.yaml runs as it is, from another folder, and fits the named extension near its truth (25 ms).
 grep -q "^  included: \[moment_delay\]" "$Y" && ok || bad "chain.included: $(grep -A1 '^chain:' "$Y")"
