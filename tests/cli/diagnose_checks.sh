@@ -48,6 +48,12 @@ r0=$(awk '/^rmse_initial_deg:/{print $2; exit}' "$W/mtd/fit.yaml" 2>/dev/null)
 r1=$(awk '/^rmse_deg:/{print $2; exit}' "$W/mtd/fit.yaml" 2>/dev/null)
 awk -v d="${dr:-nan}" -v a="${r0:-nan}" -v b="${r1:-nan}" 'BEGIN{exit !(d>0 && (a-d)^2 < (1e-6*d)^2 && b <= a + 1e-9)}' && ok \
   || bad "metatarsal_driven fit: initial $r0, final $r1 deg against the check's $dr"
+# Diagnosed again into the same folder with the stance toes driven (no check): the earlier run's
+# metatarsal_driven.yaml does not stay beside the new diagnosis.
+"$G" diagnose "$W/d.yaml" --out "$W/diag" --quiet --threads 2 --set 'diagnose.candidates=[moment_delay]' --set 'model.free=[ankle_*]' \
+  >/dev/null 2>&1 || bad "diagnose with model.free=[ankle_*]"
+grep -q "not applicable: the stance metatarsal joint" "$W/diag/diagnosis.yaml" && ok || bad "metatarsal_check note: $(grep -A2 '^metatarsal_check' "$W/diag/diagnosis.yaml")"
+[ ! -e "$W/diag/metatarsal_driven.yaml" ] && ok || bad "an earlier run's metatarsal_driven.yaml stayed"
 out=$("$G" diagnose "$W/d.yaml" --out "$W/bad" --set 'diagnose.candidates=[moment_dealy]' 2>&1); rc=$?
 [ $rc -ne 0 ] && grep -q "did you mean 'moment_delay'" <<<"$out" && ok || bad "unknown candidate: $out"
 # The deprecated spelling (extensions.<entry>.<key>, display units) still works for this release and says

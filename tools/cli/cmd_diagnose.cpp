@@ -489,6 +489,7 @@ int cmd_diagnose(const config::Config& c, const RunOptions& o, const std::atomic
   set.add("diagnosis.html", diagnosis_html(d, held_report ? &*held_report : nullptr, dopt, {o.time_axis, o.config}));
   set.add("extended.yaml", extended_yaml(ch, c));
   if (const std::string md = metatarsal_driven_yaml(ch.rounds.front(), c); !md.empty()) set.add("metatarsal_driven.yaml", md);
+  else set.retire("metatarsal_driven.yaml");  // not this run's model: an earlier run's must not stand beside it
   set.add("diagnosis.yaml", to_yaml(d, c, &ch));
   set.commit("diagnosis.yaml");
   std::cout << text;

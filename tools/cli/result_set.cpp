@@ -62,12 +62,22 @@ void ResultSet::add(const std::string& name, const std::string& text) {
   if (::fsync(fd) != 0 || ::close(fd) != 0) throw std::runtime_error(target.string() + ": write failed (" + std::strerror(errno) + ")");
 }
 
+void ResultSet::retire(const std::string& name) {
+  const fs::path target = fs::path(dir_) / name;
+  check_output_target(target.string());
+  retired_.push_back(target.string());
+}
+
 void ResultSet::commit(const std::string& main) {
   std::stable_partition(staged_.begin(), staged_.end(),
                         [&](const auto& s) { return fs::path(s.first).filename().string() != main; });
   for (const auto& [target, tmp] : staged_) check_output_target(target);
+  for (const auto& target : retired_) check_output_target(target);
   while (!staged_.empty()) {
     const auto [target, tmp] = staged_.front();
+    if (staged_.size() == 1)  // before the main file: the retired ones go
+      for (const auto& r : retired_)
+        if (std::remove(r.c_str()) != 0 && errno != ENOENT) throw std::runtime_error(r + ": cannot remove an earlier run's file (" + std::strerror(errno) + ")");
     if (std::rename(tmp.c_str(), target.c_str()) != 0) throw std::runtime_error(target + ": cannot rename the temporary file into place (" + std::strerror(errno) + ")");
     staged_.erase(staged_.begin());
   }

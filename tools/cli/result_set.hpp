@@ -25,12 +25,16 @@ class ResultSet {
   ~ResultSet();
   /// Stages `text` as `name` in the folder (written to its temporary at once).
   void add(const std::string& name, const std::string& text);
-  /// Renames every staged file into place, `main` (one of the names) last.
+  /// `name` is not part of this set: an earlier run's file of that name in the folder is removed at
+  /// commit, before `main` is renamed into place (so that no result of another run stays beside it).
+  void retire(const std::string& name);
+  /// Renames every staged file into place and removes the retired ones, `main` (one of the names) last.
   void commit(const std::string& main);
 
  private:
   std::string dir_;
   std::vector<std::pair<std::string, std::string>> staged_;  ///< target, temporary
+  std::vector<std::string> retired_;                          ///< targets to remove at commit
 };
 
 }  // namespace gaitid::cli
