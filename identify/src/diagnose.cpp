@@ -757,6 +757,7 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
     v.cause = "interrupted";
     v.rmse_before_deg = v.rmse_after_deg = d.residual.rmse_deg;
     v.heldout_before_deg = v.heldout_after_deg = d.heldout_rmse_deg;
+    d.metatarsal.contradicts_verdict = d.metatarsal.unexplained = false;  // no verdict for them to qualify
     v.statement = std::string("interrupted: ") + (out_of_time ? "the time budget (search.max_time_s) ran out" : "the diagnosis was stopped (a signal)") +
                   " before every candidate was refitted; no verdict";
   }

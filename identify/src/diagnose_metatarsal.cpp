@@ -88,6 +88,10 @@ MetatarsalCheck metatarsal_check(const std::vector<std::shared_ptr<const StanceM
       c.note = "not applicable: trial '" + m.trial().name + "' does not measure its stance metatarsal angle (" + stance_mtp(m) + ")";
       return c;
     }
+    if (const auto d = m.trial().derived.find(stance_mtp(m)); d != m.trial().derived.end()) {
+      c.note = "not applicable: trial '" + m.trial().name + "' does not measure its stance metatarsal angle: " + stance_mtp(m) + " is " + d->second;
+      return c;
+    }
     const ModelOptions o = base_obj.trial_options(j, vbest);
     if (std::none_of(o.free_coordinates.begin(), o.free_coordinates.end(), [&](const std::string& nm) { return names_stance_mtp(nm, m.trial().stance_side); })) {
       c.note = "not applicable: the stance metatarsal joint of trial '" + m.trial().name + "' is driven (model.free lacks " + stance_mtp(m) + ")";
@@ -198,7 +202,7 @@ MetatarsalCheck metatarsal_check(const std::vector<std::shared_ptr<const StanceM
     // Held-out trials (their shared parameters at the driven refit's values, each stride's own nuisance at
     // the model's value, as the candidates' held-out RMSE), their joints driven by their own measured angle.
     const bool measured_heldout = !heldout.empty() && std::all_of(heldout.begin(), heldout.end(), [](const auto& m) {
-      return m->trial().coordinates.count(stance_mtp(*m)) > 0 &&
+      return m->trial().coordinates.count(stance_mtp(*m)) > 0 && !m->trial().derived.count(stance_mtp(*m)) &&
              std::any_of(m->base().free_coordinates.begin(), m->base().free_coordinates.end(),
                          [&](const std::string& nm) { return names_stance_mtp(nm, m->trial().stance_side); });
     });

@@ -456,6 +456,8 @@ Trial synthesize_trial(const Trial& pattern, const ModelOptions& truth, double n
   const std::string ank = "ankle_" + pattern.stance_side, mt = "mtp_" + pattern.stance_side;
   auto& A = out.coordinates[ank];
   auto& Mt = out.coordinates[mt];
+  out.derived.erase(ank);  // inside the window both are the truth's simulation now
+  out.derived.erase(mt);
   double e = 0.0;
   bool first = true;
   const double innovation = std::sqrt(1.0 - noise_lag1 * noise_lag1);

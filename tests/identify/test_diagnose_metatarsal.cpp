@@ -68,3 +68,26 @@ TEST(MetatarsalCheck, ToesMovingOtherwiseThanTheSpringAreSeenInTheirMeasuredAngl
   else EXPECT_TRUE(m.contradicts_verdict) << d.verdict.statement;
   EXPECT_NE(d.verdict.statement.find("measured angle"), std::string::npos) << d.verdict.statement;
 }
+
+// A toe angle that no instrument measured (Trial::derived: a lab's {from: floor} toe extension, or a
+// constant) is no evidence: the check does not run, and says why. The same toes-driven trial as above,
+// its angle marked as computed: where the check ran, the statement called the damper a stand-in.
+TEST(MetatarsalCheck, AnAngleNoInstrumentMeasuredIsNotUsed) {
+  ModelOptions truth = hidden_effect_truth();
+  auto& f = truth.free_coordinates;
+  f.erase(std::remove(f.begin(), f.end(), std::string("mtp_r")), f.end());
+  Trial trial = synthesize_trial(gait_pattern_for(truth), truth, 0.3, 42, "hidden: toes driven");
+  trial.derived["mtp_r"] = "computed from the model (test)";
+  auto model = std::make_shared<StanceModel>(trial, hidden_effect_fit_model());
+  const SearchOptions so = hidden_effect_search(42);
+  DiagnoseOptions dopt;
+  dopt.refit = so;
+  dopt.refit.local_max_evals = 8;
+  dopt.candidates = {"metatarsal_damping"};
+  const Diagnosis d = diagnose({model}, {}, hidden_effect_baseline(), so, ObjectiveOptions{}, dopt);
+  EXPECT_FALSE(d.metatarsal.computed);
+  EXPECT_NE(d.metatarsal.note.find("computed from the model (test)"), std::string::npos) << d.metatarsal.note;
+  EXPECT_FALSE(d.metatarsal.contradicts_verdict || d.metatarsal.unexplained);
+  EXPECT_EQ(d.verdict.statement.find("measured angle"), std::string::npos) << d.verdict.statement;
+  EXPECT_EQ(d.verdict.cause, "metatarsal_damping") << "the catalogue alone, as before the check";
+}

@@ -1,5 +1,7 @@
 #include "gaitid/lab/trial_formats.hpp"
 
+#include <algorithm>
+#include <cstdio>
 #include <iostream>
 
 namespace gaitid::lab {
@@ -30,15 +32,39 @@ const TrialFormat* find_trial_format(const std::string& name) {
   return nullptr;
 }
 
+namespace {
+/// Trial::derived: the coordinates the spec computes ({from: floor}) and those constant over the file
+/// (a {constant: X} mapping, or a format's default for a joint it does not measure).
+void mark_derived(const TrialSpec& s, std::vector<identify::Trial>& trials) {
+  for (auto& t : trials)
+    for (const auto& [name, v] : t.coordinates) {
+      const auto m = s.columns.find(name);
+      if (m != s.columns.end() && m->second.from_floor) {
+        t.derived[name] = "computed from the model: the toe extension that keeps the toe sphere out of the floor (trial.columns." + name +
+                          ": {from: floor})";
+      } else if (!v.empty() && std::all_of(v.begin(), v.end(), [&](double x) { return x == v.front(); })) {
+        char b[64];
+        std::snprintf(b, sizeof b, "%g", v.front());
+        t.derived[name] = std::string("a constant (") + b + ")";
+      }
+    }
+}
+}  // namespace
+
 std::vector<identify::Trial> load_trials(const TrialSpec& s, TrialSummary* sum) {
   SpecContext cx{s.config_path};
   if (sum) sum->format = s.format;
   const TrialFormat* f = find_trial_format(s.format);
   if (!f) cx.fail("trial.format", "no loader for format '" + s.format + "'");
-  if (sum) return f->load(cx, s, sum);
-  TrialSummary own;  // without a summary, the warnings go to stderr
-  auto trials = f->load(cx, s, &own);
-  for (const auto& w : own.warnings) std::cerr << "gaitid: warning: " << w << "\n";
+  std::vector<identify::Trial> trials;
+  if (sum) {
+    trials = f->load(cx, s, sum);
+  } else {
+    TrialSummary own;  // without a summary, the warnings go to stderr
+    trials = f->load(cx, s, &own);
+    for (const auto& w : own.warnings) std::cerr << "gaitid: warning: " << w << "\n";
+  }
+  mark_derived(s, trials);
   return trials;
 }
 

@@ -18,6 +18,10 @@ struct Trial {
   std::vector<double> time;               ///< s, strictly increasing
   /// Measured coordinates by model coordinate name (rad or m), each time.size() long.
   std::map<std::string, std::vector<double>> coordinates;
+  /// Coordinates in `coordinates` that no instrument measured, by name: how they were made (a constant,
+  /// or a lab's {from: floor} toe extension computed from the model). Empty: every one measured (or
+  /// simulated, on a synthetic trial). The diagnosis' metatarsal check uses only measured angles.
+  std::map<std::string, std::string> derived;
   /// Measured net ankle moments acting on the foot (N m, + dorsiflexing), by side "r"/"l".
   std::map<std::string, std::vector<double>> ankle_moment;
   /// Measured vertical ground reaction force by side (N), optional.
