@@ -43,21 +43,31 @@ std::vector<double> measured_mtp(const StanceModel& m) {
   return out;
 }
 
-/// RMSE (deg) of `sim` against `meas` over the samples both have, and sim's largest angle (deg) there.
-std::pair<double, double> against(const std::vector<double>& sim, const std::vector<double>& meas, double& ss, double& count, double& peak) {
-  double s = 0, c = 0, p = -std::numeric_limits<double>::infinity();
+/// Adds `sim`'s squared errors (deg^2) against `meas` over the samples both have to `ss`, their number
+/// to `count`, and raises `peak` to sim's largest angle (deg) there.
+void against(const std::vector<double>& sim, const std::vector<double>& meas, double& ss, double& count, double& peak) {
   for (std::size_t k = 0; k < sim.size() && k < meas.size(); ++k) {
     if (!std::isfinite(meas[k]) || !std::isfinite(sim[k])) continue;
     const double e = (sim[k] - meas[k]) / kDeg;
-    s += e * e;
-    ++c;
-    p = std::max(p, sim[k] / kDeg);
+    ss += e * e;
+    ++count;
+    peak = std::max(peak, sim[k] / kDeg);
   }
-  ss += s;
-  count += c;
-  peak = std::max(peak, p);
-  return {c > 0 ? std::sqrt(s / c) : std::nan(""), p};
 }
+
+/// Why the check cannot use trial `m` with these free coordinates ("" where it can): its stance
+/// metatarsal angle not in the trial, not measured (Trial::derived), or the joint driven.
+std::string not_applicable(const StanceModel& m, const std::vector<std::string>& free) {
+  const std::string& name = m.trial().name;
+  if (!m.trial().coordinates.count(stance_mtp(m)))
+    return "not applicable: trial '" + name + "' does not measure its stance metatarsal angle (" + stance_mtp(m) + ")";
+  if (const auto d = m.trial().derived.find(stance_mtp(m)); d != m.trial().derived.end())
+    return "not applicable: trial '" + name + "' does not measure its stance metatarsal angle: " + stance_mtp(m) + " is " + d->second;
+  if (std::none_of(free.begin(), free.end(), [&](const std::string& nm) { return names_stance_mtp(nm, m.trial().stance_side); }))
+    return "not applicable: the stance metatarsal joint of trial '" + name + "' is driven (model.free lacks " + stance_mtp(m) + ")";
+  return "";
+}
+
 /// The models with each one's stance metatarsal joint driven by its measured angle; `other_free` set where
 /// another metatarsal joint stays free. Throws what StanceModel throws.
 std::vector<std::shared_ptr<const StanceModel>> driven_stance_mtp(const std::vector<std::shared_ptr<const StanceModel>>& models, bool& other_free) {
@@ -83,20 +93,8 @@ MetatarsalCheck metatarsal_check(const std::vector<std::shared_ptr<const StanceM
   const auto t0 = std::chrono::steady_clock::now();
   MetatarsalCheck c;
   for (std::size_t j = 0; j < fit.size(); ++j) {
-    const StanceModel& m = *fit[j];
-    if (!m.trial().coordinates.count(stance_mtp(m))) {
-      c.note = "not applicable: trial '" + m.trial().name + "' does not measure its stance metatarsal angle (" + stance_mtp(m) + ")";
-      return c;
-    }
-    if (const auto d = m.trial().derived.find(stance_mtp(m)); d != m.trial().derived.end()) {
-      c.note = "not applicable: trial '" + m.trial().name + "' does not measure its stance metatarsal angle: " + stance_mtp(m) + " is " + d->second;
-      return c;
-    }
-    const ModelOptions o = base_obj.trial_options(j, vbest);
-    if (std::none_of(o.free_coordinates.begin(), o.free_coordinates.end(), [&](const std::string& nm) { return names_stance_mtp(nm, m.trial().stance_side); })) {
-      c.note = "not applicable: the stance metatarsal joint of trial '" + m.trial().name + "' is driven (model.free lacks " + stance_mtp(m) + ")";
-      return c;
-    }
+    c.note = not_applicable(*fit[j], base_obj.trial_options(j, vbest).free_coordinates);
+    if (!c.note.empty()) return c;
   }
   std::vector<std::vector<double>> meas;
   for (const auto& m : fit) meas.push_back(measured_mtp(*m));
@@ -202,9 +200,7 @@ MetatarsalCheck metatarsal_check(const std::vector<std::shared_ptr<const StanceM
     // Held-out trials (their shared parameters at the driven refit's values, each stride's own nuisance at
     // the model's value, as the candidates' held-out RMSE), their joints driven by their own measured angle.
     const bool measured_heldout = !heldout.empty() && std::all_of(heldout.begin(), heldout.end(), [](const auto& m) {
-      return m->trial().coordinates.count(stance_mtp(*m)) > 0 && !m->trial().derived.count(stance_mtp(*m)) &&
-             std::any_of(m->base().free_coordinates.begin(), m->base().free_coordinates.end(),
-                         [&](const std::string& nm) { return names_stance_mtp(nm, m->trial().stance_side); });
+      return not_applicable(*m, m->base().free_coordinates).empty();
     });
     if (measured_heldout) {
       bool unused = false;
