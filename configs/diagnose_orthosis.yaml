@@ -43,6 +43,7 @@ diagnose:
   iterations: 8         # Levenberg-Marquardt iterations per profile point
   # uncertainty: auto     # candidates' intervals and fixed-rule statistic: auto (ar1 on measured trials, white on synthetic), white or ar1
   # stride_check: auto    # refit the verdict's candidate with each stride left out: auto (on measured trials with 3+ strides), on or off
+  # metatarsal_check: auto  # the stance toes against their measured angle, and a refit with them driven by it: auto or off
   # threshold: bootstrap  # calibrate the threshold by null trials simulated from the baseline fit (default: bic)
   # bootstrap: {trials: 400, seed: 1, false_alarm: 0.05}
   # rounds: 3             # include what the verdict names and diagnose again; DIR/extended.yaml

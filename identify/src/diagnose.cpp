@@ -300,6 +300,8 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
     throw std::invalid_argument("diagnose.uncertainty: expected auto, white or ar1, found '" + opt.uncertainty + "'");
   if (opt.stride_check != "auto" && opt.stride_check != "on" && opt.stride_check != "off")
     throw std::invalid_argument("diagnose.stride_check: expected auto, on or off, found '" + opt.stride_check + "'");
+  if (opt.metatarsal_check != "auto" && opt.metatarsal_check != "off")
+    throw std::invalid_argument("diagnose.metatarsal_check: expected auto or off, found '" + opt.metatarsal_check + "'");
   if (opt.stride_check == "on" && fit.size() < 3)
     throw std::invalid_argument("diagnose.stride_check: on needs at least 3 fit trials (strides), found " + std::to_string(fit.size()));
   // 1. Baseline fit. With weighting "likelihood" (each channel's noise variance unknown) the channels'
@@ -442,7 +444,10 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
   const Eigen::MatrixXd J = unit_jacobian(base_obj, d.baseline_search.u_best, r0, opt.refit.threads);
   d.evaluations += 2L * J.cols();
   // The metatarsal joint against its measured angle (evidence: no fit uses it).
-  d.metatarsal = detail::metatarsal_check(fit, heldout, base_obj, baseline, vbest, e0, oo, correlated, baseline_search, cancel);
+  if (opt.metatarsal_check == "off")
+    d.metatarsal.note = "not run (diagnose.metatarsal_check: off)";
+  else
+    d.metatarsal = detail::metatarsal_check(fit, heldout, base_obj, baseline, vbest, e0, oo, correlated, baseline_search, cancel);
   d.evaluations += d.metatarsal.evaluations;
   if (d.metatarsal.computed)
     say("metatarsal joint: baseline " + fmt(d.metatarsal.baseline_rmse_deg, 3) + " deg RMS from the measured angle (peak " +

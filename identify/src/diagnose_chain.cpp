@@ -22,14 +22,62 @@ DiagnosisChain diagnose_chain(const std::vector<std::shared_ptr<const StanceMode
   DiagnosisChain ch;
   std::vector<ParameterSpec> specs = baseline;
   SearchOptions so = baseline_search;
+  std::vector<std::shared_ptr<const StanceModel>> fit_now = fit, heldout_now = heldout;
+  auto cap = [&](int round, const std::string& what) {
+    if (round < options.max_rounds) return false;
+    ch.stop = "the cap of " + std::to_string(options.max_rounds) + " round" + (options.max_rounds == 1 ? "" : "s") + " (diagnose.rounds); " +
+              what + " without a further diagnosis";
+    return true;
+  };
   for (int round = 1;; ++round) {
     if (log && round > 1) log("round " + std::to_string(round) + ": diagnosing with " + ch.included.back() + " included");
-    ch.rounds.push_back(diagnose(fit, heldout, specs, so, objective_options, options, cancel, log));
+    ch.rounds.push_back(diagnose(fit_now, heldout_now, specs, so, objective_options, options, cancel, log));
     const Diagnosis& d = ch.rounds.back();
     ch.extended = d.baseline_specs;
     if (cancel && cancel->load()) {
       ch.stop = "interrupted";
       break;
+    }
+    // The measured toe angle explains more than the verdict's entry (a stand-in), or explains what a none
+    // verdict leaves: the next round drives the joint by it, from the check's driven refit.
+    const MetatarsalCheck& m = d.metatarsal;
+    if (m.computed && m.driven_ok && (m.contradicts_verdict || m.unexplained) && m.driven_values.size() == d.baseline_specs.size()) {
+      const auto unmeasured = std::find_if(heldout_now.begin(), heldout_now.end(), [](const auto& h) {
+        return !detail::metatarsal_not_applicable(*h, h->base().free_coordinates).empty();
+      });
+      if (unmeasured != heldout_now.end()) {
+        ch.stop = "the metatarsal check calls for the stance metatarsal joint driven by its measured angle, which a held-out trial cannot follow (" +
+                  detail::metatarsal_not_applicable(**unmeasured, (*unmeasured)->base().free_coordinates) + ")";
+        break;
+      }
+      std::vector<ParameterSpec> next = d.baseline_specs;
+      for (std::size_t i = 0; i < next.size(); ++i) {
+        ParameterSpec& s = next[i];
+        if (std::find(m.driven_fixed.begin(), m.driven_fixed.end(), s.name) != m.driven_fixed.end()) {
+          s.fixed = true;
+          s.initial = s.lower = s.upper = m.driven_values[i];
+        } else if (!s.fixed) {
+          s.initial = std::clamp(m.driven_values[i], s.lower, s.upper);
+        }
+      }
+      try {
+        bool other_free = false;
+        fit_now = detail::driven_stance_mtp(fit_now, other_free);
+        heldout_now = detail::driven_stance_mtp(heldout_now, other_free);
+      } catch (const std::exception& ex) {
+        ch.stop = std::string("the stance metatarsal joint could not be driven: ") + ex.what();
+        break;
+      }
+      ch.included.push_back(kMetatarsalDriven);
+      ch.gains.push_back({m.driven_ankle_rmse_deg, m.driven_heldout_rmse_deg, m.driven_delta_bic});
+      ch.extended = next;
+      ch.extended_free = m.driven_free;
+      if (cap(round, "the joint driven")) break;
+      specs = std::move(next);
+      so.global = "none";
+      so.starts = 1;
+      so.local = "lm";
+      continue;
     }
     if (!names_extension(d.verdict)) {
       ch.stop = round == 1 ? "the first diagnosis names no extension (" + d.verdict.cause + ")"
@@ -55,12 +103,9 @@ DiagnosisChain diagnose_chain(const std::vector<std::shared_ptr<const StanceMode
     x.initial = std::clamp(c->parameters.back().value, x.lower, x.upper);
     next.push_back(x);
     ch.included.push_back(c->name);
+    ch.gains.push_back({d.verdict.rmse_after_deg, d.verdict.heldout_after_deg, d.verdict.delta_bic});
     ch.extended = next;
-    if (round >= options.max_rounds) {
-      ch.stop = "the cap of " + std::to_string(options.max_rounds) + " round" + (options.max_rounds == 1 ? "" : "s") + " (diagnose.rounds); " +
-                c->name + " included without a further diagnosis";
-      break;
-    }
+    if (cap(round, c->name + " included")) break;
     specs = std::move(next);
     // A later baseline starts at the refit: a local polish, not a new global search.
     so.global = "none";
@@ -76,19 +121,29 @@ std::string chain_text(const DiagnosisChain& c) {
   for (std::size_t i = 0; i < c.rounds.size(); ++i) {
     const Diagnosis& d = c.rounds[i];
     o << "  round " << i + 1 << ": baseline";
-    for (std::size_t j = 0; j < i && j < c.included.size(); ++j) o << " + " << c.included[j];
+    for (std::size_t j = 0; j < i && j < c.included.size(); ++j)
+      o << " + " << (c.included[j] == kMetatarsalDriven ? "the stance metatarsal joint driven" : c.included[j]);
     o << ": ankle RMSE " << fmt(d.residual.rmse_deg) << " deg";
     if (d.heldout_rmse_deg >= 0) o << " (held out " << fmt(d.heldout_rmse_deg) << ")";
     o << "; verdict " << d.verdict.cause;
-    if (i < c.included.size())
-      o << ": with " << c.included[i] << " " << fmt(d.verdict.rmse_after_deg) << " deg"
-        << (d.verdict.heldout_after_deg >= 0 ? " (held out " + fmt(d.verdict.heldout_after_deg) + ")" : std::string()) << ", dBIC "
-        << fmt(d.verdict.delta_bic, 1);
+    if (i < c.included.size() && c.included[i] == kMetatarsalDriven)
+      o << (d.metatarsal.contradicts_verdict ? " (a stand-in, the metatarsal check says)" : " (the toes unexplained, the metatarsal check says)");
+    if (i < c.included.size() && i < c.gains.size()) {
+      const DiagnosisChain::Gain& g = c.gains[i];
+      o << ": with " << (c.included[i] == kMetatarsalDriven ? "the stance metatarsal joint driven by its measured angle" : c.included[i]) << " "
+        << fmt(g.rmse_after_deg) << " deg" << (g.heldout_after_deg >= 0 ? " (held out " + fmt(g.heldout_after_deg) + ")" : std::string())
+        << ", dBIC " << fmt(g.delta_bic, 1);
+    }
     o << "\n";
   }
   o << "  stopped: " << c.stop << "\n";
   o << "  extended model (DIR/extended.yaml):";
   for (const auto& p : c.extended) o << " " << p.name << " = " << fmt(p.initial, 5) << (p.fixed ? " (fixed)" : "");
+  if (!c.extended_free.empty()) {
+    o << "; free coordinates";
+    for (const auto& f : c.extended_free) o << " " << f;
+    o << " (the stance metatarsal joint driven)";
+  }
   o << "\n";
   return o.str();
 }

@@ -97,6 +97,13 @@ MetatarsalCheck metatarsal_check(const std::vector<std::shared_ptr<const StanceM
                                  const std::vector<ParameterSpec>& baseline, const std::vector<double>& vbest, const Evaluation& e0,
                                  const ObjectiveOptions& oo, bool correlated, const SearchOptions& search,
                                  const std::atomic<bool>* cancel);
+/// Why the metatarsal check cannot use trial `m` with these free coordinates ("" where it can): its stance
+/// metatarsal angle not in the trial, not measured (Trial::derived), or the joint driven.
+std::string metatarsal_not_applicable(const StanceModel& m, const std::vector<std::string>& free);
+/// The models with each one's stance metatarsal joint driven by its measured angle; `other_free` set where
+/// another metatarsal joint stays free. Throws what StanceModel throws.
+std::vector<std::shared_ptr<const StanceModel>> driven_stance_mtp(const std::vector<std::shared_ptr<const StanceModel>>& models,
+                                                                  bool& other_free);
 /// A refitted candidate's joint against the measured angle, at its best profile point `values` of `obj`.
 void metatarsal_candidate(MetatarsalCheck& c, const std::string& name, const Objective& obj, const std::vector<double>& values);
 /// Where the driven refit's BIC lies below the verdict's candidate's by more than `alternative_delta_bic`

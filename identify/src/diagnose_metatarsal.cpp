@@ -55,9 +55,9 @@ void against(const std::vector<double>& sim, const std::vector<double>& meas, do
   }
 }
 
-/// Why the check cannot use trial `m` with these free coordinates ("" where it can): its stance
-/// metatarsal angle not in the trial, not measured (Trial::derived), or the joint driven.
-std::string not_applicable(const StanceModel& m, const std::vector<std::string>& free) {
+}  // namespace
+
+std::string metatarsal_not_applicable(const StanceModel& m, const std::vector<std::string>& free) {
   const std::string& name = m.trial().name;
   if (!m.trial().coordinates.count(stance_mtp(m)))
     return "not applicable: trial '" + name + "' does not measure its stance metatarsal angle (" + stance_mtp(m) + ")";
@@ -68,8 +68,6 @@ std::string not_applicable(const StanceModel& m, const std::vector<std::string>&
   return "";
 }
 
-/// The models with each one's stance metatarsal joint driven by its measured angle; `other_free` set where
-/// another metatarsal joint stays free. Throws what StanceModel throws.
 std::vector<std::shared_ptr<const StanceModel>> driven_stance_mtp(const std::vector<std::shared_ptr<const StanceModel>>& models, bool& other_free) {
   std::vector<std::shared_ptr<const StanceModel>> out;
   for (const auto& m : models) {
@@ -83,7 +81,6 @@ std::vector<std::shared_ptr<const StanceModel>> driven_stance_mtp(const std::vec
   }
   return out;
 }
-}  // namespace
 
 MetatarsalCheck metatarsal_check(const std::vector<std::shared_ptr<const StanceModel>>& fit,
                                  const std::vector<std::shared_ptr<const StanceModel>>& heldout, const Objective& base_obj,
@@ -93,7 +90,7 @@ MetatarsalCheck metatarsal_check(const std::vector<std::shared_ptr<const StanceM
   const auto t0 = std::chrono::steady_clock::now();
   MetatarsalCheck c;
   for (std::size_t j = 0; j < fit.size(); ++j) {
-    c.note = not_applicable(*fit[j], base_obj.trial_options(j, vbest).free_coordinates);
+    c.note = metatarsal_not_applicable(*fit[j], base_obj.trial_options(j, vbest).free_coordinates);
     if (!c.note.empty()) return c;
   }
   std::vector<std::vector<double>> meas;
@@ -200,7 +197,7 @@ MetatarsalCheck metatarsal_check(const std::vector<std::shared_ptr<const StanceM
     // Held-out trials (their shared parameters at the driven refit's values, each stride's own nuisance at
     // the model's value, as the candidates' held-out RMSE), their joints driven by their own measured angle.
     const bool measured_heldout = !heldout.empty() && std::all_of(heldout.begin(), heldout.end(), [](const auto& m) {
-      return not_applicable(*m, m->base().free_coordinates).empty();
+      return metatarsal_not_applicable(*m, m->base().free_coordinates).empty();
     });
     if (measured_heldout) {
       bool unused = false;

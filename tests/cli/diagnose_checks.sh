@@ -54,6 +54,26 @@ awk -v d="${dr:-nan}" -v a="${r0:-nan}" -v b="${r1:-nan}" 'BEGIN{exit !(d>0 && (
   >/dev/null 2>&1 || bad "diagnose with model.free=[ankle_*]"
 grep -q "not applicable: the stance metatarsal joint" "$W/diag/diagnosis.yaml" && ok || bad "metatarsal_check note: $(grep -A2 '^metatarsal_check' "$W/diag/diagnosis.yaml")"
 [ ! -e "$W/diag/metatarsal_driven.yaml" ] && ok || bad "an earlier run's metatarsal_driven.yaml stayed"
+# The truth's toes driven by gaitid's pattern (model.free without mtp_r when simulating), fitted with the
+# spring: the catalogue's metatarsal damper is a stand-in the check sees, so the chain's second round drives
+# the joint by its measured angle (not the damper), and extended.yaml is that model; gaitid fit runs it.
+"$G" simulate "$W/d.yaml" --out "$W/toes.csv" --set 'model.free=[ankle_*]' >/dev/null 2>&1 || bad "simulate toes driven"
+"$G" diagnose "$W/d.yaml" --out "$W/toes" --quiet --threads 2 --set trial.file="$W/toes.csv" --set 'diagnose.candidates=[metatarsal_damping]' \
+  --set diagnose.rounds=2 >/dev/null 2>&1 || bad "diagnose the toes-driven trial"
+grep -q "^  included: \[metatarsal_driven\]" "$W/toes/diagnosis.yaml" && ok || bad "toes: chain.included: $(grep -A1 '^chain:' "$W/toes/diagnosis.yaml")"
+awk '/^model:/{m=1} m&&/^  free:/{f=1; next} f&&/^    - /{print $2; next} f{exit}' "$W/toes/extended.yaml" > "$W/free2.txt"
+[ -s "$W/free2.txt" ] && ! grep -q "mtp_r" "$W/free2.txt" && ! grep -q "metatarsal.c" "$W/toes/extended.yaml" && ok \
+  || bad "toes: extended.yaml model.free [$(tr "\n" " " < "$W/free2.txt")], or the damper included"
+(cd / && "$G" fit "$W/toes/extended.yaml" --out "$W/toesfit" --quiet >/dev/null 2>&1) || bad "gaitid fit toes extended.yaml"
+tr1=$(awk '/^rmse_deg:/{print $2; exit}' "$W/toesfit/fit.yaml" 2>/dev/null)
+awk -v r="${tr1:-nan}" 'BEGIN{exit !(r>0.2 && r<0.36)}' && ok || bad "toes extended fit: ankle RMSE '$tr1' deg, noise 0.3"
+# diagnose.metatarsal_check: off runs no check: the same trial's damper stands, nothing said of the toes.
+"$G" diagnose "$W/d.yaml" --out "$W/toes" --quiet --threads 2 --set trial.file="$W/toes.csv" --set 'diagnose.candidates=[metatarsal_damping]' \
+  --set diagnose.metatarsal_check=off >/dev/null 2>&1 || bad "diagnose metatarsal_check=off"
+grep -q "not run (diagnose.metatarsal_check: off)" "$W/toes/diagnosis.yaml" && ! grep -q "stand-in" "$W/toes/diagnosis.yaml" \
+  && [ ! -e "$W/toes/metatarsal_driven.yaml" ] && ok || bad "metatarsal_check off: $(grep -A2 '^metatarsal_check' "$W/toes/diagnosis.yaml")"
+out=$("$G" diagnose "$W/d.yaml" --out "$W/bad" --set diagnose.metatarsal_check=on 2>&1); rc=$?
+[ $rc -ne 0 ] && grep -q "diagnose.metatarsal_check.*expected auto or off, found 'on'" <<<"$out" && ok || bad "bad metatarsal_check: $out"
 out=$("$G" diagnose "$W/d.yaml" --out "$W/bad" --set 'diagnose.candidates=[moment_dealy]' 2>&1); rc=$?
 [ $rc -ne 0 ] && grep -q "did you mean 'moment_delay'" <<<"$out" && ok || bad "unknown candidate: $out"
 # The deprecated spelling (extensions.<entry>.<key>, display units) still works for this release and says

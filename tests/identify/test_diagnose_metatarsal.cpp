@@ -16,7 +16,7 @@ using namespace gaitid;
 using namespace gaitid::identify;
 
 namespace {
-Diagnosis run(bool toes_driven, unsigned seed, std::vector<std::string> only = {}) {
+DiagnosisChain run_chain(bool toes_driven, unsigned seed, std::vector<std::string> only, int rounds) {
   ModelOptions truth = hidden_effect_truth();
   if (toes_driven) {
     auto& f = truth.free_coordinates;
@@ -29,7 +29,8 @@ Diagnosis run(bool toes_driven, unsigned seed, std::vector<std::string> only = {
   dopt.refit = so;
   dopt.refit.local_max_evals = 8;
   dopt.candidates = std::move(only);
-  return diagnose({model}, {}, hidden_effect_baseline(), so, ObjectiveOptions{}, dopt);
+  dopt.max_rounds = rounds;
+  return diagnose_chain({model}, {}, hidden_effect_baseline(), so, ObjectiveOptions{}, dopt);
 }
 
 void print(const Diagnosis& d) {
@@ -53,7 +54,9 @@ void print(const Diagnosis& d) {
 // -1 on seed 42; the test refits the three nearest (the verdict the same, a third of the time). The null
 // trials' side is in test_diagnose.cpp (NullTrial: ten seeds, driven dBIC above -10, the verdict untouched).
 TEST(MetatarsalCheck, ToesMovingOtherwiseThanTheSpringAreSeenInTheirMeasuredAngle) {
-  const Diagnosis d = run(true, 42, {"metatarsal_damping", "afo_bilinear", "afo_neutral_angle"});
+  const DiagnosisChain ch = run_chain(true, 42, {"metatarsal_damping", "afo_bilinear", "afo_neutral_angle"}, 2);
+  ASSERT_FALSE(ch.rounds.empty());
+  const Diagnosis& d = ch.rounds.front();
   print(d);
   const MetatarsalCheck& m = d.metatarsal;
   ASSERT_TRUE(m.computed) << m.note;
@@ -67,6 +70,20 @@ TEST(MetatarsalCheck, ToesMovingOtherwiseThanTheSpringAreSeenInTheirMeasuredAngl
   if (d.verdict.cause == "none") EXPECT_TRUE(m.unexplained) << d.verdict.statement;
   else EXPECT_TRUE(m.contradicts_verdict) << d.verdict.statement;
   EXPECT_NE(d.verdict.statement.find("measured angle"), std::string::npos) << d.verdict.statement;
+  // The chain goes on with the joint driven, not with the stand-in: the second round's model is the
+  // truth's (toes as measured), so its baseline sits at the noise and nothing more earns its place.
+  std::printf("%s", chain_text(ch).c_str());
+  ASSERT_EQ(ch.included, std::vector<std::string>{kMetatarsalDriven}) << ch.stop;
+  ASSERT_EQ(ch.rounds.size(), 2u) << ch.stop;
+  const Diagnosis& d2 = ch.rounds[1];
+  EXPECT_FALSE(d2.metatarsal.computed) << "the joint is driven in the second round: " << d2.metatarsal.note;
+  EXPECT_LT(d2.residual.rmse_deg, 0.36) << "the round's baseline is the driven refit, at the 0.3 deg noise";
+  EXPECT_NEAR(d2.residual.rmse_deg, ch.gains.front().rmse_after_deg, 0.02) << "its polish starts at the check's driven refit";
+  EXPECT_EQ(d2.verdict.cause, "none") << d2.verdict.statement;
+  EXPECT_TRUE(std::find(ch.extended_free.begin(), ch.extended_free.end(), "mtp_r") == ch.extended_free.end());
+  EXPECT_FALSE(ch.extended_free.empty());
+  for (const auto& p : ch.extended)
+    EXPECT_NE(p.name, "metatarsal.c") << "the stand-in (metatarsal_damping) is not included";
 }
 
 // A toe angle that no instrument measured (Trial::derived: a lab's {from: floor} toe extension, or a

@@ -41,9 +41,10 @@ void emit_stats(YAML::Emitter& y, const identify::ResidualStats& s) {
   y << YAML::EndMap;
 }
 
-/// The config with the chain's extended parameters (fitted values as initial), trial paths made
-/// absolute so that it runs from any folder: `gaitid fit DIR/extended.yaml`.
-std::string extended_yaml(const identify::DiagnosisChain& ch, const config::Config& c) {
+/// The config with parameters `specs` (their initial values as given) and, where `free` is not empty,
+/// model.free = `free`; trial paths made absolute so that it runs from any folder (`gaitid fit FILE`).
+std::string config_yaml(const std::vector<identify::ParameterSpec>& specs, const std::vector<std::string>& free, const config::Config& c,
+                        const std::string& comment) {
   YAML::Node root = YAML::Clone(c.root);
   YAML::Node T = root["trial"];
   auto absolute = [&](const YAML::Node& n) {
@@ -57,7 +58,7 @@ std::string extended_yaml(const identify::DiagnosisChain& ch, const config::Conf
       for (auto kv : T["files"]) kv.second = absolute(kv.second);
   }
   YAML::Node P(YAML::NodeType::Map);
-  for (const auto& s : ch.extended) {
+  for (const auto& s : specs) {
     YAML::Node q(YAML::NodeType::Map);
     q["initial"] = s.initial;
     if (s.fixed) {
@@ -70,41 +71,37 @@ std::string extended_yaml(const identify::DiagnosisChain& ch, const config::Conf
     P[s.name] = q;
   }
   root["parameters"] = P;
+  if (!free.empty()) root["model"]["free"] = free;
   YAML::Emitter y;
   y.SetDoublePrecision(10);
-  y << YAML::Comment("written by gaitid diagnose from " + c.path + ": the parameters extended by " +
-                     (ch.included.empty() ? std::string("nothing (no extension named)") : [&] {
-                       std::string s;
-                       for (const auto& n : ch.included) s += (s.empty() ? "" : ", ") + n;
-                       return s;
-                     }()) + "; run it with gaitid fit");
+  y << YAML::Comment("written by gaitid diagnose from " + c.path + ": " + comment + "; run it with gaitid fit");
   y << root;
   return std::string(y.c_str()) + "\n";
 }
 
+/// The config with the chain's extended parameters (fitted values as initial) and, where the chain drove
+/// the stance metatarsal joint, its free coordinates: `gaitid fit DIR/extended.yaml`.
+std::string extended_yaml(const identify::DiagnosisChain& ch, const config::Config& c) {
+  std::string by;
+  for (const auto& n : ch.included)
+    by += (by.empty() ? "" : ", ") + (n == identify::kMetatarsalDriven ? std::string("the stance metatarsal joint driven by its measured angle") : n);
+  return config_yaml(ch.extended, ch.extended_free, c, "the parameters extended by " + (by.empty() ? std::string("nothing (no extension named)") : by));
+}
+
 /// The config with the stance metatarsal joint driven by its measured angle and the metatarsal check's
-/// driven refit as initial values (identify::MetatarsalCheck), trial paths absolute: `gaitid fit
-/// DIR/metatarsal_driven.yaml` fits that model from there. Empty where the check did not refit.
+/// driven refit as initial values (identify::MetatarsalCheck): `gaitid fit DIR/metatarsal_driven.yaml`
+/// fits that model from there. Empty where the check did not refit.
 std::string metatarsal_driven_yaml(const identify::Diagnosis& d, const config::Config& c) {
   const identify::MetatarsalCheck& m = d.metatarsal;
   if (!m.computed || !m.driven_ok || m.driven_values.size() != d.baseline_specs.size()) return "";
-  identify::DiagnosisChain one;
-  one.extended = d.baseline_specs;
-  for (std::size_t i = 0; i < one.extended.size(); ++i) {
-    identify::ParameterSpec& s = one.extended[i];
-    s.initial = m.driven_values[i];
-    if (std::find(m.driven_fixed.begin(), m.driven_fixed.end(), s.name) != m.driven_fixed.end()) s.fixed = true;
+  std::vector<identify::ParameterSpec> specs = d.baseline_specs;
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    specs[i].initial = m.driven_values[i];
+    if (std::find(m.driven_fixed.begin(), m.driven_fixed.end(), specs[i].name) != m.driven_fixed.end()) specs[i].fixed = true;
   }
-  std::string text = extended_yaml(one, c);
-  YAML::Node root = YAML::Load(text);
-  root["model"]["free"] = m.driven_free;
-  YAML::Emitter y;
-  y.SetDoublePrecision(10);
-  y << YAML::Comment("written by gaitid diagnose from " + c.path + ": the stance metatarsal joint driven by its measured angle (the metatarsal check's "
-                     "refit: ankle RMSE " + std::to_string(m.driven_ankle_rmse_deg) + " deg, dBIC " + std::to_string(m.driven_delta_bic) +
-                     " against the baseline); run it with gaitid fit");
-  y << root;
-  return std::string(y.c_str()) + "\n";
+  return config_yaml(specs, m.driven_free, c,
+                     "the stance metatarsal joint driven by its measured angle (the metatarsal check's refit: ankle RMSE " +
+                         std::to_string(m.driven_ankle_rmse_deg) + " deg, dBIC " + std::to_string(m.driven_delta_bic) + " against the baseline)");
 }
 
 void emit_chain(YAML::Emitter& y, const identify::DiagnosisChain& ch) {
@@ -119,10 +116,12 @@ void emit_chain(YAML::Emitter& y, const identify::DiagnosisChain& ch) {
     if (d.heldout_rmse_deg >= 0) y << YAML::Key << "baseline_heldout_rmse_deg" << YAML::Value << d.heldout_rmse_deg;
     y << YAML::Key << "verdict" << YAML::Value << d.verdict.cause;
     y << YAML::Key << "statement" << YAML::Value << d.verdict.statement;
-    if (i < ch.included.size()) {
-      y << YAML::Key << "rmse_after_deg" << YAML::Value << d.verdict.rmse_after_deg;
-      if (d.verdict.heldout_after_deg >= 0) y << YAML::Key << "heldout_rmse_after_deg" << YAML::Value << d.verdict.heldout_after_deg;
-      y << YAML::Key << "delta_bic" << YAML::Value << d.verdict.delta_bic;
+    if (i < ch.included.size() && i < ch.gains.size()) {
+      const identify::DiagnosisChain::Gain& g = ch.gains[i];
+      y << YAML::Key << "included" << YAML::Value << ch.included[i];
+      y << YAML::Key << "rmse_after_deg" << YAML::Value << g.rmse_after_deg;
+      if (g.heldout_after_deg >= 0) y << YAML::Key << "heldout_rmse_after_deg" << YAML::Value << g.heldout_after_deg;
+      y << YAML::Key << "delta_bic" << YAML::Value << g.delta_bic;
     }
     y << YAML::Key << "wall_s" << YAML::Value << d.wall_s;
     y << YAML::EndMap;
@@ -131,6 +130,7 @@ void emit_chain(YAML::Emitter& y, const identify::DiagnosisChain& ch) {
   y << YAML::Key << "extended" << YAML::Value << YAML::BeginMap;
   for (const auto& s : ch.extended) y << YAML::Key << s.name << YAML::Value << s.initial;
   y << YAML::EndMap;
+  if (!ch.extended_free.empty()) y << YAML::Key << "extended_free" << YAML::Value << YAML::Flow << ch.extended_free;
   y << YAML::EndMap;
 }
 

@@ -185,7 +185,8 @@ void read_config(Config& c, const YamlReader& y) {
   if (R["diagnose"]) {
     const YAML::Node& D = R["diagnose"];
     y.keys(D, "diagnose", {"candidates", "min_delta_bic", "lrt_alpha", "noise_deg", "profile_points", "iterations", "heldout",
-                                   "threshold", "bootstrap", "rounds", "uncertainty", "stride_check"});
+                                   "threshold", "bootstrap", "rounds", "uncertainty", "stride_check",
+                                   "metatarsal_check"});
     auto& d = c.diagnose;
     if (D["candidates"]) {
       if (!D["candidates"].IsSequence()) y.fail("diagnose.candidates", "expected a list of extension names, found '" + (D["candidates"].IsScalar() ? D["candidates"].Scalar() : std::string("a mapping")) + "'");
@@ -235,6 +236,11 @@ void read_config(Config& c, const YamlReader& y) {
       d.stride_check = y.str(D["stride_check"], "diagnose.stride_check");
       if (d.stride_check != "auto" && d.stride_check != "on" && d.stride_check != "off")
         y.fail("diagnose.stride_check", "expected auto, on or off, found '" + d.stride_check + "'");
+    }
+    if (D["metatarsal_check"]) {
+      d.metatarsal_check = y.str(D["metatarsal_check"], "diagnose.metatarsal_check");
+      if (d.metatarsal_check != "auto" && d.metatarsal_check != "off")
+        y.fail("diagnose.metatarsal_check", "expected auto or off, found '" + d.metatarsal_check + "'");
     }
     if (D["rounds"]) d.max_rounds = static_cast<int>(y.count(D["rounds"], "diagnose.rounds", 1, 100));
     if (!(d.lrt_alpha > 0 && d.lrt_alpha < 1))

@@ -348,6 +348,9 @@ struct DiagnoseOptions {
   double false_alarm = 0.05;            ///< family-wise rate of a verdict other than none on null trials
   /// Rounds of "include the named extension and diagnose again" (diagnose_chain); 1 = one diagnosis.
   int max_rounds = 1;
+  /// The metatarsal check (MetatarsalCheck): "auto" (where every fit trial measures its stance metatarsal
+  /// angle and the joint is free) or "off" (not run: no evaluations, the note says so).
+  std::string metatarsal_check = "auto";
 };
 
 struct Diagnosis {
@@ -371,11 +374,26 @@ struct Diagnosis {
   long evaluations = 0;
 };
 
+/// What the chain includes where the metatarsal check finds the measured toe angle explains more than the
+/// verdict's entry (MetatarsalCheck::contradicts_verdict) or than the baseline under a none verdict
+/// (MetatarsalCheck::unexplained): the stance metatarsal joint driven by its measured angle, not an entry.
+inline constexpr const char* kMetatarsalDriven = "metatarsal_driven";
+
 /// Include the named extension and diagnose again, until nothing more earns its place.
 struct DiagnosisChain {
   std::vector<Diagnosis> rounds;                 ///< the first is the diagnosis of the given baseline
-  std::vector<std::string> included;             ///< the extension each later round added (model parameter names)
+  /// The extension each later round added (catalogue entry names; kMetatarsalDriven for the driven joint).
+  std::vector<std::string> included;
+  /// Per included step, its gain as the round that chose it measured it: ankle RMSE on the fit trials and
+  /// held out (< 0: none) with it, and its Delta BIC (the verdict's refit, or the metatarsal check's driven refit).
+  struct Gain {
+    double rmse_after_deg = -1, heldout_after_deg = -1, delta_bic = 0;
+  };
+  std::vector<Gain> gains;
   std::vector<ParameterSpec> extended;           ///< the last round's parameters with their fitted values as initial
+  /// The extended model's free coordinates where the chain drove the stance metatarsal joint (model.free
+  /// of DIR/extended.yaml); empty: the given models' own.
+  std::vector<std::string> extended_free;
   std::string stop;                              ///< why the chain stopped
 };
 
@@ -396,8 +414,12 @@ void decide_verdict(Diagnosis& d, const DiagnoseOptions& opt, bool have_heldout)
 
 /// diagnose, then while the verdict names an extension (and max_rounds allows): its parameter is added
 /// to the baseline (free, within the catalogue's bounds, started at its fitted value, the other
-/// parameters at the candidate's refit) and the trials are diagnosed again. The baseline search of a
-/// later round starts from there (Levenberg-Marquardt, one start).
+/// parameters at the candidate's refit) and the trials are diagnosed again. Where the round's metatarsal
+/// check calls the verdict's entry a stand-in for the measured toe motion (contradicts_verdict), or finds
+/// that motion unexplained under a none verdict (unexplained), the next round drives the stance
+/// metatarsal joint of every fit and held-out trial by its measured angle instead (kMetatarsalDriven;
+/// the check's driven refit as its start) and includes no entry. The baseline search of a later round
+/// starts from there (Levenberg-Marquardt, one start).
 DiagnosisChain diagnose_chain(const std::vector<std::shared_ptr<const StanceModel>>& fit,
                               const std::vector<std::shared_ptr<const StanceModel>>& heldout,
                               const std::vector<ParameterSpec>& baseline, const SearchOptions& baseline_search,
