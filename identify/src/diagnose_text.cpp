@@ -12,8 +12,10 @@ using detail::fmt;
 std::string diagnosis_text(const Diagnosis& d) {
   std::ostringstream o;
   o << "gaitid diagnosis\n================\n\n";
-  o << "Baseline fit: RMSE " << fmt(d.baseline.cost_initial) << " -> " << fmt(d.baseline.cost_final) << " deg, "
-    << d.n_baseline_parameters << " free parameters, " << d.n_residuals << " residuals\n";
+  o << "Baseline fit: ankle RMSE " << (d.baseline.ankle_rmse_initial_deg >= 0 ? fmt(d.baseline.ankle_rmse_initial_deg) : std::string("?")) << " -> "
+    << fmt(d.baseline.ankle_rmse_deg) << " deg";
+  if (d.baseline.channels.size() > 1) o << ", cost " << fmt(d.baseline.cost_initial) << " -> " << fmt(d.baseline.cost_final) << " (sigma units)";
+  o << ", " << d.n_baseline_parameters << " free parameters, " << d.n_residuals << " residuals\n";
   if (d.baseline.channels.size() > 1) {
     // Several channels: the cost is their likelihood's geometric mean (sigma units); each channel's own RMSE.
     o << "  channels (" << d.baseline.weighting << " weighting):";

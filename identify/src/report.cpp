@@ -120,6 +120,7 @@ FitReport make_report(const Objective& objective, const SearchResult& s, const R
   const ParameterTransform& tf = objective.transform();
   const auto& specs = tf.specs();
   r.cost_initial = s.cost_initial;
+  r.ankle_rmse_initial_deg = s.ankle_rmse_initial_deg;
   r.cost_final = s.cost_final;
   r.evaluations = s.evaluations;
   r.failures = s.failures;

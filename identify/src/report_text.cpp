@@ -10,13 +10,6 @@ namespace gaitid::identify {
 
 using detail::fmt;
 
-std::string brief_report(const FitReport& r) {
-  std::ostringstream o;
-  o << "gaitid fit: RMSE " << fmt(r.cost_initial) << " -> " << fmt(r.cost_final) << " deg, " << r.evaluations
-    << " evaluations (" << r.failures << " failed), " << fmt(r.wall_s) << " s, " << r.termination;
-  return o.str();
-}
-
 std::string full_report(const FitReport& r) {
   std::ostringstream o;
   char b[512];
@@ -44,10 +37,14 @@ std::string full_report(const FitReport& r) {
     }
   }
   o << (r.weighting == "likelihood" ? "\nCost (the channels' RMSEs in sigma units, geometric mean weighted by their samples: the likelihood criterion):\n"
-        : multi ? "\nCost (root mean square of the residuals, each in units of its channel's sigma):\n" : "\nCost (RMSE of the stance ankle angle, deg):\n");
+        : multi ? "\nCost (root mean square of the residuals, each in units of its channel's sigma):\n"
+        : r.cost_in_deg() ? "\nCost (RMSE of the stance ankle angle, deg):\n"
+                          : "\nCost (RMSE of the stance ankle angle in units of its sigma, " + fmt(r.channels.front().sigma) + " deg):\n");
   std::snprintf(b, sizeof b, "  Initial %12s\n  Final   %12s\n  Change  %12s\n", fmt(r.cost_initial).c_str(),
                 fmt(r.cost_final).c_str(), fmt(r.cost_final - r.cost_initial).c_str());
   o << b;
+  if (!r.cost_in_deg() && r.ankle_rmse_initial_deg >= 0)
+    o << "  ankle angle RMSE " << fmt(r.ankle_rmse_initial_deg) << " -> " << fmt(r.ankle_rmse_deg) << " deg\n";
   o << "\nParameters (residuals n = " << r.n_residuals << ", free p = " << r.n_free << ", s^2 = " << fmt(r.s2)
     << (multi ? " in sigma units" : " deg^2") << "; intervals: " << r.uncertainty_method << "):\n";
   std::snprintf(b, sizeof b, "  %-24s %11s %11s %11s %11s %11s %23s %6s %11s\n", "name", "initial", "fit", "lower", "upper",

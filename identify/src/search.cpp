@@ -126,7 +126,11 @@ SearchResult run_search(const Objective& objective, const SearchOptions& opt, co
   const long evals0 = objective.evaluations(), fails0 = objective.failures();
   Shared sh(objective, opt, cancel, progress);
   const std::vector<double> u_init = objective.transform().initial_unit();
-  out.cost_initial = objective.evaluate_unit(u_init).cost;
+  {
+    const Evaluation e = objective.evaluate_unit(u_init);
+    out.cost_initial = e.cost;
+    if (!e.failed) out.ankle_rmse_initial_deg = channel_rmse(e)[static_cast<std::size_t>(Channel::Ankle)];
+  }
   sh.note(out.cost_initial);
   if (d == 0) {
     out.u_best = u_init;
@@ -338,7 +342,9 @@ ChannelFit fit_channels(const std::vector<std::shared_ptr<const StanceModel>>& m
   // Cost and the initial cost in the final sigmas' units, so that they compare.
   {
     const Objective fin(models, transform, out.options);
-    out.search.cost_initial = fin.evaluate_unit(transform.initial_unit()).cost;
+    const Evaluation e = fin.evaluate_unit(transform.initial_unit());
+    out.search.cost_initial = e.cost;
+    out.search.ankle_rmse_initial_deg = e.failed ? -1.0 : channel_rmse(e)[static_cast<std::size_t>(Channel::Ankle)];
     out.search.cost_final = fin.evaluate_values(out.search.values_best).cost;
     (void)cost_initial_unit;
   }

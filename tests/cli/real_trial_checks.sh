@@ -81,6 +81,14 @@ read -r vb im fb < <(grf_of "$W/sf/fit.yaml")
   || bad "fit subject01 without the GRF term"
 read -r vb im fb < <(grf_of "$W/sn/fit.yaml")
 awk -v v="${vb:-0}" 'BEGIN{exit !(v > 0.14)}' && ok || bad "subject01 without the GRF term: vertical GRF $vb BW, expected above 0.14 (the GRF term's bound is then missed)"
+# rmse_initial_deg is the ankle angle's RMSE at the config's initial values, whatever the weighting: the
+# likelihood fit's equals the initial cost of the fit whose one channel is the ankle times that channel's
+# sigma (another code path: that cost is the ankle's RMS residual in sigma units). Before, it was the
+# likelihood fit's cost (3.51, where the ankle is 7.01 deg off).
+ri=$(awk '/^rmse_initial_deg:/{print $2; exit}' "$W/sf/fit.yaml"); ci=$(awk '/^cost_initial:/{print $2; exit}' "$W/sn/fit.yaml")
+sa=$(awk '/^channels:/{c=1} c&&/^  ankle:/{a=1} a&&/sigma:/{print $2; exit}' "$W/sn/fit.yaml")
+awk -v a="${ri:-nan}" -v b="${ci:-nan}" -v s="${sa:-nan}" 'BEGIN{exit !(b > 0 && s > 0 && (a-b*s)^2 < (1e-9*a)^2)}' && ok \
+  || bad "subject01: likelihood fit's rmse_initial_deg '$ri' against the ankle-only fit's initial cost '$ci' x sigma '$sa'"
 # Synthetic orthosis trial from the real barefoot trial: labelled SYNTHETIC, then (k, alpha) recovered.
 "$G" simulate "$SRC/configs/orthosis_subject01.yaml" --out "$W/orth.csv" --seed 1 > "$W/sim.txt" 2>&1 || bad "simulate: $(cat "$W/sim.txt")"
 grep -q "^# provenance: SYNTHETIC (gaitid simulate from the measured trial" "$W/orth.csv" && ok || bad "synthetic trial not labelled SYNTHETIC"

@@ -212,7 +212,9 @@ std::string to_yaml(const identify::Diagnosis& d, const config::Config& c, const
   }
 
   y << YAML::Key << "baseline" << YAML::Value << YAML::BeginMap;
-  y << YAML::Key << "rmse_initial_deg" << YAML::Value << d.baseline.cost_initial;
+  y << YAML::Key << "rmse_initial_deg" << YAML::Value  // the ankle angle at the initial point; .nan where the initial point failed
+    << (d.baseline.ankle_rmse_initial_deg >= 0 ? d.baseline.ankle_rmse_initial_deg : std::numeric_limits<double>::quiet_NaN());
+  y << YAML::Key << "cost_initial" << YAML::Value << d.baseline.cost_initial;
   y << YAML::Key << "rmse_deg" << YAML::Value << d.baseline.ankle_rmse_deg;  // the ankle angle's (the cost's with the ankle alone)
   y << YAML::Key << "cost" << YAML::Value << d.baseline.cost_final;
   y << YAML::Key << "weighting" << YAML::Value << d.baseline.weighting;

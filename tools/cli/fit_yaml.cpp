@@ -55,7 +55,9 @@ std::string fit_to_yaml(const identify::FitReport& r, const std::string& config_
   // ankle alone, in units of each channel's sigma with force channels).
   root["rmse_deg"] = number(r.ankle_rmse_deg);
   root["cost"] = number(r.cost_final);
-  root["rmse_initial_deg"] = number(r.cost_initial);
+  // rmse_initial_deg: the ankle angle at the initial point (as rmse_deg); cost_initial: the cost there.
+  root["rmse_initial_deg"] = number(r.ankle_rmse_initial_deg >= 0 ? r.ankle_rmse_initial_deg : std::numeric_limits<double>::quiet_NaN());
+  root["cost_initial"] = number(r.cost_initial);
   root["evaluations"] = r.evaluations;
   root["failures"] = r.failures;
   root["wall_s"] = number(r.wall_s);
@@ -229,7 +231,10 @@ identify::FitReport fit_from_yaml(const std::string& path, std::string* config_p
   try {
     r.ankle_rmse_deg = as_num(root["rmse_deg"]);
     r.cost_final = root["cost"] ? as_num(root["cost"]) : r.ankle_rmse_deg;
-    r.cost_initial = as_num(root["rmse_initial_deg"]);
+    // Before cost_initial was written, rmse_initial_deg held the initial cost.
+    r.cost_initial = root["cost_initial"] ? as_num(root["cost_initial"]) : as_num(root["rmse_initial_deg"]);
+    r.ankle_rmse_initial_deg = root["cost_initial"] ? as_num(root["rmse_initial_deg"]) : -1.0;
+    if (!std::isfinite(r.ankle_rmse_initial_deg)) r.ankle_rmse_initial_deg = -1.0;
     r.evaluations = root["evaluations"].as<long>();
     r.failures = root["failures"].as<long>();
     r.wall_s = as_num(root["wall_s"]);

@@ -174,11 +174,10 @@ std::string trials_table(const std::vector<TrialView>& trials) {
 
 std::string summary_section(const identify::FitReport& r, const std::string& title) {
   std::ostringstream o;
-  const bool multi = r.channels.size() > 1;
   o << "<section id=\"summary\">\n<h2>" << escape(title) << "</h2>\n<div class=\"kv\">";
   auto kv = [&](const std::string& k, const std::string& v) { o << "<div><b>" << k << "</b><span>" << v << "</span></div>"; };
-  kv("ankle angle RMSE", num(r.ankle_rmse_deg, 3) + " deg");
-  kv(multi ? "cost (sigma units), initial &rarr; final" : "cost (deg), initial &rarr; final", num(r.cost_initial, 4) + " &rarr; " + num(r.cost_final, 4));
+  kv("ankle angle RMSE", (r.ankle_rmse_initial_deg >= 0 ? num(r.ankle_rmse_initial_deg, 3) + " &rarr; " : std::string()) + num(r.ankle_rmse_deg, 3) + " deg");
+  kv(r.cost_in_deg() ? "cost (deg), initial &rarr; final" : "cost (sigma units), initial &rarr; final", num(r.cost_initial, 4) + " &rarr; " + num(r.cost_final, 4));
   kv("free parameters / residuals", std::to_string(r.n_free) + " / " + std::to_string(r.n_residuals));
   kv("evaluations (failed)", std::to_string(r.evaluations) + " (" + std::to_string(r.failures) + ")");
   kv("wall time", num(r.wall_s, 3) + " s");

@@ -6,6 +6,7 @@
 /// toe-off timing, ankle work of the muscles and energy stored and returned by the AFO.
 #include <limits>
 #include <atomic>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -129,6 +130,12 @@ struct FitReport {
   std::vector<std::string> warnings;            ///< parameters at a bound, physics warnings of every trial
   double cost_initial = 0, cost_final = 0;      ///< RMSE (deg) with the ankle alone; else in sigma units
   double ankle_rmse_deg = 0;                    ///< stance ankle angle RMSE over all trials (deg)
+  double ankle_rmse_initial_deg = -1;           ///< the same at the initial point (SearchResult); < 0: not known
+  /// Whether the cost is the ankle angle's RMSE in deg: the ankle the one channel, fixed weighting, sigma 1
+  /// deg (else the cost is in sigma units).
+  bool cost_in_deg() const {
+    return weighting != "likelihood" && channels.size() <= 1 && (channels.empty() || std::abs(channels.front().sigma - 1.0) < 1e-12);
+  }
   long evaluations = 0, failures = 0;
   double wall_s = 0;
   std::string termination;
@@ -167,8 +174,6 @@ ParameterReport parameter_row(const ParameterSpec& spec, double value, double u)
 FitReport make_report(const Objective& objective, const SearchResult& search, const ReportOptions& options = {});
 /// The Ceres-like text.
 std::string full_report(const FitReport& r);
-/// One line: cost initial -> final, evaluations, time, termination.
-std::string brief_report(const FitReport& r);
 /// The source study's hand-tuned value of a parameter, or < 0.
 double source_hand_tuned(const std::string& name);
 

@@ -40,6 +40,9 @@ struct SearchResult {
   std::vector<double> u_best;      ///< unit coordinates of the best point
   std::vector<double> values_best; ///< all parameter values at the best point
   double cost_initial = 0.0, cost_final = 0.0;
+  /// The stance ankle angle's RMSE over all trials at the initial point (deg; the cost's deg only
+  /// where the ankle is the one channel); < 0: not known.
+  double ankle_rmse_initial_deg = -1.0;
   long evaluations = 0, failures = 0;
   long sensitivity_jacobians = 0;  ///< over all polishes (StartResult::sensitivity_jacobians)
   double wall_s = 0.0;
