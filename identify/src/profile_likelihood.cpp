@@ -4,8 +4,6 @@
 #include <chrono>
 #include <functional>
 #include <cmath>
-#include <limits>
-#include <string>
 
 #include "gaitid/identify/optimizer.hpp"
 #include "parallel.hpp"
@@ -24,16 +22,8 @@ double rss_at(const Objective& objective, const std::vector<double>& u, long& ev
 }
 
 // Profile of free parameter k in the unit box: the least residual sum of squares over the other
-// free parameters with u_k held, re-fitted by Levenberg-Marquardt (forward differences on the unit box,
-// step 1e-3, as the diagnosis' profiles) from `warm` moved along `path` (below; `warm` is updated to
-// the optimum), at most `budget` evaluations. Least squares near a fit converges in a few iterations
-// where BOBYQA spent its 30 evaluations building its model: on the hidden-effect trial of
-// test_report.cpp (seed 12, four free parameters) 1116 -> 564 evaluations, the ends of k and alpha
-// against an independent refit 0.949, 0.996, 0.994, 0.973 -> 0.948, 0.996, 0.993, 0.998 of the line's
-// rise (the shortfall at k's lower end is the cost's ruggedness along the heel-strike rate, where
-// either polish stops on a step of a contact event).
-double profile_rss(const Objective& objective, int k, double uk, std::vector<double>& warm, int budget, long& evals,
-                   const std::vector<double>& path = {}) {
+// free parameters with u_k held, re-fitted by BOBYQA from `warm` (updated to the optimum).
+double profile_rss(const Objective& objective, int k, double uk, std::vector<double>& warm, int budget, long& evals) {
   const int p = static_cast<int>(warm.size());
   std::vector<double> u = warm;
   u[static_cast<std::size_t>(k)] = uk;
@@ -41,49 +31,26 @@ double profile_rss(const Objective& objective, int k, double uk, std::vector<dou
   std::vector<double> x;  // the others
   for (int j = 0; j < p; ++j)
     if (j != k) x.push_back(u[static_cast<std::size_t>(j)]);
-  auto full = [&](const std::vector<double>& xx) {
-    std::vector<double> v = u;
-    std::size_t i = 0;
-    for (std::size_t j = 0; j < v.size(); ++j)
-      if (static_cast<int>(j) != k) v[j] = xx[i++];
-    return v;
-  };
-  // The cost the polish minimises: the residuals' root mean square (with weighting "likelihood" the
-  // objective's cost is another function of them); the least sum of squares evaluated and its point.
-  double best = std::numeric_limits<double>::infinity();
-  std::vector<double> x_best;
   LocalProblem problem;
   problem.dimension = p - 1;
   problem.evaluate = [&](const std::vector<double>& xx) {
-    ++evals;
-    Evaluation e = objective.evaluate_unit(full(xx));
-    if (!e.residuals.empty()) {
-      double ss = 0.0;
-      for (double r : e.residuals) ss += r * r;
-      e.cost = std::sqrt(ss / static_cast<double>(e.residuals.size()));
-      if (ss < best) {
-        best = ss;
-        x_best = xx;
-      }
-    }
+    std::size_t i = 0;
+    for (std::size_t j = 0; j < u.size(); ++j)
+      if (static_cast<int>(j) != k) u[j] = xx[i++];
+    Evaluation e;
+    e.cost = rss_at(objective, u, evals);  // BOBYQA on the residual sum of squares
     return e;
   };
-  LmSettings settings;
-  settings.max_iterations = 10;
+  NloptSettings settings;
   settings.max_evaluations = budget;
-  settings.retry_step = 1e-2;
-  // The start: the warm point moved to u_k along the fit's covariance path, d u_j / d u_k = C_jk / C_kk
-  // (the linear model's profile path; a continuation's predictor where the warm point is a neighbour's
-  // solution), inside the box.
-  if (!path.empty())
-    for (int j = 0, i = 0; j < p; ++j)
-      if (j != k) {
-        const auto sj = static_cast<std::size_t>(j);
-        x[static_cast<std::size_t>(i++)] = std::clamp(warm[sj] + (uk - warm[static_cast<std::size_t>(k)]) * path[sj], 0.0, 1.0);
-      }
-  LevenbergMarquardt(settings).minimize(problem, x);
-  if (x_best.empty()) return rss_at(objective, u, evals);  // nothing with residuals: the held point's own
-  u = full(x_best);
+  settings.xtol_rel = 1e-4;
+  settings.initial_step = 0.05;
+  // A forced stop or roundoff keeps the best point NLopt returned.
+  x = NloptLocal("bobyqa", settings).minimize(problem, x).u_returned;
+  std::size_t i = 0;
+  for (int j = 0; j < p; ++j)
+    if (j != k) u[static_cast<std::size_t>(j)] = x[i++];
+  const double best = rss_at(objective, u, evals);
   warm = u;
   return best;
 }
@@ -93,7 +60,7 @@ double profile_rss(const Objective& objective, int k, double uk, std::vector<dou
 // (the bound where none is found); `lower_rss` gets the least profile value seen.
 double profile_side(const Objective& objective, int k, const std::vector<double>& u_best, double rss0, double threshold,
                     double step0, int side, int budget, long& evals, double& lower_rss, bool& at_bound,
-                    const std::function<bool()>& stop, bool& stopped, const std::vector<double>& path) {
+                    const std::function<bool()>& stop, bool& stopped) {
   std::vector<double> warm = u_best;
   double a = u_best[static_cast<std::size_t>(k)], rss_a = rss0, step = step0;
   at_bound = false;
@@ -108,7 +75,7 @@ double profile_side(const Objective& objective, int k, const std::vector<double>
       return a;
     }
     std::vector<double> w = warm;
-    const double rss_b = profile_rss(objective, k, b, w, budget, evals, path);
+    const double rss_b = profile_rss(objective, k, b, w, budget, evals);
     lower_rss = std::min(lower_rss, rss_b);
     if (rss_b >= threshold) {
       double lo = a, hi = b, rlo = rss_a, rhi = rss_b;
@@ -120,7 +87,7 @@ double profile_side(const Objective& objective, int k, const std::vector<double>
           return lo;
         }
         std::vector<double> wm = wlo;
-        const double rm = profile_rss(objective, k, m, wm, budget, evals, path);
+        const double rm = profile_rss(objective, k, m, wm, budget, evals);
         lower_rss = std::min(lower_rss, rm);
         if (rm >= threshold) {
           hi = m;
@@ -170,11 +137,8 @@ void add_profile_intervals(const Objective& objective, const SearchResult& s, co
     const double se = std::sqrt(std::max(0.0, cov_u(t.k, t.k)));
     const double step0 = std::clamp(std::isfinite(se) && se > 0.0 ? se : 0.05, 0.01, 0.25);
     t.lower_rss = rr;
-    std::vector<double> path(static_cast<std::size_t>(p), 0.0);
-    if (std::isfinite(se) && se > 0.0)
-      for (int j = 0; j < p; ++j) path[static_cast<std::size_t>(j)] = cov_u(j, t.k) / cov_u(t.k, t.k);
     t.u = profile_side(objective, t.k, s.u_best, rr, threshold_of(t.k), step0, t.side, options.profile_inner_evals, t.evals,
-                       t.lower_rss, t.at_bound, stop, t.stopped, path);
+                       t.lower_rss, t.at_bound, stop, t.stopped);
   });
   std::vector<int> free_to_param;
   for (std::size_t i = 0; i < r.parameters.size(); ++i)

@@ -61,11 +61,15 @@ TEST(ProfileInterval, WithOtherParametersRefittedItsEndsLieWhereAnIndependentRef
   // report's inner polish (NLopt's SBPLX from the fit, tolerance 1e-7, at most 600 evaluations), and
   // that refit's residual sum of squares must lie on the interval's line, rss_fit + chi2(1, 0.95) s^2,
   // to 7 % of the line's rise over the fit. Measured (independent RSS - fit) / rise at k's and alpha's
-  // ends: 0.948, 0.996, 0.993, 0.998 (the inner Levenberg-Marquardt polish, 564 evaluations; BOBYQA at
-  // 30 evaluations a point before: 0.949, 0.996, 0.994, 0.973, 1116). A profile whose others were not
-  // refitted (a slice through the fit) ends well inside, where the refit lies far below the line; one
-  // whose polish stops short of the profile finds the crossing too early. The k lower end's 5 % is the
-  // cost's ruggedness along the heel-strike rate (contact events), which either polish stops on.
+  // ends with the shipped inner polish (BOBYQA, 30 evaluations a point): 0.949, 0.996, 0.994, 0.973
+  // (1116 evaluations). The cost is rugged along the heel-strike rate (contact events): an inner polish
+  // by Levenberg-Marquardt from the last point moved along the covariance path took half the
+  // evaluations here with ends 0.948-0.998, but on the five synthetic Moore strides of cli.real_trials
+  // it gave k [43.03, 50.08] (with a walk aimed at the crossing a parabola predicts, 399 evaluations
+  // here, [42.97, 48.94]) where BOBYQA gives [42.38, 50.08] and an 8-start fit of alpha at each k puts
+  // the line's crossings near 42.3 and 50.0 (issue 16's note). A profile whose others were not
+  // refitted (a slice through the fit) ends well inside, where the refit lies far below the line
+  // (0.26-0.29).
   ModelOptions truth = hidden_effect_truth();
   const Trial trial = synthesize_trial(gait_pattern_for(truth), truth, 0.3, 12, "profile test");
   auto model = std::make_shared<StanceModel>(trial, hidden_effect_fit_model());

@@ -151,7 +151,7 @@ struct ReportOptions {
   /// the interval where the residual sum of squares stays within chi2(1, 0.95) s^2 of the fit's)
   /// follows the cost across the pieces.
   int profile_max_free = 0;
-  int profile_inner_evals = 30;  ///< Levenberg-Marquardt budget to re-fit the other parameters at one profile value
+  int profile_inner_evals = 30;  ///< BOBYQA budget to re-fit the other parameters at one profile value
   int threads = 0;               ///< 0: all cores
   /// Interval method: "white", "ar1", "newey_west", or "auto": white for trials gaitid synthesised (their
   /// noise is white by construction), ar1 for measured ones (the residual is model error, correlated over
