@@ -41,7 +41,7 @@ DiagnosisChain diagnose_chain(const std::vector<std::shared_ptr<const StanceMode
     // The measured toe angle explains more than the verdict's entry (a stand-in), or explains what a none
     // verdict leaves: the next round drives the joint by it, from the check's driven refit.
     const MetatarsalCheck& m = d.metatarsal;
-    if (m.computed && m.driven_ok && (m.contradicts_verdict || m.unexplained) && m.driven_values.size() == d.baseline_specs.size()) {
+    if (std::vector<ParameterSpec> next = metatarsal_driven_specs(d); !next.empty() && (m.contradicts_verdict || m.unexplained)) {
       const auto unmeasured = std::find_if(heldout_now.begin(), heldout_now.end(), [](const auto& h) {
         return !detail::metatarsal_not_applicable(*h, h->base().free_coordinates).empty();
       });
@@ -49,16 +49,6 @@ DiagnosisChain diagnose_chain(const std::vector<std::shared_ptr<const StanceMode
         ch.stop = "the metatarsal check calls for the stance metatarsal joint driven by its measured angle, which a held-out trial cannot follow (" +
                   detail::metatarsal_not_applicable(**unmeasured, (*unmeasured)->base().free_coordinates) + ")";
         break;
-      }
-      std::vector<ParameterSpec> next = d.baseline_specs;
-      for (std::size_t i = 0; i < next.size(); ++i) {
-        ParameterSpec& s = next[i];
-        if (std::find(m.driven_fixed.begin(), m.driven_fixed.end(), s.name) != m.driven_fixed.end()) {
-          s.fixed = true;
-          s.initial = s.lower = s.upper = m.driven_values[i];
-        } else if (!s.fixed) {
-          s.initial = std::clamp(m.driven_values[i], s.lower, s.upper);
-        }
       }
       try {
         bool other_free = false;

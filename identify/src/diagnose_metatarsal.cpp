@@ -259,3 +259,23 @@ void metatarsal_verdict(Diagnosis& d, double min_delta_bic, double alternative_d
 }
 
 }  // namespace gaitid::identify::detail
+
+namespace gaitid::identify {
+
+std::vector<ParameterSpec> metatarsal_driven_specs(const Diagnosis& d) {
+  const MetatarsalCheck& m = d.metatarsal;
+  if (!m.computed || !m.driven_ok || m.driven_values.size() != d.baseline_specs.size()) return {};
+  std::vector<ParameterSpec> specs = d.baseline_specs;
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    ParameterSpec& s = specs[i];
+    if (std::find(m.driven_fixed.begin(), m.driven_fixed.end(), s.name) != m.driven_fixed.end()) {
+      s.fixed = true;
+      s.initial = s.lower = s.upper = m.driven_values[i];
+    } else if (!s.fixed) {
+      s.initial = std::clamp(m.driven_values[i], s.lower, s.upper);
+    }
+  }
+  return specs;
+}
+
+}  // namespace gaitid::identify

@@ -93,12 +93,8 @@ std::string extended_yaml(const identify::DiagnosisChain& ch, const config::Conf
 /// fits that model from there. Empty where the check did not refit.
 std::string metatarsal_driven_yaml(const identify::Diagnosis& d, const config::Config& c) {
   const identify::MetatarsalCheck& m = d.metatarsal;
-  if (!m.computed || !m.driven_ok || m.driven_values.size() != d.baseline_specs.size()) return "";
-  std::vector<identify::ParameterSpec> specs = d.baseline_specs;
-  for (std::size_t i = 0; i < specs.size(); ++i) {
-    specs[i].initial = m.driven_values[i];
-    if (std::find(m.driven_fixed.begin(), m.driven_fixed.end(), specs[i].name) != m.driven_fixed.end()) specs[i].fixed = true;
-  }
+  const std::vector<identify::ParameterSpec> specs = identify::metatarsal_driven_specs(d);
+  if (specs.empty()) return "";
   return config_yaml(specs, m.driven_free, c,
                      "the stance metatarsal joint driven by its measured angle (the metatarsal check's refit: ankle RMSE " +
                          std::to_string(m.driven_ankle_rmse_deg) + " deg, dBIC " + std::to_string(m.driven_delta_bic) + " against the baseline)");
@@ -394,10 +390,11 @@ int cmd_diagnose(const config::Config& c, const RunOptions& o, const std::atomic
   const bool quiet = o.quiet;
   if (c.parameters.empty()) throw std::runtime_error(c.path + ": parameters: nothing to fit for the baseline");
   // Before minutes of refits: the folder can be written and is no input.
-  check_not_input(out_dir, c.trial_files, {"diagnosis.yaml", "diagnosis.txt", "diagnosis.html", "extended.yaml", "metatarsal_driven.yaml"});
+  const std::vector<std::string> outputs{"diagnosis.yaml", "diagnosis.txt", "diagnosis.html", "extended.yaml", "metatarsal_driven.yaml"};
+  check_not_input(out_dir, c.trial_files, outputs);
   check_not_input(out_dir, {c.path});
   ensure_writable_dir(out_dir);
-  for (const char* f : {"diagnosis.yaml", "diagnosis.txt", "diagnosis.html", "extended.yaml", "metatarsal_driven.yaml"}) check_output_target((fs::path(out_dir) / f).string());
+  for (const std::string& f : outputs) check_output_target((fs::path(out_dir) / f).string());
   const std::vector<identify::Trial> trials = lab::load_trials(c.trial_spec);
   std::vector<std::shared_ptr<const identify::StanceModel>> fit, held;
   for (std::size_t i = 0; i < trials.size(); ++i) {

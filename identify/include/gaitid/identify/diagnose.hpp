@@ -379,6 +379,12 @@ struct Diagnosis {
 /// (MetatarsalCheck::unexplained): the stance metatarsal joint driven by its measured angle, not an entry.
 inline constexpr const char* kMetatarsalDriven = "metatarsal_driven";
 
+/// The baseline's parameters of `d` at the metatarsal check's driven refit (MetatarsalCheck::driven_values
+/// as initial values; the metatarsal spring and damper it fixed, driven_fixed, fixed there): the start of
+/// the model with the stance metatarsal joint driven (the chain's next round, DIR/metatarsal_driven.yaml).
+/// Empty where the check did not refit (not computed, or its refit's simulation failed).
+std::vector<ParameterSpec> metatarsal_driven_specs(const Diagnosis& d);
+
 /// Include the named extension and diagnose again, until nothing more earns its place.
 struct DiagnosisChain {
   std::vector<Diagnosis> rounds;                 ///< the first is the diagnosis of the given baseline
