@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -53,11 +54,12 @@ std::string interval_text(const CandidateResult& c) {
 /// A stride-checked candidate's left-out values and how they compare with its interval, for a sentence.
 std::string stride_text(const CandidateResult& c) {
   const StrideCheck& s = c.strides;
-  std::string t = "leaving out one of the " + std::to_string(s.value.size()) + " strides at a time it is ";
+  const bool part = s.stopped_early();
+  std::string t = "leaving out one of the " + std::to_string(s.strides) + " strides at a time it is ";
   for (std::size_t j = 0; j < s.value.size(); ++j) t += (j ? ", " : "") + fmt(s.value[j], 3);
-  t += " " + c.unit + ", ";
-  return t + (s.disagree ? "more spread than its interval allows (heterogeneity Q " + fmt(s.q, 3) + " > " + fmt(s.q_threshold, 3) +
-                               "), jackknife 95 % [" + fmt(s.lo, 3) + ", " + fmt(s.hi, 3) + "]"
+  t += " " + c.unit + (part ? " (the first " + std::to_string(s.value.size()) + " left out, the check stopped there: the others could only widen the spread)" : "") + ", ";
+  return t + (s.disagree ? "more spread than its interval allows (heterogeneity Q " + std::string(part ? "at least " : "") + fmt(s.q, 3) + " > " +
+                               fmt(s.q_threshold, 3) + "), jackknife 95 % " + (part ? "at least " : "") + "[" + fmt(s.lo, 3) + ", " + fmt(s.hi, 3) + "]"
                          : "as its interval allows (heterogeneity Q " + fmt(s.q, 3) + " <= " + fmt(s.q_threshold, 3) + ")");
 }
 
@@ -68,12 +70,14 @@ std::string stride_rejected_text(const std::vector<CandidateResult>& cands, cons
     if (std::find(rejected.begin(), rejected.end(), c.name) == rejected.end()) continue;
     const StrideCheck& s = c.strides;
     t += t.empty() ? "; not named, earning their parameter on the strides together but not across them (leaving out one of the " +
-                         std::to_string(s.value.size()) + " strides at a time, the values spread more than their interval allows: heterogeneity Q > " +
+                         std::to_string(s.strides) + " strides at a time, the values spread more than their interval allows: heterogeneity Q > " +
                          fmt(s.q_threshold, 3) + "; and the jackknife interval holds the off value):"
                    : ";";
     t += " " + c.name + " (dBIC " + fmt(c.delta_bic, 1) + "; left out";
     for (std::size_t j = 0; j < s.value.size(); ++j) t += (j ? ", " : " ") + fmt(s.value[j], 3);
-    t += " " + c.unit + "; Q " + fmt(s.q, 1) + "; [" + fmt(s.lo, 3) + ", " + fmt(s.hi, 3) + "], off " + fmt(s.off, 3) + ")";
+    const std::string at_least = s.stopped_early() ? " at least" : "";
+    t += " " + c.unit + (s.stopped_early() ? " (the first " + std::to_string(s.value.size()) + " strides: decided there)" : "") + "; Q" + at_least + " " +
+         fmt(s.q, 1) + ";" + at_least + " [" + fmt(s.lo, 3) + ", " + fmt(s.hi, 3) + "], off " + fmt(s.off, 3) + ")";
   }
   return t;
 }
@@ -737,6 +741,20 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
       return std::find_if(d.candidates.begin(), d.candidates.end(), [&](const CandidateResult& x) { return x.name == name; });
     };
     std::vector<std::string> tried;
+    // Each check stops at the first strides that already reject (StrideCheck::strides): a rejected
+    // candidate is not named whatever the rest say. The one the final verdict takes is completed below.
+    std::map<std::string, detail::StrideWork> stride_work;
+    auto check = [&](std::vector<CandidateResult>::iterator c, bool stop_when_rejected) {
+      const auto w = std::find_if(work.begin(), work.end(), [&](const Work& x) { return x.e->name == c->name; });
+      const long before = c->strides.evaluations;
+      c->strides = detail::stride_check(fit, baseline, vbest, *w->e, w->off, w->rf, oo, inner_all, opt.profile_points,
+                                        d.baseline.n_free + 1, correlated, cancel, stride_work[c->name], stop_when_rejected);
+      d.evaluations += c->strides.evaluations - before;
+      if (c->strides.done)
+        say("strides: " + c->name + ": " + stride_text(*c) + (c->strides.rejects() ? ", holding its off value: not named" : "") + "; " +
+            std::to_string(c->strides.evaluations) + " evaluations, " + fmt(c->strides.wall_s, 1) + " s");
+      decide_verdict(d, opt, !heldout.empty());
+    };
     for (auto c = taken(); c != d.candidates.end() && std::find(tried.begin(), tried.end(), c->name) == tried.end(); c = taken()) {
       if (cancel && cancel->load()) break;
       if (baseline_search.max_time_s > 0.0 && since_start() > baseline_search.max_time_s) {
@@ -744,14 +762,14 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
         break;
       }
       tried.push_back(c->name);
-      const auto w = std::find_if(work.begin(), work.end(), [&](const Work& x) { return x.e->name == c->name; });
-      c->strides = detail::stride_check(fit, baseline, vbest, *w->e, w->off, w->rf, oo, inner_all, opt.profile_points,
-                                        d.baseline.n_free + 1, correlated, cancel);
-      d.evaluations += c->strides.evaluations;
-      if (c->strides.done)
-        say("strides: " + c->name + ": " + stride_text(*c) + (c->strides.rejects() ? ", holding its off value: not named" : "") + "; " +
-            std::to_string(c->strides.evaluations) + " evaluations, " + fmt(c->strides.wall_s, 1) + " s");
-      decide_verdict(d, opt, !heldout.empty());
+      check(c, true);
+    }
+    // The verdict's interval takes in the jackknife's of the candidate it takes where the strides
+    // disagree: that one's check runs in full.
+    const auto c = taken();
+    if (c != d.candidates.end() && c->strides.stopped_early() && !(cancel && cancel->load())) {
+      if (baseline_search.max_time_s > 0.0 && since_start() > baseline_search.max_time_s) out_of_time = true;
+      else check(c, false);
     }
   }
   detail::metatarsal_verdict(d, opt.min_delta_bic, opt.alternative_delta_bic);

@@ -82,10 +82,25 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
 /// `full` the candidate's refit on all of them, `correlated` as refit_candidate's
 /// baseline_eval (each subset's own baseline evaluation then). Throws std::invalid_argument with fewer
 /// than 3 fit trials.
+/// The left-out refits done so far (one candidate's), kept between calls: a refit run beside the one
+/// that decided an early stop is reused where the check is completed.
+struct StrideWork {
+  struct Left {
+    bool done = false;
+    double value = 0, ci_lo = 0, ci_hi = 0;  ///< user units
+    double lrt = 0, delta_bic = 0;           ///< NaN: an evaluation failed
+    long evals = 0;
+  };
+  std::vector<Left> left;
+  double wall_s = 0;
+};
+/// `stop_when_rejected`: stop at the first strides (in order) whose left-out values already reject
+/// (StrideCheck::strides); else (or where they never do) every stride. The result is the same on any
+/// number of threads.
 StrideCheck stride_check(const std::vector<std::shared_ptr<const StanceModel>>& fit, const std::vector<ParameterSpec>& base_specs,
                          const std::vector<double>& base_values, const Extension& e, double off_user, const Refit& full,
                          const ObjectiveOptions& oo, const SearchOptions& so, int grid_points, int n_params_total,
-                         bool correlated, const std::atomic<bool>* cancel);
+                         bool correlated, const std::atomic<bool>* cancel, StrideWork& work, bool stop_when_rejected);
 
 /// The metatarsal check (diagnose_metatarsal.cpp): applicability, the baseline's joint against the
 /// measured angle and the refit with it driven (MetatarsalCheck), from the baseline fit `vbest` and its

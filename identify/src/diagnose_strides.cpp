@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 
 #include "diagnose_detail.hpp"
@@ -15,7 +17,7 @@ namespace gaitid::identify::detail {
 StrideCheck stride_check(const std::vector<std::shared_ptr<const StanceModel>>& fit, const std::vector<ParameterSpec>& base_specs,
                          const std::vector<double>& base_values, const Extension& e, double off_user, const Refit& full,
                          const ObjectiveOptions& oo, const SearchOptions& so, int grid_points, int n_params_total,
-                         bool correlated, const std::atomic<bool>* cancel) {
+                         bool correlated, const std::atomic<bool>* cancel, StrideWork& work, bool stop_when_rejected) {
   const std::size_t n = fit.size();
   if (n < 3)
     throw std::invalid_argument("diagnose.stride_check: the leave-one-stride-out check needs at least 3 fit trials (strides), found " +
@@ -24,19 +26,67 @@ StrideCheck stride_check(const std::vector<std::shared_ptr<const StanceModel>>& 
   const ExtensionParameter& ep = e.parameter;
   auto to_u = [&](double v_model) { return ep.log_scale ? std::log(v_model) : v_model; };
   const double off_model = off_user * ep.to_model;
+  if (work.left.size() != n) work.left.assign(n, {});
 
-  struct Left {
-    Refit rf;
-    double lrt = std::numeric_limits<double>::quiet_NaN(), delta_bic = std::numeric_limits<double>::quiet_NaN();  // NaN: an evaluation failed
-    long evals = 0;
+  // The full refit's interval in user units, and which of its ends is the refit's bound.
+  const double fa = full.ci_lo / ep.to_model, fb = full.ci_hi / ep.to_model;
+  const bool lo_open = ep.to_model < 0 ? full.hi_at_bound : full.lo_at_bound, hi_open = ep.to_model < 0 ? full.lo_at_bound : full.hi_at_bound;
+  // The check from the first p left-out refits (their statistics with the jackknife's n = n).
+  auto from_first = [&](std::size_t p) {
+    StrideCheck c;
+    c.off = off_user;
+    c.strides = n;
+    for (std::size_t j = 0; j < p; ++j) {
+      const StrideWork::Left& l = work.left[j];
+      c.value.push_back(l.value);
+      c.ci_lo.push_back(l.ci_lo);
+      c.ci_hi.push_back(l.ci_hi);
+      c.lrt.push_back(l.lrt);
+      c.delta_bic.push_back(l.delta_bic);
+      c.evaluations += l.evals;
+    }
+    stride_statistics(c, full.value / ep.to_model, std::min(fa, fb), std::max(fa, fb), lo_open, hi_open, e, n);
+    return c;
   };
-  std::vector<Left> left(n);
+
+  std::vector<std::size_t> todo;
+  for (std::size_t j = 0; j < n; ++j)
+    if (!work.left[j].done) todo.push_back(j);
+  // The first strides' prefix examined so far, and where it already rejected (0: not yet). Every prefix
+  // length is examined once, in order, as soon as its refits are done: the smallest that rejects, on
+  // any number of threads.
+  std::mutex m;
+  std::size_t examined = 0, decided = 0;
+  std::atomic<bool> stop{false};
+  auto advance = [&] {  // under m
+    if (decided > 0) return;  // a refit that ran beside the deciding one: kept in `work`, not reported
+    while (examined < n && work.left[examined].done) {
+      ++examined;
+      if (stop_when_rejected && from_first(examined).rejects()) {
+        decided = examined;
+        stop = true;
+        return;
+      }
+    }
+  };
+  advance();
+  bool interrupted = false;
   const int threads = thread_count(so.threads);
-  const int outer = std::max(1, std::min<int>(threads, static_cast<int>(n)));
+  const int outer = std::max(1, std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, todo.size()))));
   SearchOptions inner = so;
   inner.threads = std::max(1, threads / outer);
-  parallel_for(n, outer, [&](std::size_t j) {
-    if (cancel && cancel->load()) return;
+  // A refit left running alone (the last of three on two threads) takes the freed threads: no effect on
+  // the result.
+  std::atomic<int> running{0};
+  const std::function<int()> share = [&running, threads] { return std::max(1, threads / std::max(1, running.load())); };
+  if (!stop) parallel_for(todo.size(), outer, [&](std::size_t ti) {
+    if (stop.load() || (cancel && cancel->load())) return;
+    const std::size_t j = todo[ti];
+    ++running;
+    struct Leave {
+      std::atomic<int>& r;
+      ~Leave() { --r; }
+    } leave{running};
     std::vector<std::shared_ptr<const StanceModel>> sub;
     for (std::size_t i = 0; i < n; ++i)
       if (i != j) sub.push_back(fit[i]);
@@ -50,44 +100,50 @@ StrideCheck stride_check(const std::vector<std::shared_ptr<const StanceModel>>& 
     };
     const int dropped_free = n_free(base_specs) - n_free(ts.specs);
     const Evaluation e0 = Objective(sub, ParameterTransform(ts.specs), oo).evaluate_values(sub_values);
-    Left& l = left[j];
-    ++l.evals;
-    l.rf = refit_candidate(sub, ts.specs, sub_values, e, off_user, oo, inner, grid_points, n_params_total - dropped_free, e0.residuals.size(),
-                           correlated ? &e0 : nullptr, cancel, {}, full.rise_inflation);
-    l.evals += l.rf.evaluations;
-    if (l.rf.values_best.empty() || (cancel && cancel->load())) return;
+    StrideWork::Left l;
+    l.evals = 1;
+    const Refit rf = refit_candidate(sub, ts.specs, sub_values, e, off_user, oo, inner, grid_points, n_params_total - dropped_free,
+                                     e0.residuals.size(), correlated ? &e0 : nullptr, cancel, share, full.rise_inflation);
+    l.evals += rf.evaluations;
+    if (rf.values_best.empty() || (cancel && cancel->load())) {
+      const std::lock_guard<std::mutex> lock(m);
+      interrupted = true;
+      return;
+    }
+    l.value = rf.value / ep.to_model;
+    const double a = rf.ci_lo / ep.to_model, b = rf.ci_hi / ep.to_model;
+    l.ci_lo = std::min(a, b);
+    l.ci_hi = std::max(a, b);
+    l.lrt = l.delta_bic = std::numeric_limits<double>::quiet_NaN();
     // Its likelihood-ratio statistic against its own profile at the off value (the subset's baseline
     // polished there), as the full candidate's against the baseline.
     std::size_t off_i = 0;
-    for (std::size_t i = 1; i < l.rf.grid.size(); ++i)
-      if (std::abs(to_u(l.rf.grid[i]) - to_u(off_model)) < std::abs(to_u(l.rf.grid[off_i]) - to_u(off_model))) off_i = i;
-    const Evaluation a = l.rf.objective->evaluate_values(l.rf.point_values[off_i]);
-    const Evaluation b = l.rf.objective->evaluate_values(l.rf.values_best);
+    for (std::size_t i = 1; i < rf.grid.size(); ++i)
+      if (std::abs(to_u(rf.grid[i]) - to_u(off_model)) < std::abs(to_u(rf.grid[off_i]) - to_u(off_model))) off_i = i;
+    const Evaluation ea = rf.objective->evaluate_values(rf.point_values[off_i]);
+    const Evaluation eb = rf.objective->evaluate_values(rf.values_best);
     l.evals += 2;
-    if (a.failed || b.failed) return;
-    const double lr = std::max(0.0, lr_statistic(channel_rss(a.residuals, a.blocks), channel_rss(b.residuals, b.blocks),
-                                                 channel_counts(b.blocks), oo.weighting == "likelihood"));
-    l.lrt = lr;
-    l.delta_bic = -lr / l.rf.rise_inflation + std::log(static_cast<double>(b.residuals.size()));
+    if (!ea.failed && !eb.failed) {
+      const double lr = std::max(0.0, lr_statistic(channel_rss(ea.residuals, ea.blocks), channel_rss(eb.residuals, eb.blocks),
+                                                   channel_counts(eb.blocks), oo.weighting == "likelihood"));
+      l.lrt = lr;
+      l.delta_bic = -lr / rf.rise_inflation + std::log(static_cast<double>(eb.residuals.size()));
+    }
+    l.done = true;
+    const std::lock_guard<std::mutex> lock(m);
+    work.left[j] = l;
+    advance();
   });
+  work.wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   StrideCheck out;
   out.off = off_user;
-  for (const Left& l : left) out.evaluations += l.evals;
-  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (cancel && cancel->load()) return out;
-  for (const Left& l : left) {
-    if (l.rf.values_best.empty()) return out;  // interrupted
-    const double a = l.rf.ci_lo / ep.to_model, b = l.rf.ci_hi / ep.to_model;
-    out.value.push_back(l.rf.value / ep.to_model);
-    out.ci_lo.push_back(std::min(a, b));
-    out.ci_hi.push_back(std::max(a, b));
-    out.lrt.push_back(l.lrt);
-    out.delta_bic.push_back(l.delta_bic);
+  out.strides = n;
+  if (decided == 0 && (interrupted || examined < n)) {  // stopped (a signal) before every stride was refitted: not done
+    out.wall_s = work.wall_s;
+    return out;
   }
-  // The full refit's interval in user units, and which of its ends is the refit's bound.
-  const double a = full.ci_lo / ep.to_model, b = full.ci_hi / ep.to_model;
-  const bool lo_open = ep.to_model < 0 ? full.hi_at_bound : full.lo_at_bound, hi_open = ep.to_model < 0 ? full.lo_at_bound : full.hi_at_bound;
-  stride_statistics(out, full.value / ep.to_model, std::min(a, b), std::max(a, b), lo_open, hi_open, e);
+  out = from_first(decided > 0 ? decided : n);
+  out.wall_s = work.wall_s;
   return out;
 }
 
@@ -95,13 +151,15 @@ StrideCheck stride_check(const std::vector<std::shared_ptr<const StanceModel>>& 
 
 namespace gaitid::identify {
 
-void stride_statistics(StrideCheck& s, double value, double ci_lo, double ci_hi, bool lo_open, bool hi_open, const Extension& e) {
+void stride_statistics(StrideCheck& s, double value, double ci_lo, double ci_hi, bool lo_open, bool hi_open, const Extension& e,
+                       std::size_t n_strides) {
   const ExtensionParameter& ep = e.parameter;
   const double tm = ep.to_model;
   // The profile's coordinate: model units, or their log for a log-scaled parameter.
   auto to_u = [&](double user) { return ep.log_scale ? std::log(user * tm) : user * tm; };
   auto from_u = [&](double u) { return (ep.log_scale ? std::exp(u) : u) / tm; };
-  const std::size_t n = s.value.size();
+  const std::size_t n = n_strides > 0 ? n_strides : s.value.size();
+  if (s.strides == 0) s.strides = n;
   const double uc = to_u(value);
   // The jackknife variance about the full fit's value, (n - 1)/n sum (u_(j) - u)^2: Tukey's about the
   // left-out values' mean plus (n - 1) times the squared shift of that mean from the full fit (the same

@@ -129,12 +129,17 @@ std::string diagnosis_text(const Diagnosis& d) {
     for (const auto& c : d.candidates) {
       if (!c.strides.done) continue;
       const StrideCheck& s = c.strides;
-      o << "  " << c.name << ", " << c.key << " with fit trial j left out (j = 0.." << s.value.size() - 1 << "):";
+      o << "  " << c.name << ", " << c.key << " with fit trial j left out (j = 0.." << s.value.size() - 1
+        << (s.stopped_early() ? ", the first " + std::to_string(s.value.size()) + " of " + std::to_string(s.strides) +
+                                    ": they already reject, the others could only widen the spread"
+                              : "")
+        << "):";
       for (std::size_t j = 0; j < s.value.size(); ++j)
         o << (j ? "," : "") << " " << fmt(s.value[j], 3) << " [" << fmt(s.ci_lo[j], 3) << ", " << fmt(s.ci_hi[j], 3) << "] (dBIC "
           << fmt(s.delta_bic[j], 1) << ")";
-      o << " " << c.unit << "; jackknife [" << fmt(s.lo, 3) << ", " << fmt(s.hi, 3) << "] "
-        << (s.holds_off ? "holds" : "excludes") << " the off value " << fmt(s.off, 3) << "; heterogeneity Q " << fmt(s.q, 3)
+      const char* at_least = s.stopped_early() ? "at least " : "";
+      o << " " << c.unit << "; jackknife " << at_least << "[" << fmt(s.lo, 3) << ", " << fmt(s.hi, 3) << "] "
+        << (s.holds_off ? "holds" : "excludes") << " the off value " << fmt(s.off, 3) << "; heterogeneity Q " << at_least << fmt(s.q, 3)
         << (s.disagree ? " > " : " <= ") << fmt(s.q_threshold, 3) << (s.disagree ? " (the strides disagree)" : " (alike: the profile interval stands)")
         << (s.rejects() ? ": not named" : "") << "; " << s.evaluations << " evaluations\n";
     }

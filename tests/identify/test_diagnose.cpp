@@ -537,6 +537,32 @@ TEST(DiagnoseStrides, StatisticsInTheProfilesCoordinateAgainstHandComputedValues
   stride_statistics(t, 1e6, 5e5, 2e6, false, false, m);
   EXPECT_TRUE(t.disagree);
   EXPECT_TRUE(t.rejects());
+  // The first two of five strides (an early stop): n = 5 in the jackknife's factor, t(4) and chi2(4),
+  // the sum of squares the two values' (-7 and -3 about -5: 8 mm^2). Every further value adds a square,
+  // so these are lower bounds of the full check's: a rejection here is the full check's.
+  StrideCheck p;
+  p.value = {-7.0, -3.0};
+  p.off = 0.0;
+  stride_statistics(p, -5.0, -6.0, -4.0, false, false, g, 5);
+  const double se5 = std::sqrt(4.0 / 5.0 * 8.0) * 1e-3;
+  EXPECT_EQ(p.strides, 5u);
+  EXPECT_TRUE(p.stopped_early());
+  EXPECT_NEAR(p.se_u, se5, 1e-12);
+  EXPECT_NEAR(p.q, 4.0 * se5 * se5 / (sp * sp), 1e-9);
+  EXPECT_NEAR(p.q_threshold, 9.488, 1e-3) << "chi2(4, 0.95)";
+  EXPECT_NEAR(p.t_quantile, 2.776, 1e-3) << "t(4, 0.975)";
+  EXPECT_NEAR(p.hi, -5.0 + 2.776 * se5 * 1e3, 1e-2);
+  EXPECT_TRUE(p.rejects());
+  for (double v : {-5.0, -1.0, -9.0}) {  // any three more: still rejected, Q and the interval no smaller
+    StrideCheck f = p;
+    f.value.insert(f.value.end(), 3, v);
+    stride_statistics(f, -5.0, -6.0, -4.0, false, false, g);
+    EXPECT_FALSE(f.stopped_early());
+    EXPECT_TRUE(f.rejects());
+    EXPECT_GE(f.q, p.q);
+    EXPECT_LE(f.lo, p.lo);
+    EXPECT_GE(f.hi, p.hi);
+  }
 }
 
 class NullTrial : public ::testing::TestWithParam<unsigned> {};

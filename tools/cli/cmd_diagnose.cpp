@@ -334,6 +334,10 @@ std::string to_yaml(const identify::Diagnosis& d, const config::Config& c, const
         // The leave-one-stride-out check (diagnose.stride_check): per left-out stride the refit on the others.
         const auto& s = k.strides;
         y << YAML::Key << "stride_check" << YAML::Value << YAML::BeginMap;
+        // value_left_out holds the first strides only where the check stopped once they rejected (stopped_early:
+        // the rest could only widen the spread; jackknife_ci95 and heterogeneity_q are then lower bounds).
+        y << YAML::Key << "strides" << YAML::Value << s.strides;
+        y << YAML::Key << "stopped_early" << YAML::Value << s.stopped_early();
         y << YAML::Key << "value_left_out" << YAML::Value << YAML::Flow << s.value;
         y << YAML::Key << "ci95_left_out" << YAML::Value << YAML::BeginSeq;
         for (std::size_t j = 0; j < s.value.size(); ++j) y << YAML::Flow << YAML::BeginSeq << s.ci_lo[j] << s.ci_hi[j] << YAML::EndSeq;

@@ -201,7 +201,7 @@ std::string candidates_section(const identify::Diagnosis& d, const identify::Dia
       << "<td class=\"num\">[" << html::num(c.ci_lo, 4) << ", " << html::num(c.ci_hi, 4) << "]"
       << (c.ci_open != "no" ? " " + html::badge(c.ci_open == "both" ? "both ends at the bounds" : c.ci_open + " end at the bound", "warn") : "")
       << (c.interval_inflation > 1.0 ? " <span class=\"note\">(&times;" + html::num(std::sqrt(c.interval_inflation), 3) + " for autocorrelation)</span>" : "")
-      << (c.strides.done ? "<br>across strides [" + html::num(c.strides.lo, 4) + ", " + html::num(c.strides.hi, 4) + "]" +
+      << (c.strides.done ? std::string("<br>across strides ") + (c.strides.stopped_early() ? "at least " : "") + "[" + html::num(c.strides.lo, 4) + ", " + html::num(c.strides.hi, 4) + "]" +
                                (c.strides.disagree ? " " + html::badge(c.strides.rejects() ? "strides disagree: not named" : "strides disagree", "warn")
                                                    : " <span class=\"note\">(strides alike)</span>")
                          : std::string())

@@ -228,8 +228,15 @@ struct StrideCheck {
   bool lo_at_bound = false, hi_at_bound = false;  ///< that end is the range's bound (not the off value): the data allow more
   double off = 0;                           ///< the extension's off value (user units)
   bool holds_off = false;                   ///< [lo, hi] holds it
-  long evaluations = 0;
+  long evaluations = 0;  ///< over the left-out refits reported (value.size() of them)
   double wall_s = 0;
+  /// The fit trials (strides). Fewer left-out values than this: the check stopped at the first strides
+  /// (in order) whose values already reject, since every further one can only add to the jackknife's sum
+  /// of squares, and so to Q and to the interval's width (stride_statistics with n_strides): the
+  /// rejection is the full check's, se_u, q and [lo, hi] are lower bounds of its. The diagnosis runs the
+  /// rest for the candidate its final verdict takes (its interval may take in the jackknife's).
+  std::size_t strides = 0;
+  bool stopped_early() const { return done && value.size() < strides; }
   /// The candidate does not earn its parameter: the strides disagree and the jackknife interval holds the off value.
   bool rejects() const { return done && disagree && holds_off; }
 };
@@ -238,7 +245,10 @@ struct StrideCheck {
 /// se_profile_u, q, disagree, the jackknife interval and holds_off. `value`, `ci_lo`, `ci_hi` are the
 /// full refit's (user units) and `lo_open`/`hi_open` say which of its ends is the refit's bound (its
 /// half-width is then taken from the other side). A value that is not finite makes the strides disagree.
-void stride_statistics(StrideCheck& s, double value, double ci_lo, double ci_hi, bool lo_open, bool hi_open, const Extension& e);
+/// `n_strides`: the fit trials, where `s.value` holds the first of them only (0: s.value.size()); the
+/// jackknife's n is then n_strides and the sum of squares the values' (a lower bound of the full one's).
+void stride_statistics(StrideCheck& s, double value, double ci_lo, double ci_hi, bool lo_open, bool hi_open, const Extension& e,
+                       std::size_t n_strides = 0);
 
 struct CandidateResult {
   std::string name, description;
