@@ -762,7 +762,7 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
         break;
       }
       tried.push_back(c->name);
-      check(c, true);
+      check(c, opt.stride_check_early_stop);
     }
     // The verdict's interval takes in the jackknife's of the candidate it takes where the strides
     // disagree: that one's check runs in full.

@@ -65,6 +65,7 @@ expect max_time_negative 2 "search.max_time_s" ">= 0" "found -1" -- "$G" "${F[@]
 expect penalty_zero 2 "objective.failure_penalty_deg" "> 0" "found 0" -- "$G" "${F[@]}" --set objective.failure_penalty_deg=0
 expect profile_evals_zero 2 "report.profile_inner_evals" "found 0" -- "$G" "${F[@]}" --set report.profile_inner_evals=0
 expect lrt_alpha_two 2 "diagnose.lrt_alpha" "(0, 1)" "found 2" -- "$G" diagnose "$W/o.yaml" --out "$W/x" --quiet --set diagnose.lrt_alpha=2
+expect early_stop_word 2 "diagnose.stride_check_early_stop" "expected true or false" "found 'sometimes'" -- "$G" diagnose "$W/o.yaml" --out "$W/x" --quiet --set diagnose.stride_check_early_stop=sometimes
 # --- a per-trial parameter (name@j) in a diagnosis: a fit trial's own, numbered as the diagnosis numbers them ---
 sed -e "s#^  file: $W/trial.csv#  files: [$W/trial.csv, $W/trial.csv]#" -e '/^parameters:/a\  initial.ankle_velocity@1: {initial: 0.0, lower: -1.0, upper: 1.0}' \
   -e '/^  initial.ankle_velocity:/d' "$W/o.yaml" > "$W/o2.yaml"

@@ -185,7 +185,7 @@ void read_config(Config& c, const YamlReader& y) {
   if (R["diagnose"]) {
     const YAML::Node& D = R["diagnose"];
     y.keys(D, "diagnose", {"candidates", "min_delta_bic", "lrt_alpha", "noise_deg", "profile_points", "iterations", "heldout",
-                                   "threshold", "bootstrap", "rounds", "uncertainty", "stride_check",
+                                   "threshold", "bootstrap", "rounds", "uncertainty", "stride_check", "stride_check_early_stop",
                                    "metatarsal_check"});
     auto& d = c.diagnose;
     if (D["candidates"]) {
@@ -232,6 +232,7 @@ void read_config(Config& c, const YamlReader& y) {
       if (d.uncertainty != "auto" && d.uncertainty != "white" && d.uncertainty != "ar1")
         y.fail("diagnose.uncertainty", "expected auto, white or ar1, found '" + d.uncertainty + "'");
     }
+    if (D["stride_check_early_stop"]) d.stride_check_early_stop = y.flag(D["stride_check_early_stop"], "diagnose.stride_check_early_stop");
     if (D["stride_check"]) {
       d.stride_check = y.str(D["stride_check"], "diagnose.stride_check");
       if (d.stride_check != "auto" && d.stride_check != "on" && d.stride_check != "off")

@@ -352,6 +352,9 @@ struct DiagnoseOptions {
   /// checked in turn, until one passes or none is left (each check costs about n - 1 of its refits on n
   /// strides; search.max_time_s counts them).
   std::string stride_check = "auto";
+  /// A check stops at the first strides that already reject (StrideCheck::strides); false: every check
+  /// refits every stride (each left-out value to read, at the cost of the refits a rejection did not need).
+  bool stride_check_early_stop = true;
   /// The calibrated rule: null trials simulated from the baseline fit (Calibration); 0 = the fixed rule.
   int bootstrap_trials = 0;
   unsigned bootstrap_seed = 1;
