@@ -747,9 +747,11 @@ Diagnosis diagnose(const std::vector<std::shared_ptr<const StanceModel>>& fit,
     auto check = [&](std::vector<CandidateResult>::iterator c, bool stop_when_rejected) {
       const auto w = std::find_if(work.begin(), work.end(), [&](const Work& x) { return x.e->name == c->name; });
       const long before = c->strides.evaluations;
-      c->strides = detail::stride_check(fit, baseline, vbest, *w->e, w->off, w->rf, oo, inner_all, opt.profile_points,
-                                        d.baseline.n_free + 1, correlated, cancel, stride_work[c->name], stop_when_rejected);
-      d.evaluations += c->strides.evaluations - before;
+      StrideCheck s = detail::stride_check(fit, baseline, vbest, *w->e, w->off, w->rf, oo, inner_all, opt.profile_points,
+                                           d.baseline.n_free + 1, correlated, cancel, stride_work[c->name], stop_when_rejected);
+      if (!s.done && c->strides.done) return;  // a completion interrupted (a signal): the early result stands
+      d.evaluations += s.evaluations - before;
+      c->strides = std::move(s);
       if (c->strides.done)
         say("strides: " + c->name + ": " + stride_text(*c) + (c->strides.rejects() ? ", holding its off value: not named" : "") + "; " +
             std::to_string(c->strides.evaluations) + " evaluations, " + fmt(c->strides.wall_s, 1) + " s");

@@ -139,6 +139,8 @@ StrideCheck stride_check(const std::vector<std::shared_ptr<const StanceModel>>& 
   out.off = off_user;
   out.strides = n;
   if (decided == 0 && (interrupted || examined < n)) {  // stopped (a signal) before every stride was refitted: not done
+    for (const StrideWork::Left& l : work.left)
+      if (l.done) out.evaluations += l.evals;
     out.wall_s = work.wall_s;
     return out;
   }
