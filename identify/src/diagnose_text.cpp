@@ -131,7 +131,7 @@ std::string diagnosis_text(const Diagnosis& d) {
       const StrideCheck& s = c.strides;
       o << "  " << c.name << ", " << c.key << " with fit trial j left out (j = 0.." << s.value.size() - 1
         << (s.stopped_early() ? ", the first " + std::to_string(s.value.size()) + " of " + std::to_string(s.strides) +
-                                    ": they already reject, the others could only widen the spread"
+                                    ": already rejected there, the others could only widen the spread"
                               : "")
         << "):";
       for (std::size_t j = 0; j < s.value.size(); ++j)
