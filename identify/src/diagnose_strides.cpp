@@ -161,7 +161,7 @@ void stride_statistics(StrideCheck& s, double value, double ci_lo, double ci_hi,
   auto to_u = [&](double user) { return ep.log_scale ? std::log(user * tm) : user * tm; };
   auto from_u = [&](double u) { return (ep.log_scale ? std::exp(u) : u) / tm; };
   const std::size_t n = n_strides > 0 ? n_strides : s.value.size();
-  if (s.strides == 0) s.strides = n;
+  s.strides = n;
   const double uc = to_u(value);
   // The jackknife variance about the full fit's value, (n - 1)/n sum (u_(j) - u)^2: Tukey's about the
   // left-out values' mean plus (n - 1) times the squared shift of that mean from the full fit (the same

@@ -247,6 +247,7 @@ struct StrideCheck {
 /// half-width is then taken from the other side). A value that is not finite makes the strides disagree.
 /// `n_strides`: the fit trials, where `s.value` holds the first of them only (0: s.value.size()); the
 /// jackknife's n is then n_strides and the sum of squares the values' (a lower bound of the full one's).
+/// Sets s.strides to that n.
 void stride_statistics(StrideCheck& s, double value, double ci_lo, double ci_hi, bool lo_open, bool hi_open, const Extension& e,
                        std::size_t n_strides = 0);
 
