@@ -82,8 +82,9 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
 /// `full` the candidate's refit on all of them, `correlated` as refit_candidate's
 /// baseline_eval (each subset's own baseline evaluation then). Throws std::invalid_argument with fewer
 /// than 3 fit trials.
-/// The left-out refits done so far (one candidate's), kept between calls: a refit run beside the one
-/// that decided an early stop is reused where the check is completed.
+/// The left-out refits done so far (one candidate's), kept between calls: where the check is completed,
+/// those done past the strides that decided an early stop are reused (a refit still running when the
+/// check decided is stopped and, where needed, run again).
 struct StrideWork {
   struct Left {
     bool done = false;

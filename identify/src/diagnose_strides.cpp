@@ -7,6 +7,7 @@
 #include <limits>
 #include <mutex>
 #include <stdexcept>
+#include <thread>
 
 #include "diagnose_detail.hpp"
 #include "gaitid/identify/stride_jackknife.hpp"
@@ -58,13 +59,18 @@ StrideCheck stride_check(const std::vector<std::shared_ptr<const StanceModel>>& 
   std::mutex m;
   std::size_t examined = 0, decided = 0;
   std::atomic<bool> stop{false};
+  // The refits' stop: a signal (`cancel`), or, once the check has decided, the refits still running
+  // beside the one that decided (abandoned: a completion refits those strides afresh, to the same
+  // numbers). A watcher passes the signal on.
+  std::atomic<bool> abandon{false}, finished{false};
   auto advance = [&] {  // under m
-    if (decided > 0) return;  // a refit that ran beside the deciding one: kept in `work`, not reported
+    if (decided > 0) return;  // decided: refits done past the deciding strides stay in `work`, not reported
     while (examined < n && work.left[examined].done) {
       ++examined;
       if (stop_when_rejected && from_first(examined).rejects()) {
         decided = examined;
         stop = true;
+        abandon = true;  // the refits still running are not needed
         return;
       }
     }
@@ -79,6 +85,23 @@ StrideCheck stride_check(const std::vector<std::shared_ptr<const StanceModel>>& 
   // the result.
   std::atomic<int> running{0};
   const std::function<int()> share = [&running, threads] { return std::max(1, threads / std::max(1, running.load())); };
+  const std::atomic<bool>* refit_cancel = stop_when_rejected ? &abandon : cancel;
+  std::thread watcher;
+  if (stop_when_rejected && cancel)
+    watcher = std::thread([&] {
+      while (!finished.load()) {
+        if (cancel->load()) abandon = true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+    });
+  struct JoinWatcher {
+    std::atomic<bool>& finished;
+    std::thread& t;
+    ~JoinWatcher() {
+      finished = true;
+      if (t.joinable()) t.join();
+    }
+  } join_watcher{finished, watcher};
   if (!stop) parallel_for(todo.size(), outer, [&](std::size_t ti) {
     if (stop.load() || (cancel && cancel->load())) return;
     const std::size_t j = todo[ti];
@@ -103,9 +126,15 @@ StrideCheck stride_check(const std::vector<std::shared_ptr<const StanceModel>>& 
     StrideWork::Left l;
     l.evals = 1;
     const Refit rf = refit_candidate(sub, ts.specs, sub_values, e, off_user, oo, inner, grid_points, n_params_total - dropped_free,
-                                     e0.residuals.size(), correlated ? &e0 : nullptr, cancel, share, full.rise_inflation);
+                                     e0.residuals.size(), correlated ? &e0 : nullptr, refit_cancel, share, full.rise_inflation);
     l.evals += rf.evaluations;
-    if (rf.values_best.empty() || (cancel && cancel->load())) {
+    if (cancel && cancel->load()) {
+      const std::lock_guard<std::mutex> lock(m);
+      interrupted = true;
+      return;
+    }
+    if (stop.load()) return;  // abandoned: the check decided without it
+    if (rf.values_best.empty()) {
       const std::lock_guard<std::mutex> lock(m);
       interrupted = true;
       return;
