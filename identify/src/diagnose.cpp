@@ -51,14 +51,18 @@ std::string interval_text(const CandidateResult& c) {
   return s + " (" + which + " where the profile stops (the catalogue's outer limit): the data allow values beyond it)";
 }
 
+/// "the first stride" or "the first N strides": the left-out values a stride check reports.
+std::string first_strides_text(const StrideCheck& s) {
+  return s.value.size() == 1 ? "the first stride" : "the first " + std::to_string(s.value.size()) + " strides";
+}
+
 /// A stride-checked candidate's left-out values and how they compare with its interval, for a sentence.
 std::string stride_text(const CandidateResult& c) {
   const StrideCheck& s = c.strides;
   const bool part = s.stopped_early();
   std::string t = "leaving out one of the " + std::to_string(s.strides) + " strides at a time it is ";
   for (std::size_t j = 0; j < s.value.size(); ++j) t += (j ? ", " : "") + fmt(s.value[j], 3);
-  const std::string first = s.value.size() == 1 ? "the first stride" : "the first " + std::to_string(s.value.size()) + " strides";
-  t += " " + c.unit + (part ? " (" + first + " left out: the check stopped there, the others could only widen the spread)" : "") + ", ";
+  t += " " + c.unit + (part ? " (" + first_strides_text(s) + " left out: the check stopped there, the others could only widen the spread)" : "") + ", ";
   return t + (s.disagree ? "more spread than its interval allows (heterogeneity Q " + std::string(part ? "at least " : "") + fmt(s.q, 3) + " > " +
                                fmt(s.q_threshold, 3) + "), jackknife 95 % " + (part ? "at least " : "") + "[" + fmt(s.lo, 3) + ", " + fmt(s.hi, 3) + "]"
                          : "as its interval allows (heterogeneity Q " + fmt(s.q, 3) + " <= " + fmt(s.q_threshold, 3) + ")");
@@ -77,8 +81,7 @@ std::string stride_rejected_text(const std::vector<CandidateResult>& cands, cons
     t += " " + c.name + " (dBIC " + fmt(c.delta_bic, 1) + "; left out";
     for (std::size_t j = 0; j < s.value.size(); ++j) t += (j ? ", " : " ") + fmt(s.value[j], 3);
     const std::string at_least = s.stopped_early() ? " at least" : "";
-    const std::string first = s.value.size() == 1 ? "the first stride" : "the first " + std::to_string(s.value.size()) + " strides";
-    t += " " + c.unit + (s.stopped_early() ? " (" + first + ": decided there)" : "") + "; Q" + at_least + " " +
+    t += " " + c.unit + (s.stopped_early() ? " (" + first_strides_text(s) + ": decided there)" : "") + "; Q" + at_least + " " +
          fmt(s.q, 1) + ";" + at_least + " [" + fmt(s.lo, 3) + ", " + fmt(s.hi, 3) + "], off " + fmt(s.off, 3) + ")";
   }
   return t;

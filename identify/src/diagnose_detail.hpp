@@ -77,14 +77,9 @@ Refit refit_candidate(const std::vector<std::shared_ptr<const StanceModel>>& fit
                       std::size_t n_residuals, const Evaluation* baseline_eval, const std::atomic<bool>* cancel,
                       const std::function<int()>& threads_now = {}, double far_inflation = 0.0);
 
-/// The leave-one-stride-out check of one candidate (diagnose_strides.cpp): refit_candidate on each
-/// subset of the fit trials with one left out, warm-started at the full baseline fit `base_values`;
-/// `full` the candidate's refit on all of them, `correlated` as refit_candidate's
-/// baseline_eval (each subset's own baseline evaluation then). Throws std::invalid_argument with fewer
-/// than 3 fit trials.
-/// The left-out refits done so far (one candidate's), kept between calls: where the check is completed,
-/// those done past the strides that decided an early stop are reused (a refit still running when the
-/// check decided is stopped and, where needed, run again).
+/// The left-out refits of one candidate's stride check done so far, kept between calls: where the check
+/// is completed, those done past the strides that decided an early stop are reused (a refit still
+/// running when the check decided is stopped and, where needed, run again).
 struct StrideWork {
   struct Left {
     bool done = false;
@@ -95,9 +90,14 @@ struct StrideWork {
   std::vector<Left> left;
   double wall_s = 0;
 };
-/// `stop_when_rejected`: stop at the first strides (in order) whose left-out values already reject
-/// (StrideCheck::strides); else (or where they never do) every stride. The result is the same on any
-/// number of threads.
+
+/// The leave-one-stride-out check of one candidate (diagnose_strides.cpp): refit_candidate on each
+/// subset of the fit trials with one left out, warm-started at the full baseline fit `base_values`;
+/// `full` the candidate's refit on all of them, `correlated` as refit_candidate's
+/// baseline_eval (each subset's own baseline evaluation then). Throws std::invalid_argument with fewer
+/// than 3 fit trials. `work` carries the refits between calls; `stop_when_rejected`: stop at the first
+/// strides (in order) whose left-out values already reject (StrideCheck::strides); else (or where they
+/// never do) every stride. The result is the same on any number of threads.
 StrideCheck stride_check(const std::vector<std::shared_ptr<const StanceModel>>& fit, const std::vector<ParameterSpec>& base_specs,
                          const std::vector<double>& base_values, const Extension& e, double off_user, const Refit& full,
                          const ObjectiveOptions& oo, const SearchOptions& so, int grid_points, int n_params_total,
