@@ -38,9 +38,6 @@ double pearson(const std::vector<double>& x, const std::vector<double>& y, doubl
   return sxx > 0 && syy > 0 ? sxy / std::sqrt(sxx * syy) : 0.0;
 }
 
-/// The ankle angle's RMSE (deg) of an evaluation (its cost with the ankle alone at sigma 1 deg).
-double ankle_rmse_deg(const Evaluation& e) { return channel_rmse(e)[static_cast<std::size_t>(Channel::Ankle)]; }
-
 /// A candidate's 95 % interval for a sentence: "[lo, hi]", and which end is where the profile stopped
 /// (the catalogue's outer limit) rather than a crossing of the interval's line (an interval cut there is
 /// not the data's).

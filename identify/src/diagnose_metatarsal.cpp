@@ -204,7 +204,7 @@ MetatarsalCheck metatarsal_check(const std::vector<std::shared_ptr<const StanceM
       const TrialSubset hs = shared_parameters(specs);
       const Evaluation eh = Objective(driven_stance_mtp(heldout, unused), ParameterTransform(hs.specs), oo).evaluate_values(hs.values(values));
       c.evaluations += static_cast<long>(heldout.size());
-      if (!eh.failed) c.driven_heldout_rmse_deg = channel_rmse(eh)[static_cast<std::size_t>(Channel::Ankle)];
+      if (!eh.failed) c.driven_heldout_rmse_deg = ankle_rmse_deg(eh);
     }
   }
   c.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -87,6 +87,8 @@ std::vector<double> channel_rmse(const Evaluation& e) {
   return out;
 }
 
+double ankle_rmse_deg(const Evaluation& e) { return channel_rmse(e)[static_cast<std::size_t>(Channel::Ankle)]; }
+
 Evaluation Objective::evaluate_values(const std::vector<double>& values, int threads) const {
   ++evals_;
   std::vector<StanceSimulation> sims(models_.size());

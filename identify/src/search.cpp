@@ -129,7 +129,7 @@ SearchResult run_search(const Objective& objective, const SearchOptions& opt, co
   {
     const Evaluation e = objective.evaluate_unit(u_init);
     out.cost_initial = e.cost;
-    if (!e.failed) out.ankle_rmse_initial_deg = channel_rmse(e)[static_cast<std::size_t>(Channel::Ankle)];
+    if (!e.failed) out.ankle_rmse_initial_deg = ankle_rmse_deg(e);
   }
   sh.note(out.cost_initial);
   if (d == 0) {
@@ -344,7 +344,7 @@ ChannelFit fit_channels(const std::vector<std::shared_ptr<const StanceModel>>& m
     const Objective fin(models, transform, out.options);
     const Evaluation e = fin.evaluate_unit(transform.initial_unit());
     out.search.cost_initial = e.cost;
-    out.search.ankle_rmse_initial_deg = e.failed ? -1.0 : channel_rmse(e)[static_cast<std::size_t>(Channel::Ankle)];
+    out.search.ankle_rmse_initial_deg = e.failed ? -1.0 : ankle_rmse_deg(e);
     out.search.cost_final = fin.evaluate_values(out.search.values_best).cost;
     (void)cost_initial_unit;
   }

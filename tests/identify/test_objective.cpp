@@ -103,6 +103,39 @@ TEST(Objective, StridesSimulatedOnThreadsGiveEachStrideAloneInTrialOrder) {
   EXPECT_EQ(threaded.blocks.size(), 3u);
 }
 
+TEST(Objective, AnkleRmseIsTheSimulatedMinusMeasuredAngleInDegreesPooledOverTrialsWhateverItsSigma) {
+  // ankle_rmse_deg (channel_rmse's ankle entry) against the RMS of each trial's own simulation minus
+  // its measured angle, in degrees, pooled over two strides: with sigma 2 deg the residuals are half
+  // those degrees and the cost is in sigma units, the RMSE still in degrees.
+  ModelOptions o = base_options();
+  std::vector<std::shared_ptr<const StanceModel>> ms;
+  for (unsigned s : {4u, 5u}) ms.push_back(std::make_shared<StanceModel>(synthesize_trial(gait_pattern_for(o), o, 0.5, s, "test"), o));
+  ObjectiveOptions oo;
+  oo.ankle.sigma = 2.0;
+  const std::vector<ParameterSpec> specs{{"afo.k", 35.0, 1.0, 300.0, false, true}};
+  const Objective obj(ms, ParameterTransform(specs), oo);
+  const Evaluation e = obj.evaluate_values({35.0});
+  ASSERT_FALSE(e.failed);
+  double ss = 0.0;
+  std::size_t n = 0;
+  for (const auto& m : ms) {
+    const StanceSimulation sim = m->simulate({"afo.k"}, {35.0});
+    ASSERT_TRUE(sim.ok());
+    ASSERT_EQ(sim.ankle.size(), m->measured_ankle().size());
+    for (std::size_t k = 0; k < sim.ankle.size(); ++k) {
+      const double d = (sim.ankle[k] - m->measured_ankle()[k]) * 180.0 / M_PI;
+      ss += d * d;
+      ++n;
+    }
+  }
+  const double expected = std::sqrt(ss / static_cast<double>(n));
+  EXPECT_GT(expected, 0.3) << "0.5 deg noise on the angle";
+  EXPECT_NEAR(ankle_rmse_deg(e), expected, 1e-9 * expected);
+  EXPECT_NEAR(e.cost, expected / 2.0, 1e-9 * expected) << "the cost in sigma units";
+  const std::vector<double> c = channel_rmse(e);
+  EXPECT_TRUE(std::isnan(c[static_cast<std::size_t>(Channel::GrfY)])) << "a channel not in the objective";
+}
+
 TEST(Objective, SensitivityJacobianMatchesCentralDifferencesOfTheResiduals) {
   // The Jacobian from one simulation per stride with forward sensitivities against central
   // differences of whole evaluations (step 1e-4 on the unit box, no contact event gained or lost over

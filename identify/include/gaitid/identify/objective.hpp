@@ -61,6 +61,8 @@ struct Evaluation {
 
 /// RMSE per channel in its own unit (deg, N) over all trials' samples; NaN for a channel not used.
 std::vector<double> channel_rmse(const Evaluation& e);
+/// The stance ankle angle's RMSE over all trials (deg): channel_rmse's Ankle entry.
+double ankle_rmse_deg(const Evaluation& e);
 
 class Objective {
  public:
