@@ -563,6 +563,35 @@ TEST(DiagnoseStrides, StatisticsInTheProfilesCoordinateAgainstHandComputedValues
     EXPECT_LE(f.lo, p.lo);
     EXPECT_GE(f.hi, p.hi);
   }
+  // diagnosis.txt says so of a check that stopped there: its values are the first strides', its Q and
+  // interval lower bounds ("at least"), the candidate not named.
+  p.done = true;
+  p.ci_lo = {-8.0, -4.0};
+  p.ci_hi = {-6.0, -2.0};
+  p.delta_bic = {-20.0, -15.0};
+  p.evaluations = 123;
+  Diagnosis d;
+  CandidateResult c;
+  c.name = "ground_offset";
+  c.key = "offset_mm";
+  c.unit = "mm";
+  c.strides = p;
+  d.candidates.push_back(c);
+  const std::string text = diagnosis_text(d);
+  auto has = [&](const std::string& want) { EXPECT_NE(text.find(want), std::string::npos) << "no '" << want << "' in\n" << text; };
+  has("ground_offset, offset_mm with fit trial j left out (j = 0..1, the first 2 of 5: already rejected there, the others could only widen the spread): -7");
+  has("mm; jackknife at least [");
+  has("holds the off value 0.000; heterogeneity Q at least ");
+  has("(the strides disagree): not named; 123 evaluations");
+  p.value.insert(p.value.end(), 3, -5.0);  // the full check: no "at least"
+  p.ci_lo.insert(p.ci_lo.end(), 3, -6.0);
+  p.ci_hi.insert(p.ci_hi.end(), 3, -4.0);
+  p.delta_bic.insert(p.delta_bic.end(), 3, -10.0);
+  stride_statistics(p, -5.0, -6.0, -4.0, false, false, g);
+  d.candidates[0].strides = p;
+  const std::string full = diagnosis_text(d);
+  EXPECT_EQ(full.find("at least"), std::string::npos) << full;
+  EXPECT_NE(full.find("(j = 0..4):"), std::string::npos) << full;
 }
 
 class NullTrial : public ::testing::TestWithParam<unsigned> {};
