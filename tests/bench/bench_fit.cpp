@@ -1,7 +1,12 @@
 // Google Benchmark of whole fits (not part of ctest): the orthosis (k, alpha) fit and barefoot fits
 // with 8 free parameters, each with 1 and 2 search threads. Trials are synthesized in-process with
 // the recipes of configs/orthosis.yaml, configs/barefoot.yaml and configs/barefoot_free_pelvis.yaml.
+// And whole diagnoses (BM_Diagnose*) of the hidden-effect protocol's trials, as test_diagnose runs them:
+// a null trial (seed 101, Seeds/NullTrial.VerdictIsNone/101), hidden AFO damping (c 3, seed 21), and
+// three strides with the leave-one-stride-out check (AFO damping 6 in each, seed 5000; that candidate
+// alone, as DiagnoseStrides.AnEffectInOneOfThreeStrides... refits it).
 //   build/tests/bench/bench_fit --benchmark_repetitions=3
+//   build/tests/bench/bench_fit --benchmark_filter=Diagnose
 // Reported time is wall time per fit (UseRealTime); counters: evaluations per fit, evaluations per
 // second of wall time (measured around run_search), final RMSE and the fitted values of interest.
 #include <benchmark/benchmark.h>
@@ -9,6 +14,7 @@
 #include <chrono>
 #include <memory>
 
+#include "gaitid/identify/diagnose.hpp"
 #include "gaitid/identify/search.hpp"
 #include "gaitid/identify/synthetic.hpp"
 
@@ -184,5 +190,49 @@ void BM_JacobianSensitivitiesBarefoot8FreePelvis(benchmark::State& state) { run_
 BENCHMARK(BM_JacobianSensitivitiesBarefoot8FreePelvis)->Unit(benchmark::kMillisecond);
 
 }  // namespace
+
+// A diagnosis of `strides` strides of the hidden-effect protocol (`entry` at `magnitude`; "" a null
+// trial), seeded as test_diagnose's cases, with the tests' options (8 Levenberg-Marquardt iterations a
+// profile point; every catalogue entry on one stride; on 3 strides `entry` alone and its stride check). Counters: evaluations per diagnosis
+// and per second, the verdict (1 where it names or flags `entry`, or is none on a null trial).
+void run_diagnosis(benchmark::State& state, const std::string& entry, double magnitude, unsigned seed, int strides) {
+  std::vector<std::shared_ptr<const StanceModel>> fit;
+  for (int j = 0; j < strides; ++j) {
+    const ModelOptions truth = entry.empty() ? hidden_effect_truth() : hidden_effect_truth(find_extension(entry), magnitude);
+    const Trial trial = synthesize_trial(gait_pattern_for(truth), truth, 0.3, stride_seed(seed, static_cast<std::size_t>(j)), "bench_fit");
+    fit.push_back(std::make_shared<StanceModel>(trial, hidden_effect_fit_model()));
+  }
+  const int threads = static_cast<int>(state.range(0));
+  const SearchOptions so = hidden_effect_search(seed, threads);
+  DiagnoseOptions dopt;
+  dopt.refit = so;
+  dopt.refit.local_max_evals = 8;
+  if (strides >= 3) {  // as DiagnoseStrides: the one candidate and its check (every candidate on 3 strides: minutes)
+    dopt.candidates = {entry};
+    dopt.stride_check = "on";
+  }
+  const std::vector<ParameterSpec> specs = strides > 1 ? hidden_effect_baseline_per_stride(strides) : hidden_effect_baseline();
+  long evals = 0;
+  double wall = 0.0;
+  bool right = true;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Diagnosis d = diagnose(fit, {}, specs, so, ObjectiveOptions{}, dopt);
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    evals += d.evaluations;
+    right = right && (entry.empty() ? d.verdict.cause == "none" : d.verdict.names_or_flags(entry));
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["evals_per_diagnosis"] = static_cast<double>(evals) / n;
+  state.counters["evals_per_s"] = static_cast<double>(evals) / wall;
+  state.counters["verdict_right"] = right ? 1.0 : 0.0;
+}
+
+void BM_DiagnoseNull(benchmark::State& state) { run_diagnosis(state, "", 0.0, 101, 1); }
+BENCHMARK(BM_DiagnoseNull)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+void BM_DiagnoseHiddenAfoDamping(benchmark::State& state) { run_diagnosis(state, "afo_damping", 3.0, 21, 1); }
+BENCHMARK(BM_DiagnoseHiddenAfoDamping)->Arg(2)->ArgName("threads")->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+void BM_DiagnoseThreeStridesChecked(benchmark::State& state) { run_diagnosis(state, "afo_damping", 6.0, 5000, 3); }
+BENCHMARK(BM_DiagnoseThreeStridesChecked)->Arg(2)->ArgName("threads")->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
 BENCHMARK_MAIN();
