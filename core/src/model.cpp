@@ -50,6 +50,16 @@ void Model::validate() const {
   }
 }
 
+bool force_moves_free_coordinate(const Model& model, int body, const std::vector<bool>& is_free) {
+  if (static_cast<int>(is_free.size()) != model.nq())
+    throw std::invalid_argument("force_moves_free_coordinate: " + std::to_string(model.nq()) + " flags expected, found " +
+                                std::to_string(is_free.size()));
+  if (body < 0 || body >= model.nq()) throw std::invalid_argument("force_moves_free_coordinate: no body " + std::to_string(body));
+  for (int b = body; b >= 0; b = model.bodies[static_cast<std::size_t>(b)].parent)
+    if (is_free[static_cast<std::size_t>(b)]) return true;
+  return false;
+}
+
 double Model::total_mass() const {
   double m = 0.0;
   for (const auto& b : bodies) m += b.mass;

@@ -268,6 +268,17 @@ bool StanceModel::prepare(const ModelOptions& o, core::Model& model, core::Simul
       }
     }
   }
+  {
+    // A sphere whose force moves no free coordinate (the other foot's, while the pelvis and that leg are
+    // driven) changes nothing the simulation computes; only the stance foot's are read as outputs. Left
+    // in, it would add its deflection state, its contact events and their restarts, and its kinematics
+    // to every right-hand side (about 10 % of an orthosis fit's time).
+    const int foot_b = model.body("foot_" + trial_.stance_side), toes_b = model.body("toes_" + trial_.stance_side);
+    std::vector<core::ContactSphere> keep;
+    for (const auto& c : model.contacts)
+      if (c.body == foot_b || c.body == toes_b || core::force_moves_free_coordinate(model, c.body, is_free)) keep.push_back(c);
+    model.contacts = std::move(keep);
+  }
   if (o.initial_height == "stance_contact" && is_free[core::gait::kPelvisTy]) {
     core::Workspace ws(model);
     Eigen::VectorXd q = in.q0;
@@ -314,11 +325,17 @@ StanceSimulation StanceModel::simulate(const ModelOptions& o) const {
 }
 
 std::vector<int> StanceModel::stance_spheres(const core::Model& model, const ModelOptions& o) const {
-  // The stance foot's spheres: model order (heel, metatarsal, toe per side), or the first three once
-  // the other foot's were removed (other_foot: measured).
-  const int first_sphere = o.other_foot == "measured" ? 0 : (trial_.stance_side == "r" ? core::gait::kHeelR : core::gait::kHeelL);
-  std::vector<int> spheres{first_sphere, first_sphere + 1, first_sphere + 2};
-  if (o.midfoot) spheres.push_back(static_cast<int>(model.contacts.size()) - 1);
+  // The stance foot's spheres, heel, metatarsal, toe (and the midfoot extension's), by name: the other
+  // foot's may be gone (other_foot: measured, or driven so that they move no free coordinate).
+  std::vector<std::string> names{"heel_", "metatarsal_", "toe_"};
+  if (o.midfoot) names.push_back("midfoot_");
+  std::vector<int> spheres;
+  for (const std::string& n : names) {
+    const std::string name = n + trial_.stance_side;
+    const auto it = std::find_if(model.contacts.begin(), model.contacts.end(), [&](const core::ContactSphere& c) { return c.name == name; });
+    if (it == model.contacts.end()) throw std::logic_error("StanceModel: the model has no contact sphere '" + name + "'");
+    spheres.push_back(static_cast<int>(it - model.contacts.begin()));
+  }
   return spheres;
 }
 

@@ -27,6 +27,48 @@ TEST(InitialState, OffsetsMoveTheSimulatedHeelStrikeState) {
   EXPECT_GT(std::abs(b.ankle[10] - a.ankle[10]), 1e-4) << "the stance after heel strike depends on the initial state";
 }
 
+TEST(StanceSpheres, TheOtherFootLeftOutWhereItMovesNothingFreeChangesNoStanceOutput) {
+  // With the pelvis and the other leg driven, the other foot's spheres move no free coordinate and the
+  // simulation leaves them out. Against a run that keeps the other toes' sphere (mtp_l free: its
+  // force moves that joint, so it stays in, with the other toes' state and events), the stance
+  // outputs must agree to the integrator's tolerance; the stance spheres are found on either side.
+  ModelOptions o = base_options();
+  o.integrator.rtol = 1e-10;
+  o.integrator.atol = 1e-10;
+  Trial trial = synthesize_trial(gait_pattern_for(o), o, 0.0, 1, "test");
+  for (const std::string side : {"r", "l"}) {
+    Trial t = trial;
+    if (side == "l") {
+      t.stance_side = "l";
+      t.ankle_moment["l"] = t.ankle_moment.at("r");
+    }
+    const std::string other = side == "r" ? "l" : "r";
+    ModelOptions pruned = o;
+    pruned.free_coordinates = {"ankle_*", "mtp_" + side};
+    ModelOptions kept = pruned;
+    kept.free_coordinates.push_back("mtp_" + other);
+    const StanceSimulation a = StanceModel(t, pruned).simulate(pruned), b = StanceModel(t, kept).simulate(kept);
+    ASSERT_TRUE(a.ok() && b.ok()) << a.message << " / " << b.message;
+    EXPECT_EQ(a.sphere_names, (std::vector<std::string>{"heel_" + side, "metatarsal_" + side, "toe_" + side}));
+    EXPECT_EQ(b.sphere_names, a.sphere_names);
+    ASSERT_EQ(a.ankle.size(), b.ankle.size());
+    for (std::size_t k = 0; k < a.ankle.size(); ++k)
+      EXPECT_NEAR(a.grf_y[k], a.sphere_fn[0][k] + a.sphere_fn[1][k] + a.sphere_fn[2][k], 1e-9 * (1.0 + std::abs(a.grf_y[k])));
+    // The trial is a right stance: there the stance foot carries the body and the other toes leave the
+    // floor (an event the pruned run does not have). As a left stance its swing foot is slammed into
+    // the floor at 20 kN, where 1e-10 tolerances part by 1e-7 rad: the spheres' names alone are checked.
+    if (side != "r") continue;
+    double fmax = 0.0;
+    for (std::size_t k = 0; k < a.ankle.size(); ++k) {
+      EXPECT_NEAR(a.ankle[k], b.ankle[k], 1e-8) << "t " << a.t[k];
+      EXPECT_NEAR(a.grf_y[k], b.grf_y[k], 1e-5) << "t " << a.t[k];
+      fmax = std::max(fmax, a.grf_y[k]);
+    }
+    EXPECT_GT(fmax, 500.0) << "the stance foot carries the body";
+    EXPECT_LT(a.stats.reinits, b.stats.reinits) << "the other toes' events are gone";
+  }
+}
+
 TEST(FootGeometry, OffsetsMoveTheStanceFootsSpheresAndJoint) {
   // foot.heel.dx / foot.metatarsal.dx move the stance foot's spheres along the sole by exactly their
   // value (the metatarsal joint with its sphere); foot.toe.dlength lengthens the toes; the other foot

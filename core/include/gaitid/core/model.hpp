@@ -106,4 +106,11 @@ struct Model {
   double total_mass() const;
 };
 
+/// Whether a force on `body` can move a free coordinate (`is_free`: one flag per coordinate, each
+/// body's own joint): true where the body's joint or one of its ancestors' is free. A point force on a
+/// body enters the generalized forces of that body's joint and its ancestors' only, so a contact on a
+/// body where this is false changes no free acceleration: the simulated free motion is the same with
+/// or without it (the driven coordinates' motion is prescribed).
+bool force_moves_free_coordinate(const Model& model, int body, const std::vector<bool>& is_free);
+
 }  // namespace gaitid::core
