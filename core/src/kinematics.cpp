@@ -1,13 +1,19 @@
 #include "gaitid/core/kinematics.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace gaitid::core {
 
-void forward_kinematics(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q) {
+namespace {
+// The position stage for the bodies `keep` flags (all of them, or a set closed under parents).
+template <class Keep>
+void position_stage(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q, Keep keep) {
   const int n = model.nq();
   for (int i = 0; i < n; ++i) {
     const auto si = static_cast<std::size_t>(i);
+    if (!keep(si)) continue;
     const Body& b = model.bodies[si];
     double th_p = 0.0, c_p = 1.0, s_p = 0.0;
     Vec2 o_p = Vec2::Zero();
@@ -58,6 +64,33 @@ void forward_kinematics(const Model& model, Workspace& ws, const Eigen::Ref<cons
   ws.force_inertias_current = false;
 }
 
+template <class Keep>
+void velocity_stage(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& qd, Keep keep) {
+  const int n = model.nq();
+  for (int i = 0; i < n; ++i) {
+    if (!keep(static_cast<std::size_t>(i))) continue;
+    const int p = model.bodies[static_cast<std::size_t>(i)].parent;
+    ws.V[static_cast<std::size_t>(i)] = (p < 0 ? Vec3::Zero() : ws.V[static_cast<std::size_t>(p)]) +
+                                        ws.S[static_cast<std::size_t>(i)] * qd(i);
+  }
+}
+
+void check_flags(const Model& model, const std::vector<char>& bodies) {
+  if (static_cast<int>(bodies.size()) != model.nq())
+    throw std::invalid_argument("kinematics: " + std::to_string(model.nq()) + " body flags expected, found " + std::to_string(bodies.size()));
+}
+}  // namespace
+
+void forward_kinematics(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  position_stage(model, ws, q, [](std::size_t) { return true; });
+}
+
+void forward_kinematics(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+                        const std::vector<char>& bodies) {
+  check_flags(model, bodies);
+  position_stage(model, ws, q, [&bodies](std::size_t i) { return bodies[i] != 0; });
+}
+
 namespace {
 void body_inertia(const Model& model, Workspace& ws, std::size_t si) {
   const Body& b = model.bodies[si];
@@ -86,12 +119,13 @@ void force_body_inertias(const Model& model, Workspace& ws) {
 }
 
 void body_velocities(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& qd) {
-  const int n = model.nq();
-  for (int i = 0; i < n; ++i) {
-    const int p = model.bodies[static_cast<std::size_t>(i)].parent;
-    ws.V[static_cast<std::size_t>(i)] = (p < 0 ? Vec3::Zero() : ws.V[static_cast<std::size_t>(p)]) +
-                                        ws.S[static_cast<std::size_t>(i)] * qd(i);
-  }
+  velocity_stage(model, ws, qd, [](std::size_t) { return true; });
+}
+
+void body_velocities(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                     const std::vector<char>& bodies) {
+  check_flags(model, bodies);
+  velocity_stage(model, ws, qd, [&bodies](std::size_t i) { return bodies[i] != 0; });
 }
 
 void forward_kinematics(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,

@@ -57,6 +57,14 @@ struct OdeSystem::Impl {
   // kinematics, the factored free mass matrix) is reused while t and q_f are unchanged, the
   // velocity stage while qd_f is unchanged too. Forces and accelerations are always recomputed.
   bool time_valid = false, pos_valid = false, vel_valid = false, factor_valid = false;
+  // What the right-hand side computes: the bodies its free rows read (a free coordinate's subtree and
+  // the ancestors of those) and the contacts' bodies and their ancestors, and the driven functions of
+  // those bodies' coordinates. With the pelvis and the other leg driven that leaves out the trunk and
+  // the other leg, whose motion no free acceleration and no contact reads. `full` (the output rows and
+  // the public OdeSystem calls) computes every body and coordinate; each stage remembers whether its
+  // cache is full.
+  std::vector<char> kin_body;
+  bool full = false, time_full = false, pos_full = false, vel_full = false;
   double t_time = 0.0, t_pos = 0.0;
   std::vector<double> moment_value;  ///< scale * f(t) of each applied moment at t_time
   double belt = 0.0;                 ///< belt speed at t_time
@@ -98,14 +106,26 @@ struct OdeSystem::Impl {
     cstate.assign(static_cast<std::size_t>(nc), ContactState{});
     ceval.assign(static_cast<std::size_t>(nc), ContactEval{});
     for (const auto& c : m.contacts) damping.push_back(contact_damping_factor(c.params.law, c.params.e, c.params.n));
+    // The bodies the right-hand side reads (bodies are ordered parent before child): a free body and
+    // everything below it, a contact's body, and every ancestor of those.
+    kin_body.assign(static_cast<std::size_t>(nq), 0);
+    for (int i = 0; i < nq; ++i) {
+      const int p = m.bodies[static_cast<std::size_t>(i)].parent;
+      kin_body[static_cast<std::size_t>(i)] = (!driven[static_cast<std::size_t>(i)] || (p >= 0 && kin_body[static_cast<std::size_t>(p)])) ? 1 : 0;
+    }
+    for (const auto& c : m.contacts) kin_body[static_cast<std::size_t>(c.body)] = 1;
+    for (int i = nq - 1; i >= 0; --i) {
+      const int p = m.bodies[static_cast<std::size_t>(i)].parent;
+      if (p >= 0 && kin_body[static_cast<std::size_t>(i)]) kin_body[static_cast<std::size_t>(p)] = 1;
+    }
   }
 
   // Time stage: driven q, qd, qdd, the applied moments and the belt speed at t. The corrector's
   // iterations, the Jacobian's columns and the root function after a step share one t.
   void stage_time(double t) {
-    if (time_valid && t == t_time) return;
+    if (time_valid && t == t_time && (time_full || !full)) return;
     for (int i = 0; i < nq; ++i) {
-      if (!driven[static_cast<std::size_t>(i)]) continue;
+      if (!driven[static_cast<std::size_t>(i)] || !(full || kin_body[static_cast<std::size_t>(i)])) continue;
       const TimeSample s = inputs.driven[static_cast<std::size_t>(i)]->eval(t);
       q(i) = s.x;
       qd(i) = s.xd;
@@ -116,36 +136,41 @@ struct OdeSystem::Impl {
     belt = inputs.belt_speed ? inputs.belt_speed->value(t) : 0.0;
     t_time = t;
     time_valid = true;
+    time_full = full;
   }
 
   // Position stage at (t, q_f): the time stage, forward kinematics.
   bool stage_positions(double t, const double* y) {
-    if (pos_valid && t == t_pos && std::equal(y, y + nf, y_pos.data())) return true;
+    if (pos_valid && t == t_pos && (pos_full || !full) && std::equal(y, y + nf, y_pos.data())) return true;
     pos_valid = vel_valid = factor_valid = false;
     for (int a = 0; a < nf; ++a) {
       if (!std::isfinite(y[a])) return false;
       q(free_idx[static_cast<std::size_t>(a)]) = y[a];
     }
     stage_time(t);
-    forward_kinematics(model, ws, q);
+    if (full) forward_kinematics(model, ws, q);
+    else forward_kinematics(model, ws, q, kin_body);
     std::copy(y, y + nf, y_pos.data());
     t_pos = t;
     pos_valid = true;
+    pos_full = full;
     return true;
   }
 
   // Velocity stage at (t, q_f, qd_f): body twists.
   bool stage_velocities(double t, const double* y) {
     if (!stage_positions(t, y)) return false;
-    if (vel_valid && std::equal(y + nf, y + 2 * nf, y_vel.data())) return true;
+    if (vel_valid && (vel_full || !full) && std::equal(y + nf, y + 2 * nf, y_vel.data())) return true;
     vel_valid = false;
     for (int a = 0; a < nf; ++a) {
       if (!std::isfinite(y[nf + a])) return false;
       qd(free_idx[static_cast<std::size_t>(a)]) = y[nf + a];
     }
-    body_velocities(model, ws, qd);
+    if (full) body_velocities(model, ws, qd);
+    else body_velocities(model, ws, qd, kin_body);
     std::copy(y + nf, y + 2 * nf, y_vel.data());
     vel_valid = true;
+    vel_full = full;
     return true;
   }
 
@@ -332,16 +357,23 @@ Eigen::VectorXd OdeSystem::initial_state() const {
 }
 void OdeSystem::init_contacts(double t, const Eigen::Ref<const Eigen::VectorXd>& y) {
   Eigen::VectorXd yy = y;
+  impl_->full = true;
   impl_->init_contacts(t, yy.data());
+  impl_->full = false;
 }
 int OdeSystem::rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& y, Eigen::Ref<Eigen::VectorXd> ydot) {
-  return impl_->rhs(t, y.data(), ydot.data());
+  impl_->full = true;  // q(), qd() and qdd() read every coordinate afterwards
+  const int r = impl_->rhs(t, y.data(), ydot.data());
+  impl_->full = false;
+  return r;
 }
 int OdeSystem::jacobian(double t, const Eigen::Ref<const Eigen::VectorXd>& y, Eigen::Ref<Eigen::MatrixXd> J) {
   Impl& s = *impl_;
   Eigen::VectorXd yy = y, f0(s.n);
-  if (s.rhs(t, yy.data(), f0.data()) != 0) return 1;
-  if (s.jacobian_rows(t, yy.data(), f0.data()) != 0) return 1;
+  s.full = true;
+  const int r = s.rhs(t, yy.data(), f0.data()) != 0 || s.jacobian_rows(t, yy.data(), f0.data()) != 0 ? 1 : 0;
+  s.full = false;
+  if (r != 0) return 1;
   J = Eigen::MatrixXd::Identity(s.n, s.n) - s.newton.dense(1.0);  // dense(gamma) = I - gamma J
   return 0;
 }
@@ -496,7 +528,9 @@ struct SimulationRun {
   /// Row `row` of `res` from system s at (t, y); returns the right-hand side's code.
   static int write_row(OdeSystem::Impl& s, double t, const double* y, double* ydot, SimulationResult& res, Eigen::Index row) {
     const Model& model = s.model;
+    s.full = true;  // every body and coordinate: the row records them all
     const int r = s.rhs(t, y, ydot);
+    s.full = false;
     res.q.row(row) = s.q.transpose();
     res.qd.row(row) = s.qd.transpose();
     res.qdd.row(row) = s.ws.qdd.transpose();

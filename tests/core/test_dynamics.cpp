@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <memory>
 #include <random>
+#include <stdexcept>
 
 #include "gaitid/core/dynamics.hpp"
 #include "gaitid/core/gait_model.hpp"
@@ -253,3 +255,43 @@ TEST(ForwardKinematics, ReusedSinesEqualAFreshWorkspace) {
     }
   }
 }
+
+TEST(ForwardKinematics, FlaggedBodiesEqualTheFullStagesAndTheOthersKeepTheirPoses) {
+  // The right-hand side's partial stages: a set closed under parents (the stance leg from the pelvis
+  // down) gives those bodies bit for bit what the full stages give, wherever the others stood, and
+  // leaves the others' poses and twists as they were.
+  Model m = gait_model();
+  std::vector<char> flags(static_cast<std::size_t>(m.nq()), 0);
+  for (const char* b : {"toes_r", "foot_r", "shank_r", "thigh_r", "pelvis"}) {
+    const int i = m.body(b);
+    for (int k = i; k >= 0; k = m.bodies[static_cast<std::size_t>(k)].parent) flags[static_cast<std::size_t>(k)] = 1;
+  }
+  const int left_foot = m.body("foot_l");
+  ASSERT_EQ(flags[static_cast<std::size_t>(left_foot)], 0);
+  std::mt19937 rng(29);
+  for (int k = 0; k < 20; ++k) {
+    const RandomState before = random_state(rng), s = random_state(rng);
+    Workspace partial(m), full(m);
+    forward_kinematics(m, partial, before.q, before.qd);
+    const Vec2 left_before = partial.p_WB[static_cast<std::size_t>(left_foot)];
+    const Vec3 left_twist = partial.V[static_cast<std::size_t>(left_foot)];
+    forward_kinematics(m, partial, s.q, flags);
+    body_velocities(m, partial, s.qd, flags);
+    forward_kinematics(m, full, s.q, s.qd);
+    for (int i = 0; i < m.nq(); ++i) {
+      const auto si = static_cast<std::size_t>(i);
+      if (!flags[si]) continue;
+      EXPECT_EQ(partial.cos_theta[si], full.cos_theta[si]) << m.bodies[si].name;
+      EXPECT_EQ(partial.sin_theta[si], full.sin_theta[si]);
+      EXPECT_EQ(partial.p_WB[si], full.p_WB[si]);
+      EXPECT_EQ(partial.S[si], full.S[si]);
+      EXPECT_EQ(partial.V[si], full.V[si]);
+    }
+    EXPECT_EQ(partial.p_WB[static_cast<std::size_t>(left_foot)], left_before);
+    EXPECT_EQ(partial.V[static_cast<std::size_t>(left_foot)], left_twist);
+    EXPECT_NE(full.p_WB[static_cast<std::size_t>(left_foot)], left_before) << "the states differ there";
+  }
+  EXPECT_THROW(forward_kinematics(m, *std::make_unique<Workspace>(m), Eigen::VectorXd::Zero(m.nq()), std::vector<char>(3, 1)),
+               std::invalid_argument);
+}
+

@@ -23,6 +23,15 @@ void force_body_inertias(const Model& model, Workspace& ws);
 /// Writes ws.V only, so a new qd at the same q costs no trigonometry.
 void body_velocities(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& qd);
 
+/// The two stages for the bodies flagged in `bodies` alone (nq flags, closed under parents: every
+/// flagged body's parent flagged); the others keep their last poses and twists. The simulation's
+/// right-hand side computes only the bodies its free rows and contacts read (simulate.cpp). Throws
+/// std::invalid_argument for a flag count other than nq.
+void forward_kinematics(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+                        const std::vector<char>& bodies);
+void body_velocities(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                     const std::vector<char>& bodies);
+
 /// Both stages: forward_kinematics(q), then body_velocities(qd).
 void forward_kinematics(const Model& model, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                         const Eigen::Ref<const Eigen::VectorXd>& qd);
