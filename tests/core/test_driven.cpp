@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "gaitid/core/dynamics.hpp"
 #include "gaitid/core/kinematics.hpp"
@@ -23,12 +24,12 @@ std::shared_ptr<QuinticHermite> trajectory_of(const SimulationResult& r, int j) 
   return std::make_shared<QuinticHermite>(r.t, x, xd, xdd);
 }
 
-Model triple_pendulum_over_floor() {
-  Model m = gaitid::test::pendulum_chain(3, 0.4, 1.0, 0.005);
+/// A 3 cm Hunt-Crossley sphere with stick-slip friction on `body` at `center` (body frame).
+ContactSphere tip_sphere(const std::string& name, int body, const Vec2& center) {
   ContactSphere s;
-  s.name = "tip";
-  s.body = 2;
-  s.center = Vec2(0, -0.4);
+  s.name = name;
+  s.body = body;
+  s.center = center;
   s.radius = 0.03;
   s.params.law = ContactLaw::HuntCrossley;
   s.params.cN = 1e6;
@@ -36,7 +37,12 @@ Model triple_pendulum_over_floor() {
   s.params.cT = 1e6;
   s.params.mu_st = 0.6;
   s.params.mu_sl = 0.5;
-  m.contacts.push_back(s);
+  return s;
+}
+
+Model triple_pendulum_over_floor() {
+  Model m = gaitid::test::pendulum_chain(3, 0.4, 1.0, 0.005);
+  m.contacts.push_back(tip_sphere("tip", 2, Vec2(0, -0.4)));
   m.floor_height = -1.15;  // the tip (at -1.2 - r when hanging) swings into the floor
   return m;
 }
@@ -119,18 +125,7 @@ Model hub_with_two_links() {
   b.coordinate = "q_b";
   b.p_PJ = Vec2(-0.1, 0.0);
   m.bodies = {hub, a, b};
-  ContactSphere s;
-  s.name = "tip_b";
-  s.body = 2;
-  s.center = Vec2(0.0, -0.8);
-  s.radius = 0.03;
-  s.params.law = ContactLaw::HuntCrossley;
-  s.params.cN = 1e6;
-  s.params.e = 0.7;
-  s.params.cT = 1e6;
-  s.params.mu_st = 0.6;
-  s.params.mu_sl = 0.5;
-  m.contacts.push_back(s);
+  m.contacts.push_back(tip_sphere("tip_b", 2, Vec2(0.0, -0.8)));
   m.floor_height = -0.82;  // link B's tip (its lowest point 0.83 m below the hub) presses 1 cm into it
   return m;
 }
