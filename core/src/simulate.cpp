@@ -65,6 +65,15 @@ struct OdeSystem::Impl {
   // cache is full.
   std::vector<char> kin_body;
   bool full = false, time_full = false, pos_full = false, vel_full = false;
+  /// Every body and coordinate while it lives (the output rows, the public OdeSystem calls).
+  struct AllBodies {
+    explicit AllBodies(Impl& s) : s_(s) { s_.full = true; }
+    ~AllBodies() { s_.full = false; }
+    AllBodies(const AllBodies&) = delete;
+    AllBodies& operator=(const AllBodies&) = delete;
+   private:
+    Impl& s_;
+  };
   double t_time = 0.0, t_pos = 0.0;
   std::vector<double> moment_value;  ///< scale * f(t) of each applied moment at t_time
   double belt = 0.0;                 ///< belt speed at t_time
@@ -106,13 +115,13 @@ struct OdeSystem::Impl {
     cstate.assign(static_cast<std::size_t>(nc), ContactState{});
     ceval.assign(static_cast<std::size_t>(nc), ContactEval{});
     for (const auto& c : m.contacts) damping.push_back(contact_damping_factor(c.params.law, c.params.e, c.params.n));
-    // The bodies the right-hand side reads (bodies are ordered parent before child): a free body and
-    // everything below it, a contact's body, and every ancestor of those.
+    // The bodies the right-hand side reads (bodies are ordered parent before child): those a free
+    // coordinate moves (force_moves_free_coordinate: a free body and everything below it), a contact's
+    // body, and every ancestor of those.
+    std::vector<bool> is_free(driven.size());
+    for (std::size_t i = 0; i < driven.size(); ++i) is_free[i] = !driven[i];
     kin_body.assign(static_cast<std::size_t>(nq), 0);
-    for (int i = 0; i < nq; ++i) {
-      const int p = m.bodies[static_cast<std::size_t>(i)].parent;
-      kin_body[static_cast<std::size_t>(i)] = (!driven[static_cast<std::size_t>(i)] || (p >= 0 && kin_body[static_cast<std::size_t>(p)])) ? 1 : 0;
-    }
+    for (int i = 0; i < nq; ++i) kin_body[static_cast<std::size_t>(i)] = force_moves_free_coordinate(m, i, is_free) ? 1 : 0;
     for (const auto& c : m.contacts) kin_body[static_cast<std::size_t>(c.body)] = 1;
     for (int i = nq - 1; i >= 0; --i) {
       const int p = m.bodies[static_cast<std::size_t>(i)].parent;
@@ -357,23 +366,19 @@ Eigen::VectorXd OdeSystem::initial_state() const {
 }
 void OdeSystem::init_contacts(double t, const Eigen::Ref<const Eigen::VectorXd>& y) {
   Eigen::VectorXd yy = y;
-  impl_->full = true;
+  const Impl::AllBodies all(*impl_);
   impl_->init_contacts(t, yy.data());
-  impl_->full = false;
 }
 int OdeSystem::rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& y, Eigen::Ref<Eigen::VectorXd> ydot) {
-  impl_->full = true;  // q(), qd() and qdd() read every coordinate afterwards
-  const int r = impl_->rhs(t, y.data(), ydot.data());
-  impl_->full = false;
-  return r;
+  const Impl::AllBodies all(*impl_);  // q(), qd() and qdd() read every coordinate afterwards
+  return impl_->rhs(t, y.data(), ydot.data());
 }
 int OdeSystem::jacobian(double t, const Eigen::Ref<const Eigen::VectorXd>& y, Eigen::Ref<Eigen::MatrixXd> J) {
   Impl& s = *impl_;
   Eigen::VectorXd yy = y, f0(s.n);
-  s.full = true;
-  const int r = s.rhs(t, yy.data(), f0.data()) != 0 || s.jacobian_rows(t, yy.data(), f0.data()) != 0 ? 1 : 0;
-  s.full = false;
-  if (r != 0) return 1;
+  const Impl::AllBodies all(s);
+  if (s.rhs(t, yy.data(), f0.data()) != 0) return 1;
+  if (s.jacobian_rows(t, yy.data(), f0.data()) != 0) return 1;
   J = Eigen::MatrixXd::Identity(s.n, s.n) - s.newton.dense(1.0);  // dense(gamma) = I - gamma J
   return 0;
 }
@@ -528,9 +533,8 @@ struct SimulationRun {
   /// Row `row` of `res` from system s at (t, y); returns the right-hand side's code.
   static int write_row(OdeSystem::Impl& s, double t, const double* y, double* ydot, SimulationResult& res, Eigen::Index row) {
     const Model& model = s.model;
-    s.full = true;  // every body and coordinate: the row records them all
+    const OdeSystem::Impl::AllBodies all(s);  // every body and coordinate: the row records them all
     const int r = s.rhs(t, y, ydot);
-    s.full = false;
     res.q.row(row) = s.q.transpose();
     res.qd.row(row) = s.qd.transpose();
     res.qdd.row(row) = s.ws.qdd.transpose();
